@@ -1,0 +1,20 @@
+#include "canny_planner/constraints/min_max_set.h"
+
+#include <string>
+
+namespace canny::constraints {
+
+algebra::Interval MinMaxSet::equalityBound(int k, const algebra::Interval* box) const {
+  return algebra::Interval(0.0);
+}
+
+void MinMaxSet::candidateGroups(const algebra::Interval* box, std::vector<int>& out) const {
+  out.clear();
+  for (int i = 0; i < numGroups(); ++i) out.push_back(i);
+}
+
+std::string MinMaxSet::leafName(int group, int leaf) const {
+  return "group " + std::to_string(group) + " leaf " + std::to_string(leaf);
+}
+
+} // namespace canny::constraints
