@@ -1,0 +1,139 @@
+#include "canny_planner/algebra/interval.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <Eigen/Dense>
+
+namespace canny::algebra {
+namespace {
+
+// Long double (64-bit mantissa on x86) serves as the high-precision oracle.
+using LD = long double;
+
+bool encloses(const Interval& x, LD v) { return LD(x.lo()) <= v && v <= LD(x.hi()); }
+
+TEST(Interval, ConstructionAndQueries) {
+  Interval a(1.0, 3.0);
+  EXPECT_EQ(a.lo(), 1.0);
+  EXPECT_EQ(a.hi(), 3.0);
+  EXPECT_EQ(a.mid(), 2.0);
+  EXPECT_GE(a.width(), 2.0);
+  EXPECT_GE(a.rad(), 1.0);
+  EXPECT_TRUE(a.contains(2.5));
+  EXPECT_FALSE(a.contains(3.5));
+  EXPECT_TRUE(a.contains(Interval(1.5, 2.0)));
+  EXPECT_TRUE(a.certainlyPositive());
+  EXPECT_FALSE(a.containsZero());
+  EXPECT_TRUE(Interval(-1, 0).containsZero());
+  EXPECT_TRUE(Interval(-2, -1).certainlyNegative());
+  EXPECT_THROW(Interval(2.0, 1.0), canny::Error);
+  EXPECT_THROW(Interval(std::nan(""), 1.0), canny::Error);
+  EXPECT_THROW(Interval(std::nan("")), canny::Error);
+  EXPECT_EQ(Interval().lo(), 0.0);
+  EXPECT_TRUE(Interval::entire().contains(1e300));
+  EXPECT_TRUE(intersect(Interval(0, 1), Interval(2, 3)).isEmpty());
+  EXPECT_TRUE((intersect(Interval(0, 1), Interval(2, 3)) + 1.0).isEmpty());
+}
+
+TEST(Interval, ExactCasesStayExact) {
+  Interval x(3.0);
+  EXPECT_EQ(x - x, Interval(0.0, 0.0));  // point minus itself is exact
+  EXPECT_EQ(Interval(2.0) + Interval(5.0), Interval(7.0));
+  EXPECT_EQ(Interval(0.0) * Interval(-1, 5), Interval(0.0));
+  Interval third = Interval(1.0) / Interval(3.0);
+  EXPECT_LT(third.lo(), third.hi());
+  EXPECT_TRUE(encloses(third, 1.0L / 3.0L));
+}
+
+TEST(Interval, DivisionByZeroContainingIntervals) {
+  EXPECT_EQ(Interval(1, 2) / Interval(0, 4), Interval(0.25, std::numeric_limits<double>::infinity()));
+  Interval q = Interval(-2, -1) / Interval(0, 4);
+  EXPECT_EQ(q.lo(), -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(q.hi(), -0.25);
+  Interval r = Interval(1, 2) / Interval(-4, 0);
+  EXPECT_EQ(r.hi(), -0.25);
+  EXPECT_EQ(r.lo(), -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(Interval(1, 2) / Interval(-1, 1), Interval::entire());
+  EXPECT_EQ(Interval(-1, 2) / Interval(0, 1), Interval::entire());
+  EXPECT_EQ(Interval(0.0) / Interval(-1, 1), Interval(0.0));
+  EXPECT_EQ(Interval(1, 2) / Interval(0.0), Interval::entire());
+}
+
+TEST(Interval, RandomOperationsEncloseLongDouble) {
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> U(-10, 10);
+  for (int it = 0; it < 20000; ++it) {
+    double a = U(rng), b = U(rng), c = U(rng), d = U(rng);
+    Interval x = Interval::hullOf(a, b), y = Interval::hullOf(c, d);
+    // sample points inside, evaluate in long double
+    double sx = x.lo() + (x.hi() - x.lo()) * 0.3, sy = y.lo() + (y.hi() - y.lo()) * 0.7;
+    LD X = sx, Y = sy;
+    EXPECT_TRUE(encloses(x + y, X + Y));
+    EXPECT_TRUE(encloses(x - y, X - Y));
+    EXPECT_TRUE(encloses(x * y, X * Y));
+    if (!y.containsZero()) {
+      EXPECT_TRUE(encloses(x / y, X / Y));
+    }
+    EXPECT_TRUE(encloses(sqr(x), X * X));
+    EXPECT_TRUE(encloses(pow(x, 3), X * X * X));
+    EXPECT_TRUE(encloses(pow(x, 4), X * X * X * X));
+    EXPECT_TRUE(encloses(abs(x), std::fabs(X)));
+    EXPECT_TRUE(encloses(sin(x), std::sin(X))) << x;
+    EXPECT_TRUE(encloses(cos(x), std::cos(X))) << x;
+    EXPECT_TRUE(encloses(exp(x), std::exp(X)));
+    if (x.lo() > 0) {
+      EXPECT_TRUE(encloses(log(x), std::log(X)));
+    }
+    if (x.lo() >= 0) {
+      EXPECT_TRUE(encloses(sqrt(x), std::sqrt(X)));
+    }
+    // endpoint values themselves (the rounding-critical case)
+    EXPECT_TRUE(encloses(Interval(a) * Interval(c), LD(a) * LD(c)));
+    EXPECT_TRUE(encloses(Interval(a) + Interval(c), LD(a) + LD(c)));
+    EXPECT_TRUE(encloses(Interval(a) / Interval(c), LD(a) / LD(c)));
+    EXPECT_TRUE(encloses(sin(Interval(a)), std::sin(LD(a))));
+    EXPECT_TRUE(encloses(cos(Interval(a)), std::cos(LD(a))));
+  }
+}
+
+TEST(Interval, TrigOverWideIntervalsReachesExtrema) {
+  Interval s = sin(Interval(0.0, 2.0));  // contains pi/2
+  EXPECT_EQ(s.hi(), 1.0);
+  EXPECT_LE(s.lo(), 0.0);
+  Interval c = cos(Interval(3.0, 3.3));  // contains pi
+  EXPECT_EQ(c.lo(), -1.0);
+  EXPECT_EQ(cos(Interval(-10, 10)), Interval(-1, 1));
+  Interval c2 = cos(Interval(0.1, 0.2));  // monotone piece
+  EXPECT_LT(c2.hi(), 1.0);
+  EXPECT_GT(c2.lo(), 0.97);
+  EXPECT_TRUE(pi().contains(3.141592653589793));
+  EXPECT_TRUE(encloses(pi(), 3.14159265358979323846264338327950288L));
+}
+
+TEST(Interval, SqrtOfNegativeThrows) {
+  EXPECT_THROW(sqrt(Interval(-2, -1)), canny::Error);
+  EXPECT_EQ(sqrt(Interval(-1, 4)).lo(), 0.0);
+}
+
+TEST(Interval, EigenMatrixProducts) {
+  using M3 = Eigen::Matrix<Interval, 3, 3>;
+  using V3 = Eigen::Matrix<Interval, 3, 1>;
+  M3 R;
+  double th = 0.3;
+  R << std::cos(th), -std::sin(th), 0, std::sin(th), std::cos(th), 0, 0, 0, 1;
+  V3 v(Interval(1, 1.1), Interval(2), Interval(-1, 0));
+  V3 w = R * v;
+  M3 RR = R * R;
+  EXPECT_TRUE(w[2].contains(-0.5));
+  EXPECT_TRUE(RR(0, 0).contains(std::cos(2 * th)));
+  Eigen::Vector3d p(0.3, -0.2, 0.1);
+  Interval dot = v.dot(V3(Interval(p[0]), Interval(p[1]), Interval(p[2])));
+  EXPECT_TRUE(dot.contains(1.05 * 0.3 - 0.4 - 0.05));
+  V3 mixed = R * p.cast<Interval>();
+  EXPECT_TRUE(mixed[0].contains(std::cos(th) * 0.3 + std::sin(th) * 0.2));
+}
+
+}  // namespace
+}  // namespace canny::algebra
