@@ -29,9 +29,14 @@ endif()
 
 # ---------------------------------------------------------------- tools
 # canny_plan: main.cpp plus one cmd_<name>.cpp per subcommand (self-registering).
-file(GLOB CANNY_PLAN_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/canny_plan/*.cpp)
+add_library(canny_cli STATIC tools/canny_plan/cli.cpp)
+target_include_directories(canny_cli PUBLIC tools/canny_plan)
+target_link_libraries(canny_cli PRIVATE canny_warnings)
+file(GLOB CANNY_PLAN_SRCS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/tools/canny_plan/main.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/tools/canny_plan/cmd_*.cpp)
 add_executable(canny_plan ${CANNY_PLAN_SRCS})
-target_link_libraries(canny_plan PRIVATE canny_core canny_warnings)
+target_link_libraries(canny_plan PRIVATE canny_cli canny_core canny_warnings)
 
 # ---------------------------------------------------------------- benchmarks
 file(GLOB CANNY_BENCH_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
@@ -61,8 +66,12 @@ function(canny_add_unit_tests layer)
     add_test(NAME ${target} COMMAND ${target})
   else()
     catkin_add_gtest(${target} ${tsrcs})
+    target_link_libraries(${target} ${GTEST_MAIN_LIBRARIES})
   endif()
-  target_link_libraries(${target} canny_${layer} canny_warnings ${CANNY_FCL})
+  if(TARGET canny_${layer})
+    target_link_libraries(${target} canny_${layer})
+  endif()
+  target_link_libraries(${target} canny_warnings ${CANNY_FCL})
   target_compile_definitions(${target} PRIVATE
     CANNY_SOURCE_DIR="${CANNY_TEST_DATA_DIR}")
 endfunction()
@@ -77,7 +86,7 @@ if(CANNY_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   endforeach()
 endif()
 if(TARGET test_canny_tools)
-  target_link_libraries(test_canny_tools canny_core)
+  target_link_libraries(test_canny_tools canny_core canny_cli)
   add_dependencies(test_canny_tools canny_plan)
   target_compile_definitions(test_canny_tools PRIVATE
     CANNY_PLAN_EXE="$<TARGET_FILE:canny_plan>")
@@ -97,22 +106,7 @@ add_dependencies(canny_ros ${catkin_EXPORTED_TARGETS})
 add_executable(canny_planner_node nodes/canny_planner_node.cpp)
 target_link_libraries(canny_planner_node PRIVATE canny_ros canny_warnings)
 
-# Python helpers (demo client, rostest probes) live in scripts/ and ../test/;
-# rostest and rosrun find them in the devel space's libexec folder.
-file(GLOB CANNY_SCRIPTS CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*.py ${CMAKE_CURRENT_SOURCE_DIR}/../test/*.py)
-foreach(script ${CANNY_SCRIPTS})
-  get_filename_component(name ${script} NAME)
-  configure_file(${script} ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/${name} COPYONLY)
-endforeach()
-
-if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
-  file(GLOB CANNY_ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/../test/*.test)
-  foreach(t ${CANNY_ROSTESTS})
-    add_rostest(${t} DEPENDENCIES canny_planner_node canny_plan)
-  endforeach()
-endif()
+# The rostest suites live in the top-level test/ package (canny_tests).
 
 install(TARGETS canny_planner_node canny_plan
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -1,0 +1,5 @@
+# A roadmap vertex in algebraic configuration-space coordinates.
+float64[] coordinates
+# event | critical | link | query
+string kind
+uint32 component

@@ -1,0 +1,25 @@
+# Statistics of a built roadmap (thesis ch. 4).
+
+# Content hash of robot + planning group + scene the roadmap was built for.
+string key
+# "roadmap" (free space, ch. 4) or "voronoi" (simplified Voronoi diagram, ch. 5)
+string planner
+
+uint32 dimension
+uint32 strata
+uint32 silhouette_curves
+uint32 critical_points
+uint32 slices
+uint32 nodes
+uint32 edges
+uint32 components
+
+# Seconds spent building (0 when loaded from the cache).
+float64 build_time
+bool loaded_from_cache
+
+# True when every topological decision was certified; otherwise
+# `undecided` counts the places left undecided and `message` says why.
+bool certified
+uint32 undecided
+string message
