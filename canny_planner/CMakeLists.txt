@@ -106,6 +106,10 @@ add_dependencies(canny_ros ${catkin_EXPORTED_TARGETS})
 add_executable(canny_planner_node nodes/canny_planner_node.cpp)
 target_link_libraries(canny_planner_node PRIVATE canny_ros canny_warnings)
 
+# Python programs (the demo client) for rosrun/roslaunch from the devel space.
+catkin_install_python(PROGRAMS scripts/demo_client.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # The rostest suites live in the top-level test/ package (canny_tests).
 
 install(TARGETS canny_planner_node canny_plan

@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""The demo client: waits for the planning node, shows roadmap build progress,
+asks for a feasible and an infeasible motion, and prints both answers.
+
+Usage: demo_client.py [--feasible START GOAL] [--infeasible START GOAL]
+where START and GOAL are comma-separated joint values in the group's order.
+Exit status 0 when both answers are what the scene implies (a path; a
+certified NO_PATH_EXISTS), 1 otherwise.
+"""
+import argparse
+import sys
+import time
+
+import rospy
+from canny_msgs.srv import BuildRoadmap, GetRoadmap, PlanPath, PlanPathRequest, PlanPathResponse
+from sensor_msgs.msg import JointState
+
+CODES = {v: k for k, v in vars(PlanPathResponse).items() if isinstance(v, int) and k.isupper()}
+
+
+def values(text):
+    return [float(v) for v in text.split(',')]
+
+
+def joint_state(names, vals):
+    return JointState(name=list(names), position=list(vals))
+
+
+def show(title, res):
+    print('--- %s' % title)
+    print('  error_code   : %d (%s)' % (res.error_code, CODES.get(res.error_code, '?')))
+    print('  message      : %s' % res.message)
+    print('  certified    : %s' % res.certified)
+    pts = res.trajectory.points
+    if pts:
+        print('  waypoints    : %d, duration %.2f s' % (len(pts), pts[-1].time_from_start.to_sec()))
+        print('  length       : %.4f   clearance: %.4f' % (res.length, res.clearance))
+    print('  planning time: %.3f s (roadmap: %s)' % (res.planning_time, res.roadmap_source or '-'))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--node', default='/canny_planner')
+    ap.add_argument('--feasible', nargs=2, metavar=('START', 'GOAL'))
+    ap.add_argument('--infeasible', nargs=2, metavar=('START', 'GOAL'))
+    ap.add_argument('--planner', default='roadmap')
+    args, _ = ap.parse_known_args(rospy.myargv()[1:])
+    rospy.init_node('canny_demo_client', anonymous=True)
+    node = args.node
+    for srv in ('plan_path', 'get_roadmap', 'build_roadmap'):
+        rospy.wait_for_service(node + '/' + srv, timeout=60)
+    get_rm = rospy.ServiceProxy(node + '/get_roadmap', GetRoadmap)
+    build = rospy.ServiceProxy(node + '/build_roadmap', BuildRoadmap)
+    plan = rospy.ServiceProxy(node + '/plan_path', PlanPath)
+    names = rospy.get_param(node + '/group_joints')
+
+    print('canny_planner demo: joints %s' % ', '.join(names))
+    build(planner=args.planner, wait=False, force=False)
+    last = -1.0
+    while not rospy.is_shutdown():
+        st = get_rm(planner=args.planner, include_graph=False)
+        if st.progress != last:
+            print('  roadmap %-9s %5.1f%%' % (st.state, 100.0 * st.progress))
+            last = st.progress
+        if st.state in ('ready', 'failed'):
+            break
+        time.sleep(0.2)
+    s = st.stats
+    print('  roadmap: %d nodes, %d edges, %d components, %d critical points, %d slices, '
+          'built in %.2f s%s, certified=%s' % (s.nodes, s.edges, s.components, s.critical_points,
+                                                s.slices, s.build_time,
+                                                ' (from cache)' if s.loaded_from_cache else '',
+                                                s.certified))
+    ok = st.state == 'ready'
+    if args.feasible:
+        req = PlanPathRequest(start=joint_state(names, values(args.feasible[0])),
+                              goal=joint_state(names, values(args.feasible[1])),
+                              planner=args.planner, allowed_planning_time=30.0)
+        res = plan(req)
+        show('feasible query %s -> %s' % tuple(args.feasible), res)
+        ok = ok and res.error_code == res.SUCCESS
+    if args.infeasible:
+        req = PlanPathRequest(start=joint_state(names, values(args.infeasible[0])),
+                              goal=joint_state(names, values(args.infeasible[1])),
+                              planner=args.planner, allowed_planning_time=30.0)
+        res = plan(req)
+        show('infeasible query %s -> %s' % tuple(args.infeasible), res)
+        ok = ok and res.error_code == res.NO_PATH_EXISTS and res.certified
+    print('demo %s' % ('OK' if ok else 'FAILED'))
+    return 0 if ok else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
