@@ -1,0 +1,2 @@
+name: arm
+group: [joint1, joint2]
