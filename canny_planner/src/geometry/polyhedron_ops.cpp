@@ -12,7 +12,7 @@ namespace canny::geometry {
 Polyhedron transformed(const Polyhedron& body, const Eigen::Isometry3d& X_AB) {
   const Eigen::Matrix3d R = X_AB.linear();
   const double orthoError = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
-  if (!X_AB.matrix().allFinite() || orthoError > 1e-9 || R.determinant() < 0.0) {
+  if (!X_AB.matrix().allFinite() || orthoError > tolerance::kRotation || R.determinant() < 0.0) {
     throw canny::Error("transformed('" + body.name + "'): pose is not a rigid transformation");
   }
   const Eigen::Vector3d t = X_AB.translation();

@@ -29,6 +29,8 @@ inline constexpr double kDegenerateArea = 1e-14;
 inline constexpr double kConvexity = 1e-9;
 /// Mesh vertices closer than this (times scale) are welded into one.
 inline constexpr double kWeld = 1e-7;
+/// A pose's linear part is a rotation when |R^T R - I| (Frobenius) is below this.
+inline constexpr double kRotation = 1e-9;
 } // namespace tolerance
 
 /// \brief Options of buildPolyhedron().
