@@ -1,0 +1,188 @@
+#pragma once
+/// \file
+/// \brief Configuration-space constraints of a robot group among obstacles:
+/// the min-max tree of the generalized distance rho (5.3) built from the
+/// wedge form (2.9)-(2.13) of every (link piece, obstacle piece) and
+/// (link piece, link piece) pair, exposed as a MinMaxSet.
+///
+/// Tree and MinMaxSet mapping. rho = min over pairs (groups) of max over
+/// wedges (leaves) of [min over edges of the other piece and the four
+/// clauses of (2.12) of max over primitives]. A MinMaxSet leaf is thus one
+/// wedge: its value is continuous and piecewise smooth (smooth away from
+/// ties of its inner min-max); value() is exact, gradient() and hessian()
+/// are those of the leaf's critical primitive at x ((5.4) inside the leaf),
+/// bound() is the interval min-max over the box (certified), and
+/// gradientBound() is the hull of the gradient enclosures of every primitive
+/// that can be critical somewhere in the box (certified; it contains the
+/// Clarke generalized gradient). criticalPrimitive() names that primitive.
+///
+/// Pairs: every robot piece against every obstacle piece, and every two
+/// pieces on bodies that are neither the same nor adjacent (joined by a
+/// movable joint) nor allowed to touch by GroupSpec::allowedCollisions.
+/// Pieces on the root body against obstacles do not depend on the
+/// configuration; they are checked once (staticCollisions()) and left out.
+/// Non-convex pieces are replaced by their convex hull in the tree (flagged
+/// conservative: a reported collision may be false, a free answer is safe);
+/// overlapDisjunctive() decides them exactly.
+///
+/// Immutable after build(); every method is const and thread-safe. Scratch
+/// space for the fast path lives in EvaluationWorkspace.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "canny_planner/algebra/certainty.h"
+#include "canny_planner/constraints/broad_phase.h"
+#include "canny_planner/constraints/min_max_set.h"
+#include "canny_planner/constraints/wedge_form.h"
+#include "canny_planner/cspace/configuration_space.h"
+#include "canny_planner/geometry/scene.h"
+
+namespace canny::constraints {
+
+/// Named tolerances of the constraint layer.
+namespace magic {
+/// Leaves whose values differ by at most this (m) from the decisive value are
+/// all reported as critical (5.4); floating point makes exact ties rare.
+inline constexpr double kCriticalTie = 1e-12;
+} // namespace magic
+
+/// \brief A collision piece of the robot.
+struct RobotPiece {
+  int body = -1;
+  std::string link;
+  geometry::Polyhedron shape;        ///< convex (hull if the source was not), body frame
+  geometry::Polyhedron source;       ///< as loaded (maybe non-convex)
+  Eigen::Vector3d center;            ///< bounding sphere, body frame
+  double radius = 0.0;
+};
+
+/// \brief An obstacle piece in the robot's root frame.
+struct ObstaclePiece {
+  std::string obstacle;
+  geometry::Polyhedron shape;  ///< convex, root frame
+  geometry::Polyhedron source;
+  Box3 box;
+};
+
+/// \brief A group of the tree: a robot piece against an obstacle piece or
+/// against another robot piece.
+struct PairSpec {
+  int robotPiece = -1;
+  bool self = false;
+  int other = -1; ///< obstacle piece, or robot piece when self
+};
+
+/// \brief A critical primitive at a configuration (5.4).
+struct CriticalLeaf {
+  int group = -1, leaf = -1;
+  PrimitiveRef primitive;
+  std::string link;     ///< link of the first piece
+  std::string other;    ///< obstacle id, or the second link
+  std::string name;     ///< "link2/collision0 x table/box: leaf 3, type A face 2 / vertex 5"
+  double value = 0.0;
+};
+
+/// \brief Result of Constraints::evaluate().
+struct Evaluation {
+  bool free = false;
+  double rho = 0.0;
+  /// Certified by an interval evaluation at the configuration: Proven = free,
+  /// Refuted = in collision, Undecided = |rho| below rounding.
+  Certainty certainty = Certainty::Undecided;
+  std::vector<CriticalLeaf> critical;
+};
+
+/// \brief Scratch space of the fast path (one per thread).
+struct EvaluationWorkspace {
+  std::vector<cspace::HTransform<double>> X;
+  std::vector<PlacedPiece> placed;
+  std::vector<char> isPlaced;
+  std::vector<int> near;
+  WedgeWorkspace wedge;
+};
+
+struct ConstraintsOptions {
+  /// Skip pairs whose bounding volumes are apart in isFree() (broad phase).
+  bool broadPhase = true;
+};
+
+class Constraints final : public MinMaxSet {
+public:
+  /// \throws canny::Error naming the element: unknown link in the allowed
+  ///         collision list, scene frame not fixed to the robot's root,
+  ///         empty obstacle piece.
+  static std::shared_ptr<const Constraints> build(std::shared_ptr<const cspace::ConfigurationSpace> space,
+                                                  const geometry::Scene& scene,
+                                                  const ConstraintsOptions& options = {});
+
+  const cspace::ConfigurationSpace& space() const { return *space_; }
+  const std::vector<RobotPiece>& robotPieces() const { return robot_; }
+  const std::vector<ObstaclePiece>& obstaclePieces() const { return obstacles_; }
+  const std::vector<PairSpec>& pairs() const { return pairs_; }
+  /// Root-body pieces overlapping obstacles ("link x obstacle"), constant in the configuration.
+  const std::vector<std::string>& staticCollisions() const { return staticCollisions_; }
+  /// Number of distinct primitive predicates over all pairs (A + B + C).
+  long long numPrimitives() const { return numPrimitives_; }
+  /// Digest of robot + group + scene (for roadmap caches).
+  std::string contentHash() const { return hash_; }
+
+  /// \brief Exact rho over all pairs with its critical leaves and a certified sign.
+  /// \throws canny::Error for a wrong size or a NaN coordinate (naming it).
+  Evaluation evaluate(const std::vector<double>& coords) const;
+  /// \brief Fast sign test (broad phase, early exits): true iff rho > 0.
+  bool isFree(const double* coords, EvaluationWorkspace& ws) const;
+  /// Same predicate through the disjunctive form (2.1)-(2.8), three-valued: Proven = free.
+  Certainty freeDisjunctive(const std::vector<double>& coords) const;
+  /// Pair value (group value) at a configuration.
+  double groupValue(int group, const double* x) const;
+  /// The critical primitive of a leaf at x.
+  PrimitiveRef criticalPrimitive(int group, int leaf, const double* x) const;
+  /// Placed pieces of a pair at x (for tests and oracles): first robot piece, then the other.
+  void placePair(int group, const double* x, PlacedPiece& P, PlacedPiece& Q) const;
+
+  // MinMaxSet
+  int dimension() const override { return space_->dimension(); }
+  const std::vector<algebra::Interval>& box() const override { return space_->box(); }
+  int numEqualities() const override { return space_->numEqualities(); }
+  int numGroups() const override { return static_cast<int>(pairs_.size()); }
+  int numLeaves(int group) const override;
+  double value(int group, int leaf, const double* x) const override;
+  void gradient(int group, int leaf, const double* x, double* grad) const override;
+  void hessian(int group, int leaf, const double* x, double* hess) const override;
+  algebra::Interval bound(int group, int leaf, const algebra::Interval* box) const override;
+  void gradientBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* grad) const override;
+  double equalityValue(int k, const double* x) const override;
+  void equalityGradient(int k, const double* x, double* grad) const override;
+  void equalityHessian(int k, const double* x, double* hess) const override;
+  algebra::Interval equalityBound(int k, const algebra::Interval* box) const override;
+  void equalityGradientBound(int k, const algebra::Interval* box, algebra::Interval* grad) const override;
+  void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
+  std::string leafName(int group, int leaf) const override;
+  /// Name of a primitive of a group ("type A face 2 of link1/collision0, vertex 5 of table/box").
+  std::string primitiveName(int group, const PrimitiveRef& p) const;
+
+private:
+  Constraints() = default;
+  const geometry::Polyhedron& otherShape(const PairSpec& p) const;
+  std::string otherName(const PairSpec& p) const;
+  void checkCoordinates(const double* x) const;
+  /// Wedge value over a box with primitive enclosures; `prims` (optional)
+  /// receives every primitive of the leaf with its enclosure.
+  algebra::Interval leafBound(int group, int leaf, const std::vector<cspace::HTransform<algebra::Interval>>& X,
+                              std::vector<std::pair<PrimitiveRef, algebra::Interval>>* prims) const;
+
+  std::shared_ptr<const cspace::ConfigurationSpace> space_;
+  std::vector<RobotPiece> robot_;
+  std::vector<ObstaclePiece> obstacles_;
+  std::vector<PairSpec> pairs_;
+  std::vector<int> obstacleGroupBase_; ///< per robot piece: group of obstacle 0, or -1 (root body)
+  AabbTree tree_;
+  std::vector<std::string> staticCollisions_;
+  long long numPrimitives_ = 0;
+  std::string hash_;
+  ConstraintsOptions options_;
+};
+
+} // namespace canny::constraints

@@ -1,0 +1,354 @@
+#include "canny_planner/constraints/constraints.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "canny_planner/algebra/dual.h"
+#include "canny_planner/algebra/error.h"
+#include "canny_planner/constraints/disjunctive_form.h"
+#include "canny_planner/constraints/primitive_forms.h"
+#include "canny_planner/cspace/content_hash.h"
+#include "canny_planner/geometry/convex_hull.h"
+#include "canny_planner/geometry/polyhedron_ops.h"
+
+namespace canny::constraints {
+namespace {
+
+using algebra::Interval;
+using cspace::HTransform;
+
+geometry::Polyhedron convexVersion(const geometry::Polyhedron& p) {
+  if (p.convex) return p;
+  geometry::Polyhedron h = geometry::convexHull(p.vertices, p.name + "/hull", true);
+  return h;
+}
+
+void toRt(const HTransform<double>& X, Eigen::Matrix3d& R, Eigen::Vector3d& t) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) R(i, j) = X.m[3 * i + j];
+  t = Eigen::Vector3d(X.t.x, X.t.y, X.t.z);
+}
+
+} // namespace
+
+std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspace::ConfigurationSpace> space,
+                                                      const geometry::Scene& scene,
+                                                      const ConstraintsOptions& options) {
+  if (!space) throw canny::Error("Constraints: null configuration space");
+  std::shared_ptr<Constraints> c(new Constraints());
+  c->space_ = space;
+  c->options_ = options;
+  const cspace::RobotModel& robot = space->robot();
+  const auto& bodies = robot.bodies();
+
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    for (size_t k = 0; k < bodies[b].pieces.size(); ++k) {
+      const geometry::Polyhedron& src = bodies[b].pieces[k];
+      if (src.vertices.size() < 4 || src.faces.size() < 4)
+        throw canny::Error("link '" + bodies[b].pieceLinks[k] + "': degenerate collision piece '" + src.name + "'");
+      RobotPiece rp;
+      rp.body = static_cast<int>(b);
+      rp.link = bodies[b].pieceLinks[k];
+      rp.source = src;
+      rp.shape = convexVersion(src);
+      const geometry::BoundingSphere s = geometry::boundingSphere(rp.shape);
+      rp.center = s.center;
+      rp.radius = s.radius;
+      c->robot_.push_back(std::move(rp));
+    }
+  }
+
+  // Scene frame: the root ("world") or a link fixed to the root body.
+  Eigen::Isometry3d X_RS = Eigen::Isometry3d::Identity();
+  if (scene.frame != "world" && !scene.frame.empty()) {
+    const int b = robot.bodyOfLink(scene.frame);
+    if (b < 0) throw canny::Error("scene frame '" + scene.frame + "' is not a link of robot '" + robot.name() + "'");
+    if (b != 0)
+      throw canny::Error("scene frame '" + scene.frame + "' moves with joint '" +
+                         robot.joints()[bodies[b].joint].name + "'; it must be fixed to the root link");
+    X_RS = robot.linkInBody(scene.frame);
+  }
+  std::vector<Box3> boxes;
+  for (const auto& ob : scene.obstacles) {
+    for (const auto& piece : ob.pieces) {
+      if (piece.vertices.size() < 4 || piece.faces.size() < 4)
+        throw canny::Error("obstacle '" + ob.id + "': degenerate piece '" + piece.name + "'");
+      for (const auto& v : piece.vertices)
+        if (!v.allFinite()) throw canny::Error("obstacle '" + ob.id + "': non-finite vertex in '" + piece.name + "'");
+      ObstaclePiece op;
+      op.obstacle = ob.id;
+      op.source = geometry::transformed(piece, X_RS);
+      op.shape = convexVersion(op.source);
+      const geometry::Aabb a = geometry::boundingBox(op.shape);
+      op.box = {a.min, a.max};
+      boxes.push_back(op.box);
+      c->obstacles_.push_back(std::move(op));
+    }
+  }
+  c->tree_ = AabbTree(boxes);
+
+  // Allowed collisions: both names must be links.
+  std::set<std::pair<std::string, std::string>> allowed;
+  for (const auto& p : space->groupSpec().allowedCollisions) {
+    for (const auto& l : {p.first, p.second})
+      if (robot.bodyOfLink(l) < 0)
+        throw canny::Error("allowed_collisions: unknown link '" + l + "' (robot '" + robot.name() + "')");
+    allowed.insert({p.first, p.second});
+    allowed.insert({p.second, p.first});
+  }
+
+  // Groups: robot x obstacle (moving bodies only), then self pairs.
+  const int nO = static_cast<int>(c->obstacles_.size());
+  for (size_t i = 0; i < c->robot_.size(); ++i) {
+    const RobotPiece& rp = c->robot_[i];
+    c->obstacleGroupBase_.push_back(rp.body == 0 ? -1 : static_cast<int>(c->pairs_.size()));
+    if (rp.body == 0) continue;
+    for (int j = 0; j < nO; ++j) c->pairs_.push_back({static_cast<int>(i), false, j});
+  }
+  for (size_t i = 0; i < c->robot_.size(); ++i) {
+    for (size_t j = i + 1; j < c->robot_.size(); ++j) {
+      const RobotPiece &a = c->robot_[i], &b = c->robot_[j];
+      if (a.body == b.body) continue;
+      if (bodies[a.body].parent == b.body || bodies[b.body].parent == a.body) continue;
+      if (allowed.count({a.link, b.link})) continue;
+      c->pairs_.push_back({static_cast<int>(i), true, static_cast<int>(j)});
+    }
+  }
+  for (const auto& p : c->pairs_) {
+    const geometry::Polyhedron& P = c->robot_[p.robotPiece].shape;
+    const geometry::Polyhedron& Q = c->otherShape(p);
+    c->numPrimitives_ += static_cast<long long>(P.faces.size() * Q.vertices.size() + P.vertices.size() * Q.faces.size() +
+                                                P.edges.size() * Q.edges.size());
+  }
+  // Root-body pieces against obstacles: constant; record overlaps once.
+  for (const auto& rp : c->robot_) {
+    if (rp.body != 0) continue;
+    PlacedPiece P, Q;
+    P.place(rp.shape, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+    WedgeWorkspace ws;
+    for (const auto& op : c->obstacles_) {
+      Q.place(op.shape, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+      if (!pairSeparated(P, Q, ws)) c->staticCollisions_.push_back(rp.link + " x " + op.obstacle);
+    }
+  }
+
+  cspace::ContentHash h;
+  h.add(space->contentHash());
+  h.add(scene.frame);
+  for (const auto& op : c->obstacles_) {
+    h.add(op.obstacle);
+    for (const auto& v : op.shape.vertices) h.add(v);
+  }
+  c->hash_ = h.hex();
+  return c;
+}
+
+const geometry::Polyhedron& Constraints::otherShape(const PairSpec& p) const {
+  return p.self ? robot_[p.other].shape : obstacles_[p.other].shape;
+}
+
+std::string Constraints::otherName(const PairSpec& p) const {
+  return p.self ? robot_[p.other].link : obstacles_[p.other].obstacle;
+}
+
+void Constraints::checkCoordinates(const double* x) const {
+  for (int i = 0; i < dimension(); ++i)
+    if (!std::isfinite(x[i]))
+      throw canny::Error("coordinate " + space_->coordinates()[i].name + " is not finite");
+}
+
+int Constraints::numLeaves(int group) const {
+  const PairSpec& p = pairs_.at(group);
+  return numWedges(robot_[p.robotPiece].shape, otherShape(p));
+}
+
+void Constraints::placePair(int group, const double* x, PlacedPiece& P, PlacedPiece& Q) const {
+  std::vector<HTransform<double>> X;
+  space_->bodyTransformsAt(x, X);
+  const PairSpec& p = pairs_.at(group);
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  const RobotPiece& a = robot_[p.robotPiece];
+  toRt(X[a.body], R, t);
+  P.place(a.shape, R, t);
+  if (p.self) {
+    const RobotPiece& b = robot_[p.other];
+    toRt(X[b.body], R, t);
+    Q.place(b.shape, R, t);
+  } else {
+    Q.place(obstacles_[p.other].shape, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  }
+}
+
+double Constraints::groupValue(int group, const double* x) const {
+  PlacedPiece P, Q;
+  placePair(group, x, P, Q);
+  WedgeWorkspace ws;
+  return pairValue(P, Q, ws);
+}
+
+double Constraints::value(int group, int leaf, const double* x) const {
+  PlacedPiece P, Q;
+  placePair(group, x, P, Q);
+  WedgeWorkspace ws;
+  fillVertexFaceTables(P, Q, ws);
+  return wedgeValue(P, Q, ws, leaf);
+}
+
+PrimitiveRef Constraints::criticalPrimitive(int group, int leaf, const double* x) const {
+  PlacedPiece P, Q;
+  placePair(group, x, P, Q);
+  WedgeWorkspace ws;
+  fillVertexFaceTables(P, Q, ws);
+  PrimitiveRef r;
+  wedgeValue(P, Q, ws, leaf, &r);
+  return r;
+}
+
+Evaluation Constraints::evaluate(const std::vector<double>& coords) const {
+  if (static_cast<int>(coords.size()) != dimension())
+    throw canny::Error("expected " + std::to_string(dimension()) + " coordinates, got " +
+                       std::to_string(coords.size()));
+  checkCoordinates(coords.data());
+  Evaluation ev;
+  ev.rho = std::numeric_limits<double>::infinity();
+  std::vector<HTransform<double>> X;
+  space_->bodyTransformsAt(coords.data(), X);
+  std::vector<double> values(pairs_.size());
+  std::vector<int> best(pairs_.size());
+  PlacedPiece P, Q;
+  WedgeWorkspace ws;
+  for (size_t g = 0; g < pairs_.size(); ++g) {
+    placePair(static_cast<int>(g), coords.data(), P, Q);
+    values[g] = pairValue(P, Q, ws, &best[g]);
+    ev.rho = std::min(ev.rho, values[g]);
+  }
+  ev.free = ev.rho > 0;
+  // Certified sign from interval evaluation at the point.
+  std::vector<Interval> xi(coords.begin(), coords.end());
+  std::vector<HTransform<Interval>> XI;
+  space_->bodyTransformsAt(xi.data(), XI);
+  bool allPositive = true, someNegative = false;
+  for (size_t g = 0; g < pairs_.size(); ++g) {
+    const Interval b = leafBound(static_cast<int>(g), best[g], XI, nullptr);
+    if (!b.certainlyPositive()) allPositive = false;
+    if (values[g] <= 0 && !someNegative) {
+      bool allLeavesNegative = true;
+      for (int l = 0; l < numLeaves(static_cast<int>(g)) && allLeavesNegative; ++l)
+        allLeavesNegative = leafBound(static_cast<int>(g), l, XI, nullptr).certainlyNegative();
+      someNegative = allLeavesNegative;
+    }
+  }
+  ev.certainty = allPositive ? Certainty::Proven : (someNegative ? Certainty::Refuted : Certainty::Undecided);
+  if (pairs_.empty()) {
+    ev.free = true;
+    ev.certainty = Certainty::Proven;
+    return ev;
+  }
+  // Critical leaves (5.4): groups at the minimum, leaves at their maximum.
+  for (size_t g = 0; g < pairs_.size(); ++g) {
+    if (values[g] > ev.rho + magic::kCriticalTie) continue;
+    placePair(static_cast<int>(g), coords.data(), P, Q);
+    fillVertexFaceTables(P, Q, ws);
+    for (int l = 0; l < numLeaves(static_cast<int>(g)); ++l) {
+      PrimitiveRef r;
+      const double v = wedgeValue(P, Q, ws, l, &r);
+      if (v < values[g] - magic::kCriticalTie) continue;
+      CriticalLeaf cl;
+      cl.group = static_cast<int>(g);
+      cl.leaf = l;
+      cl.primitive = r;
+      cl.value = v;
+      cl.link = robot_[pairs_[g].robotPiece].link;
+      cl.other = otherName(pairs_[g]);
+      cl.name = leafName(cl.group, l) + ", " + primitiveName(cl.group, r);
+      ev.critical.push_back(cl);
+    }
+  }
+  return ev;
+}
+
+bool Constraints::isFree(const double* x, EvaluationWorkspace& ws) const {
+  space_->bodyTransformsAt(x, ws.X);
+  ws.placed.resize(robot_.size());
+  ws.isPlaced.assign(robot_.size(), 0);
+  auto placed = [&](int i) -> const PlacedPiece& {
+    if (!ws.isPlaced[i]) {
+      Eigen::Matrix3d R;
+      Eigen::Vector3d t;
+      toRt(ws.X[robot_[i].body], R, t);
+      ws.placed[i].place(robot_[i].shape, R, t);
+      ws.isPlaced[i] = 1;
+    }
+    return ws.placed[i];
+  };
+  auto sphereBox = [&](int i) {
+    const RobotPiece& rp = robot_[i];
+    const auto& X = ws.X[rp.body];
+    const cspace::Vec3<double> c = X.apply(rp.center);
+    const Eigen::Vector3d cc(c.x, c.y, c.z), r = Eigen::Vector3d::Constant(rp.radius);
+    return Box3{cc - r, cc + r};
+  };
+  PlacedPiece Q;
+  // Robot against obstacles.
+  for (size_t i = 0; i < robot_.size(); ++i) {
+    if (robot_[i].body == 0) continue;
+    ws.near.clear();
+    if (options_.broadPhase) {
+      tree_.query(sphereBox(static_cast<int>(i)), ws.near);
+    } else {
+      for (int j = 0; j < static_cast<int>(obstacles_.size()); ++j) ws.near.push_back(j);
+    }
+    for (int j : ws.near) {
+      Q.place(obstacles_[j].shape, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+      if (!pairSeparated(placed(static_cast<int>(i)), Q, ws.wedge)) return false;
+    }
+  }
+  for (const auto& p : pairs_) {
+    if (!p.self) continue;
+    if (options_.broadPhase && !sphereBox(p.robotPiece).overlaps(sphereBox(p.other))) continue;
+    if (!pairSeparated(placed(p.robotPiece), placed(p.other), ws.wedge)) return false;
+  }
+  return true;
+}
+
+Certainty Constraints::freeDisjunctive(const std::vector<double>& coords) const {
+  checkCoordinates(coords.data());
+  bool undecided = false;
+  PlacedPiece P, Q;
+  for (size_t g = 0; g < pairs_.size(); ++g) {
+    placePair(static_cast<int>(g), coords.data(), P, Q);
+    const Certainty c = overlapDisjunctive(P, Q);
+    if (c == Certainty::Proven) return Certainty::Refuted;
+    if (c == Certainty::Undecided) undecided = true;
+  }
+  return undecided ? Certainty::Undecided : Certainty::Proven;
+}
+
+std::string Constraints::leafName(int group, int leaf) const {
+  const PairSpec& p = pairs_.at(group);
+  const RobotPiece& a = robot_[p.robotPiece];
+  const int eP = static_cast<int>(a.shape.edges.size());
+  const std::string on = leaf < eP ? a.shape.name : otherShape(p).name;
+  return a.shape.name + " x " + otherShape(p).name + ": wedge of edge " +
+         std::to_string(leaf < eP ? leaf : leaf - eP) + " of " + on;
+}
+
+std::string Constraints::primitiveName(int group, const PrimitiveRef& r) const {
+  const PairSpec& p = pairs_.at(group);
+  const std::string a = robot_[p.robotPiece].shape.name, b = otherShape(p).name;
+  switch (r.type) {
+    case PrimitiveType::A:
+      return "type A: face " + std::to_string(r.a) + " of " + a + ", vertex " + std::to_string(r.b) + " of " + b;
+    case PrimitiveType::B:
+      return "type B: vertex " + std::to_string(r.a) + " of " + a + ", face " + std::to_string(r.b) + " of " + b;
+    case PrimitiveType::C:
+    default:
+      return std::string("type C") + (r.sign < 0 ? " (negated)" : "") + ": edge " + std::to_string(r.a) + " of " +
+             a + ", edge " + std::to_string(r.b) + " of " + b;
+  }
+}
+
+} // namespace canny::constraints

@@ -1,0 +1,201 @@
+// Derivatives, interval bounds, equalities and the broad phase of
+// Constraints (the MinMaxSet side; see constraints.h).
+#include <algorithm>
+#include <limits>
+
+#include "canny_planner/algebra/dual.h"
+#include "canny_planner/algebra/error.h"
+#include "canny_planner/constraints/constraints.h"
+#include "canny_planner/constraints/primitive_forms.h"
+
+namespace canny::constraints {
+namespace {
+
+using algebra::Interval;
+using cspace::HTransform;
+using D = algebra::Dual<double, Eigen::Dynamic>;
+using DD = algebra::Dual<D, Eigen::Dynamic>;
+using DI = algebra::Dual<Interval, Eigen::Dynamic>;
+
+Interval imax(const Interval& a, const Interval& b) { return algebra::max(a, b); }
+Interval imin(const Interval& a, const Interval& b) { return algebra::min(a, b); }
+
+} // namespace
+
+template <class S>
+static void pairTransforms(const PairSpec& p, const std::vector<RobotPiece>& robot,
+                           const std::vector<HTransform<S>>& X, HTransform<S>& XP, HTransform<S>& XQ) {
+  XP = X[robot[p.robotPiece].body];
+  XQ = p.self ? X[robot[p.other].body] : HTransform<S>::identity();
+}
+
+void Constraints::gradient(int group, int leaf, const double* x, double* grad) const {
+  const PrimitiveRef r = criticalPrimitive(group, leaf, x);
+  const int n = dimension();
+  std::vector<D> xd(n);
+  for (int i = 0; i < n; ++i) xd[i] = D::variable(x[i], i, n);
+  std::vector<HTransform<D>> X;
+  space_->bodyTransformsAt(xd.data(), X);
+  HTransform<D> XP, XQ;
+  const PairSpec& p = pairs_.at(group);
+  pairTransforms(p, robot_, X, XP, XQ);
+  const D v = primitiveFraction(r, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
+  for (int i = 0; i < n; ++i) grad[i] = v.grad(i);
+}
+
+void Constraints::hessian(int group, int leaf, const double* x, double* hess) const {
+  const PrimitiveRef r = criticalPrimitive(group, leaf, x);
+  const int n = dimension();
+  std::vector<DD> xd(n);
+  algebra::seedHessianVariables(x, n, xd.data());
+  std::vector<HTransform<DD>> X;
+  space_->bodyTransformsAt(xd.data(), X);
+  HTransform<DD> XP, XQ;
+  const PairSpec& p = pairs_.at(group);
+  pairTransforms(p, robot_, X, XP, XQ);
+  const DD v = primitiveFraction(r, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) hess[i * n + j] = v.grad(i).grad(j);
+}
+
+Interval Constraints::leafBound(int group, int leaf, const std::vector<HTransform<Interval>>& X,
+                                std::vector<std::pair<PrimitiveRef, Interval>>* prims) const {
+  const PairSpec& p = pairs_.at(group);
+  const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
+  const geometry::Polyhedron& Q = otherShape(p);
+  HTransform<Interval> XP, XQ;
+  pairTransforms(p, robot_, X, XP, XQ);
+  const int eP = static_cast<int>(P.edges.size());
+  const bool inP = leaf < eP;
+  const geometry::Polyhedron& W = inP ? P : Q;
+  const geometry::Polyhedron& O = inP ? Q : P;
+  const int e = inP ? leaf : leaf - eP;
+  const geometry::Edge& we = W.edges.at(e);
+  const int faces[2] = {we.leftFace, we.rightFace};
+  auto eval = [&](const PrimitiveRef& r) { return primitiveFraction(r, P, XP, Q, XQ).value(); };
+  // A values of every vertex of O against L and R, computed once.
+  std::vector<Interval> a(2 * O.vertices.size());
+  for (size_t v = 0; v < O.vertices.size(); ++v)
+    for (int s = 0; s < 2; ++s) {
+      PrimitiveRef r;
+      r.type = inP ? PrimitiveType::A : PrimitiveType::B;
+      r.a = inP ? faces[s] : static_cast<int>(v);
+      r.b = inP ? static_cast<int>(v) : faces[s];
+      a[2 * v + s] = eval(r);
+      if (prims) prims->push_back({r, a[2 * v + s]});
+    }
+  Interval best(std::numeric_limits<double>::max());
+  bool first = true;
+  for (size_t g = 0; g < O.edges.size(); ++g) {
+    const int H = O.edges[g].v1, T = O.edges[g].v0;
+    const Interval hl = a[2 * H], hr = a[2 * H + 1], tl = a[2 * T], tr = a[2 * T + 1];
+    PrimitiveRef cr;
+    cr.type = PrimitiveType::C;
+    cr.a = inP ? e : static_cast<int>(g);
+    cr.b = inP ? static_cast<int>(g) : e;
+    const Interval c = eval(cr);
+    if (prims) {
+      prims->push_back({cr, c});
+      PrimitiveRef cn = cr;
+      cn.sign = -1;
+      prims->push_back({cn, -c});
+    }
+    // Clause 3 takes -C and clause 4 +C (orientation note in wedge_form.cpp).
+    const Interval f = imin(imin(imax(hl, hr), imax(tl, tr)),
+                            imin(imax(imax(hl, tr), -c), imax(imax(hr, tl), c)));
+    best = first ? f : imin(best, f);
+    first = false;
+  }
+  return best;
+}
+
+Interval Constraints::bound(int group, int leaf, const Interval* box) const {
+  std::vector<HTransform<Interval>> X;
+  space_->bodyTransformsAt(box, X);
+  return leafBound(group, leaf, X, nullptr);
+}
+
+void Constraints::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
+  std::vector<HTransform<Interval>> X;
+  space_->bodyTransformsAt(box, X);
+  std::vector<std::pair<PrimitiveRef, Interval>> prims;
+  const Interval lb = leafBound(group, leaf, X, &prims);
+  const int n = dimension();
+  std::vector<DI> xd(n);
+  for (int i = 0; i < n; ++i) xd[i] = DI::variable(box[i], i, n);
+  std::vector<HTransform<DI>> XD;
+  space_->bodyTransformsAt(xd.data(), XD);
+  HTransform<DI> XP, XQ;
+  const PairSpec& p = pairs_.at(group);
+  pairTransforms(p, robot_, XD, XP, XQ);
+  bool any = false;
+  for (const auto& pr : prims) {
+    // Only a primitive whose range meets the leaf's range can be critical in the box.
+    if (!algebra::overlaps(pr.second, lb)) continue;
+    const DI v = primitiveFraction(pr.first, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
+    for (int i = 0; i < n; ++i) grad[i] = any ? algebra::hull(grad[i], v.grad(i)) : v.grad(i);
+    any = true;
+  }
+  if (!any)
+    for (int i = 0; i < n; ++i) grad[i] = Interval::entire();
+}
+
+double Constraints::equalityValue(int k, const double* x) const { return space_->equality(k, x); }
+
+void Constraints::equalityGradient(int k, const double* x, double* grad) const {
+  std::fill(grad, grad + dimension(), 0.0);
+  for (int i : space_->equalityCoordinates(k)) grad[i] = 2.0 * x[i];
+}
+
+void Constraints::equalityHessian(int k, const double* x, double* hess) const {
+  const int n = dimension();
+  std::fill(hess, hess + n * n, 0.0);
+  for (int i : space_->equalityCoordinates(k)) hess[i * n + i] = 2.0;
+}
+
+Interval Constraints::equalityBound(int k, const Interval* box) const {
+  Interval r(-1.0);
+  for (int i : space_->equalityCoordinates(k)) r = r + algebra::sqr(box[i]);
+  return r;
+}
+
+void Constraints::equalityGradientBound(int k, const Interval* box, Interval* grad) const {
+  for (int i = 0; i < dimension(); ++i) grad[i] = Interval(0.0);
+  for (int i : space_->equalityCoordinates(k)) grad[i] = box[i] * 2.0;
+}
+
+void Constraints::candidateGroups(const Interval* box, std::vector<int>& out) const {
+  out.clear();
+  std::vector<HTransform<Interval>> X;
+  space_->bodyTransformsAt(box, X);
+  std::vector<Box3> boxes(robot_.size());
+  for (size_t i = 0; i < robot_.size(); ++i) {
+    const RobotPiece& rp = robot_[i];
+    const auto& T = X[rp.body];
+    const cspace::Vec3<Interval> c = T.apply(rp.center);
+    Box3 b;
+    for (int k = 0; k < 3; ++k) {
+      const Interval ck = c[k] / T.w;
+      b.lo[k] = ck.isFinite() ? ck.lo() - rp.radius : -std::numeric_limits<double>::infinity();
+      b.hi[k] = ck.isFinite() ? ck.hi() + rp.radius : std::numeric_limits<double>::infinity();
+    }
+    // Outward by the rounding of the radius addition.
+    b.lo.array() -= 1e-12 * (1.0 + b.lo.array().abs());
+    b.hi.array() += 1e-12 * (1.0 + b.hi.array().abs());
+    boxes[i] = b;
+  }
+  std::vector<int> near;
+  for (size_t i = 0; i < robot_.size(); ++i) {
+    if (obstacleGroupBase_[i] < 0) continue;
+    near.clear();
+    tree_.query(boxes[i], near);
+    std::sort(near.begin(), near.end());
+    for (int j : near) out.push_back(obstacleGroupBase_[i] + j);
+  }
+  for (size_t g = 0; g < pairs_.size(); ++g) {
+    const PairSpec& p = pairs_[g];
+    if (p.self && boxes[p.robotPiece].overlaps(boxes[p.other])) out.push_back(static_cast<int>(g));
+  }
+}
+
+} // namespace canny::constraints

@@ -1,0 +1,134 @@
+// Oracle agreement (issue 3 acceptance): the wedge-form overlap predicate
+// against FCL on the same convex pieces, the disjunctive form against the
+// wedge form, and sign(rho) against overlap, on random configurations of
+// five robots among eleven obstacles (including a mesh and an octree).
+// Default count: 1500 configurations per robot; CANNY_FULL=1 runs 100000
+// (see docs/cspace.md).
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "canny_planner/constraints/disjunctive_form.h"
+#include "oracle_scene.h"
+
+using namespace canny;
+using namespace canny::constraints;
+
+namespace {
+
+int configCount() {
+  const char* full = std::getenv("CANNY_FULL");
+  return (full && std::string(full) == "1") ? 100000 : 1500;
+}
+
+/// FCL's signed distance of two placed convex pieces (negative: penetration depth).
+double fclSignedDistance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  fcl::CollisionRequestd creq;
+  creq.enable_contact = true;
+  creq.num_max_contacts = 1;
+  fcl::CollisionResultd cres;
+  fcl::collide(&a, &b, creq, cres);
+  if (cres.isCollision()) {
+    const double depth = cres.numContacts() ? cres.getContact(0).penetration_depth : 0.0;
+    return -std::fabs(depth);
+  }
+  fcl::DistanceRequestd dreq;
+  fcl::DistanceResultd dres;
+  fcl::distance(&a, &b, dreq, dres);
+  return dres.min_distance;
+}
+
+struct Stats {
+  long compared = 0, skipped = 0, collisions = 0, disjunctiveUndecided = 0, configsFree = 0;
+};
+
+} // namespace
+
+class Oracle : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Oracle, WedgeFormAgreesWithFclAndDisjunctiveForm) {
+  const std::string name = GetParam();
+  auto cs = fixtures::loadSpace(name);
+  auto scene = fixtures::oracleScene(name, 42);
+  ASSERT_GE(scene.obstacles.size(), 10u);
+  auto con = Constraints::build(cs, scene);
+  ASSERT_GT(con->numGroups(), 0);
+  // FCL objects on the very same convex pieces.
+  std::vector<std::shared_ptr<fcl::Convex<double>>> robotGeom, obstacleGeom;
+  for (const auto& rp : con->robotPieces()) robotGeom.push_back(fixtures::toFcl(rp.shape));
+  for (const auto& op : con->obstaclePieces()) obstacleGeom.push_back(fixtures::toFcl(op.shape));
+
+  std::mt19937 rng(1234);
+  EvaluationWorkspace ws;
+  Stats st;
+  const int n = configCount();
+  for (int it = 0; it < n; ++it) {
+    const auto x = fixtures::randomCoordinates(*cs, rng);
+    std::vector<cspace::HTransform<double>> X;
+    cs->bodyTransformsAt(x.data(), X);
+    bool fclFreeAll = true, decidedAll = true;
+    for (int g = 0; g < con->numGroups(); ++g) {
+      const PairSpec& p = con->pairs()[g];
+      PlacedPiece P, Q;
+      con->placePair(g, x.data(), P, Q);
+      // Cheap reject on vertex boxes, then the full comparison.
+      Eigen::Vector3d plo = P.vertices[0], phi = plo, qlo = Q.vertices[0], qhi = qlo;
+      for (const auto& v : P.vertices) plo = plo.cwiseMin(v), phi = phi.cwiseMax(v);
+      for (const auto& v : Q.vertices) qlo = qlo.cwiseMin(v), qhi = qhi.cwiseMax(v);
+      const double margin = 1e-3;
+      const bool boxesApart = ((phi.array() + margin < qlo.array()) || (qhi.array() + margin < plo.array())).any();
+      WedgeWorkspace w;
+      if (boxesApart) {
+        EXPECT_TRUE(pairSeparated(P, Q, w)) << name << " pair " << g << " config " << it;
+        continue;
+      }
+      const double rhoPair = pairValue(P, Q, w);
+      EXPECT_EQ(rhoPair > 0, pairSeparated(P, Q, w));
+      fcl::CollisionObjectd a(robotGeom[p.robotPiece], fixtures::toFclPose(X[con->robotPieces()[p.robotPiece].body]));
+      fcl::CollisionObjectd b(p.self ? robotGeom[p.other] : obstacleGeom[p.other],
+                              p.self ? fixtures::toFclPose(X[con->robotPieces()[p.other].body])
+                                     : fcl::Transform3d::Identity());
+      const double sd = fclSignedDistance(a, b);
+      if (sd < 0) fclFreeAll = false;
+      if (std::fabs(sd) <= 1e-6) {
+        ++st.skipped;
+        decidedAll = false;
+        continue;
+      }
+      ++st.compared;
+      if (sd < 0) ++st.collisions;
+      EXPECT_EQ(rhoPair > 0, sd > 0) << name << " pair " << con->leafName(g, 0) << " config " << it
+                                     << " rho " << rhoPair << " fcl " << sd;
+      const Certainty dj = overlapDisjunctive(P, Q);
+      if (dj == Certainty::Undecided) {
+        ++st.disjunctiveUndecided;
+      } else {
+        EXPECT_EQ(dj == Certainty::Refuted, rhoPair > 0) << name << " pair " << g << " config " << it;
+      }
+    }
+    const bool fast = con->isFree(x.data(), ws);
+    if (decidedAll) EXPECT_EQ(fast, fclFreeAll) << name << " config " << it;
+    if (fast) ++st.configsFree;
+    if (it % 50 == 0) {
+      const Evaluation ev = con->evaluate(x);
+      EXPECT_EQ(ev.free, fast);
+      EXPECT_EQ(ev.rho > 0, fast);
+      EXPECT_FALSE(ev.critical.empty());
+      if (ev.certainty != Certainty::Undecided) {
+        EXPECT_EQ(ev.certainty == Certainty::Proven, fast);
+      }
+    }
+  }
+  // The scenes must exercise both answers, and the disjunctive form must
+  // decide nearly everywhere in these non-degenerate scenes.
+  EXPECT_GT(st.collisions, 0) << name;
+  EXPECT_GT(st.configsFree, 0) << name;
+  EXPECT_LE(st.disjunctiveUndecided * 100, st.compared) << name;
+  std::printf("[oracle] %s: configs %d, free %ld, pairs compared %ld (colliding %ld), skipped |d|<=1e-6 %ld, "
+              "disjunctive undecided %ld\n",
+              name.c_str(), n, st.configsFree, st.compared, st.collisions, st.skipped, st.disjunctiveUndecided);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, Oracle,
+                         ::testing::Values("planar_2r", "planar_3r", "ur5_like", "free_box", "se2_polygon", "puma3"),
+                         [](const auto& info) { return std::string(info.param); });
