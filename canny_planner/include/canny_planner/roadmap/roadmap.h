@@ -1,0 +1,55 @@
+#pragma once
+/// \file
+/// \brief The built roadmap of a MinMaxSet (immutable, shared) and its queries:
+/// start and goal linked by Algorithm 4.5, then A* over the graph.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "canny_planner/roadmap/roadmap_builder.h"
+#include "canny_planner/roadmap/transformed_set.h"
+
+namespace canny::roadmap {
+
+enum class QueryStatus { PathFound, ProvenNoPath, NotFound, StartInvalid, GoalInvalid };
+const char* toString(QueryStatus s);
+
+struct QueryResult {
+  QueryStatus status = QueryStatus::NotFound;
+  std::string reason;
+  std::vector<Eigen::VectorXd> path;   ///< original coordinates, start to goal
+  int uncertifiedSegments = 0;         ///< path segments the line check could not prove in S
+  double length = 0;
+};
+
+class Roadmap {
+public:
+  /// Builds R0 of `set` in coordinates rotated by genericRotation(n, opt.seed).
+  static std::shared_ptr<const Roadmap> build(std::shared_ptr<const constraints::MinMaxSet> set,
+                                              const BuildOptions& opt = {});
+
+  /// Graph in the set's original coordinates.
+  const RoadmapGraph& graph() const { return graphOriginal_; }
+  const BuildStats& stats() const { return stats_; }
+  double buildSeconds() const { return buildSeconds_; }
+  /// Every decision certified (no undecided event, trace, slice or merge).
+  bool certified() const { return stats_.undecided == 0 && !stats_.cancelled; }
+  int numComponents() const;
+  const RotatedSet& rotatedSet() const { return *rotated_; }
+
+  /// Plans from start to goal (original coordinates). ProvenNoPath only when
+  /// the roadmap and both link slices are certified.
+  QueryResult query(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) const;
+
+private:
+  std::shared_ptr<const RotatedSet> rotated_;
+  BuildOptions opt_;
+  RoadmapGraph graphRotated_, graphOriginal_;
+  BuildStats stats_;
+  double buildSeconds_ = 0;
+};
+
+} // namespace canny::roadmap

@@ -1,0 +1,69 @@
+#pragma once
+/// \file
+/// \brief The basic roadmap R0 (4.19) of a MinMaxSet of dimension 1..3, one
+/// level of the recursion at a time: events by the certified box solver,
+/// silhouette curves traced between them, slices near every critical value
+/// built recursively (the base case dim = 1 is the exact line computation),
+/// and the slice roadmaps joined to the silhouette where its curves cross.
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "canny_planner/constraints/min_max_set.h"
+#include "canny_planner/roadmap/curve_tracer.h"
+#include "canny_planner/roadmap/krawczyk.h"
+#include "canny_planner/roadmap/roadmap_graph.h"
+
+namespace canny::roadmap {
+
+/// Tunable parameters (ranges in brackets).
+struct BuildOptions {
+  std::uint64_t seed = 1;       ///< generic rotation seed [any]
+  double sliceOffset = 1e-3;    ///< slices at v +- delta, delta <= this * box scale [1e-6, 1e-2]
+  int localizeDepth = 4;        ///< bisections per coordinate when localizing [1, 8]
+  int threads = 2;              ///< slice builds in parallel at the top level [1, 2]
+  TraceOptions trace;
+  KrawczykOptions solver;
+  /// Progress: fraction in [0, 1] and stage name. Called from the building thread.
+  std::function<void(double, const std::string&)> progress;
+  /// Set to true (from any thread) to stop; the build returns with stats.cancelled.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct BuildStats {
+  int strata = 0;             ///< leaf combinations that may carry a stratum (after localizing)
+  int silhouetteCurves = 0;   ///< traced curve pieces inside S
+  int criticalPoints = 0;     ///< events and critical points (all levels)
+  int slices = 0;             ///< slice roadmaps built (all levels)
+  int undecided = 0;          ///< decisions not certified
+  int freeBoxes = 0, blockedBoxes = 0, boundaryBoxes = 0;
+  bool cancelled = false;
+  std::vector<std::string> notes;  ///< why something is undecided
+  void merge(const BuildStats& o);
+};
+
+struct LevelResult {
+  RoadmapGraph graph;             ///< in the level's coordinates
+  std::vector<int> queryNodes;    ///< one per query point (-1 if it could not be linked)
+  BuildStats stats;
+};
+
+/// Builds the roadmap of `set` and links `queries` (points of the set, in its
+/// coordinates) by Algorithm 4.5 (the roadmap of the slice through each point).
+/// depth is the recursion level (0 at the top), used for threading and progress.
+LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> set, const std::vector<Eigen::VectorXd>& queries,
+                       const BuildOptions& opt, int depth = 0);
+
+/// Adds the roadmap `child` of the slice x1 = c to `parent` (a level of set
+/// `set`): lifts it, splits the parent's silhouette edges where they cross the
+/// slice, and links each crossing to the child node with the same vanishing
+/// leaves. Returns the parent ids of the child's query nodes.
+std::vector<int> mergeSlice(const constraints::MinMaxSet& set, RoadmapGraph& parent, double c,
+                            const LevelResult& child, BuildStats& stats);
+
+} // namespace canny::roadmap

@@ -1,0 +1,67 @@
+#pragma once
+/// \file
+/// \brief The roadmap as a graph (§4.1: vertices and the curve segments joining
+/// them): nodes are configurations, edges polylines labelled with their stratum.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "canny_planner/roadmap/certainty.h"
+
+namespace canny::roadmap {
+
+enum class NodeKind { Event, Critical, Link, Query };
+enum class EdgeKind { Silhouette, Slice, Link };
+
+const char* toString(NodeKind k);
+const char* toString(EdgeKind k);
+
+struct RoadmapNode {
+  Eigen::VectorXd x;
+  NodeKind kind = NodeKind::Event;
+  Certainty certainty = Certainty::Proven;
+  std::vector<LeafId> leaves;  ///< leaves vanishing at the node (matching across slices)
+  std::string label;
+};
+
+struct RoadmapEdge {
+  int a = -1, b = -1;
+  std::vector<Eigen::VectorXd> polyline;  ///< from node a to node b
+  EdgeKind kind = EdgeKind::Silhouette;
+  std::string stratum;  ///< curve key ("S:3.0"); empty for link edges
+  double length() const;
+};
+
+class RoadmapGraph {
+public:
+  int addNode(RoadmapNode n);
+  int addEdge(RoadmapEdge e);
+  /// Splits edge e after polyline point `segment`, inserting p as node `node`.
+  void splitEdge(int e, int segment, const Eigen::VectorXd& p, int node);
+
+  const std::vector<RoadmapNode>& nodes() const { return nodes_; }
+  const std::vector<RoadmapEdge>& edges() const { return edges_; }
+  std::vector<RoadmapNode>& mutableNodes() { return nodes_; }
+
+  /// Component label of every node (labels 0..k-1) and k.
+  std::vector<int> componentLabels(int* count = nullptr) const;
+  /// A* from s to t over edge lengths with the Euclidean heuristic; the edge
+  /// indices along the path (empty if unreachable or s == t) and reachability.
+  bool shortestPath(int s, int t, std::vector<int>& edgePath) const;
+
+  /// Text form with a trailing FNV-1a checksum line.
+  std::string serialize() const;
+  /// Throws canny::Error naming the line when the text is malformed or the checksum differs.
+  static RoadmapGraph deserialize(const std::string& text);
+
+private:
+  std::vector<RoadmapNode> nodes_;
+  std::vector<RoadmapEdge> edges_;
+};
+
+std::uint64_t fnv1a(const std::string& s);
+
+} // namespace canny::roadmap

@@ -1,0 +1,85 @@
+#pragma once
+/// \file
+/// \brief Equations of strata, silhouette curves and events (§4.3-4.4, §4.6),
+/// for sets of dimension m <= 3 (after slicing), in point and interval form.
+///
+/// Curves (m - 1 equations): m = 2: the boundary curve g_a = 0 (a 1-stratum,
+/// its own silhouette); m = 3: Σ(π12) of the surface g_a = 0, {g_a = 0,
+/// ∂g_a/∂x3 = 0}, and the edge {g_a = g_b = 0}. Events (square systems):
+/// vertices, critical points of π1 on curves, and the points where a
+/// silhouette curve meets another leaf's zero set.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "canny_planner/constraints/min_max_set.h"
+#include "canny_planner/roadmap/certainty.h"
+#include "canny_planner/roadmap/krawczyk.h"
+
+namespace canny::roadmap {
+
+/// One scalar equation built from leaves.
+struct Atom {
+  enum Kind { Value, Partial, Cross, SecondPartial } kind;
+  LeafId a, b;
+  int j = 0;  ///< coordinate of Partial / SecondPartial
+};
+
+enum class CurveKind { Boundary2D, Silhouette3D, Edge3D };
+
+struct CurveSpec {
+  CurveKind kind;
+  std::vector<LeafId> leaves;  ///< sorted
+  std::vector<Atom> atoms() const;
+  std::string key() const;
+};
+
+enum class EventKind { Vertex, Critical, Meet, Fold };
+
+struct EventSpec {
+  EventKind kind;
+  std::vector<LeafId> leaves;    ///< all leaves zero at the event (sorted)
+  std::vector<Atom> atoms;
+  std::vector<CurveSpec> curves; ///< curves through the event
+  bool needsHessianBounds = false;
+  bool exclusionOnly = false;    ///< no Jacobian enclosure exists (folds: third derivatives)
+  std::string key() const;
+};
+
+/// Evaluates atoms of a set: values and gradients at points and over boxes.
+class AtomEvaluator {
+public:
+  explicit AtomEvaluator(const constraints::MinMaxSet& set);
+  int dimension() const { return n_; }
+  void point(const Atom& t, const double* x, double& v, double* grad) const;
+  /// Returns false when no gradient enclosure is available.
+  bool box(const Atom& t, const algebra::Interval* X, algebra::Interval& v, algebra::Interval* grad) const;
+  /// A square system of atoms (atoms.size() == dimension()).
+  SquareSystem system(const std::vector<Atom>& atoms) const;
+  /// Value and Jacobian of a curve's equations at a point.
+  void curve(const CurveSpec& c, const double* x, Eigen::VectorXd& F, Eigen::MatrixXd& J) const;
+  bool hasHessianBounds() const { return hess_ != nullptr; }
+
+private:
+  const constraints::MinMaxSet& set_;
+  const class HessianBounds* hess_;
+  int n_;
+};
+
+/// All event systems for dimension m (2 or 3) built on the given leaf
+/// combinations (each sorted; sizes 1..m).
+std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>>& combos);
+
+/// Is a point (or tiny box) where exactly `zero` vanish on the boundary stratum
+/// of those leaves, inside S? Proven / Refuted / Undecided with interval signs.
+Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero,
+                            const algebra::Interval* X);
+
+/// Unit tangent of a curve from its Jacobian ((m-1) x m), sign by the generalized cross product.
+Eigen::VectorXd curveTangent(const Eigen::MatrixXd& J);
+
+std::string leavesKey(const std::vector<LeafId>& leaves);
+
+} // namespace canny::roadmap

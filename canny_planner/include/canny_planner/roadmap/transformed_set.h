@@ -1,0 +1,103 @@
+#pragma once
+/// \file
+/// \brief Adapters that present a MinMaxSet in other coordinates: a generic
+/// rotation (general position, §4.3-4.4: almost every linear map is one-generic)
+/// and a slice x1 = c (the recursion of (4.19) and Algorithm 4.5).
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "canny_planner/constraints/min_max_set.h"
+#include "canny_planner/roadmap/second_order.h"
+
+namespace canny::roadmap {
+
+/// \brief Enclosure of M * X for a double matrix and an interval vector (outward rounded).
+std::vector<algebra::Interval> multiplyEnclose(const Eigen::MatrixXd& M, const algebra::Interval* X);
+
+/// \brief Orthogonal matrix drawn reproducibly from seed (QR of a Gaussian matrix).
+Eigen::MatrixXd genericRotation(int n, std::uint64_t seed);
+
+/// \brief y = Q x: the set { y : Q^T y in S } with the base box's faces added as
+/// leaves (one group each, x_i - lo_i >= 0 and hi_i - x_i >= 0), so the rotated
+/// set is S itself, closed and bounded, and its box is an enclosure of Q * box.
+/// Q is any invertible matrix; the inverse map used is exactly Qinv = Q^T as
+/// given, so what is decided for the rotated set holds for S.
+class RotatedSet : public constraints::MinMaxSet, public HessianBounds {
+public:
+  RotatedSet(std::shared_ptr<const constraints::MinMaxSet> base, Eigen::MatrixXd Q);
+
+  int dimension() const override { return n_; }
+  const std::vector<algebra::Interval>& box() const override { return box_; }
+  int numGroups() const override { return base_->numGroups() + 2 * n_; }
+  int numLeaves(int group) const override;
+  double value(int group, int leaf, const double* y) const override;
+  void gradient(int group, int leaf, const double* y, double* grad) const override;
+  void hessian(int group, int leaf, const double* y, double* hess) const override;
+  algebra::Interval bound(int group, int leaf, const algebra::Interval* box) const override;
+  void gradientBound(int group, int leaf, const algebra::Interval* box,
+                     algebra::Interval* grad) const override;
+  void hessianBound(int group, int leaf, const algebra::Interval* box,
+                    algebra::Interval* hess) const override;
+  void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
+  std::string leafName(int group, int leaf) const override;
+
+  /// True when the base set supplies Hessian enclosures.
+  bool hasHessianBounds() const { return baseHessian_ != nullptr; }
+  Eigen::VectorXd toBase(const Eigen::VectorXd& y) const { return Qt_ * y; }
+  Eigen::VectorXd fromBase(const Eigen::VectorXd& x) const { return Q_ * x; }
+  const Eigen::MatrixXd& rotation() const { return Q_; }
+
+private:
+  std::vector<algebra::Interval> baseBox(const algebra::Interval* box) const;
+  bool isFace(int group) const { return group >= base_->numGroups(); }
+
+  std::shared_ptr<const constraints::MinMaxSet> base_;
+  const HessianBounds* baseHessian_;
+  int n_;
+  Eigen::MatrixXd Q_, Qt_;
+  std::vector<algebra::Interval> box_;
+};
+
+/// \brief The slice S ∩ {x1 = c} in coordinates (x2, ..., xn). Keeps its parent alive.
+class SliceSet : public constraints::MinMaxSet, public HessianBounds {
+public:
+  SliceSet(std::shared_ptr<const constraints::MinMaxSet> parent, double c);
+
+  int dimension() const override { return n_; }
+  const std::vector<algebra::Interval>& box() const override { return box_; }
+  int numEqualities() const override { return parent_->numEqualities(); }
+  int numGroups() const override { return parent_->numGroups(); }
+  int numLeaves(int group) const override { return parent_->numLeaves(group); }
+  double value(int group, int leaf, const double* x) const override;
+  void gradient(int group, int leaf, const double* x, double* grad) const override;
+  void hessian(int group, int leaf, const double* x, double* hess) const override;
+  algebra::Interval bound(int group, int leaf, const algebra::Interval* box) const override;
+  void gradientBound(int group, int leaf, const algebra::Interval* box,
+                     algebra::Interval* grad) const override;
+  void hessianBound(int group, int leaf, const algebra::Interval* box,
+                    algebra::Interval* hess) const override;
+  void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
+  std::string leafName(int group, int leaf) const override { return parent_->leafName(group, leaf); }
+
+  double value() const { return c_; }
+  bool hasHessianBounds() const { return parentHessian_ != nullptr; }
+
+private:
+  std::vector<double> lift(const double* x) const;
+  std::vector<algebra::Interval> lift(const algebra::Interval* box) const;
+
+  std::shared_ptr<const constraints::MinMaxSet> parent_;
+  const HessianBounds* parentHessian_;
+  double c_;
+  int n_;
+  std::vector<algebra::Interval> box_;
+};
+
+/// True when set (a RotatedSet, SliceSet or any HessianBounds) can bound Hessians.
+const HessianBounds* hessianBoundsOf(const constraints::MinMaxSet& set);
+
+} // namespace canny::roadmap

@@ -1,0 +1,233 @@
+#include "canny_planner/roadmap/line_check.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace canny::roadmap {
+
+using algebra::Interval;
+
+namespace {
+
+// Sign of a leaf on a parameter piece: +1 / -1 proven, 0 a root enclosure
+// (proven simple root inside), 2 undecided.
+struct Piece {
+  double lo, hi;
+  int sign;
+};
+
+class LeafOnLine {
+public:
+  LeafOnLine(const constraints::MinMaxSet& set, LeafId id, const Eigen::VectorXd& p0, const Eigen::VectorXd& d,
+             const LineOptions& opt)
+      : set_(set), id_(id), p0_(p0), d_(d), opt_(opt), n_(set.dimension()) {}
+
+  std::vector<Piece> analyze() {
+    pieces_.clear();
+    run(Interval(0.0, 1.0), 0);
+    return pieces_;
+  }
+
+private:
+  std::vector<Interval> boxOf(const Interval& T) const {
+    std::vector<Interval> X(n_);
+    for (int i = 0; i < n_; ++i) X[i] = Interval(p0_[i]) + T * Interval(d_[i]);
+    return X;
+  }
+  Interval f(const Interval& T) const { return set_.bound(id_.group, id_.leaf, boxOf(T).data()); }
+  Interval df(const Interval& T) const {
+    std::vector<Interval> X = boxOf(T), g(n_);
+    set_.gradientBound(id_.group, id_.leaf, X.data(), g.data());
+    Interval s(0.0);
+    for (int i = 0; i < n_; ++i) s = s + g[i] * Interval(d_[i]);
+    return s;
+  }
+  void push(double lo, double hi, int sign) {
+    if (hi < lo) return;
+    if (!pieces_.empty() && pieces_.back().sign == sign && sign != 0 && pieces_.back().hi == lo) {
+      pieces_.back().hi = hi;
+      return;
+    }
+    pieces_.push_back({lo, hi, sign});
+  }
+  void run(const Interval& T, int depth) {
+    if (T.hi() <= T.lo() && depth > 0) {
+      Interval F = f(T);
+      push(T.lo(), T.hi(), F.certainlyPositive() ? 1 : (F.certainlyNegative() ? -1 : 2));
+      return;
+    }
+    Interval F = f(T);
+    if (F.certainlyPositive()) return push(T.lo(), T.hi(), 1);
+    if (F.certainlyNegative()) return push(T.lo(), T.hi(), -1);
+    if (static_cast<int>(pieces_.size()) > opt_.maxPiecesPerLeaf || depth > 200) return push(T.lo(), T.hi(), 2);
+    Interval D = df(T);
+    if (!D.containsZero() && D.isFinite()) {
+      // Monotone: interval Newton isolates the unique root, if any.
+      Interval R = T;
+      bool proven = false;
+      for (int it = 0; it < 60; ++it) {
+        double m = R.mid();
+        Interval N = Interval(m) - f(Interval(m)) / D;
+        Interval Rn = algebra::intersect(R, N);
+        if (Rn.isEmpty()) {  // no root in T: constant sign, resolve by bisection
+          R = Interval::empty();
+          break;
+        }
+        if (R.interiorContains(N)) proven = true;
+        bool progress = Rn.width() < 0.5 * R.width();
+        R = Rn;
+        if (R.width() <= opt_.minWidth * 0.5 || !progress) break;
+      }
+      if (!R.isEmpty() && proven && R.width() <= opt_.minWidth) {
+        if (R.lo() > T.lo()) run(Interval(T.lo(), R.lo()), depth + 1);
+        push(R.lo(), R.hi(), 0);
+        if (R.hi() < T.hi()) run(Interval(R.hi(), T.hi()), depth + 1);
+        return;
+      }
+    }
+    if (T.width() < opt_.minWidth) return push(T.lo(), T.hi(), 2);
+    double c = T.mid();
+    run(Interval(T.lo(), c), depth + 1);
+    run(Interval(c, T.hi()), depth + 1);
+  }
+
+  const constraints::MinMaxSet& set_;
+  LeafId id_;
+  const Eigen::VectorXd& p0_;
+  Eigen::VectorXd d_;
+  const LineOptions& opt_;
+  int n_;
+  std::vector<Piece> pieces_;
+};
+
+int signAt(const std::vector<Piece>& ps, double lo, double hi, size_t& cursor) {
+  while (cursor + 1 < ps.size() && ps[cursor].hi <= lo) ++cursor;
+  // The elementary interval [lo, hi] lies inside one piece (breakpoints are shared).
+  const Piece& p = ps[cursor];
+  return (p.lo <= lo && hi <= p.hi) ? (p.sign == 0 ? 2 : p.sign) : 2;
+}
+
+}  // namespace
+
+Interval rhoBound(const constraints::MinMaxSet& set, const Interval* box) {
+  std::vector<int> groups;
+  set.candidateGroups(box, groups);
+  Interval rho = Interval::entire();
+  bool first = true;
+  for (int g : groups) {
+    Interval mx;
+    for (int j = 0; j < set.numLeaves(g); ++j) {
+      Interval b = set.bound(g, j, box);
+      mx = (j == 0) ? b : algebra::max(mx, b);
+    }
+    rho = first ? mx : algebra::min(rho, mx);
+    first = false;
+  }
+  if (first) return Interval(1.0);  // no group can matter: every point of the box is free
+  return rho;
+}
+
+LineResult analyzeLine(const constraints::MinMaxSet& set, const Eigen::VectorXd& p0, const Eigen::VectorXd& p1,
+                       const LineOptions& opt) {
+  const int n = set.dimension();
+  Eigen::VectorXd d = p1 - p0;
+  std::vector<Interval> hullBox(n);
+  for (int i = 0; i < n; ++i) hullBox[i] = Interval::hullOf(p0[i], p1[i]);
+  std::vector<int> groups;
+  set.candidateGroups(hullBox.data(), groups);
+
+  std::vector<LeafId> ids;
+  std::vector<std::vector<Piece>> pieces;
+  std::vector<double> cuts{0.0, 1.0};
+  for (int g : groups)
+    for (int j = 0; j < set.numLeaves(g); ++j) {
+      LeafOnLine lol(set, {g, j}, p0, d, opt);
+      pieces.push_back(lol.analyze());
+      ids.push_back({g, j});
+      for (const auto& p : pieces.back()) {
+        cuts.push_back(p.lo);
+        cuts.push_back(p.hi);
+      }
+    }
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+
+  // Group index of each leaf entry.
+  std::vector<size_t> cursor(ids.size(), 0);
+  struct Elem {
+    double lo, hi;
+    int state;  // +1 free, -1 blocked, 2 unknown
+  };
+  std::vector<Elem> elems;
+  auto evalRange = [&](double lo, double hi) {
+    int rho = 1;
+    size_t k = 0;
+    while (k < ids.size()) {
+      int g = ids[k].group;
+      int mx = -1;
+      for (; k < ids.size() && ids[k].group == g; ++k) {
+        int s = signAt(pieces[k], lo, hi, cursor[k]);
+        if (s == 1) mx = 1;
+        else if (s == 2 && mx == -1) mx = 2;
+      }
+      if (mx == -1) rho = -1;
+      else if (mx == 2 && rho == 1) rho = 2;
+    }
+    return rho;
+  };
+  for (size_t c = 0; c + 1 < cuts.size(); ++c) elems.push_back({cuts[c], cuts[c + 1], evalRange(cuts[c], cuts[c + 1])});
+  if (elems.empty()) elems.push_back({0.0, 1.0, evalRange(0.0, 1.0)});
+
+  // Which leaf has a root piece touching parameter t (for naming run ends).
+  auto rootLeafAt = [&](double t) {
+    for (size_t k = 0; k < ids.size(); ++k)
+      for (const auto& p : pieces[k])
+        if ((p.sign == 0 || p.sign == 2) && p.lo <= t && t <= p.hi) return ids[k];
+    return LeafId{};
+  };
+
+  LineResult res;
+  for (size_t i = 0; i < elems.size();) {
+    size_t j = i;
+    while (j + 1 < elems.size() && elems[j + 1].state == elems[i].state) ++j;
+    double lo = elems[i].lo, hi = elems[j].hi;
+    if (elems[i].state == 1) {
+      FreeRun r{lo, hi, {}, {}};
+      if (lo > 0.0) r.leaf0 = rootLeafAt(lo);
+      if (hi < 1.0) r.leaf1 = rootLeafAt(hi);
+      res.free.push_back(r);
+    } else if (elems[i].state == -1) {
+      res.blocked.push_back({lo, hi});
+    } else {
+      res.undecided.push_back({lo, hi});
+      std::vector<Interval> X(n);
+      Interval T(lo, hi);
+      for (int q = 0; q < n; ++q) X[q] = Interval(p0[q]) + T * Interval(d[q]);
+      res.undecidedRho.push_back(rhoBound(set, X.data()));
+    }
+    i = j + 1;
+  }
+  return res;
+}
+
+Certainty segmentInSet(const constraints::MinMaxSet& set, const Eigen::VectorXd& p0, const Eigen::VectorXd& p1,
+                       double tol, const LineOptions& opt) {
+  LineResult r = analyzeLine(set, p0, p1, opt);
+  Certainty c = Certainty::Proven;
+  const int n = set.dimension();
+  Eigen::VectorXd d = p1 - p0;
+  for (const auto& b : r.blocked) {
+    std::vector<Interval> X(n);
+    Interval T(b.first, b.second);
+    for (int q = 0; q < n; ++q) X[q] = Interval(p0[q]) + T * Interval(d[q]);
+    Interval rho = rhoBound(set, X.data());
+    if (rho.hi() < -tol) return Certainty::Refuted;
+    // Proven negative but within tolerance: a tangency-scale dip.
+    if (rho.lo() < -tol) c = Certainty::Undecided;
+  }
+  for (const auto& rho : r.undecidedRho)
+    if (rho.lo() < -tol) c = Certainty::Undecided;
+  return c;
+}
+
+} // namespace canny::roadmap

@@ -1,0 +1,141 @@
+#include "canny_planner/roadmap/roadmap.h"
+
+#include <chrono>
+
+#include "canny_planner/algebra/error.h"
+#include "canny_planner/roadmap/line_check.h"
+
+namespace canny::roadmap {
+
+using algebra::Interval;
+
+const char* toString(QueryStatus s) {
+  const char* n[] = {"path_found", "proven_no_path", "not_found", "start_invalid", "goal_invalid"};
+  return n[static_cast<int>(s)];
+}
+
+std::shared_ptr<const Roadmap> Roadmap::build(std::shared_ptr<const constraints::MinMaxSet> set,
+                                              const BuildOptions& opt) {
+  if (!set) throw Error("Roadmap::build: null set");
+  auto t0 = std::chrono::steady_clock::now();
+  auto r = std::shared_ptr<Roadmap>(new Roadmap());
+  r->opt_ = opt;
+  r->rotated_ = std::make_shared<RotatedSet>(set, genericRotation(set->dimension(), opt.seed));
+  LevelResult lr = buildLevel(r->rotated_, {}, opt, 0);
+  r->graphRotated_ = std::move(lr.graph);
+  r->stats_ = lr.stats;
+  r->graphOriginal_ = r->graphRotated_;
+  for (auto& n : r->graphOriginal_.mutableNodes()) n.x = r->rotated_->toBase(n.x);
+  {
+    RoadmapGraph g;
+    for (const auto& n : r->graphOriginal_.nodes()) g.addNode(n);
+    for (auto e : r->graphRotated_.edges()) {
+      for (auto& p : e.polyline) p = r->rotated_->toBase(p);
+      g.addEdge(std::move(e));
+    }
+    r->graphOriginal_ = std::move(g);
+  }
+  r->buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+int Roadmap::numComponents() const {
+  int k = 0;
+  graphOriginal_.componentLabels(&k);
+  return k;
+}
+
+namespace {
+
+Certainty pointInSet(const constraints::MinMaxSet& set, const Eigen::VectorXd& y) {
+  std::vector<Interval> X(y.size());
+  for (int i = 0; i < y.size(); ++i) X[i] = Interval(y[i]);
+  Interval rho = rhoBound(set, X.data());
+  if (rho.certainlyNonNegative()) return Certainty::Proven;
+  if (rho.certainlyNegative()) return Certainty::Refuted;
+  return Certainty::Undecided;
+}
+
+}  // namespace
+
+QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) const {
+  QueryResult res;
+  const int n = rotated_->dimension();
+  if (start.size() != n || goal.size() != n)
+    throw Error("Roadmap::query: start/goal have " + std::to_string(start.size()) + "/" + std::to_string(goal.size()) +
+                " entries, the set has dimension " + std::to_string(n));
+  Eigen::VectorXd ys = rotated_->fromBase(start), yg = rotated_->fromBase(goal);
+  if (pointInSet(*rotated_, ys) != Certainty::Proven) {
+    res.status = QueryStatus::StartInvalid;
+    res.reason = "start is not (certifiably) inside the set";
+    return res;
+  }
+  if (pointInSet(*rotated_, yg) != Certainty::Proven) {
+    res.status = QueryStatus::GoalInvalid;
+    res.reason = "goal is not (certifiably) inside the set";
+    return res;
+  }
+  // Algorithm 4.5: the roadmap of the slice through each point, joined to the roadmap.
+  RoadmapGraph g = graphRotated_;
+  BuildStats qs;
+  int nodes[2];
+  const Eigen::VectorXd* pts[2] = {&ys, &yg};
+  for (int k = 0; k < 2; ++k) {
+    auto slice = std::make_shared<SliceSet>(rotated_, (*pts[k])[0]);
+    BuildOptions o = opt_;
+    o.threads = 1;
+    o.progress = nullptr;
+    LevelResult child = buildLevel(slice, {pts[k]->tail(n - 1)}, o, 1);
+    qs.merge(child.stats);
+    std::vector<int> qn = mergeSlice(*rotated_, g, (*pts[k])[0], child, qs);
+    nodes[k] = qn.empty() ? -1 : qn[0];
+  }
+  bool certified = this->certified() && qs.undecided == 0;
+  if (nodes[0] < 0 || nodes[1] < 0) {
+    res.status = QueryStatus::NotFound;
+    res.reason = "could not link start or goal to the roadmap";
+    return res;
+  }
+  std::vector<int> edgePath;
+  if (!g.shortestPath(nodes[0], nodes[1], edgePath)) {
+    if (certified) {
+      res.status = QueryStatus::ProvenNoPath;
+      res.reason = "start and goal lie in different roadmap components; every decision certified";
+    } else {
+      res.status = QueryStatus::NotFound;
+      res.reason = "different roadmap components, but the roadmap is not certified: " +
+                   (qs.notes.empty() ? (stats_.notes.empty() ? std::string("undecided decisions") : stats_.notes[0])
+                                     : qs.notes[0]);
+    }
+    return res;
+  }
+  // Polyline in rotated coordinates, then the original ones.
+  std::vector<Eigen::VectorXd> path{ys};
+  int at = nodes[0];
+  for (int ei : edgePath) {
+    const RoadmapEdge& e = g.edges()[ei];
+    if (e.a == at) {
+      for (size_t i = 1; i < e.polyline.size(); ++i) path.push_back(e.polyline[i]);
+      at = e.b;
+    } else {
+      for (size_t i = e.polyline.size() - 1; i-- > 0;) path.push_back(e.polyline[i]);
+      at = e.a;
+    }
+  }
+  std::vector<Eigen::VectorXd> clean{path[0]};
+  for (size_t i = 1; i < path.size(); ++i)
+    if ((path[i] - clean.back()).norm() > 1e-14) clean.push_back(path[i]);
+  for (size_t i = 0; i + 1 < clean.size(); ++i)
+    if (segmentInSet(*rotated_, clean[i], clean[i + 1]) != Certainty::Proven) ++res.uncertifiedSegments;
+  for (auto& p : clean) {
+    p = rotated_->toBase(p);
+  }
+  for (size_t i = 0; i + 1 < clean.size(); ++i) res.length += (clean[i + 1] - clean[i]).norm();
+  res.path = std::move(clean);
+  res.status = QueryStatus::PathFound;
+  if (res.uncertifiedSegments > 0)
+    res.reason = std::to_string(res.uncertifiedSegments) + " segment(s) along boundary curves not proven inside S";
+  return res;
+}
+
+} // namespace canny::roadmap

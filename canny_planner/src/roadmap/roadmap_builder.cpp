@@ -1,0 +1,468 @@
+#include "canny_planner/roadmap/roadmap_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <future>
+#include <map>
+#include <set>
+
+#include "canny_planner/algebra/error.h"
+#include "canny_planner/roadmap/line_check.h"
+#include "canny_planner/roadmap/stratum_system.h"
+#include "canny_planner/roadmap/transformed_set.h"
+
+namespace canny::roadmap {
+
+using algebra::Interval;
+using Box = std::vector<Interval>;
+
+void BuildStats::merge(const BuildStats& o) {
+  strata += o.strata;
+  silhouetteCurves += o.silhouetteCurves;
+  criticalPoints += o.criticalPoints;
+  slices += o.slices;
+  undecided += o.undecided;
+  freeBoxes += o.freeBoxes;
+  blockedBoxes += o.blockedBoxes;
+  boundaryBoxes += o.boundaryBoxes;
+  cancelled = cancelled || o.cancelled;
+  for (const auto& n : o.notes)
+    if (notes.size() < 50) notes.push_back(n);
+}
+
+namespace {
+
+double boxScale(const Box& b) {
+  double s = 0;
+  for (const auto& i : b) s = std::max(s, i.width());
+  return s;
+}
+
+bool cancelled(const BuildOptions& opt) { return opt.cancel && opt.cancel->load(); }
+
+void note(BuildStats& st, const std::string& s) {
+  ++st.undecided;
+  if (st.notes.size() < 50) st.notes.push_back(s);
+}
+
+// ------------------------------------------------------------ dim 1
+LevelResult buildLine(const constraints::MinMaxSet& set, const std::vector<Eigen::VectorXd>& queries) {
+  LevelResult res;
+  Eigen::VectorXd p0(1), p1(1);
+  p0[0] = set.box()[0].lo();
+  p1[0] = set.box()[0].hi();
+  LineResult line = analyzeLine(set, p0, p1);
+  for (size_t i = 0; i < line.undecided.size(); ++i)
+    if (line.undecidedRho[i].lo() < -1e-9 && line.undecidedRho[i].hi() >= 0)
+      note(res.stats, "line: undecided piece of width " + std::to_string(line.undecided[i].second - line.undecided[i].first));
+  auto at = [&](double t) { return Eigen::VectorXd(p0 + t * (p1 - p0)); };
+  std::vector<std::pair<double, int>> runNodes;
+  for (const auto& r : line.free) {
+    RoadmapNode a{at(r.t0), NodeKind::Event, Certainty::Proven, {}, ""}, b{at(r.t1), NodeKind::Event, Certainty::Proven, {}, ""};
+    if (r.leaf0.valid()) a.leaves = {r.leaf0};
+    if (r.leaf1.valid()) b.leaves = {r.leaf1};
+    int ia = res.graph.addNode(a), ib = res.graph.addNode(b);
+    res.graph.addEdge({ia, ib, {a.x, b.x}, EdgeKind::Slice, "L"});
+  }
+  for (const auto& q : queries) {
+    int node = -1;
+    const auto& edges = res.graph.edges();
+    for (size_t e = 0; e < edges.size() && node < 0; ++e) {
+      double lo = edges[e].polyline.front()[0], hi = edges[e].polyline.back()[0];
+      if (q[0] >= lo && q[0] <= hi) {
+        node = res.graph.addNode({q, NodeKind::Query, Certainty::Proven, {}, "query"});
+        res.graph.splitEdge(static_cast<int>(e), 0, q, node);
+      }
+    }
+    if (node < 0) note(res.stats, "query point not in a certified free run of its line");
+    res.queryNodes.push_back(node);
+  }
+  return res;
+}
+
+// ------------------------------------------------------------ localize (DESIGN §5 step 1)
+struct Localized {
+  std::set<std::vector<LeafId>> combos;
+  int freeBoxes = 0, blockedBoxes = 0, boundaryBoxes = 0;
+};
+
+void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int maxDepth, Localized& out) {
+  const int m = set.dimension();
+  std::vector<int> groups;
+  set.candidateGroups(X.data(), groups);
+  std::vector<LeafId> decisive;
+  bool blocked = false, anyOpen = false;
+  for (int g : groups) {
+    std::vector<Interval> b(set.numLeaves(g));
+    Interval mx;
+    for (int j = 0; j < set.numLeaves(g); ++j) {
+      b[j] = set.bound(g, j, X.data());
+      mx = j == 0 ? b[j] : algebra::max(mx, b[j]);
+    }
+    if (mx.certainlyPositive()) continue;
+    if (mx.certainlyNegative()) blocked = true;
+    anyOpen = true;
+    for (int j = 0; j < set.numLeaves(g); ++j)
+      if (b[j].containsZero() && b[j].hi() >= mx.lo()) decisive.push_back({g, j});
+  }
+  if (blocked) {
+    ++out.blockedBoxes;
+    return;
+  }
+  if (!anyOpen) {
+    ++out.freeBoxes;
+    return;
+  }
+  if (static_cast<int>(decisive.size()) > m && depth < maxDepth * m) {
+    int k = depth % m;
+    double c = X[k].mid();
+    Box a = X, b = X;
+    a[k] = Interval(X[k].lo(), c);
+    b[k] = Interval(c, X[k].hi());
+    localize(set, a, depth + 1, maxDepth, out);
+    localize(set, b, depth + 1, maxDepth, out);
+    return;
+  }
+  ++out.boundaryBoxes;
+  std::sort(decisive.begin(), decisive.end());
+  if (decisive.size() > 8) decisive.resize(8);  // crowded box: keep the pairs it can hold, note below
+  const int n = static_cast<int>(decisive.size());
+  for (int mask = 1; mask < (1 << n); ++mask) {
+    std::vector<LeafId> c;
+    for (int i = 0; i < n; ++i)
+      if (mask & (1 << i)) c.push_back(decisive[i]);
+    if (static_cast<int>(c.size()) <= m) out.combos.insert(c);
+  }
+}
+
+struct Event {
+  EventSpec spec;
+  Eigen::VectorXd x;
+  Box box;
+  Certainty certainty;
+  int node = -1;
+};
+
+}  // namespace
+
+// ------------------------------------------------------------ merge of a slice
+std::vector<int> mergeSlice(const constraints::MinMaxSet& set, RoadmapGraph& parent, double c, const LevelResult& child,
+                            BuildStats& stats) {
+  AtomEvaluator ev(set);
+  const int m = set.dimension();
+  std::vector<int> map(child.graph.nodes().size());
+  for (size_t i = 0; i < child.graph.nodes().size(); ++i) {
+    RoadmapNode n = child.graph.nodes()[i];
+    Eigen::VectorXd x(m);
+    x[0] = c;
+    x.tail(m - 1) = n.x;
+    n.x = x;
+    if (n.kind != NodeKind::Query) n.kind = NodeKind::Link;
+    map[i] = parent.addNode(std::move(n));
+  }
+  const size_t parentEdges = parent.edges().size();
+  for (const auto& e : child.graph.edges()) {
+    RoadmapEdge le = e;
+    le.a = map[e.a];
+    le.b = map[e.b];
+    le.kind = EdgeKind::Slice;
+    for (auto& p : le.polyline) {
+      Eigen::VectorXd x(m);
+      x[0] = c;
+      x.tail(m - 1) = p;
+      p = x;
+    }
+    parent.addEdge(std::move(le));
+  }
+  double scale = boxScale(set.box());
+  // Silhouette edges of this level crossing x1 = c (new pieces from splits are scanned too).
+  for (size_t e = 0; e < parent.edges().size(); ++e) {
+    if (e >= parentEdges && e < parentEdges + child.graph.edges().size()) continue;
+    const RoadmapEdge& edge = parent.edges()[e];
+    if (edge.kind != EdgeKind::Silhouette) continue;
+    for (size_t i = 0; i + 1 < edge.polyline.size(); ++i) {
+      double u = edge.polyline[i][0] - c, w = edge.polyline[i + 1][0] - c;
+      if (!((u < 0 && w > 0) || (u > 0 && w < 0))) continue;
+      CurveSpec curve;
+      curve.kind = edge.stratum[0] == 'C' ? CurveKind::Boundary2D
+                                          : (edge.stratum[0] == 'S' ? CurveKind::Silhouette3D : CurveKind::Edge3D);
+      curve.leaves = parent.nodes()[edge.a].leaves;  // placeholder, replaced below
+      {
+        // Leaves from the key "K:g.l|g.l".
+        curve.leaves.clear();
+        std::string s = edge.stratum.substr(2);
+        size_t p = 0;
+        while (p < s.size()) {
+          size_t q = s.find('|', p);
+          std::string tok = s.substr(p, q == std::string::npos ? std::string::npos : q - p);
+          size_t dot = tok.find('.');
+          curve.leaves.push_back({std::stoi(tok.substr(0, dot)), std::stoi(tok.substr(dot + 1))});
+          if (q == std::string::npos) break;
+          p = q + 1;
+        }
+      }
+      double s = u / (u - w);
+      Eigen::VectorXd q = edge.polyline[i] + s * (edge.polyline[i + 1] - edge.polyline[i]);
+      q[0] = c;
+      if (!correctAtFixedX1(ev, curve, q)) {
+        note(stats, "crossing of " + edge.stratum + " with slice not refined");
+        break;
+      }
+      int node = parent.addNode({q, NodeKind::Link, Certainty::Proven, curve.leaves, "crossing"});
+      parent.splitEdge(static_cast<int>(e), static_cast<int>(i), q, node);
+      // Matching child node: same vanishing leaves, nearest.
+      int best = -1;
+      double bestD = 1e-6 * scale;
+      for (size_t k = 0; k < child.graph.nodes().size(); ++k) {
+        const auto& cn = child.graph.nodes()[k];
+        if (cn.leaves != curve.leaves) continue;
+        double d = (parent.nodes()[map[k]].x - q).norm();
+        if (d < bestD) {
+          bestD = d;
+          best = static_cast<int>(k);
+        }
+      }
+      if (best < 0) {
+        note(stats, "crossing of " + edge.stratum + " at x1 = " + std::to_string(c) + " has no slice node");
+      } else {
+        parent.addEdge({node, map[best], {q, parent.nodes()[map[best]].x}, EdgeKind::Link, ""});
+      }
+      break;  // the rest of this edge is now edge parent.edges().size()-1, scanned later
+    }
+  }
+  std::vector<int> queries;
+  for (int qn : child.queryNodes) queries.push_back(qn < 0 ? -1 : map[qn]);
+  return queries;
+}
+
+// ------------------------------------------------------------ one level
+LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, const std::vector<Eigen::VectorXd>& queries,
+                       const BuildOptions& opt, int depth) {
+  const constraints::MinMaxSet& set = *setPtr;
+  const int m = set.dimension();
+  if (m == 1) return buildLine(set, queries);
+  if (m > 3)
+    throw Error("roadmap: sets of dimension " + std::to_string(m) +
+                " need the Lagrange form of the silhouette (not implemented); dimension <= 3 supported");
+  LevelResult res;
+  const Box& box = set.box();
+  const double scale = boxScale(box);
+  auto progress = [&](double f, const std::string& s) {
+    if (depth == 0 && opt.progress) opt.progress(f, s);
+  };
+
+  // 1. Localize.
+  progress(0.0, "localize");
+  Localized loc;
+  localize(set, box, 0, opt.localizeDepth, loc);
+  res.stats.freeBoxes = loc.freeBoxes;
+  res.stats.blockedBoxes = loc.blockedBoxes;
+  res.stats.boundaryBoxes = loc.boundaryBoxes;
+  std::vector<std::vector<LeafId>> combos(loc.combos.begin(), loc.combos.end());
+  res.stats.strata = static_cast<int>(combos.size());
+
+  // 2. Events.
+  progress(0.05, "events");
+  AtomEvaluator ev(set);
+  std::vector<Event> events;
+  for (const auto& spec : eventSystems(m, combos)) {
+    if (cancelled(opt)) {
+      res.stats.cancelled = true;
+      return res;
+    }
+    SquareSystem sys = ev.system(spec.atoms);
+    KrawczykOptions ko = opt.solver;
+    ko.minWidth = std::max(ko.minWidth, 1e-9 * scale);
+    if (spec.exclusionOnly) ko.maxBoxes = std::min(ko.maxBoxes, 20000);
+    KrawczykResult kr = solveSquareSystem(sys, box, ko);
+    for (auto& r : kr.roots) {
+      Certainty c = stratumMembership(set, spec.leaves, r.box.data());
+      if (c == Certainty::Refuted) continue;
+      if (spec.needsHessianBounds && !ev.hasHessianBounds()) c = Certainty::Undecided;
+      events.push_back({spec, r.x, r.box, c});
+    }
+    if (!kr.undecided.empty()) {
+      // Boxes neither excluded nor proven: keep those that may touch S as undecided.
+      int kept = 0;
+      for (const auto& ub : kr.undecided) {
+        if (stratumMembership(set, spec.leaves, ub.data()) == Certainty::Refuted) continue;
+        ++kept;
+      }
+      if (kept > 0)
+        note(res.stats, spec.key() + ": " + std::to_string(kept) + " box(es) not decided" +
+                            (spec.exclusionOnly ? " (fold: no third-order bounds; located by tracing)" : ""));
+    }
+  }
+  for (const auto& e : events)
+    if (e.certainty == Certainty::Undecided) note(res.stats, "event " + e.spec.key() + " membership undecided");
+
+  // 3. Trace every curve through its events.
+  progress(0.15, "trace");
+  std::map<std::string, CurveSpec> curves;
+  std::map<std::string, std::vector<int>> onCurve;  // event indices per curve
+  for (size_t i = 0; i < events.size(); ++i)
+    for (const auto& c : events[i].spec.curves) {
+      curves[c.key()] = c;
+      onCurve[c.key()].push_back(static_cast<int>(i));
+    }
+  auto nodeOf = [&](int ei) {
+    Event& e = events[ei];
+    if (e.node < 0)
+      e.node = res.graph.addNode({e.x, e.spec.kind == EventKind::Critical || e.spec.kind == EventKind::Fold
+                                           ? NodeKind::Critical : NodeKind::Event,
+                                  e.certainty, e.spec.leaves, e.spec.key()});
+    return e.node;
+  };
+  TraceOptions to = opt.trace;
+  to.initialStep *= scale;
+  to.maxStep *= scale;
+  to.minStep *= scale;
+  for (const auto& [key, curve] : curves) {
+    const std::vector<int>& idx = onCurve[key];
+    std::vector<Eigen::VectorXd> pts;
+    for (int i : idx) pts.push_back(events[i].x);
+    std::set<std::pair<int, int>> done;  // (local event, direction)
+    for (size_t s = 0; s < idx.size(); ++s)
+      for (int dir : {1, -1}) {
+        if (done.count({static_cast<int>(s), dir})) continue;
+        if (cancelled(opt)) {
+          res.stats.cancelled = true;
+          return res;
+        }
+        done.insert({static_cast<int>(s), dir});
+        TraceResult tr = traceCurve(ev, curve, box, pts, static_cast<int>(s), dir, to);
+        if (tr.status == TraceResult::LeftBox && tr.polyline.size() >= 2) {
+          // Leaving the box is fine when the piece lies outside S (box faces are leaves).
+          Eigen::VectorXd mid = tr.polyline[tr.polyline.size() / 2];
+          Box mb(m);
+          for (int i = 0; i < m; ++i) mb[i] = Interval(mid[i]);
+          if (stratumMembership(set, curve.leaves, mb.data()) == Certainty::Refuted) continue;
+        }
+        if (tr.status != TraceResult::ReachedEvent) {
+          note(res.stats, "trace of " + key + " did not reach an event (status " + std::to_string(tr.status) + ")");
+          continue;
+        }
+        // Mark the reverse traversal from the end event as done.
+        {
+          Eigen::VectorXd F;
+          Eigen::MatrixXd J;
+          ev.curve(curve, pts[tr.endEvent].data(), F, J);
+          Eigen::VectorXd t = curveTangent(J);
+          const auto& pl = tr.polyline;
+          Eigen::VectorXd back = pl[pl.size() - 2] - pl.back();
+          done.insert({tr.endEvent, back.dot(t) >= 0 ? 1 : -1});
+        }
+        // Split at inserted critical points; classify each piece at its middle.
+        std::vector<int> cuts{0};
+        for (int ci : tr.criticalAt) cuts.push_back(ci);
+        cuts.push_back(static_cast<int>(tr.polyline.size()) - 1);
+        int prevNode = nodeOf(idx[s]);
+        for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+          int endNode;
+          if (k + 2 == cuts.size()) {
+            endNode = nodeOf(idx[tr.endEvent]);
+          } else {
+            endNode = res.graph.addNode({tr.polyline[cuts[k + 1]], NodeKind::Critical, Certainty::Undecided,
+                                         curve.leaves, "fold:" + key});
+            note(res.stats, "critical point of pi1 on " + key + " found by tracing (uniqueness not certified)");
+          }
+          std::vector<Eigen::VectorXd> pl(tr.polyline.begin() + cuts[k], tr.polyline.begin() + cuts[k + 1] + 1);
+          Eigen::VectorXd mid = pl[pl.size() / 2];
+          if (pl.size() <= 2) mid = 0.5 * (pl.front() + pl.back());
+          Box mb(m);
+          for (int i = 0; i < m; ++i) mb[i] = Interval(mid[i]);
+          Certainty mc = stratumMembership(set, curve.leaves, mb.data());
+          if (mc == Certainty::Proven) {
+            res.graph.addEdge({prevNode, endNode, pl, EdgeKind::Silhouette, key});
+            ++res.stats.silhouetteCurves;
+          } else if (mc == Certainty::Undecided) {
+            note(res.stats, "piece of " + key + " membership undecided (dropped)");
+          }
+          prevNode = endNode;
+        }
+      }
+  }
+
+  // 4. Critical values: x1 of every node in S (events and critical points).
+  std::vector<double> values;
+  for (const auto& n : res.graph.nodes()) values.push_back(n.x[0]);
+  for (auto& e : events)
+    if (e.node < 0) {
+      bool isolated = e.spec.kind == EventKind::Critical && e.certainty != Certainty::Refuted;
+      if (isolated) values.push_back(nodeOf(static_cast<int>(&e - &events[0])) >= 0 ? e.x[0] : e.x[0]);
+    }
+  res.stats.criticalPoints = static_cast<int>(values.size());
+  std::sort(values.begin(), values.end());
+  std::vector<double> uniq;
+  for (double v : values)
+    if (uniq.empty() || v - uniq.back() > 1e-10 * scale) uniq.push_back(v);
+    else if (v != uniq.back()) note(res.stats, "two critical values coincide within 1e-10 (not in general position)");
+  std::vector<double> sliceAt;
+  for (size_t i = 0; i < uniq.size(); ++i) {
+    double gap = 1e300;
+    if (i > 0) gap = std::min(gap, uniq[i] - uniq[i - 1]);
+    if (i + 1 < uniq.size()) gap = std::min(gap, uniq[i + 1] - uniq[i]);
+    double delta = std::min(opt.sliceOffset * scale, 0.3 * gap);
+    sliceAt.push_back(uniq[i] - delta);
+    sliceAt.push_back(uniq[i] + delta);
+  }
+
+  // 5. Slices (and the slices through query points, Algorithm 4.5).
+  progress(0.3, "slices");
+  struct Job {
+    double c;
+    std::vector<Eigen::VectorXd> q;
+    std::vector<int> queryIndex;
+  };
+  std::vector<Job> jobs;
+  for (double c : sliceAt)
+    if (box[0].contains(c)) jobs.push_back({c, {}, {}});
+  for (size_t i = 0; i < queries.size(); ++i) {
+    auto it = std::find_if(jobs.begin(), jobs.end(), [&](const Job& j) { return j.c == queries[i][0]; });
+    if (it == jobs.end()) {
+      jobs.push_back({queries[i][0], {}, {}});
+      it = jobs.end() - 1;
+    }
+    it->q.push_back(queries[i].tail(m - 1));
+    it->queryIndex.push_back(static_cast<int>(i));
+  }
+  std::vector<LevelResult> children(jobs.size());
+  auto runJob = [&](size_t j) {
+    auto slice = std::make_shared<SliceSet>(setPtr, jobs[j].c);
+    return buildLevel(slice, jobs[j].q, opt, depth + 1);
+  };
+  if (depth == 0 && opt.threads > 1 && jobs.size() > 1) {
+    std::atomic<size_t> next{0};
+    auto worker = [&]() {
+      for (size_t j; (j = next++) < jobs.size();) {
+        if (cancelled(opt)) return;
+        children[j] = runJob(j);
+      }
+    };
+    auto f = std::async(std::launch::async, worker);
+    worker();
+    f.get();
+  } else {
+    for (size_t j = 0; j < jobs.size(); ++j) {
+      if (cancelled(opt)) break;
+      children[j] = runJob(j);
+      progress(0.3 + 0.6 * (j + 1) / jobs.size(), "slices");
+    }
+  }
+  if (cancelled(opt)) {
+    res.stats.cancelled = true;
+    return res;
+  }
+  progress(0.9, "merge");
+  res.queryNodes.assign(queries.size(), -1);
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    res.stats.merge(children[j].stats);
+    ++res.stats.slices;
+    std::vector<int> qn = mergeSlice(set, res.graph, jobs[j].c, children[j], res.stats);
+    for (size_t k = 0; k < jobs[j].queryIndex.size(); ++k) res.queryNodes[jobs[j].queryIndex[k]] = qn[k];
+  }
+  progress(1.0, "done");
+  return res;
+}
+
+} // namespace canny::roadmap

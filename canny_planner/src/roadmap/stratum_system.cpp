@@ -1,0 +1,236 @@
+#include "canny_planner/roadmap/stratum_system.h"
+
+#include <algorithm>
+#include <set>
+
+#include <Eigen/Geometry>
+
+#include "canny_planner/algebra/error.h"
+#include "canny_planner/roadmap/transformed_set.h"
+
+namespace canny::roadmap {
+
+using algebra::Interval;
+
+std::string leavesKey(const std::vector<LeafId>& leaves) {
+  std::string s;
+  for (const auto& l : leaves) s += (s.empty() ? "" : "|") + std::to_string(l.group) + "." + std::to_string(l.leaf);
+  return s;
+}
+
+std::vector<Atom> CurveSpec::atoms() const {
+  switch (kind) {
+    case CurveKind::Boundary2D: return {{Atom::Value, leaves[0], {}, 0}};
+    case CurveKind::Silhouette3D: return {{Atom::Value, leaves[0], {}, 0}, {Atom::Partial, leaves[0], {}, 2}};
+    case CurveKind::Edge3D: return {{Atom::Value, leaves[0], {}, 0}, {Atom::Value, leaves[1], {}, 0}};
+  }
+  return {};
+}
+
+std::string CurveSpec::key() const {
+  const char* k = kind == CurveKind::Boundary2D ? "C" : (kind == CurveKind::Silhouette3D ? "S" : "E");
+  return std::string(k) + ":" + leavesKey(leaves);
+}
+
+std::string EventSpec::key() const {
+  const char* k[] = {"vertex", "critical", "meet", "fold"};
+  return std::string(k[static_cast<int>(kind)]) + ":" + leavesKey(leaves);
+}
+
+AtomEvaluator::AtomEvaluator(const constraints::MinMaxSet& set)
+    : set_(set), hess_(hessianBoundsOf(set)), n_(set.dimension()) {}
+
+void AtomEvaluator::point(const Atom& t, const double* x, double& v, double* grad) const {
+  const int n = n_;
+  std::vector<double> g(n), H(n * n);
+  switch (t.kind) {
+    case Atom::Value:
+      v = set_.value(t.a.group, t.a.leaf, x);
+      set_.gradient(t.a.group, t.a.leaf, x, grad);
+      return;
+    case Atom::Partial:
+      set_.gradient(t.a.group, t.a.leaf, x, g.data());
+      set_.hessian(t.a.group, t.a.leaf, x, H.data());
+      v = g[t.j];
+      for (int i = 0; i < n; ++i) grad[i] = H[t.j * n + i];
+      return;
+    case Atom::Cross: {  // ∂1 a ∂2 b - ∂2 a ∂1 b (0-based coordinates 1, 2)
+      std::vector<double> gb(n), Hb(n * n);
+      set_.gradient(t.a.group, t.a.leaf, x, g.data());
+      set_.hessian(t.a.group, t.a.leaf, x, H.data());
+      set_.gradient(t.b.group, t.b.leaf, x, gb.data());
+      set_.hessian(t.b.group, t.b.leaf, x, Hb.data());
+      v = g[1] * gb[2] - g[2] * gb[1];
+      for (int i = 0; i < n; ++i)
+        grad[i] = H[n + i] * gb[2] + g[1] * Hb[2 * n + i] - H[2 * n + i] * gb[1] - g[2] * Hb[n + i];
+      return;
+    }
+    case Atom::SecondPartial: {
+      set_.hessian(t.a.group, t.a.leaf, x, H.data());
+      v = H[t.j * n + t.j];
+      // Third derivatives are not part of the interface: central differences,
+      // used only for Newton refinement, never for a proof.
+      std::vector<double> y(x, x + n), Hp(n * n), Hm(n * n);
+      for (int i = 0; i < n; ++i) {
+        double h = 1e-6 * (1.0 + std::abs(x[i]));
+        y[i] = x[i] + h;
+        set_.hessian(t.a.group, t.a.leaf, y.data(), Hp.data());
+        y[i] = x[i] - h;
+        set_.hessian(t.a.group, t.a.leaf, y.data(), Hm.data());
+        y[i] = x[i];
+        grad[i] = (Hp[t.j * n + t.j] - Hm[t.j * n + t.j]) / (2 * h);
+      }
+      return;
+    }
+  }
+}
+
+bool AtomEvaluator::box(const Atom& t, const Interval* X, Interval& v, Interval* grad) const {
+  const int n = n_;
+  std::vector<Interval> g(n), H(n * n);
+  auto hessB = [&](LeafId id, Interval* out) {
+    if (hess_) hess_->hessianBound(id.group, id.leaf, X, out);
+    else
+      for (int i = 0; i < n * n; ++i) out[i] = Interval::entire();
+    return hess_ != nullptr;
+  };
+  switch (t.kind) {
+    case Atom::Value:
+      v = set_.bound(t.a.group, t.a.leaf, X);
+      set_.gradientBound(t.a.group, t.a.leaf, X, grad);
+      return true;
+    case Atom::Partial: {
+      set_.gradientBound(t.a.group, t.a.leaf, X, g.data());
+      bool ok = hessB(t.a, H.data());
+      v = g[t.j];
+      for (int i = 0; i < n; ++i) grad[i] = H[t.j * n + i];
+      return ok;
+    }
+    case Atom::Cross: {
+      std::vector<Interval> gb(n), Hb(n * n);
+      set_.gradientBound(t.a.group, t.a.leaf, X, g.data());
+      set_.gradientBound(t.b.group, t.b.leaf, X, gb.data());
+      bool ok = hessB(t.a, H.data()) && hessB(t.b, Hb.data());
+      v = g[1] * gb[2] - g[2] * gb[1];
+      for (int i = 0; i < n; ++i)
+        grad[i] = H[n + i] * gb[2] + g[1] * Hb[2 * n + i] - H[2 * n + i] * gb[1] - g[2] * Hb[n + i];
+      return ok;
+    }
+    case Atom::SecondPartial:
+      hessB(t.a, H.data());
+      v = H[t.j * n + t.j];
+      for (int i = 0; i < n; ++i) grad[i] = Interval::entire();
+      return false;
+  }
+  return false;
+}
+
+SquareSystem AtomEvaluator::system(const std::vector<Atom>& atoms) const {
+  if (static_cast<int>(atoms.size()) != n_)
+    throw Error("AtomEvaluator::system: " + std::to_string(atoms.size()) + " equations in " + std::to_string(n_) +
+                " unknowns");
+  SquareSystem s;
+  s.n = n_;
+  s.point = [this, atoms](const double* x, double* F, double* J) {
+    for (int i = 0; i < n_; ++i) point(atoms[i], x, F[i], J + i * n_);
+  };
+  s.box = [this, atoms](const Interval* X, Interval* F, Interval* J) {
+    bool ok = true;
+    for (int i = 0; i < n_; ++i) ok = box(atoms[i], X, F[i], J + i * n_) && ok;
+    return ok;
+  };
+  return s;
+}
+
+void AtomEvaluator::curve(const CurveSpec& c, const double* x, Eigen::VectorXd& F, Eigen::MatrixXd& J) const {
+  std::vector<Atom> atoms = c.atoms();
+  F.resize(atoms.size());
+  J.resize(atoms.size(), n_);
+  std::vector<double> g(n_);
+  for (size_t i = 0; i < atoms.size(); ++i) {
+    point(atoms[i], x, F[i], g.data());
+    for (int k = 0; k < n_; ++k) J(i, k) = g[k];
+  }
+}
+
+Eigen::VectorXd curveTangent(const Eigen::MatrixXd& J) {
+  Eigen::VectorXd t(J.cols());
+  if (J.cols() == 2) {
+    t << -J(0, 1), J(0, 0);
+  } else {
+    Eigen::Vector3d a = J.row(0).transpose(), b = J.row(1).transpose();
+    t = a.cross(b);
+  }
+  double nrm = t.norm();
+  return nrm > 0 ? Eigen::VectorXd(t / nrm) : t;
+}
+
+std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>>& combos) {
+  std::vector<EventSpec> out;
+  auto V = [](LeafId a) { return Atom{Atom::Value, a, {}, 0}; };
+  auto P = [](LeafId a, int j) { return Atom{Atom::Partial, a, {}, j}; };
+  for (const auto& c : combos) {
+    if (m == 2) {
+      if (c.size() == 1)
+        out.push_back({EventKind::Critical, c, {V(c[0]), P(c[0], 1)}, {{CurveKind::Boundary2D, c}}, true, false});
+      if (c.size() == 2)
+        out.push_back({EventKind::Vertex, c, {V(c[0]), V(c[1])},
+                       {{CurveKind::Boundary2D, {c[0]}}, {CurveKind::Boundary2D, {c[1]}}}, false, false});
+    } else if (m == 3) {
+      if (c.size() == 1) {
+        out.push_back({EventKind::Critical, c, {V(c[0]), P(c[0], 1), P(c[0], 2)}, {{CurveKind::Silhouette3D, c}},
+                       true, false});
+        out.push_back({EventKind::Fold, c, {V(c[0]), P(c[0], 2), Atom{Atom::SecondPartial, c[0], {}, 2}},
+                       {{CurveKind::Silhouette3D, c}}, true, true});
+      }
+      if (c.size() == 2) {
+        out.push_back({EventKind::Critical, c, {V(c[0]), V(c[1]), Atom{Atom::Cross, c[0], c[1], 0}},
+                       {{CurveKind::Edge3D, c}}, true, false});
+        for (int k = 0; k < 2; ++k) {  // silhouette of c[k] meets the zero set of the other
+          LeafId a = c[k], b = c[1 - k];
+          out.push_back({EventKind::Meet, c, {V(a), P(a, 2), V(b)},
+                         {{CurveKind::Silhouette3D, {a}}, {CurveKind::Edge3D, c}}, true, false});
+        }
+      }
+      if (c.size() == 3)
+        out.push_back({EventKind::Vertex, c, {V(c[0]), V(c[1]), V(c[2])},
+                       {{CurveKind::Edge3D, {c[0], c[1]}}, {CurveKind::Edge3D, {c[0], c[2]}},
+                        {CurveKind::Edge3D, {c[1], c[2]}}},
+                       false, false});
+    } else {
+      throw Error("eventSystems: sets of dimension " + std::to_string(m) +
+                  " need the Lagrange form of the silhouette, not implemented");
+    }
+  }
+  return out;
+}
+
+Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const Interval* X) {
+  std::vector<int> groups;
+  set.candidateGroups(X, groups);
+  for (const auto& z : zero)
+    if (std::find(groups.begin(), groups.end(), z.group) == groups.end()) groups.push_back(z.group);
+  Certainty c = Certainty::Proven;
+  for (int g : groups) {
+    bool hasZero = false;
+    for (const auto& z : zero) hasZero = hasZero || z.group == g;
+    int best = -1;  // -1 all negative, 1 some positive, 2 unknown
+    for (int j = 0; j < set.numLeaves(g); ++j) {
+      if (std::find(zero.begin(), zero.end(), LeafId{g, j}) != zero.end()) continue;
+      Interval b = set.bound(g, j, X);
+      if (b.certainlyPositive()) best = 1;
+      else if (!b.certainlyNegative() && best == -1) best = 2;
+    }
+    if (hasZero) {
+      // The zero leaves must be the group's maximum: every other leaf negative.
+      if (best == 1) return Certainty::Refuted;
+      if (best == 2) c = Certainty::Undecided;
+    } else {
+      if (best == -1) return Certainty::Refuted;
+      if (best == 2) c = Certainty::Undecided;
+    }
+  }
+  return c;
+}
+
+} // namespace canny::roadmap

@@ -1,0 +1,248 @@
+#include "canny_planner/roadmap/transformed_set.h"
+
+#include <random>
+#include <string>
+
+#include <Eigen/QR>
+
+#include "canny_planner/algebra/error.h"
+
+namespace canny::roadmap {
+
+using algebra::Interval;
+
+std::vector<Interval> multiplyEnclose(const Eigen::MatrixXd& M, const Interval* X) {
+  std::vector<Interval> out(M.rows());
+  for (int i = 0; i < M.rows(); ++i) {
+    Interval s(0.0);
+    for (int j = 0; j < M.cols(); ++j) s = s + Interval(M(i, j)) * X[j];
+    out[i] = s;
+  }
+  return out;
+}
+
+Eigen::MatrixXd genericRotation(int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  Eigen::MatrixXd A(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) A(i, j) = gauss(rng);
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
+  Eigen::MatrixXd Q = qr.householderQ();
+  return Q;
+}
+
+const HessianBounds* hessianBoundsOf(const constraints::MinMaxSet& set) {
+  const auto* h = dynamic_cast<const HessianBounds*>(&set);
+  if (const auto* r = dynamic_cast<const RotatedSet*>(&set)) return r->hasHessianBounds() ? h : nullptr;
+  if (const auto* s = dynamic_cast<const SliceSet*>(&set)) return s->hasHessianBounds() ? h : nullptr;
+  return h;
+}
+
+// ---------------------------------------------------------------- RotatedSet
+
+RotatedSet::RotatedSet(std::shared_ptr<const constraints::MinMaxSet> base, Eigen::MatrixXd Q)
+    : base_(std::move(base)), n_(base_->dimension()), Q_(std::move(Q)) {
+  if (Q_.rows() != n_ || Q_.cols() != n_)
+    throw Error("RotatedSet: rotation is " + std::to_string(Q_.rows()) + "x" + std::to_string(Q_.cols()) +
+                ", set dimension is " + std::to_string(n_));
+  if (base_->numEqualities() != 0)
+    throw Error("RotatedSet: equality constraints (manifold charts) are not supported by the roadmap yet");
+  if (static_cast<int>(base_->box().size()) != n_) throw Error("RotatedSet: base box size differs from dimension");
+  baseHessian_ = hessianBoundsOf(*base_);
+  Qt_ = Q_.transpose();
+  box_ = multiplyEnclose(Q_, base_->box().data());
+  // A margin keeps S (and its vertices on the rotated box's extreme points)
+  // in the interior of the box, where Krawczyk proofs can hold.
+  for (auto& b : box_) {
+    double w = 1e-3 * b.width() + 1e-9;
+    b = Interval(b.lo() - w, b.hi() + w);
+  }
+}
+
+std::vector<Interval> RotatedSet::baseBox(const Interval* box) const { return multiplyEnclose(Qt_, box); }
+
+int RotatedSet::numLeaves(int group) const { return isFace(group) ? 1 : base_->numLeaves(group); }
+
+namespace {
+// Face f of the base box: coordinate f/2, sign +1 (x - lo) for even f, -1 (hi - x) for odd f.
+struct Face {
+  int coord;
+  double sign;
+  double offset;
+};
+Face faceOf(const std::vector<Interval>& box, int f) {
+  int i = f / 2;
+  return (f % 2 == 0) ? Face{i, 1.0, -box[i].lo()} : Face{i, -1.0, box[i].hi()};
+}
+}  // namespace
+
+double RotatedSet::value(int group, int leaf, const double* y) const {
+  Eigen::Map<const Eigen::VectorXd> yv(y, n_);
+  Eigen::VectorXd x = Qt_ * yv;
+  if (isFace(group)) {
+    Face f = faceOf(base_->box(), group - base_->numGroups());
+    return f.sign * x[f.coord] + f.offset;
+  }
+  return base_->value(group, leaf, x.data());
+}
+
+void RotatedSet::gradient(int group, int leaf, const double* y, double* grad) const {
+  Eigen::Map<Eigen::VectorXd> g(grad, n_);
+  if (isFace(group)) {
+    Face f = faceOf(base_->box(), group - base_->numGroups());
+    g = f.sign * Qt_.row(f.coord).transpose();
+    return;
+  }
+  Eigen::Map<const Eigen::VectorXd> yv(y, n_);
+  Eigen::VectorXd x = Qt_ * yv, gx(n_);
+  base_->gradient(group, leaf, x.data(), gx.data());
+  g = Q_ * gx;
+}
+
+void RotatedSet::hessian(int group, int leaf, const double* y, double* hess) const {
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> H(hess, n_, n_);
+  if (isFace(group)) {
+    H.setZero();
+    return;
+  }
+  Eigen::Map<const Eigen::VectorXd> yv(y, n_);
+  Eigen::VectorXd x = Qt_ * yv;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Hx(n_, n_);
+  base_->hessian(group, leaf, x.data(), Hx.data());
+  H = Q_ * Hx * Qt_;
+}
+
+Interval RotatedSet::bound(int group, int leaf, const Interval* box) const {
+  std::vector<Interval> X = baseBox(box);
+  if (isFace(group)) {
+    Face f = faceOf(base_->box(), group - base_->numGroups());
+    return Interval(f.sign) * X[f.coord] + Interval(f.offset);
+  }
+  return base_->bound(group, leaf, X.data());
+}
+
+void RotatedSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
+  if (isFace(group)) {
+    Face f = faceOf(base_->box(), group - base_->numGroups());
+    for (int i = 0; i < n_; ++i) grad[i] = Interval(f.sign * Qt_(f.coord, i));
+    return;
+  }
+  std::vector<Interval> X = baseBox(box), gx(n_);
+  base_->gradientBound(group, leaf, X.data(), gx.data());
+  std::vector<Interval> g = multiplyEnclose(Q_, gx.data());
+  for (int i = 0; i < n_; ++i) grad[i] = g[i];
+}
+
+void RotatedSet::hessianBound(int group, int leaf, const Interval* box, Interval* hess) const {
+  if (isFace(group)) {
+    for (int i = 0; i < n_ * n_; ++i) hess[i] = Interval(0.0);
+    return;
+  }
+  if (!baseHessian_) {
+    for (int i = 0; i < n_ * n_; ++i) hess[i] = Interval::entire();
+    return;
+  }
+  std::vector<Interval> X = baseBox(box), Hx(n_ * n_);
+  baseHessian_->hessianBound(group, leaf, X.data(), Hx.data());
+  // H_y = Q Hx Q^T, column by column.
+  std::vector<Interval> tmp(n_ * n_);
+  for (int j = 0; j < n_; ++j) {
+    std::vector<Interval> col(n_);
+    for (int i = 0; i < n_; ++i) col[i] = Hx[i * n_ + j];
+    std::vector<Interval> qc = multiplyEnclose(Q_, col.data());
+    for (int i = 0; i < n_; ++i) tmp[i * n_ + j] = qc[i];  // (Q Hx)
+  }
+  for (int i = 0; i < n_; ++i) {
+    std::vector<Interval> row(tmp.begin() + i * n_, tmp.begin() + (i + 1) * n_);
+    std::vector<Interval> r = multiplyEnclose(Q_, row.data());  // (Q Hx Q^T)_i. = Q (Q Hx)_i.^T
+    for (int j = 0; j < n_; ++j) hess[i * n_ + j] = r[j];
+  }
+}
+
+void RotatedSet::candidateGroups(const Interval* box, std::vector<int>& out) const {
+  std::vector<Interval> X = baseBox(box);
+  base_->candidateGroups(X.data(), out);
+  for (int f = 0; f < 2 * n_; ++f) {
+    Face face = faceOf(base_->box(), f);
+    Interval v = Interval(face.sign) * X[face.coord] + Interval(face.offset);
+    if (!v.certainlyPositive()) out.push_back(base_->numGroups() + f);
+  }
+}
+
+std::string RotatedSet::leafName(int group, int leaf) const {
+  if (isFace(group)) {
+    int f = group - base_->numGroups();
+    return std::string("box face x") + std::to_string(f / 2) + (f % 2 == 0 ? " >= lo" : " <= hi");
+  }
+  return base_->leafName(group, leaf);
+}
+
+// ---------------------------------------------------------------- SliceSet
+
+SliceSet::SliceSet(std::shared_ptr<const constraints::MinMaxSet> parent, double c)
+    : parent_(std::move(parent)), c_(c), n_(parent_->dimension() - 1) {
+  if (n_ < 1) throw Error("SliceSet: cannot slice a set of dimension " + std::to_string(parent_->dimension()));
+  parentHessian_ = hessianBoundsOf(*parent_);
+  box_.assign(parent_->box().begin() + 1, parent_->box().end());
+}
+
+std::vector<double> SliceSet::lift(const double* x) const {
+  std::vector<double> p(n_ + 1);
+  p[0] = c_;
+  for (int i = 0; i < n_; ++i) p[i + 1] = x[i];
+  return p;
+}
+
+std::vector<Interval> SliceSet::lift(const Interval* box) const {
+  std::vector<Interval> p(n_ + 1);
+  p[0] = Interval(c_);
+  for (int i = 0; i < n_; ++i) p[i + 1] = box[i];
+  return p;
+}
+
+double SliceSet::value(int group, int leaf, const double* x) const {
+  return parent_->value(group, leaf, lift(x).data());
+}
+
+void SliceSet::gradient(int group, int leaf, const double* x, double* grad) const {
+  std::vector<double> g(n_ + 1);
+  parent_->gradient(group, leaf, lift(x).data(), g.data());
+  for (int i = 0; i < n_; ++i) grad[i] = g[i + 1];
+}
+
+void SliceSet::hessian(int group, int leaf, const double* x, double* hess) const {
+  int m = n_ + 1;
+  std::vector<double> h(m * m);
+  parent_->hessian(group, leaf, lift(x).data(), h.data());
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j) hess[i * n_ + j] = h[(i + 1) * m + j + 1];
+}
+
+Interval SliceSet::bound(int group, int leaf, const Interval* box) const {
+  return parent_->bound(group, leaf, lift(box).data());
+}
+
+void SliceSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
+  std::vector<Interval> g(n_ + 1);
+  parent_->gradientBound(group, leaf, lift(box).data(), g.data());
+  for (int i = 0; i < n_; ++i) grad[i] = g[i + 1];
+}
+
+void SliceSet::hessianBound(int group, int leaf, const Interval* box, Interval* hess) const {
+  int m = n_ + 1;
+  if (!parentHessian_) {
+    for (int i = 0; i < n_ * n_; ++i) hess[i] = Interval::entire();
+    return;
+  }
+  std::vector<Interval> h(m * m);
+  parentHessian_->hessianBound(group, leaf, lift(box).data(), h.data());
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j) hess[i * n_ + j] = h[(i + 1) * m + j + 1];
+}
+
+void SliceSet::candidateGroups(const Interval* box, std::vector<int>& out) const {
+  parent_->candidateGroups(lift(box).data(), out);
+}
+
+} // namespace canny::roadmap

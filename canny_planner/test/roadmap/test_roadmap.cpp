@@ -1,0 +1,184 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <functional>
+
+#include "canny_planner/roadmap/line_check.h"
+#include "canny_planner/roadmap/roadmap.h"
+#include "canny_planner/roadmap/test_sets.h"
+
+using namespace canny::roadmap;
+using canny::algebra::Interval;
+
+namespace {
+
+double rhoAt(const canny::constraints::MinMaxSet& s, const Eigen::VectorXd& x) {
+  double rho = 1e300;
+  for (int g = 0; g < s.numGroups(); ++g) {
+    double mx = -1e300;
+    for (int j = 0; j < s.numLeaves(g); ++j) mx = std::max(mx, s.value(g, j, x.data()));
+    rho = std::min(rho, mx);
+  }
+  return rho;
+}
+
+// Components of grid cells whose centres lie in S (the brute-force oracle).
+int floodFillComponents(const canny::constraints::MinMaxSet& s, int N) {
+  const int n = s.dimension();
+  int total = 1;
+  for (int i = 0; i < n; ++i) total *= N;
+  std::vector<char> in(total, 0);
+  std::vector<int> label(total, -1);
+  auto centre = [&](int idx) {
+    Eigen::VectorXd x(n);
+    for (int i = 0; i < n; ++i) {
+      int k = idx % N;
+      idx /= N;
+      x[i] = s.box()[i].lo() + (k + 0.5) * s.box()[i].width() / N;
+    }
+    return x;
+  };
+  for (int c = 0; c < total; ++c) in[c] = rhoAt(s, centre(c)) >= 0;
+  int comps = 0;
+  std::vector<int> stack;
+  for (int c = 0; c < total; ++c) {
+    if (!in[c] || label[c] >= 0) continue;
+    label[c] = comps;
+    stack.push_back(c);
+    while (!stack.empty()) {
+      int u = stack.back();
+      stack.pop_back();
+      int stride = 1;
+      for (int i = 0; i < n; ++i) {
+        int k = (u / stride) % N;
+        for (int d : {-1, 1}) {
+          if (k + d < 0 || k + d >= N) continue;
+          int v = u + d * stride;
+          if (in[v] && label[v] < 0) {
+            label[v] = comps;
+            stack.push_back(v);
+          }
+        }
+        stride *= N;
+      }
+    }
+    ++comps;
+  }
+  return comps;
+}
+
+void checkVerticesInSet(const Roadmap& rm, const canny::constraints::MinMaxSet& s) {
+  for (const auto& nd : rm.graph().nodes()) EXPECT_GE(rhoAt(s, nd.x), -1e-9) << nd.label;
+  for (const auto& e : rm.graph().edges())
+    for (const auto& p : e.polyline) EXPECT_GE(rhoAt(s, p), -1e-9) << e.stratum;
+}
+
+struct Case {
+  const char* name;
+  std::function<TestSet()> make;
+  int grid;
+};
+
+}  // namespace
+
+class KnownTopology : public ::testing::TestWithParam<Case> {};
+
+TEST_P(KnownTopology, ComponentsMatchExpectedAndFloodFill) {
+  TestSet t = GetParam().make();
+  auto rm = Roadmap::build(t.set);
+  for (const auto& n : rm->stats().notes) std::cout << "  note: " << n << "\n";
+  EXPECT_EQ(rm->numComponents(), t.expectedComponents) << GetParam().name;
+  EXPECT_EQ(floodFillComponents(*t.set, GetParam().grid), t.expectedComponents) << GetParam().name;
+  checkVerticesInSet(*rm, *t.set);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Sets, KnownTopology,
+    ::testing::Values(Case{"disc", [] { return squareWithDiscs({Eigen::Vector3d(0.5, 0.5, 0.2)}, 1); }, 200},
+                      Case{"blocked", [] { return blockedSquare(); }, 200},
+                      Case{"passage", [] { return narrowPassage(0.05); }, 200},
+                      Case{"two_balls", [] { return twoBalls(); }, 40},
+                      Case{"shell", [] { return sphericalShell(); }, 40},
+                      Case{"torus", [] { return solidTorus(); }, 40},
+                      Case{"figure41", [] { return figure41Solid(); }, 40}),
+    [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
+
+TEST(RoadmapQuery, BlockedSquareProvesNoPathAndFindsPathWithinComponent) {
+  TestSet t = blockedSquare();
+  auto rm = Roadmap::build(t.set);
+  QueryResult across = rm->query(Eigen::Vector2d(0.1, 0.5), Eigen::Vector2d(0.9, 0.5));
+  if (rm->certified()) EXPECT_EQ(across.status, QueryStatus::ProvenNoPath) << across.reason;
+  else EXPECT_NE(across.status, QueryStatus::PathFound);
+  QueryResult within = rm->query(Eigen::Vector2d(0.1, 0.1), Eigen::Vector2d(0.1, 0.9));
+  ASSERT_EQ(within.status, QueryStatus::PathFound) << within.reason;
+  EXPECT_LE((within.path.front() - Eigen::Vector2d(0.1, 0.1)).norm(), 1e-12);
+  EXPECT_LE((within.path.back() - Eigen::Vector2d(0.1, 0.9)).norm(), 1e-12);
+  for (const auto& p : within.path) EXPECT_GE(rhoAt(*t.set, p), -1e-9);
+}
+
+TEST(RoadmapQuery, TwoBallsNoPathBetweenBalls) {
+  TestSet t = twoBalls();
+  auto rm = Roadmap::build(t.set);
+  QueryResult r = rm->query(Eigen::Vector3d(-1.0, 0.1, 0.0), Eigen::Vector3d(1.0, 0.0, 0.1));
+  EXPECT_NE(r.status, QueryStatus::PathFound);
+  if (rm->certified()) EXPECT_EQ(r.status, QueryStatus::ProvenNoPath);
+  QueryResult s = rm->query(Eigen::Vector3d(-1.0, 0.1, 0.0), Eigen::Vector3d(-1.2, -0.2, 0.3));
+  EXPECT_EQ(s.status, QueryStatus::PathFound) << s.reason;
+}
+
+TEST(RoadmapQuery, OutsidePointsAreRejected) {
+  TestSet t = twoBalls();
+  auto rm = Roadmap::build(t.set);
+  EXPECT_EQ(rm->query(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0)).status, QueryStatus::StartInvalid);
+  EXPECT_THROW(rm->query(Eigen::Vector2d(0, 0), Eigen::Vector3d(1, 0, 0)), canny::Error);
+}
+
+TEST(RoadmapTorus, FourCriticalPointsOfHeight) {
+  TestSet t = solidTorus();
+  auto rm = Roadmap::build(t.set);
+  int morse = 0;
+  for (const auto& n : rm->graph().nodes())
+    if (n.label.rfind("critical:", 0) == 0 && n.leaves.size() == 1 && n.leaves[0].group == 0) ++morse;
+  EXPECT_EQ(morse, 4);
+}
+
+TEST(RoadmapGraph, SerializationRoundTripAndChecksum) {
+  auto rm = Roadmap::build(squareWithDiscs({Eigen::Vector3d(0.5, 0.5, 0.2)}, 1).set);
+  std::string text = rm->graph().serialize();
+  RoadmapGraph g = RoadmapGraph::deserialize(text);
+  EXPECT_EQ(g.nodes().size(), rm->graph().nodes().size());
+  EXPECT_EQ(g.edges().size(), rm->graph().edges().size());
+  std::string bad = text;
+  bad[bad.size() / 2] = bad[bad.size() / 2] == '1' ? '2' : '1';
+  EXPECT_THROW(RoadmapGraph::deserialize(bad), canny::Error);
+}
+
+TEST(LineCheck, SegmentThroughDiscIsRefutedAndBesideItProven) {
+  TestSet t = squareWithDiscs({Eigen::Vector3d(0.5, 0.5, 0.2)}, 1);
+  EXPECT_EQ(segmentInSet(*t.set, Eigen::Vector2d(0.1, 0.5), Eigen::Vector2d(0.9, 0.5)), Certainty::Refuted);
+  EXPECT_EQ(segmentInSet(*t.set, Eigen::Vector2d(0.1, 0.1), Eigen::Vector2d(0.9, 0.1)), Certainty::Proven);
+  LineResult r = analyzeLine(*t.set, Eigen::Vector2d(0.0, 0.5), Eigen::Vector2d(1.0, 0.5));
+  ASSERT_EQ(r.free.size(), 2u);
+  EXPECT_NEAR(r.free[0].t1, 0.3, 1e-12);
+  EXPECT_NEAR(r.free[1].t0, 0.7, 1e-12);
+}
+
+TEST(Krawczyk, CertifiesCircleLineIntersections) {
+  SquareSystem s;
+  s.n = 2;
+  s.point = [](const double* x, double* F, double* J) {
+    F[0] = x[0] * x[0] + x[1] * x[1] - 1;
+    F[1] = x[0] - x[1];
+    J[0] = 2 * x[0]; J[1] = 2 * x[1]; J[2] = 1; J[3] = -1;
+  };
+  s.box = [](const Interval* X, Interval* F, Interval* J) {
+    F[0] = sqr(X[0]) + sqr(X[1]) - 1.0;
+    F[1] = X[0] - X[1];
+    J[0] = 2.0 * X[0]; J[1] = 2.0 * X[1]; J[2] = 1.0; J[3] = -1.0;
+    return true;
+  };
+  KrawczykResult r = solveSquareSystem(s, {Interval(-2, 2), Interval(-2, 2)});
+  ASSERT_EQ(r.roots.size(), 2u);
+  EXPECT_TRUE(r.undecided.empty());
+  for (const auto& root : r.roots) EXPECT_TRUE(root.box[0].contains(std::sqrt(0.5)) || root.box[0].contains(-std::sqrt(0.5)));
+}
