@@ -101,7 +101,8 @@ inline geometry::Scene oracleScene(const std::string& robot, unsigned seed) {
         for (int k = 0; k < 6; ++k)
           if ((i + j + k) % 4 != 3) tree.updateNode(octomap::point3d(0.025 + 0.05 * i, 0.025 + 0.05 * j, 0.025 + 0.05 * k), true);
     Eigen::Isometry3d X = pose();
-    if (reg.zMax == reg.zMin) X.translation().z() = 0.0; // cells span z in [0, 0.3]
+    // Cells span z in [-0.013, 0.287]: no cell face is coplanar with a link face.
+    if (reg.zMax == reg.zMin) X.translation().z() = -0.013;
     geometry::Obstacle ob;
     ob.id = "octomap";
     ob.pieces = geometry::octreeBoxes(tree, X, "octomap");

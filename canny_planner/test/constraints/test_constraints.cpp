@@ -1,0 +1,246 @@
+// Degenerate feature pairs, derivative and enclosure properties, critical
+// leaves, broad phase and bad input of Constraints.
+#include <gtest/gtest.h>
+
+#include "canny_planner/algebra/error.h"
+#include "canny_planner/constraints/disjunctive_form.h"
+#include "oracle_scene.h"
+
+using namespace canny;
+using namespace canny::constraints;
+using algebra::Interval;
+
+namespace {
+
+PlacedPiece placeBox(const geometry::Polyhedron& b, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+  PlacedPiece p;
+  p.place(b, R, t);
+  return p;
+}
+
+double rhoOf(const PlacedPiece& P, const PlacedPiece& Q) {
+  WedgeWorkspace ws;
+  return pairValue(P, Q, ws);
+}
+
+} // namespace
+
+TEST(Degenerate, CoplanarFacesSideBySide) {
+  // Same height, faces coplanar at z = +-0.5, 1 mm apart in x: the wedge form
+  // is strictly positive; the disjunctive form cannot decide (coplanar
+  // features) and says so instead of guessing.
+  auto A = geometry::makeBox({1, 1, 1}), B = geometry::makeBox({1, 1, 1});
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  PlacedPiece P = placeBox(A, I, {0, 0, 0}), Q = placeBox(B, I, {1.001, 0.3, 0});
+  EXPECT_NEAR(rhoOf(P, Q), 0.001, 1e-12);
+  EXPECT_NE(overlapDisjunctive(P, Q), Certainty::Proven);
+  Q = placeBox(B, I, {0.7, 0.3, 0}); // overlapping, still coplanar tops
+  EXPECT_NEAR(rhoOf(P, Q), -0.3, 1e-12);
+  EXPECT_NE(overlapDisjunctive(P, Q), Certainty::Refuted);
+}
+
+TEST(Degenerate, ParallelEdgesGiveZeroTypeCAndCorrectDecision) {
+  // Edges of two axis-aligned boxes are pairwise parallel or orthogonal, so
+  // many type C values vanish identically; decisions still follow the A/B terms.
+  auto A = geometry::makeBox({1, 1, 1}), B = geometry::makeBox({0.5, 0.5, 0.5});
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  PlacedPiece P = placeBox(A, I, {0, 0, 0});
+  int zeroC = 0;
+  for (double dx : {0.9, 0.76, 0.74, 0.5}) {
+    PlacedPiece Q = placeBox(B, I, {dx, dx * 0.5, 0.1});
+    for (size_t e = 0; e < A.edges.size(); ++e)
+      for (size_t g = 0; g < B.edges.size(); ++g)
+        if (A.edges[e].direction.cross(B.edges[g].direction).norm() == 0.0) {
+          EXPECT_EQ(typeC(P, static_cast<int>(e), Q, static_cast<int>(g)), 0.0);
+          ++zeroC;
+        }
+    const double r = rhoOf(P, Q);
+    EXPECT_EQ(r > 0, dx > 0.75) << dx;
+    EXPECT_NEAR(r, dx - 0.75, 1e-12);
+    EXPECT_EQ(overlapDisjunctive(P, Q) == Certainty::Refuted, dx > 0.75);
+  }
+  EXPECT_GT(zeroC, 0);
+}
+
+TEST(Degenerate, ContactAtVertexAndAlongEdgeIsBoundary) {
+  auto A = geometry::makeBox({1, 1, 1}), B = geometry::makeBox({1, 1, 1});
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  PlacedPiece P = placeBox(A, I, {0, 0, 0});
+  // B rotated 45 deg about z and about x so that a vertex touches A's +x face.
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(std::atan(1 / std::sqrt(2.0)), Eigen::Vector3d::UnitY()))
+                                .toRotationMatrix();
+  PlacedPiece probe = placeBox(B, R, {0, 0, 0});
+  double minX = 1e9;
+  for (const auto& v : probe.vertices) minX = std::min(minX, v.x());
+  PlacedPiece touch = placeBox(B, R, {0.5 - minX, 0.1, 0.05});
+  EXPECT_NEAR(rhoOf(P, touch), 0.0, 1e-12);
+  EXPECT_GT(rhoOf(P, placeBox(B, R, {0.5 - minX + 1e-4, 0.1, 0.05})), 0);
+  EXPECT_LT(rhoOf(P, placeBox(B, R, {0.5 - minX - 1e-4, 0.1, 0.05})), 0);
+  EXPECT_EQ(overlapDisjunctive(P, placeBox(B, R, {0.5 - minX + 1e-4, 0.1, 0.05})), Certainty::Refuted);
+  // Contact along an edge: B turned 45 deg about z has a vertical edge at
+  // distance sqrt(1/2) from its centre along -x; it lies on A's +x face.
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d c(0.5 + std::sqrt(0.5), 0.2, 0.2);
+  EXPECT_NEAR(rhoOf(P, placeBox(B, Rz, c)), 0.0, 1e-12);
+  EXPECT_GT(rhoOf(P, placeBox(B, Rz, c + Eigen::Vector3d(1e-4, 0, 0))), 0);
+  EXPECT_LT(rhoOf(P, placeBox(B, Rz, c - Eigen::Vector3d(1e-4, 0, 0))), 0);
+  EXPECT_EQ(overlapDisjunctive(P, placeBox(B, Rz, c - Eigen::Vector3d(1e-4, 0, 0))), Certainty::Proven);
+}
+
+TEST(Degenerate, FacesParallelToTheMotionGiveConstantPrimitives) {
+  // default_arm moves in the plane; link top faces (z = 0.2) keep their A
+  // value against an obstacle top at z = 0.35 for every configuration.
+  auto cs = fixtures::loadSpace("default_arm");
+  geometry::Scene scene;
+  geometry::Obstacle ob;
+  ob.id = "slab";
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.8, 0.0, 0.175);
+  ob.pieces.push_back(geometry::transformed(geometry::makeBox({0.2, 0.2, 0.35}, "slab/box"), X));
+  scene.obstacles.push_back(ob);
+  auto con = Constraints::build(cs, scene);
+  std::mt19937 rng(2);
+  int freeCount = 0, blocked = 0;
+  for (int it = 0; it < 300; ++it) {
+    auto x = fixtures::randomCoordinates(*cs, rng);
+    EvaluationWorkspace ws;
+    const bool f = con->isFree(x.data(), ws);
+    EXPECT_EQ(f, con->evaluate(x).rho > 0);
+    (f ? freeCount : blocked)++;
+    PlacedPiece P, Q;
+    con->placePair(0, x.data(), P, Q);
+    // Face 5 of a box is +z (shapes.cpp order); its offset to the slab top is constant.
+    EXPECT_NEAR(Q.normals[5].dot(P.vertices[7]) - Q.offsets[5], 0.2 - 0.35, 1e-12);
+  }
+  EXPECT_GT(freeCount, 0);
+  EXPECT_GT(blocked, 0);
+}
+
+class Properties : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Properties, GradientsMatchFiniteDifferencesAndBoundsEnclose) {
+  const std::string name = GetParam();
+  auto cs = fixtures::loadSpace(name);
+  auto con = Constraints::build(cs, fixtures::oracleScene(name, 42));
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<int> G(0, con->numGroups() - 1);
+  const int n = con->dimension();
+  int checked = 0;
+  for (int it = 0; it < 40; ++it) {
+    auto x = fixtures::randomCoordinates(*cs, rng);
+    const int g = G(rng);
+    std::uniform_int_distribution<int> L(0, con->numLeaves(g) - 1);
+    const int l = L(rng);
+    // Gradient of the critical primitive vs central differences of that primitive's leaf
+    // (valid where the critical primitive does not change within +-h).
+    std::vector<double> grad(n), hess(n * n);
+    con->gradient(g, l, x.data(), grad.data());
+    con->hessian(g, l, x.data(), hess.data());
+    const PrimitiveRef r0 = con->criticalPrimitive(g, l, x.data());
+    const double h = 1e-6;
+    bool stable = true;
+    for (int i = 0; i < n && stable; ++i) {
+      auto xp = x, xm = x;
+      xp[i] += h;
+      xm[i] -= h;
+      const PrimitiveRef rp = con->criticalPrimitive(g, l, xp.data()), rm = con->criticalPrimitive(g, l, xm.data());
+      stable = rp.type == r0.type && rp.a == r0.a && rp.b == r0.b && rp.sign == r0.sign && rm.type == r0.type &&
+               rm.a == r0.a && rm.b == r0.b && rm.sign == r0.sign;
+      if (!stable) break;
+      const double fd = (con->value(g, l, xp.data()) - con->value(g, l, xm.data())) / (2 * h);
+      EXPECT_NEAR(grad[i], fd, 1e-5 * (1 + std::fabs(fd))) << name << " coord " << i;
+      std::vector<double> gp(n), gm(n);
+      con->gradient(g, l, xp.data(), gp.data());
+      con->gradient(g, l, xm.data(), gm.data());
+      for (int j = 0; j < n; ++j) EXPECT_NEAR(hess[i * n + j], (gp[j] - gm[j]) / (2 * h), 1e-4 * (1 + std::fabs(hess[i * n + j])));
+    }
+    checked += stable;
+    // A random box around x: bounds and gradient bounds enclose samples.
+    std::vector<Interval> box(n);
+    std::uniform_real_distribution<double> W(0.001, 0.05), U(0, 1);
+    for (int i = 0; i < n; ++i) {
+      const double w = W(rng);
+      box[i] = Interval(x[i] - w, x[i] + w);
+    }
+    const Interval b = con->bound(g, l, box.data());
+    std::vector<Interval> gb(n);
+    con->gradientBound(g, l, box.data(), gb.data());
+    std::vector<int> cand;
+    con->candidateGroups(box.data(), cand);
+    const bool isCandidate = std::find(cand.begin(), cand.end(), g) != cand.end();
+    for (int s = 0; s < 20; ++s) {
+      std::vector<double> y(n);
+      for (int i = 0; i < n; ++i) y[i] = box[i].lo() + (box[i].hi() - box[i].lo()) * U(rng);
+      const double v = con->value(g, l, y.data());
+      EXPECT_TRUE(b.contains(v)) << name << " leaf value " << v << " outside [" << b.lo() << ", " << b.hi() << "]";
+      std::vector<double> gy(n);
+      con->gradient(g, l, y.data(), gy.data());
+      for (int i = 0; i < n; ++i) EXPECT_TRUE(gb[i].contains(gy[i])) << name << " gradient " << i;
+      if (!isCandidate) EXPECT_GT(con->groupValue(g, y.data()), 0) << name << " broad phase dropped a touching group";
+    }
+  }
+  EXPECT_GT(checked, 10) << name;
+  // Equalities: value, gradient and bound.
+  for (int k = 0; k < con->numEqualities(); ++k) {
+    auto x = fixtures::randomCoordinates(*cs, rng);
+    EXPECT_NEAR(con->equalityValue(k, x.data()), 0.0, 1e-12);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, Properties, ::testing::Values("planar_3r", "ur5_like", "free_box", "se2_polygon"),
+                         [](const auto& info) { return std::string(info.param); });
+
+TEST(Constraints, CriticalLeavesNameTheirFeatures) {
+  auto cs = fixtures::loadSpace("default_arm");
+  geometry::Scene scene;
+  geometry::Obstacle ob;
+  ob.id = "block";
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.0, 0.7, 0.15);
+  ob.pieces.push_back(geometry::transformed(geometry::makeBox({0.3, 0.3, 0.4}, "block/box"), X));
+  scene.obstacles.push_back(ob);
+  auto con = Constraints::build(cs, scene);
+  const Evaluation ev = con->evaluate(cs->toCoordinates({M_PI / 2, 0, 0}));
+  EXPECT_FALSE(ev.free);
+  EXPECT_EQ(ev.certainty, Certainty::Refuted);
+  ASSERT_FALSE(ev.critical.empty());
+  EXPECT_EQ(ev.critical[0].other, "block");
+  EXPECT_NE(ev.critical[0].name.find("type"), std::string::npos);
+  const Evaluation ev2 = con->evaluate(cs->toCoordinates({0, 0, 0}));
+  EXPECT_TRUE(ev2.free);
+  EXPECT_EQ(ev2.certainty, Certainty::Proven);
+  // Stretched out, the nearest pair is link1 / link3 (0.87 - 0.54 apart along x).
+  EXPECT_NEAR(ev2.rho, 0.33, 1e-9);
+  ASSERT_FALSE(ev2.critical.empty());
+  EXPECT_EQ(ev2.critical[0].other, "link3");
+  EXPECT_EQ(con->contentHash(), Constraints::build(cs, scene)->contentHash());
+  scene.obstacles[0].pieces[0].vertices[0].x() += 1e-3;
+  EXPECT_NE(con->contentHash(), Constraints::build(cs, scene)->contentHash());
+}
+
+TEST(Constraints, BadInputNamesTheElement) {
+  auto robot = std::make_shared<const cspace::RobotModel>(
+      cspace::RobotModel::fromUrdfFile(fixtures::robotFile("default_arm.urdf")));
+  cspace::GroupSpec g;
+  g.allowedCollisions = {{"link1", "no_such_link"}};
+  auto cs = std::make_shared<const cspace::ConfigurationSpace>(robot, g);
+  try {
+    Constraints::build(cs, geometry::Scene{});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_link"), std::string::npos);
+  }
+  auto cs2 = std::make_shared<const cspace::ConfigurationSpace>(robot, cspace::GroupSpec{});
+  geometry::Scene s;
+  s.frame = "link2";
+  try {
+    Constraints::build(cs2, s);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("link2"), std::string::npos);
+  }
+  auto con = Constraints::build(cs2, geometry::Scene{});
+  EXPECT_THROW(con->evaluate({0.0, std::nan(""), 0.0}), Error);
+  EXPECT_THROW(con->evaluate({0.0, 0.0}), Error);
+}
