@@ -102,6 +102,30 @@ Step krawczykStep(const SquareSystem& sys, Box& X, CertifiedRoot* root) {
   return Step::Split;
 }
 
+// Krawczyk on its own output (each output box again holds the unique solution)
+// until the enclosure stops shrinking.
+CertifiedRoot tighten(const SquareSystem& sys, CertifiedRoot root) {
+  // Every solution in X lies in K(X): X ∩ K(X) keeps the unique solution of
+  // the proven box, so iterating needs no new proof.
+  for (int it = 0; it < 40; ++it) {
+    Box K = root.box;
+    double w = maxWidth(K);
+    CertifiedRoot tighter;
+    Step s = krawczykStep(sys, K, &tighter);
+    if (s == Step::Excluded) break;
+    Box next = (s == Step::Proven) ? tighter.box : K;
+    for (size_t i = 0; i < next.size(); ++i) next[i] = algebra::intersect(next[i], root.box[i]);
+    bool empty = false;
+    for (const auto& b : next) empty = empty || b.isEmpty();
+    if (empty) break;
+    root.box = next;
+    if (maxWidth(next) > 0.9 * w) break;
+  }
+  for (int i = 0; i < sys.n; ++i)
+    if (!root.box[i].contains(root.x[i])) root.x[i] = root.box[i].mid();
+  return root;
+}
+
 }  // namespace
 
 bool krawczykProve(const SquareSystem& sys, const std::vector<Interval>& X, CertifiedRoot& root) {
@@ -126,13 +150,7 @@ KrawczykResult solveSquareSystem(const SquareSystem& sys, const std::vector<Inte
     if (s == Step::Excluded) continue;
     if (s == Step::Proven) {
       // Tighten the enclosure a little (Krawczyk on its own output).
-      for (int it = 0; it < 3; ++it) {
-        CertifiedRoot tighter;
-        Box K = root.box;
-        if (krawczykStep(sys, K, &tighter) != Step::Proven) break;
-        root = tighter;
-      }
-      res.roots.push_back(std::move(root));
+      res.roots.push_back(tighten(sys, std::move(root)));
       continue;
     }
     if (s == Step::Shrunk) {
@@ -145,7 +163,7 @@ KrawczykResult solveSquareSystem(const SquareSystem& sys, const std::vector<Inte
       }
       CertifiedRoot zr;
       if (krawczykStep(sys, Z, &zr) == Step::Proven) {
-        res.roots.push_back(std::move(zr));
+        res.roots.push_back(tighten(sys, std::move(zr)));
         continue;
       }
       stack.push_back(std::move(X));

@@ -294,7 +294,11 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     }
   }
   for (const auto& e : events)
-    if (e.certainty == Certainty::Undecided) note(res.stats, "event " + e.spec.key() + " membership undecided");
+    if (e.certainty == Certainty::Undecided) {
+      std::string w;
+      for (const auto& b : e.box) w += " " + std::to_string(b.width());
+      note(res.stats, "event " + e.spec.key() + " membership undecided (box widths" + w + ")");
+    }
 
   // 3. Trace every curve through its events.
   progress(0.15, "trace");
@@ -354,7 +358,12 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
         }
         // Split at inserted critical points; classify each piece at its middle.
         std::vector<int> cuts{0};
-        for (int ci : tr.criticalAt) cuts.push_back(ci);
+        for (int ci : tr.criticalAt) {
+          // A sign change of the x1-tangent outside S bounds no piece of the roadmap.
+          Box cb(m);
+          for (int i = 0; i < m; ++i) cb[i] = Interval(tr.polyline[ci][i]);
+          if (stratumMembership(set, curve.leaves, cb.data()) != Certainty::Refuted) cuts.push_back(ci);
+        }
         cuts.push_back(static_cast<int>(tr.polyline.size()) - 1);
         int prevNode = nodeOf(idx[s]);
         for (size_t k = 0; k + 1 < cuts.size(); ++k) {
