@@ -1,0 +1,146 @@
+#pragma once
+/// \file
+/// \brief Exact collision detection along configuration-space segments
+/// (thesis §2.4-2.5), and a certified check of what a controller executes
+/// (DESIGN.md §6).
+///
+/// Algebraic segments (Interpolation::Algebraic). Every coordinate of the
+/// group's charts moves linearly in s in [0, 1]: tan-half coordinates u, the
+/// quaternion of a floating joint (the straight line in R^4 of §2.4, so the
+/// constraints are the cubics of (2.31) against fixed obstacles), positions
+/// and prismatic displacements. Circle charts (continuous joints, planar
+/// rotations) move linearly in the homogeneous half-angle pair (v, u) of
+/// (2.45) between the unit vectors of the end angles (short way), which is a
+/// tan-half chart about the start angle. The chain is substituted with
+/// polynomial scalars (algebra::UPoly<Interval>: coefficients computed in
+/// floating point are enclosures), so each primitive predicate of
+/// constraints/primitive_forms.h becomes one univariate polynomial in s,
+/// obtained by polynomial arithmetic through the A-matrices (never by
+/// sampling or fitting). Its roots in [0, 1] are isolated with certified
+/// root isolation (algebra/root_isolation.h), and the true-intervals are
+/// merged through the wedge AND-OR predicate (2.13) of every pair with the
+/// interval lists of interval_list.h in divide-and-conquer order.
+/// Broad phase: bounding spheres of the link pieces and certified separating
+/// planes, both from interval enclosures of the link poses over bisected
+/// s-ranges, so far pairs cost nothing and near pairs are only solved on the
+/// s-ranges where they may touch. Self-collision (§2.5): link-link pairs of
+/// the Constraints object use the generalized two-body forms.
+///
+/// Joint-linear segments (Interpolation::JointLinear) are what controllers
+/// execute: joint angles linear in s (floating joints: position linear,
+/// rotation by slerp). They are not polynomial in s; they are checked by
+/// certified interval evaluation over s-subintervals (intervals of cos/sin
+/// of each joint angle) with adaptive bisection: a range is free when a
+/// bounding test or a separating face plane is proven, colliding when the
+/// wedge predicate is proven true for all its primitives' enclosures, and
+/// bisected otherwise down to `jointLinearMinWidth`.
+///
+/// **Which one the planner uses:** every segment the planner returns is
+/// executed joint-linearly, so it must pass checkJointValues(...,
+/// Interpolation::JointLinear) (or checkPolyline with JointLinear) with
+/// `colliding == false && certified == true`. The algebraic check is the
+/// thesis' exact method for the roadmap's own straight segments.
+///
+/// Certification: a report is certified when nothing stayed undecided
+/// (root isolation, signs, bisection budget) and every reported collision
+/// interval contains a proven collision; an uncertified report is to be
+/// treated as possibly colliding. Touching counts as collision (the
+/// primitives of (2.3), (2.7) are strict).
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "canny_planner/constraints/constraints.h"
+
+namespace canny::collision {
+
+/// Tunable parameters with their ranges (one place, for the node's rosparams).
+struct PathCheckOptions {
+  /// Bisection depth of the broad phase over s, [0, 20].
+  int broadPhaseDepth = 5;
+  /// Roots are refined to this width in s, [1e-15, 1e-3].
+  double rootWidth = 1e-12;
+  /// Joint-linear: subintervals narrower than this stay undecided, [1e-14, 1e-2].
+  double jointLinearMinWidth = 1e-9;
+  /// Joint-linear: subdivision nodes per segment before giving up, [100, 1e8].
+  long jointLinearMaxNodes = 2000000;
+  /// Root isolation subdivision budget per polynomial, [100, 1e8].
+  long maxRootNodes = 200000;
+};
+
+enum class Interpolation { Algebraic, JointLinear };
+
+/// Contact types of §2.2; Static: a root-body piece overlapping an obstacle
+/// (independent of the configuration).
+enum class ContactType { A, B, C, Static };
+const char* contactTypeName(ContactType t);
+
+/// \brief Where a collision interval starts (figure 2.3).
+struct Contact {
+  double s = 0.0;
+  ContactType type = ContactType::A;
+  std::string link;      ///< robot link of the first piece
+  std::string obstacle;  ///< obstacle id, or the second link for self-collision
+  bool selfCollision = false;
+  int featureRobot = -1; ///< A: face, B: vertex, C: edge of the robot piece
+  int featureOther = -1; ///< A: vertex, B: face, C: edge of the other piece
+  std::string features;  ///< human-readable, e.g. "type A face 2 of ..., vertex 5 of ..."
+};
+
+struct PathCheckStats {
+  long pairsConsidered = 0;     ///< pair x broad-phase node tests
+  long pairsExact = 0;          ///< pair runs solved with polynomials
+  long literalsByInterval = 0;  ///< primitives decided by an enclosure
+  long literalsByPolynomial = 0;///< primitives solved as polynomials
+  long nodes = 0;               ///< s-subintervals visited
+};
+
+/// \brief The report of one segment (figure 2.3).
+struct SegmentReport {
+  bool colliding = false;
+  bool certified = true;
+  std::optional<double> firstContact;
+  /// Collision intervals in s (closed, sorted, disjoint; points are grazing contacts).
+  std::vector<std::pair<double, double>> intervals;
+  /// One per interval, at its start.
+  std::vector<Contact> contacts;
+  /// Pieces of s that could not be decided (inside `intervals`).
+  std::vector<std::pair<double, double>> undecided;
+  PathCheckStats stats;
+};
+
+/// \brief Exact path checker over a built Constraints object. Immutable and
+/// thread-safe; every check allocates its own scratch space.
+class PathChecker {
+public:
+  explicit PathChecker(std::shared_ptr<const constraints::Constraints> constraints,
+                       const PathCheckOptions& options = {});
+
+  const constraints::Constraints& constraints() const { return *constraints_; }
+
+  /// \brief Algebraic segment between two coordinate vectors (dimension() each).
+  /// \throws canny::Error for a wrong size or a non-finite entry (naming it).
+  SegmentReport checkCoordinates(const std::vector<double>& c0, const std::vector<double>& c1) const;
+
+  /// \brief Segment between joint values (group order, radians/metres).
+  /// \throws canny::Error for a wrong count, NaN, a value outside the limits.
+  SegmentReport checkJointValues(const std::vector<double>& q0, const std::vector<double>& q1,
+                                 Interpolation interpolation) const;
+
+  /// \brief Every segment of a polyline of joint values (>= 2 waypoints).
+  std::vector<SegmentReport> checkPolyline(const std::vector<std::vector<double>>& waypoints,
+                                           Interpolation interpolation) const;
+  /// \brief Every segment of a polyline of coordinates (algebraic segments).
+  std::vector<SegmentReport> checkCoordinatePolyline(const std::vector<std::vector<double>>& waypoints) const;
+
+private:
+  SegmentReport checkJointLinear(const std::vector<double>& q0, const std::vector<double>& q1) const;
+
+  std::shared_ptr<const constraints::Constraints> constraints_;
+  PathCheckOptions options_;
+};
+
+} // namespace canny::collision
