@@ -3,14 +3,30 @@
   <name>canny_rviz</name>
   <version>0.1.0</version>
   <description>
-    rviz configurations for canny_planner: the robot, workspace traces of the
-    roadmap, and a configuration-space view of silhouette curves, slices,
-    linking curves, critical points and planned paths.
+    rviz views of canny_planner: configurations showing the robot, workspace
+    traces of the roadmap and a configuration-space view of C-obstacle
+    boundary points, silhouette curves, slices, linking curves, critical
+    points and planned paths; a planner panel (choose planner, set start and
+    goal, plan, build the roadmap with progress and cancel, read the answer,
+    play the path); and a joint-state source that plays planned paths.
   </description>
   <maintainer email="canny-planner@example.org">canny_planner developers</maintainer>
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
-  <exec_depend>rviz</exec_depend>
-  <exec_depend>canny_msgs</exec_depend>
+  <depend>rviz</depend>
+  <depend>roscpp</depend>
+  <depend>urdf</depend>
+  <depend>actionlib</depend>
+  <depend>pluginlib</depend>
+  <depend>canny_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>trajectory_msgs</depend>
+  <build_depend>qtbase5-dev</build_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+
+  <export>
+    <rviz plugin="${prefix}/plugin_description.xml"/>
+  </export>
 </package>
