@@ -34,7 +34,9 @@ private:
     for (int i = 0; i < n_; ++i) X[i] = Interval(p0_[i]) + T * Interval(d_[i]);
     return X;
   }
-  Interval f(const Interval& T) const { return set_.bound(id_.group, id_.leaf, boxOf(T).data()); }
+  Interval f(const Interval& T) {
+    ++evaluations_;
+    return set_.bound(id_.group, id_.leaf, boxOf(T).data()); }
   Interval df(const Interval& T) const {
     std::vector<Interval> X = boxOf(T), g(n_);
     set_.gradientBound(id_.group, id_.leaf, X.data(), g.data());
@@ -59,7 +61,9 @@ private:
     Interval F = f(T);
     if (F.certainlyPositive()) return push(T.lo(), T.hi(), 1);
     if (F.certainlyNegative()) return push(T.lo(), T.hi(), -1);
-    if (static_cast<int>(pieces_.size()) > opt_.maxPiecesPerLeaf || depth > 200) return push(T.lo(), T.hi(), 2);
+    if (static_cast<int>(pieces_.size()) > opt_.maxPiecesPerLeaf || depth > 200 ||
+        evaluations_ > 40 * opt_.maxPiecesPerLeaf)
+      return push(T.lo(), T.hi(), 2);
     Interval D = df(T);
     if (!D.containsZero() && D.isFinite()) {
       // Monotone: interval Newton isolates the unique root, if any.
@@ -98,6 +102,7 @@ private:
   const LineOptions& opt_;
   int n_;
   std::vector<Piece> pieces_;
+  long evaluations_ = 0;  // budget: a leaf vanishing along the whole segment ends undecided
 };
 
 int signAt(const std::vector<Piece>& ps, double lo, double hi, size_t& cursor) {
@@ -217,13 +222,14 @@ Certainty segmentInSet(const constraints::MinMaxSet& set, const Eigen::VectorXd&
   const int n = set.dimension();
   Eigen::VectorXd d = p1 - p0;
   for (const auto& b : r.blocked) {
+    // rho < 0 is proven on the whole run; its depth at the middle decides
+    // between a real collision and a dip within tolerance.
     std::vector<Interval> X(n);
-    Interval T(b.first, b.second);
+    Interval T(0.5 * (b.first + b.second));
     for (int q = 0; q < n; ++q) X[q] = Interval(p0[q]) + T * Interval(d[q]);
     Interval rho = rhoBound(set, X.data());
     if (rho.hi() < -tol) return Certainty::Refuted;
-    // Proven negative but within tolerance: a tangency-scale dip.
-    if (rho.lo() < -tol) c = Certainty::Undecided;
+    c = Certainty::Undecided;
   }
   for (const auto& rho : r.undecidedRho)
     if (rho.lo() < -tol) c = Certainty::Undecided;

@@ -138,7 +138,7 @@ TEST(RoadmapTorus, FourCriticalPointsOfHeight) {
   auto rm = Roadmap::build(t.set);
   int morse = 0;
   for (const auto& n : rm->graph().nodes())
-    if (n.label.rfind("critical:", 0) == 0 && n.leaves.size() == 1 && n.leaves[0].group == 0) ++morse;
+    if (n.kind == NodeKind::Critical && n.label.rfind("critical:", 0) == 0 && n.leaves.size() == 1 && n.leaves[0].group == 0) ++morse;
   EXPECT_EQ(morse, 4);
 }
 
