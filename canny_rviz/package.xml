@@ -22,8 +22,10 @@
   <depend>canny_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>trajectory_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>tf2_ros</depend>
+  <test_depend>rosunit</test_depend>
   <build_depend>qtbase5-dev</build_depend>
-  <exec_depend>rospy</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
 
   <export>

@@ -6,9 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "joint_state_editor.h"
-
 namespace canny_rviz {
+
+/// \brief A joint of the planning group as the panel sees it.
+struct JointLimits {
+  std::string name;
+  double lower = 0.0, upper = 0.0;  ///< radians or metres (URDF limits; continuous: [-pi, pi])
+};
 
 /// \brief Limits of each joint of `group` (in that order). An empty group means
 /// every movable joint that is not a mimic joint, in tree order from the root.

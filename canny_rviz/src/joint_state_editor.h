@@ -9,6 +9,8 @@
 
 #include <QGroupBox>
 
+#include "group_joints.h"
+
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
@@ -17,12 +19,6 @@ class QLineEdit;
 class QSlider;
 
 namespace canny_rviz {
-
-/// \brief A joint of the planning group as the panel sees it.
-struct JointLimits {
-  std::string name;
-  double lower = 0.0, upper = 0.0;  ///< radians or metres (URDF limits; continuous: [-pi, pi])
-};
 
 class JointStateEditor : public QGroupBox {
   Q_OBJECT

@@ -1,0 +1,33 @@
+<launch>
+  <!-- The canny_planner demo: the planning node (launch/planner.launch), the
+       robot's tf from robot_state_publisher, the joint-state player (holds a
+       state, plays planned paths published by the rviz panel on
+       /canny_rviz/play) and, with rviz:=true, rviz with the demo view.
+       roslaunch launch/demo.launch [urdf:=FILE] [scene:=FILE] [rviz:=true] -->
+  <arg name="urdf" default="$(find canny_planner)/../config/robots/default_arm.urdf"/>
+  <arg name="scene" default="$(find canny_planner)/../config/scenes/default.yaml"/>
+  <arg name="joints" default=""/>
+  <arg name="world_frame" default=""/>
+  <arg name="rviz" default="false"/>
+  <!-- Static identity tf world -> URDF root link (off if something else publishes it). -->
+  <arg name="world_tf" default="true"/>
+  <arg name="rviz_config" default="$(find canny_rviz)/rviz/demo.rviz"/>
+  <!-- Named states offered by the panel ({name: [values in group order]}). -->
+  <arg name="named_states" default=""/>
+
+  <include file="$(find canny_planner)/../launch/planner.launch">
+    <arg name="urdf" value="$(arg urdf)"/>
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="joints" value="$(arg joints)"/>
+    <arg name="world_frame" value="$(arg world_frame)"/>
+  </include>
+
+  <rosparam if="$(eval named_states != '')" command="load" file="$(arg named_states)" ns="canny_rviz/named_states"/>
+
+  <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher"/>
+  <node name="joint_state_player" pkg="canny_rviz" type="joint_state_player" output="screen">
+    <param name="publish_world_tf" value="$(arg world_tf)"/>
+  </node>
+
+  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(arg rviz_config)" output="screen"/>
+</launch>
