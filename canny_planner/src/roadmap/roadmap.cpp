@@ -24,19 +24,40 @@ std::shared_ptr<const Roadmap> Roadmap::build(std::shared_ptr<const constraints:
   LevelResult lr = buildLevel(r->rotated_, {}, opt, 0);
   r->graphRotated_ = std::move(lr.graph);
   r->stats_ = lr.stats;
-  r->graphOriginal_ = r->graphRotated_;
-  for (auto& n : r->graphOriginal_.mutableNodes()) n.x = r->rotated_->toBase(n.x);
-  {
-    RoadmapGraph g;
-    for (const auto& n : r->graphOriginal_.nodes()) g.addNode(n);
-    for (auto e : r->graphRotated_.edges()) {
-      for (auto& p : e.polyline) p = r->rotated_->toBase(p);
-      g.addEdge(std::move(e));
-    }
-    r->graphOriginal_ = std::move(g);
-  }
+  r->mapToOriginal();
   r->buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+std::shared_ptr<const Roadmap> Roadmap::restore(std::shared_ptr<const constraints::MinMaxSet> set,
+                                                const BuildOptions& opt, RoadmapGraph rotatedGraph,
+                                                BuildStats stats, double buildSeconds) {
+  if (!set) throw Error("Roadmap::restore: null set");
+  auto r = std::shared_ptr<Roadmap>(new Roadmap());
+  r->opt_ = opt;
+  r->rotated_ = std::make_shared<RotatedSet>(set, genericRotation(set->dimension(), opt.seed));
+  for (const auto& n : rotatedGraph.nodes())
+    if (n.x.size() != set->dimension())
+      throw Error("Roadmap::restore: node of dimension " + std::to_string(n.x.size()) + ", set has " +
+                  std::to_string(set->dimension()));
+  r->graphRotated_ = std::move(rotatedGraph);
+  r->stats_ = std::move(stats);
+  r->buildSeconds_ = buildSeconds;
+  r->mapToOriginal();
+  return r;
+}
+
+void Roadmap::mapToOriginal() {
+  RoadmapGraph g;
+  for (auto n : graphRotated_.nodes()) {
+    n.x = rotated_->toBase(n.x);
+    g.addNode(std::move(n));
+  }
+  for (auto e : graphRotated_.edges()) {
+    for (auto& p : e.polyline) p = rotated_->toBase(p);
+    g.addEdge(std::move(e));
+  }
+  graphOriginal_ = std::move(g);
 }
 
 int Roadmap::numComponents() const {

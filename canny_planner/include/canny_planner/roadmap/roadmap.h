@@ -31,9 +31,18 @@ public:
   static std::shared_ptr<const Roadmap> build(std::shared_ptr<const constraints::MinMaxSet> set,
                                               const BuildOptions& opt = {});
 
+  /// \brief Rebuilds a roadmap from a graph in rotated coordinates (as
+  /// rotatedGraph() returned it) and its statistics, e.g. from a cache file.
+  /// The set and options must be those of the original build (same seed).
+  static std::shared_ptr<const Roadmap> restore(std::shared_ptr<const constraints::MinMaxSet> set,
+                                                const BuildOptions& opt, RoadmapGraph rotatedGraph,
+                                                BuildStats stats, double buildSeconds);
+
   /// Graph in the set's original coordinates.
   const RoadmapGraph& graph() const { return graphOriginal_; }
   const BuildStats& stats() const { return stats_; }
+  /// Graph in the generic (rotated) coordinates the roadmap was built in.
+  const RoadmapGraph& rotatedGraph() const { return graphRotated_; }
   double buildSeconds() const { return buildSeconds_; }
   /// Every decision certified (no undecided event, trace, slice or merge).
   bool certified() const { return stats_.undecided == 0 && !stats_.cancelled; }
@@ -45,6 +54,9 @@ public:
   QueryResult query(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) const;
 
 private:
+  /// Fills graphOriginal_ from graphRotated_.
+  void mapToOriginal();
+
   std::shared_ptr<const RotatedSet> rotated_;
   BuildOptions opt_;
   RoadmapGraph graphRotated_, graphOriginal_;

@@ -1,0 +1,79 @@
+#pragma once
+/// \file
+/// \brief The planner facade: validates a request, asks the roadmap (ch. 4) for
+/// a path, turns it into joint-space waypoints that are certified collision-free
+/// *as executed* (linear in joint values, DESIGN.md §6), shortens it with
+/// shortcuts the exact checker proves free, and keeps the three answers apart:
+/// a path, a certified "no path exists", or "not found" with the reason.
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "canny_planner/collision/path_checker.h"
+#include "canny_planner/constraints/constraints.h"
+#include "canny_planner/roadmap/roadmap.h"
+
+namespace canny::planner {
+
+enum class PlanStatus {
+  Success,          ///< waypoints certified free as executed
+  NoPathExists,     ///< start and goal in different components, every decision certified
+  NotFound,         ///< no path, and no certificate that none exists (see message)
+  InvalidState,     ///< wrong size, NaN, outside the joint limits
+  StartInCollision,
+  GoalInCollision,
+  Cancelled
+};
+const char* toString(PlanStatus s);
+
+/// Tunable parameters (ranges in brackets).
+struct PlanOptions {
+  bool shorten = true;            ///< greedy shortcuts proven free [on/off]
+  int maxShortcutChecks = 200;    ///< segment checks spent on shortcuts [0, 10000]
+  int maxSubdivisionDepth = 12;   ///< bisections of a roadmap segment that does not
+                                  ///< certify as executed [0, 30]
+  int clearanceSamples = 16;      ///< rho samples per returned segment [1, 1000]
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::NotFound;
+  /// Success: every segment certified free as executed; NoPathExists: certified.
+  bool certified = false;
+  std::string message;
+  /// Joint values (group order), start to goal.
+  std::vector<std::vector<double>> waypoints;
+  /// Sum of Euclidean segment lengths in joint space (rad, m).
+  double length = 0.0;
+  /// Minimum of rho over the waypoints and clearanceSamples points per segment
+  /// (a sampled figure for the report; safety comes from the exact checks).
+  double clearance = 0.0;
+  double seconds = 0.0;
+  int roadmapSegments = 0;   ///< segments of the roadmap path before conversion
+  int certifiedChecks = 0;   ///< joint-linear segment checks run
+};
+
+/// \brief Plans on a built roadmap. Thread-safe (all inputs immutable).
+/// \param[in] start, goal joint values in the group's order (radians, metres).
+PlanResult plan(const constraints::Constraints& constraints, const roadmap::Roadmap& roadmap,
+                const collision::PathChecker& checker, const std::vector<double>& start,
+                const std::vector<double>& goal, const PlanOptions& options = {});
+
+/// \brief Validates a state: Success, InvalidState or (when `requireFree`)
+/// StartInCollision with a message naming the link and obstacle. `role` is
+/// "start", "goal" or "state" (used in the message and to pick the status).
+PlanStatus validateState(const constraints::Constraints& constraints,
+                         const std::vector<double>& jointValues, const std::string& role,
+                         std::string& message);
+
+/// \brief Times for waypoints: each segment lasts max_j |dq_j| / v_j (v_j the
+/// URDF velocity limit of joint value j, `defaultVelocity` where none), at
+/// least `minSegment` seconds, so times strictly increase from 0.
+std::vector<double> timeParametrize(const constraints::Constraints& constraints,
+                                    const std::vector<std::vector<double>>& waypoints,
+                                    double velocityScale = 1.0, double defaultVelocity = 1.0,
+                                    double minSegment = 1e-3);
+
+} // namespace canny::planner

@@ -1,0 +1,55 @@
+#pragma once
+/// \file
+/// \brief Getting a roadmap for a problem: from the on-disk cache keyed by the
+/// content hash of robot, planning group and scene (shared by the CLI and the
+/// node), or by building it and storing it atomically (temporary file, then
+/// rename; a checksum guards every load, so a torn or corrupted file is
+/// rebuilt, never used).
+
+#include <memory>
+#include <string>
+
+#include "canny_planner/constraints/constraints.h"
+#include "canny_planner/roadmap/roadmap.h"
+
+namespace canny::planner {
+
+struct RoadmapServiceOptions {
+  /// Cache folder; empty = no cache. Default: $CANNY_CACHE_DIR, else
+  /// $XDG_CACHE_HOME/canny_planner, else $HOME/.cache/canny_planner.
+  std::string cacheDir = defaultCacheDir();
+  /// "roadmap" (free space, ch. 4). Other planners join the key.
+  std::string planner = "roadmap";
+  roadmap::BuildOptions build;
+
+  static std::string defaultCacheDir();
+};
+
+struct RoadmapHandle {
+  std::shared_ptr<const roadmap::Roadmap> roadmap;
+  bool fromCache = false;
+  std::string key;          ///< cache key (hash of problem, planner and build seed)
+  std::string cacheNote;    ///< why a cached file was not used, if one was rejected
+};
+
+/// The cache key of a problem for a planner and build options.
+std::string roadmapKey(const constraints::Constraints& problem, const RoadmapServiceOptions& opt);
+
+/// Loads the cached roadmap or builds (and caches) it.
+/// \throws canny::Error if the cache folder cannot be created or written.
+RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> problem,
+                            const RoadmapServiceOptions& opt);
+
+/// Cached roadmap only (nullptr roadmap when absent or rejected; see cacheNote).
+RoadmapHandle loadCachedRoadmap(std::shared_ptr<const constraints::Constraints> problem,
+                                const RoadmapServiceOptions& opt);
+
+/// Writes a roadmap file atomically (temporary file + rename).
+void saveRoadmapFile(const roadmap::Roadmap& roadmap, const std::string& key, const std::string& path);
+
+/// Reads a roadmap file written for this problem.
+/// \throws canny::Error when the file is missing, corrupted (checksum) or for another problem (key).
+RoadmapHandle loadRoadmapFile(std::shared_ptr<const constraints::Constraints> problem,
+                              const std::string& path, const RoadmapServiceOptions& opt);
+
+} // namespace canny::planner

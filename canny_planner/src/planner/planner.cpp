@@ -1,0 +1,259 @@
+#include "canny_planner/planner/planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "canny_planner/algebra/error.h"
+
+namespace canny::planner {
+
+const char* toString(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::Success: return "success";
+    case PlanStatus::NoPathExists: return "no_path_exists";
+    case PlanStatus::NotFound: return "not_found";
+    case PlanStatus::InvalidState: return "invalid";
+    case PlanStatus::StartInCollision: return "start_in_collision";
+    case PlanStatus::GoalInCollision: return "goal_in_collision";
+    case PlanStatus::Cancelled: return "cancelled";
+  }
+  return "?";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Joints = std::vector<double>;
+
+Eigen::VectorXd toEigen(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+std::vector<double> toStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+double distance(const Joints& a, const Joints& b) {
+  double d = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) d += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(d);
+}
+
+bool cancelled(const PlanOptions& o) { return o.cancel && o.cancel->load(); }
+
+/// Turns planned configurations into executed ones: a segment whose
+/// joint-linear motion is not certified free is bisected in the algebraic
+/// coordinates (the roadmap's own straight segment), which makes the
+/// joint-linear chord converge to it.
+class ExecutedPath {
+public:
+  ExecutedPath(const constraints::Constraints& c, const collision::PathChecker& checker,
+               const PlanOptions& o, PlanResult& r)
+      : space_(c.space()), checker_(checker), opt_(o), result_(r) {}
+
+  bool certified(const Joints& a, const Joints& b) {
+    ++result_.certifiedChecks;
+    auto rep = checker_.checkJointValues(a, b, collision::Interpolation::JointLinear);
+    return !rep.colliding && rep.certified;
+  }
+
+  /// Appends the waypoints after `a` up to and including `b`.
+  bool append(const Eigen::VectorXd& ca, const Eigen::VectorXd& cb, int depth, std::vector<Joints>& out) {
+    if (cancelled(opt_)) return false;
+    Joints qa = space_.toJointValues(toStd(ca));
+    Joints qb = space_.toJointValues(toStd(cb));
+    if (certified(qa, qb)) {
+      out.push_back(qb);
+      return true;
+    }
+    if (depth >= opt_.maxSubdivisionDepth) return false;
+    Eigen::VectorXd mid = 0.5 * (ca + cb);
+    return append(ca, mid, depth + 1, out) && append(mid, cb, depth + 1, out);
+  }
+
+  /// Greedy shortcuts: from each kept waypoint, jump to the farthest later one
+  /// whose joint-linear segment is certified free.
+  std::vector<Joints> shorten(const std::vector<Joints>& w) {
+    if (w.size() <= 2) return w;
+    std::vector<Joints> out{w.front()};
+    size_t i = 0;
+    int budget = opt_.maxShortcutChecks;
+    while (i + 1 < w.size()) {
+      size_t next = i + 1;
+      for (size_t j = w.size() - 1; j > i + 1 && budget > 0; --j) {
+        if (cancelled(opt_)) break;
+        --budget;
+        if (certified(w[i], w[j])) {
+          next = j;
+          break;
+        }
+      }
+      out.push_back(w[next]);
+      i = next;
+    }
+    return out;
+  }
+
+private:
+  const cspace::ConfigurationSpace& space_;
+  const collision::PathChecker& checker_;
+  const PlanOptions& opt_;
+  PlanResult& result_;
+};
+
+void summarize(const constraints::Constraints& c, const PlanOptions& o, PlanResult& r) {
+  r.length = 0.0;
+  double minRho = std::numeric_limits<double>::infinity();
+  const auto& space = c.space();
+  for (size_t i = 0; i < r.waypoints.size(); ++i) {
+    const Joints& a = r.waypoints[i];
+    if (i + 1 == r.waypoints.size()) {
+      minRho = std::min(minRho, c.evaluate(space.toCoordinates(a)).rho);
+      break;
+    }
+    const Joints& b = r.waypoints[i + 1];
+    r.length += distance(a, b);
+    const int n = std::max(1, o.clearanceSamples);
+    for (int k = 0; k < n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      Joints q(a.size());
+      for (size_t j = 0; j < a.size(); ++j) q[j] = a[j] + t * (b[j] - a[j]);
+      minRho = std::min(minRho, c.evaluate(space.toCoordinates(q)).rho);
+    }
+  }
+  r.clearance = std::isfinite(minRho) ? minRho : 0.0;
+}
+
+} // namespace
+
+PlanStatus validateState(const constraints::Constraints& c, const std::vector<double>& q,
+                         const std::string& role, std::string& message) {
+  std::vector<double> coords;
+  try {
+    coords = c.space().toCoordinates(q);
+  } catch (const Error& e) {
+    message = role + " state invalid: " + e.what();
+    return PlanStatus::InvalidState;
+  }
+  constraints::Evaluation ev = c.evaluate(coords);
+  if (ev.free && ev.certainty == Certainty::Proven) return PlanStatus::Success;
+  const PlanStatus bad = role == "goal" ? PlanStatus::GoalInCollision : PlanStatus::StartInCollision;
+  message = role + " state in collision";
+  if (!ev.free && !ev.critical.empty()) {
+    const auto& k = ev.critical.front();
+    message += ": " + k.link + " against " + k.other + " (" + k.name + ")";
+  } else if (ev.free) {
+    message += ": it touches an obstacle (rho = " + std::to_string(ev.rho) +
+               " is within rounding of 0, contact cannot be excluded)";
+  }
+  if (!c.staticCollisions().empty()) message += "; fixed base overlaps " + c.staticCollisions().front();
+  return bad;
+}
+
+PlanResult plan(const constraints::Constraints& c, const roadmap::Roadmap& roadmap,
+                const collision::PathChecker& checker, const std::vector<double>& start,
+                const std::vector<double>& goal, const PlanOptions& opt) {
+  const auto t0 = Clock::now();
+  PlanResult r;
+  auto finish = [&](PlanResult& res) -> PlanResult {
+    res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return res;
+  };
+  std::string msg;
+  PlanStatus s = validateState(c, start, "start", msg);
+  if (s != PlanStatus::Success) {
+    r.status = s;
+    r.message = msg;
+    return finish(r);
+  }
+  s = validateState(c, goal, "goal", msg);
+  if (s != PlanStatus::Success) {
+    r.status = s;
+    r.message = msg;
+    return finish(r);
+  }
+  const auto& space = c.space();
+  const Eigen::VectorXd cs = toEigen(space.toCoordinates(start));
+  const Eigen::VectorXd cg = toEigen(space.toCoordinates(goal));
+
+  ExecutedPath exec(c, checker, opt, r);
+  roadmap::QueryResult q = roadmap.query(cs, cg);
+  if (cancelled(opt)) {
+    r.status = PlanStatus::Cancelled;
+    r.message = "cancelled";
+    return finish(r);
+  }
+  if (q.status == roadmap::QueryStatus::ProvenNoPath) {
+    r.status = PlanStatus::NoPathExists;
+    r.certified = true;
+    r.message = "no path exists: start and goal lie in different connected components of free "
+                "space (certified roadmap, " + std::to_string(roadmap.numComponents()) +
+                " components)";
+    return finish(r);
+  }
+  if (q.status == roadmap::QueryStatus::PathFound) {
+    r.roadmapSegments = static_cast<int>(q.path.size()) - 1;
+    std::vector<Joints> w{start};
+    bool ok = true;
+    for (size_t i = 0; ok && i + 1 < q.path.size(); ++i) ok = exec.append(q.path[i], q.path[i + 1], 0, w);
+    if (ok) {
+      w.back() = goal; // toJointValues round trip: keep the requested goal exactly
+      if (!exec.certified(w[w.size() > 1 ? w.size() - 2 : 0], goal)) ok = false;
+    }
+    if (ok) {
+      r.waypoints = opt.shorten ? exec.shorten(w) : w;
+      r.status = PlanStatus::Success;
+      r.certified = true;
+      r.message = "path found on the roadmap; every segment certified collision-free as executed "
+                  "(joint-linear)";
+      if (q.uncertifiedSegments > 0)
+        r.message += " (" + std::to_string(q.uncertifiedSegments) +
+                     " roadmap segments were not certified in S; the executed segments are)";
+      summarize(c, opt, r);
+      return finish(r);
+    }
+    if (cancelled(opt)) {
+      r.status = PlanStatus::Cancelled;
+      r.message = "cancelled";
+      return finish(r);
+    }
+    msg = "the roadmap path could not be certified as executed within " +
+          std::to_string(opt.maxSubdivisionDepth) + " bisections";
+  } else {
+    msg = std::string("roadmap query: ") + roadmap::toString(q.status) +
+          (q.reason.empty() ? "" : " (" + q.reason + ")");
+  }
+  // The straight joint-linear segment is always a valid answer when it is certified.
+  if (exec.certified(start, goal)) {
+    r.waypoints = {start, goal};
+    r.status = PlanStatus::Success;
+    r.certified = true;
+    r.message = "direct segment certified collision-free as executed; " + msg;
+    summarize(c, opt, r);
+    return finish(r);
+  }
+  r.status = PlanStatus::NotFound;
+  r.message = "no path found (not certified): " + msg;
+  return finish(r);
+}
+
+std::vector<double> timeParametrize(const constraints::Constraints& c,
+                                    const std::vector<std::vector<double>>& w, double scale,
+                                    double defaultVelocity, double minSegment) {
+  const auto& space = c.space();
+  std::vector<double> vmax(space.numJointValues(), defaultVelocity);
+  for (const auto& gj : space.groupJoints()) {
+    const double v = space.robot().joints()[gj.joint].velocity;
+    if (gj.numValues == 1 && v > 0.0) vmax[gj.firstValue] = v;
+  }
+  if (!(scale > 0.0)) throw Error("timeParametrize: velocity scale must be positive, got " + std::to_string(scale));
+  std::vector<double> t(w.size(), 0.0);
+  for (size_t i = 1; i < w.size(); ++i) {
+    double dt = minSegment;
+    for (size_t j = 0; j < w[i].size() && j < vmax.size(); ++j)
+      dt = std::max(dt, std::abs(w[i][j] - w[i - 1][j]) / (vmax[j] * scale));
+    t[i] = t[i - 1] + dt;
+  }
+  return t;
+}
+
+} // namespace canny::planner

@@ -1,0 +1,61 @@
+// canny_plan roadmap: build the roadmap of a robot among a scene and print its
+// statistics; --out writes the graph (text, checksummed).
+#include <fstream>
+#include <sstream>
+
+#include "canny_planner/algebra/error.h"
+#include "canny_planner/planner/roadmap_service.h"
+#include "cli.h"
+
+namespace canny::cli {
+
+std::shared_ptr<const constraints::Constraints> loadRobotAndScene(const Args& args, bool needScene);
+
+/// JSON object of roadmap statistics (shared with `plan`).
+std::string roadmapStatsJson(const planner::RoadmapHandle& h) {
+  const auto& rm = *h.roadmap;
+  const auto& st = rm.stats();
+  int components = 0;
+  rm.graph().componentLabels(&components);
+  std::ostringstream o;
+  o << "{\"nodes\": " << rm.graph().nodes().size() << ", \"edges\": " << rm.graph().edges().size()
+    << ", \"components\": " << components << ", \"critical_points\": " << st.criticalPoints
+    << ", \"slices\": " << st.slices << ", \"strata\": " << st.strata
+    << ", \"silhouette_curves\": " << st.silhouetteCurves << ", \"undecided\": " << st.undecided
+    << ", \"build_s\": " << jsonNumber(rm.buildSeconds()) << ", \"certified\": "
+    << (rm.certified() ? "true" : "false") << ", \"from_cache\": " << (h.fromCache ? "true" : "false")
+    << ", \"key\": " << jsonString(h.key) << "}";
+  return o.str();
+}
+
+planner::RoadmapHandle roadmapFromArgs(const Args& args,
+                                       std::shared_ptr<const constraints::Constraints> con) {
+  planner::RoadmapServiceOptions opt;
+  if (auto dir = args.optional("cache-dir")) opt.cacheDir = *dir;
+  if (args.has("no-cache")) opt.cacheDir.clear();
+  opt.build.seed = static_cast<std::uint64_t>(args.number("seed", 1.0));
+  opt.planner = args.optional("planner").value_or("roadmap");
+  if (auto file = args.optional("roadmap")) return planner::loadRoadmapFile(con, *file, opt);
+  return planner::obtainRoadmap(con, opt);
+}
+
+namespace {
+
+int runRoadmap(const Args& args, std::ostream& out) {
+  args.allowOnly({"urdf", "scene", "joints", "group", "bounds", "out", "cache-dir", "no-cache", "seed",
+                  "planner"});
+  auto con = loadRobotAndScene(args, false);
+  planner::RoadmapHandle h = roadmapFromArgs(args, con);
+  if (auto file = args.optional("out")) planner::saveRoadmapFile(*h.roadmap, h.key, *file);
+  out << roadmapStatsJson(h) << std::endl;
+  return 0;
+}
+
+const bool reg = registerCommand(
+    "roadmap",
+    {"roadmap --urdf R.urdf [--scene S.yaml] [--out FILE] [--cache-dir D | --no-cache] [--seed N]",
+     {"no-cache"},
+     runRoadmap});
+
+} // namespace
+} // namespace canny::cli
