@@ -187,6 +187,7 @@ void PlannerPanel::tryLoadRobot() {
   std::string error;
   if (!groupJointLimits(urdf, group, joints, error)) {
     setStatus(QString::fromStdString(error), true);
+    ROS_ERROR("canny_rviz: planner panel: %s", error.c_str());
     robotTimer_->stop();  // a bad description does not fix itself; reload rviz after fixing it
     return;
   }
@@ -215,6 +216,7 @@ void PlannerPanel::tryLoadRobot() {
   refreshNamedStates();
   robotLoaded_ = true;
   setStatus(QString("%1 planning joints loaded").arg(joints.size()));
+  ROS_INFO("canny_rviz: planner panel ready: %zu planning joints", joints.size());
 }
 
 void PlannerPanel::refreshNamedStates() {
