@@ -16,6 +16,12 @@
 ///
 /// Empty intervals: the type can hold the empty set (Interval::empty()),
 /// produced only by intersect(); arithmetic on an empty interval yields empty.
+///
+/// Templated code: write `using std::sin; using std::pow; ...` before calling
+/// the math functions unqualified, so that doubles pick std:: and intervals
+/// pick these overloads by argument-dependent lookup (Interval converts
+/// implicitly from double, so inside namespace canny::algebra an unqualified
+/// pow(double, int) would otherwise resolve to the Interval overload).
 
 #include <cmath>
 #include <cstdint>
