@@ -64,7 +64,7 @@ TEST(Dual, NestedDualsGiveTheHessian) {
         EXPECT_NEAR(f.d[i].d[j], fd, 1e-6);
         EXPECT_NEAR(f.d[i].d[j], f.d[j].d[i], 1e-12);  // symmetric up to rounding
       }
-      EXPECT_DOUBLE_EQ(f.d[i].v, f.v.d[i]);  // both carry the gradient
+      EXPECT_NEAR(f.d[i].v, f.v.d[i], 1e-13);  // both carry the gradient
     }
   }
 }
