@@ -8,8 +8,9 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
   canny::ros_glue::PlannerNode node(nh, pnh);
-  // Two threads: service calls stay answered while a callback works.
-  ros::AsyncSpinner spinner(2);
+  // Several threads: a plan request waiting for a roadmap build does not
+  // block other services or scene updates.
+  ros::AsyncSpinner spinner(4);
   spinner.start();
   ros::waitForShutdown();
   return 0;

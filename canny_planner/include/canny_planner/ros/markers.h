@@ -1,0 +1,38 @@
+#pragma once
+/// \file
+/// \brief rviz markers of the roadmap, the C-obstacle boundary and planned
+/// paths: in the configuration-space frame (the first three joint values,
+/// scaled; exact for 2-3 DOF) and as workspace traces of a link's origin.
+/// Every array starts with DELETEALL; namespaces and colours are the
+/// contract with canny_rviz (docs/rviz.md).
+
+#include <string>
+#include <vector>
+
+#include <visualization_msgs/MarkerArray.h>
+
+#include "canny_planner/constraints/constraints.h"
+#include "canny_planner/roadmap/roadmap_graph.h"
+
+namespace canny::ros_glue {
+
+struct MarkerSettings {
+  std::string cspaceFrame = "canny_cspace";
+  std::string worldFrame = "world";
+  double cspaceScale = 0.25;      ///< metres per radian (or metre) in the C-space view
+  std::string traceLink;          ///< link whose origin is traced (default: last link)
+  int obstacleSamples = 28;       ///< grid points per axis for the C-obstacle boundary
+};
+
+visualization_msgs::MarkerArray roadmapMarkers(const constraints::Constraints& problem,
+                                               const roadmap::RoadmapGraph& graph,
+                                               const MarkerSettings& settings);
+visualization_msgs::MarkerArray workspaceMarkers(const constraints::Constraints& problem,
+                                                 const roadmap::RoadmapGraph& graph,
+                                                 const MarkerSettings& settings);
+/// Path as joint-value waypoints (group order).
+visualization_msgs::MarkerArray pathMarkers(const constraints::Constraints& problem,
+                                            const std::vector<std::vector<double>>& waypoints,
+                                            const MarkerSettings& settings);
+
+} // namespace canny::ros_glue

@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// \brief The live scene: the default scene file plus the objects and
+/// OctoMaps that arrive on topics, with MoveIt's ADD / REMOVE / APPEND / MOVE
+/// semantics. Poses arrive in any tf2 frame and are stored in the world frame.
+
+#include <functional>
+#include <map>
+#include <string>
+
+#include <canny_msgs/CollisionObject.h>
+#include <canny_msgs/Octomap.h>
+
+#include <Eigen/Geometry>
+
+#include "canny_planner/geometry/scene.h"
+
+namespace canny::ros_glue {
+
+/// Resolves the pose of a frame in the world frame; false with a reason when unknown.
+using FrameResolver = std::function<bool(const std::string& frame, const ros::Time& stamp,
+                                         Eigen::Isometry3d& X_WF, std::string& error)>;
+
+class SceneManager {
+public:
+  /// \param[in] base the scene loaded from the scene file (its frame is the world frame).
+  SceneManager(geometry::Scene base, FrameResolver resolver);
+
+  /// Applies a collision object message. Returns false (scene unchanged) with a
+  /// reason naming the object, frame or primitive at fault.
+  bool apply(const canny_msgs::CollisionObject& msg, std::string& error);
+  /// Inserts or replaces an OctoMap obstacle. Returns false with a reason.
+  bool apply(const canny_msgs::Octomap& msg, std::string& error);
+
+  /// The current scene (base + objects + octomaps).
+  geometry::Scene snapshot() const;
+  /// Increases with every accepted change.
+  long version() const { return version_; }
+  /// Number of obstacles in the snapshot.
+  size_t size() const;
+
+private:
+  struct Object {
+    Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+    /// Pieces in the object's own frame.
+    std::vector<geometry::Polyhedron> pieces;
+  };
+  bool buildPieces(const canny_msgs::CollisionObject& msg, std::vector<geometry::Polyhedron>& pieces,
+                   std::string& error) const;
+
+  geometry::Scene base_;
+  FrameResolver resolver_;
+  std::map<std::string, Object> objects_;
+  std::map<std::string, geometry::Obstacle> octomaps_;
+  long version_ = 0;
+};
+
+} // namespace canny::ros_glue
