@@ -1,0 +1,219 @@
+#!/usr/bin/env python3
+"""rostest probe of canny_planner_node on a 2R arm beside one box."""
+import math
+import os
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from canny_msgs.msg import CollisionObject, Octomap
+from canny_msgs.srv import (BuildRoadmap, CheckPath, CheckState, GetRoadmap, PlanPath,
+                            PlanPathRequest)
+from geometry_msgs.msg import Pose
+from sensor_msgs.msg import JointState
+from shape_msgs.msg import SolidPrimitive
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+from visualization_msgs.msg import Marker, MarkerArray
+
+NODE = '/canny_planner'
+JOINTS = ['joint1', 'joint2']
+FREE = [math.pi / 2, 0.0]        # arm along +y
+HIT = [0.0, 0.0]                 # arm along +x, through the box
+FREE2 = [2.0, 0.3]
+
+
+def js(values, names=JOINTS):
+    return JointState(name=list(names), position=list(values))
+
+
+def traj(points):
+    t = JointTrajectory(joint_names=JOINTS)
+    for i, p in enumerate(points):
+        t.points.append(JointTrajectoryPoint(positions=list(p), time_from_start=rospy.Duration(i)))
+    return t
+
+
+def box_object(oid, xyz, op=CollisionObject.ADD, frame='world', size=(0.2, 0.2, 0.3)):
+    o = CollisionObject()
+    o.header.frame_id = frame
+    o.id = oid
+    o.operation = op
+    o.pose.orientation.w = 1.0
+    o.pose.position.x, o.pose.position.y, o.pose.position.z = xyz
+    if op in (CollisionObject.ADD, CollisionObject.APPEND):
+        o.primitives = [SolidPrimitive(type=SolidPrimitive.BOX, dimensions=list(size))]
+        p = Pose()
+        p.orientation.w = 1.0
+        o.primitive_poses = [p]
+    return o
+
+
+class NodeServices(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        for s in ('check_state', 'check_path', 'plan_path', 'get_roadmap', 'build_roadmap'):
+            rospy.wait_for_service(NODE + '/' + s, timeout=60)
+        cls.check_state = rospy.ServiceProxy(NODE + '/check_state', CheckState)
+        cls.check_path = rospy.ServiceProxy(NODE + '/check_path', CheckPath)
+        cls.plan = rospy.ServiceProxy(NODE + '/plan_path', PlanPath)
+        cls.get_roadmap = rospy.ServiceProxy(NODE + '/get_roadmap', GetRoadmap)
+        cls.build = rospy.ServiceProxy(NODE + '/build_roadmap', BuildRoadmap)
+        cls.objects = rospy.Publisher('/collision_object', CollisionObject, queue_size=10)
+        cls.octomaps = rospy.Publisher('/octomap', Octomap, queue_size=2)
+        deadline = time.time() + 10
+        while cls.objects.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.1)
+
+    def wait_free(self, q, expected, timeout=10.0):
+        deadline = time.time() + timeout
+        res = self.check_state(state=js(q))
+        while res.free != expected and time.time() < deadline:
+            time.sleep(0.1)
+            res = self.check_state(state=js(q))
+        return res
+
+    def test_a_check_state_free_and_colliding(self):
+        res = self.check_state(state=js(FREE))
+        self.assertEqual(res.error_code, res.SUCCESS, res.message)
+        self.assertTrue(res.free)
+        self.assertGreater(res.rho, 0.0)
+        res = self.check_state(state=js(HIT))
+        self.assertEqual(res.error_code, res.SUCCESS, res.message)
+        self.assertFalse(res.free)
+        self.assertLess(res.rho, 0.0)
+        self.assertTrue(any('block' in c for c in res.critical), res.critical)
+
+    def test_b_bad_states_are_named(self):
+        res = self.check_state(state=js([float('nan'), 0.0]))
+        self.assertEqual(res.error_code, res.INVALID_ROBOT_STATE)
+        self.assertIn('joint1', res.message)
+        res = self.check_state(state=js([0.0], names=['joint1']))
+        self.assertEqual(res.error_code, res.INVALID_ROBOT_STATE)
+        self.assertIn('joint2', res.message)
+        res = self.check_state(state=js([10.0, 0.0]))
+        self.assertEqual(res.error_code, res.INVALID_ROBOT_STATE)
+        self.assertIn('joint1', res.message)
+        # The node still answers.
+        self.assertTrue(self.check_state(state=js(FREE)).free)
+
+    def test_c_check_path_exact_report(self):
+        res = self.check_path(trajectory=traj([FREE, [-math.pi / 2, 0.0]]))
+        self.assertEqual(res.error_code, res.SUCCESS, res.message)
+        self.assertTrue(res.colliding)
+        self.assertTrue(res.intervals)
+        self.assertGreater(res.first_contact, 0.0)
+        self.assertLess(res.first_contact, 1.0)
+        self.assertTrue(any(c.obstacle == 'block' for c in res.contacts), res.contacts)
+        self.assertTrue(all(c.type in ('A', 'B', 'C') for c in res.contacts))
+        res = self.check_path(trajectory=traj([FREE, FREE2]))
+        self.assertEqual(res.error_code, res.SUCCESS, res.message)
+        self.assertFalse(res.colliding)
+        self.assertTrue(res.certified)
+        res = self.check_path(trajectory=traj([FREE]))
+        self.assertEqual(res.error_code, res.INVALID_MOTION_PLAN)
+
+    def test_d_scene_updates_add_move_remove(self):
+        self.objects.publish(box_object('probe_box', (0.0, 0.6, 0.15)))
+        self.assertFalse(self.wait_free(FREE, False).free, 'ADD did not block the arm')
+        self.objects.publish(box_object('probe_box', (5.0, 5.0, 0.15), op=CollisionObject.MOVE))
+        self.assertTrue(self.wait_free(FREE, True).free, 'MOVE did not clear the arm')
+        self.objects.publish(box_object('probe_box', (0.0, 0.6, 0.15), op=CollisionObject.MOVE))
+        self.assertFalse(self.wait_free(FREE, False).free)
+        self.objects.publish(box_object('probe_box', (0, 0, 0), op=CollisionObject.REMOVE))
+        self.assertTrue(self.wait_free(FREE, True).free, 'REMOVE did not clear the arm')
+        # An unknown frame is rejected: the scene does not change.
+        self.objects.publish(box_object('ghost', (0.0, 0.6, 0.15), frame='no_such_frame'))
+        time.sleep(1.5)
+        self.assertTrue(self.check_state(state=js(FREE)).free)
+
+    def test_e_octomap_blocks(self):
+        path = os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'scenes',
+                            'mesh_and_octree.bt')
+        data = open(os.path.realpath(path), 'rb').read()
+        payload = data[data.index(b'\ndata\n') + 6:]
+        m = Octomap()
+        m.header.frame_id = 'world'
+        m.origin.position.x, m.origin.position.y = -0.2, 0.5
+        m.origin.orientation.w = 1.0
+        m.binary = True
+        m.id = 'OcTree'
+        m.resolution = 0.05
+        m.data = [b - 256 if b > 127 else b for b in payload]
+        m.object_id = 'probe_octree'
+        self.octomaps.publish(m)
+        self.assertFalse(self.wait_free(FREE, False).free, 'the OctoMap did not block the arm')
+        empty = Octomap(header=m.header, origin=m.origin, binary=True, id='OcTree', resolution=0.05,
+                        data=[], object_id='probe_octree')
+        self.octomaps.publish(empty)
+        self.assertTrue(self.wait_free(FREE, True).free, 'an empty OctoMap did not clear it')
+
+    def test_f_plan_requests(self):
+        req = PlanPathRequest(start=js(HIT), goal=js(FREE), planner='roadmap', allowed_planning_time=5)
+        res = self.plan(req)
+        self.assertEqual(res.error_code, res.START_STATE_IN_COLLISION, res.message)
+        self.assertIn('block', res.message)
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(HIT), allowed_planning_time=5))
+        self.assertEqual(res.error_code, res.GOAL_IN_COLLISION, res.message)
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js([float('nan'), 0]), allowed_planning_time=5))
+        self.assertEqual(res.error_code, res.INVALID_ROBOT_STATE)
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='bogus'))
+        self.assertNotEqual(res.error_code, res.SUCCESS)
+        self.assertIn('bogus', res.message)
+        # Timed out: a forced rebuild cannot finish within a millisecond.
+        self.build(planner='roadmap', wait=False, force=True)
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), allowed_planning_time=0.001))
+        self.assertEqual(res.error_code, res.TIMED_OUT, res.message)
+        # Other services keep answering during the build.
+        answers = []
+        workers = [threading.Thread(target=lambda: answers.append(self.check_state(state=js(FREE)).free))
+                   for _ in range(4)]
+        for w in workers:
+            w.start()
+        for w in workers:
+            w.join(30)
+        self.assertEqual(answers, [True] * 4)
+        # Feasible: wait for the roadmap, plan, replay through the exact checker.
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), allowed_planning_time=300))
+        self.assertEqual(res.error_code, res.SUCCESS, res.message)
+        self.assertTrue(res.certified)
+        pts = res.trajectory.points
+        self.assertGreaterEqual(len(pts), 2)
+        self.assertEqual(res.trajectory.joint_names, JOINTS)
+        times = [p.time_from_start.to_sec() for p in pts]
+        self.assertTrue(all(b > a for a, b in zip(times, times[1:])), times)
+        for a, b in zip(pts, pts[1:]):
+            dt = (b.time_from_start - a.time_from_start).to_sec()
+            for j in range(2):
+                self.assertLessEqual(abs(b.positions[j] - a.positions[j]) / dt, 2.0 + 1e-6)
+        rep = self.check_path(trajectory=res.trajectory)
+        self.assertFalse(rep.colliding, rep.message)
+        self.assertTrue(rep.certified)
+        st = self.get_roadmap(planner='roadmap', include_graph=True)
+        self.assertEqual(st.state, 'ready')
+        self.assertGreater(st.stats.nodes, 0)
+        self.assertEqual(len(st.graph.nodes), st.stats.nodes)
+
+    def test_g_markers(self):
+        self.build(planner='roadmap', wait=True, force=False)
+        msg = rospy.wait_for_message(NODE + '/roadmap_markers', MarkerArray, timeout=60)
+        self.assertEqual(msg.markers[0].action, Marker.DELETEALL)
+        seen = set()
+        for m in msg.markers[1:]:
+            self.assertNotIn((m.ns, m.id), seen)
+            seen.add((m.ns, m.id))
+            if m.type == Marker.LINE_LIST:
+                self.assertEqual(len(m.points) % 2, 0, m.ns)
+                self.assertGreater(len(m.points), 0, m.ns)
+        namespaces = {m.ns for m in msg.markers[1:]}
+        self.assertIn('bounds', namespaces)
+        self.assertIn('cobstacle', namespaces)
+        self.assertTrue(namespaces & {'silhouette', 'slice', 'link'}, namespaces)
+        ws = rospy.wait_for_message(NODE + '/workspace_markers', MarkerArray, timeout=30)
+        self.assertEqual(ws.markers[0].action, Marker.DELETEALL)
+
+
+if __name__ == '__main__':
+    rospy.init_node('probe_node_services')
+    rostest.rosrun('canny_tests', 'node_services', NodeServices)
