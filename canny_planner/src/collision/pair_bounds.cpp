@@ -76,7 +76,9 @@ namespace {
 /// Non-overlap of the wedge of edge e of E with edge g of G, (2.12), Kleene.
 Truth wedgeFree(const IntervalPiece& E, int e, const IntervalPiece& G, int g, const std::vector<Truth>& aGE,
                 const Interval& cValue) {
-  const Truth cPlus = positive(cValue), cMinus = positive(-cValue);
+  // With geometry::Edge's leftFace (ccw loop v0 -> v1) as L, the C+ of (2.12)
+  // is -C of our (q_Q - q_P) . (d_P x d_Q) (as in wedge_form.cpp).
+  const Truth cPlus = positive(-cValue), cMinus = positive(cValue);
   const geometry::Edge& we = E.shape->edges[e];
   const geometry::Edge& eg = G.shape->edges[g];
   const int nf = static_cast<int>(E.normals.size());

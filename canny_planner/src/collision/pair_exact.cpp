@@ -89,7 +89,10 @@ void signSets(const PolyI& p, double a, double b, std::int64_t tag, const PathCh
   std::vector<Mark> marks;
   for (size_t i = 0; i < r.roots.size(); ++i) {
     algebra::IsolatedRoot root = r.roots[i];
-    if (root.where.width() > options.rootWidth) root = algebra::refineRoot(r, i, options.rootWidth);
+    // Coarse here; the ends that make it into the report are refined to
+    // options.rootWidth afterwards (refineEndpoints), which saves refining
+    // the many roots that the AND-OR merge discards.
+    if (root.where.width() > kCoarseRootWidth) root = algebra::refineRoot(r, i, kCoarseRootWidth);
     marks.push_back({std::max(a, root.where.lo()), std::min(b, root.where.hi()), false, root.where.isPoint()});
   }
   for (const auto& u : r.undecided)
@@ -97,7 +100,7 @@ void signSets(const PolyI& p, double a, double b, std::int64_t tag, const PathCh
   std::sort(marks.begin(), marks.end(), [](const Mark& x, const Mark& y) { return x.lo < y.lo; });
   auto gap = [&](double lo, double hi) {
     if (!(hi > lo)) return;
-    const int sg = p.enclose(Interval(0.5 * (lo + hi))).certainSign();
+    const int sg = p.eval<Interval>(Interval(0.5 * (lo + hi))).certainSign();
     const Span sp{lo, hi, tag, tag};
     if (sg == -1) {
       appendSpan(le.outer, sp);
@@ -183,6 +186,10 @@ public:
     const TruthSet& HR = literal(vf(eg.v1, we.rightFace)).le;
     const TruthSet& TL = literal(vf(eg.v0, we.leftFace)).le;
     const TruthSet& TR = literal(vf(eg.v0, we.rightFace)).le;
+    // The negation of (2.11). With geometry::Edge's leftFace as L, (2.11)'s C+
+    // is C > 0 of primitive_forms.h; (2.12) as printed pairs the clauses the
+    // other way round, which is why wedge_form.cpp (written from (2.12))
+    // uses -C there. Both are checked against each other in the tests.
     // (HL or (TL and (TR or C<=0))) and (HR or (TR and (TL or C>=0))), short-circuited.
     auto side = [&](const TruthSet& H, const TruthSet& T1, const TruthSet& T2, bool plus) -> TruthSet {
       if (H.certainlyCovers(a_, b_)) return H;
@@ -288,6 +295,20 @@ private:
 };
 
 } // namespace
+
+double refineEndpoint(const PairGeometry& g, const std::vector<HTP>& X, std::int64_t primitive, double s, bool lower,
+                      const PathCheckOptions& options) {
+  const HTP XQ = g.bodyQ >= 0 ? X[g.bodyQ] : HTP::identity();
+  const PolyI num = constraints::primitiveFraction<PolyI>(primitiveOf(g, primitive), *g.P, X[g.bodyP], *g.Q, XQ).num;
+  const double a = lower ? s : std::max(0.0, s - 2 * kCoarseRootWidth);
+  const double b = lower ? std::min(1.0, s + 2 * kCoarseRootWidth) : s;
+  if (!(b > a)) return s;
+  const algebra::RootIsolationResult r = algebra::isolateRoots(num, a, b);
+  if (r.roots.empty() || !r.undecided.empty()) return s;
+  const size_t i = lower ? 0 : r.roots.size() - 1;
+  const algebra::IsolatedRoot root = algebra::refineRoot(r, i, options.rootWidth);
+  return lower ? std::max(s, root.where.lo()) : std::min(s, root.where.hi());
+}
 
 TruthSet exactPairOverlap(int pairIndex, const PairGeometry& g, const std::vector<HTP>& X, double a, double b,
                           const PathCheckOptions& options, PathCheckStats& stats) {

@@ -37,6 +37,16 @@ inline std::int64_t tagPrimitive(std::int64_t tag) { return tag & 0xffffffffLL; 
 TruthSet exactPairOverlap(int pairIndex, const PairGeometry& g, const std::vector<HTP>& X, double a, double b,
                           const PathCheckOptions& options, PathCheckStats& stats);
 
+/// Root enclosures are first refined to this width; reported ends to options.rootWidth.
+inline constexpr double kCoarseRootWidth = 1e-7;
+
+/// \brief Narrows a reported interval end s (lower or upper) that came from
+/// a root of `primitive`: the root in [s, s + 2 kCoarseRootWidth] (lower) or
+/// [s - 2 kCoarseRootWidth, s] (upper) refined to options.rootWidth; s itself
+/// when no single root is certified there.
+double refineEndpoint(const PairGeometry& g, const std::vector<HTP>& X, std::int64_t primitive, double s, bool lower,
+                      const PathCheckOptions& options);
+
 /// \brief Truth sets {p <= 0} and {p >= 0} on [a, b] from certified root isolation.
 void signSets(const PolyI& p, double a, double b, std::int64_t tag, const PathCheckOptions& options,
               TruthSet& le, TruthSet& ge);

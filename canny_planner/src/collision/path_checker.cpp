@@ -155,6 +155,12 @@ SegmentReport PathChecker::checkCoordinates(const std::vector<double>& c0, const
       if (!t.certainlyEmpty()) parts.push_back(std::move(t));
     }
   TruthSet total = orAll(std::move(parts));
+  for (Span& sp : total.outer) {
+    if (sp.tagLo >= 0 && sp.lo > 0.0)
+      sp.lo = refineEndpoint(pairs[tagPair(sp.tagLo)], X, tagPrimitive(sp.tagLo), sp.lo, true, options_);
+    if (sp.tagHi >= 0 && sp.hi < 1.0)
+      sp.hi = refineEndpoint(pairs[tagPair(sp.tagHi)], X, tagPrimitive(sp.tagHi), sp.hi, false, options_);
+  }
   std::vector<std::string> staticNames;
   addStatic(*constraints_, total, staticNames);
   fillReport(*constraints_, pairs, total, staticNames, [](std::int64_t, double, Contact&) { return false; }, rep);
