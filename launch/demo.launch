@@ -9,8 +9,8 @@
   <arg name="joints" default=""/>
   <arg name="world_frame" default=""/>
   <arg name="rviz" default="false"/>
-  <!-- Static identity tf world -> URDF root link (off if something else publishes it). -->
-  <arg name="world_tf" default="true"/>
+  <!-- Static identity tf world -> URDF root link from the player (the node publishes it already). -->
+  <arg name="world_tf" default="false"/>
   <arg name="rviz_config" default="$(find canny_rviz)/rviz/demo.rviz"/>
   <!-- Named states offered by the panel ({name: [values in group order]}). -->
   <arg name="named_states" default=""/>

@@ -130,7 +130,8 @@ class RvizHeadless(unittest.TestCase):
         self.rviz = subprocess.Popen(['stdbuf', '-oL', '-eL', 'rviz', '-d', config], env=env, stdout=log, stderr=subprocess.STDOUT)
         STARTED.append((self.rviz, 'rviz'))
 
-        deadline = time.time() + 180
+        # The node builds (or loads from its cache) the roadmap first: minutes when cold.
+        deadline = time.time() + float(os.environ.get('CANNY_RVIZ_PROBE_WAIT', '600'))
         counts, ready, published = None, False, False
         while time.time() < deadline:
             time.sleep(3)
