@@ -172,6 +172,18 @@ void finish(RootIsolationResult& r) {
     }
     if (!any) break;
   }
+  // Pairs that precision could not separate are not claimed as isolated.
+  std::vector<bool> clash(r.roots.size(), false);
+  for (size_t i = 0; i < r.roots.size(); ++i)
+    for (size_t j = i + 1; j < r.roots.size(); ++j)
+      if (r.roots[i].factor != r.roots[j].factor && overlaps(r.roots[i].where, r.roots[j].where))
+        clash[i] = clash[j] = true;
+  std::vector<IsolatedRoot> kept;
+  for (size_t i = 0; i < r.roots.size(); ++i) {
+    if (clash[i]) r.undecided.push_back({r.roots[i].where, r.roots[i].multiplicity});
+    else kept.push_back(r.roots[i]);
+  }
+  r.roots = std::move(kept);
   sortRoots(r.roots);
   std::sort(r.undecided.begin(), r.undecided.end(),
             [](const UndecidedRoots& x, const UndecidedRoots& y) { return x.where.lo() < y.where.lo(); });
