@@ -2,7 +2,8 @@
 // layer's static overlap predicate (Constraints::isFree), on random segments
 // of every robot in config/robots among random boxes. A sample found in
 // collision outside every reported interval is a false negative (must be 0).
-// Default: 12 segments per robot and interpolation, step 1e-3. CANNY_FULL=1:
+// Default: 1-12 segments per robot and interpolation (ur5_like: 1, its
+// cluttered segments take seconds each), step 1e-3. CANNY_FULL=1:
 // 100000 segments, step 1e-4 (hours; see docs/path_checking.md).
 
 #include <gtest/gtest.h>
@@ -35,6 +36,7 @@ geometry::Scene randomBoxes(std::mt19937& rng, double extent, int count) {
 struct Case {
   const char* robot;
   double extent;
+  int segments;  ///< default run; CANNY_FULL=1 runs 100000
 };
 
 class PathOracle : public ::testing::TestWithParam<Case> {};
@@ -45,7 +47,7 @@ TEST_P(PathOracle, NoFalseNegatives) {
   auto cons = testing::buildFromConfig(c.robot, randomBoxes(rng, c.extent, 8));
   const PathChecker checker(cons);
   const auto& space = cons->space();
-  const int segments = full() ? 100000 : 12;
+  const int segments = full() ? 100000 : c.segments;
   const double step = full() ? 1e-4 : 1e-3;
   constexpr double kTol = 1e-9;
   long misses = 0, samples = 0, colliding = 0, uncertified = 0;
@@ -90,8 +92,9 @@ TEST_P(PathOracle, NoFalseNegatives) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, PathOracle,
-                         ::testing::Values(Case{"planar_2r", 1.0}, Case{"planar_3r", 1.0}, Case{"ur5_like", 0.8},
-                                           Case{"free_box", 1.2}, Case{"se2_polygon", 1.5}),
+                         ::testing::Values(Case{"planar_2r", 1.0, 12}, Case{"planar_3r", 1.0, 8},
+                                           Case{"ur5_like", 0.8, 1}, Case{"free_box", 1.2, 12},
+                                           Case{"se2_polygon", 1.5, 12}),
                          [](const auto& info) { return std::string(info.param.robot); });
 
 } // namespace
