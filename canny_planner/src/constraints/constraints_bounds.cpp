@@ -199,3 +199,121 @@ void Constraints::candidateGroups(const Interval* box, std::vector<int>& out) co
 }
 
 } // namespace canny::constraints
+
+namespace canny::constraints {
+
+// Every leaf of one pair over a box at once: the chain is evaluated once and
+// each A/B/C primitive once (a leaf alone recomputes 2|V| + |E| of them). The
+// arithmetic is that of primitiveFraction() term by term, so the enclosures
+// equal those of bound().
+void Constraints::groupBounds(int group, const Interval* box, Interval* out) const {
+  std::vector<HTransform<Interval>> X;
+  space_->bodyTransformsAt(box, X);
+  const PairSpec& p = pairs_.at(group);
+  const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
+  const geometry::Polyhedron& Q = otherShape(p);
+  HTransform<Interval> XP, XQ;
+  pairTransforms(p, robot_, X, XP, XQ);
+  using V3 = cspace::Vec3<Interval>;
+  // Vertex of the piece at Xv against face f of the piece at Xf.
+  auto vertexFaceTable = [](const geometry::Polyhedron& Vp, const HTransform<Interval>& Xv,
+                            const geometry::Polyhedron& Fp, const HTransform<Interval>& Xf) {
+    const size_t nf = Fp.faces.size();
+    std::vector<V3> N(nf);
+    std::vector<Interval> Nt(nf);
+    for (size_t f = 0; f < nf; ++f) {
+      N[f] = Xf.rotate(Fp.faces[f].normal);
+      Nt[f] = dot(N[f], Xf.t);
+    }
+    const Interval den = Xf.w * Xf.w * Xv.w;
+    std::vector<Interval> tab(Vp.vertices.size() * nf);
+    for (size_t v = 0; v < Vp.vertices.size(); ++v) {
+      const V3 Xp = Xv.apply(Vp.vertices[v]);
+      for (size_t f = 0; f < nf; ++f) {
+        const Interval num = Xf.w * dot(N[f], Xp) - den * Fp.faces[f].offset - Xv.w * Nt[f];
+        tab[v * nf + f] = num / den;
+      }
+    }
+    return tab;
+  };
+  const std::vector<Interval> aQP = vertexFaceTable(Q, XQ, P, XP);  // type A: face f of P, vertex v of Q
+  const std::vector<Interval> aPQ = vertexFaceTable(P, XP, Q, XQ);  // type B: vertex v of P, face f of Q
+  const size_t EP = P.edges.size(), EQ = Q.edges.size();
+  std::vector<V3> qP(EP), dP(EP), qQ(EQ), dQ(EQ);
+  for (size_t e = 0; e < EP; ++e) {
+    qP[e] = XP.apply(P.vertices[P.edges[e].v0]);
+    dP[e] = XP.rotate(P.edges[e].direction);
+  }
+  for (size_t e = 0; e < EQ; ++e) {
+    qQ[e] = XQ.apply(Q.vertices[Q.edges[e].v0]);
+    dQ[e] = XQ.rotate(Q.edges[e].direction);
+  }
+  const Interval w2 = XP.w * XQ.w;
+  const Interval cden = w2 * w2;
+  std::vector<Interval> cv(EP * EQ);
+  for (size_t a = 0; a < EP; ++a)
+    for (size_t b = 0; b < EQ; ++b) {
+      const V3 diff = scale(qQ[b], XP.w) - scale(qP[a], XQ.w);
+      cv[a * EQ + b] = dot(diff, cross(dP[a], dQ[b])) / cden;
+    }
+  const size_t FP = P.faces.size(), FQ = Q.faces.size();
+  for (size_t leaf = 0; leaf < EP + EQ; ++leaf) {
+    const bool inP = leaf < EP;
+    const geometry::Polyhedron& W = inP ? P : Q;
+    const geometry::Polyhedron& O = inP ? Q : P;
+    const size_t e = inP ? leaf : leaf - EP;
+    const geometry::Edge& we = W.edges[e];
+    const std::vector<Interval>& tab = inP ? aQP : aPQ;
+    const size_t nf = inP ? FP : FQ;
+    auto A = [&](int v, int f) { return tab[static_cast<size_t>(v) * nf + static_cast<size_t>(f)]; };
+    Interval best;
+    for (size_t g = 0; g < O.edges.size(); ++g) {
+      const int H = O.edges[g].v1, T = O.edges[g].v0;
+      const Interval hl = A(H, we.leftFace), hr = A(H, we.rightFace), tl = A(T, we.leftFace),
+                     tr = A(T, we.rightFace);
+      const Interval c = inP ? cv[e * EQ + g] : cv[g * EQ + e];
+      const Interval f = imin(imin(imax(hl, hr), imax(tl, tr)), imin(imax(imax(hl, tr), -c), imax(imax(hr, tl), c)));
+      best = g == 0 ? f : imin(best, f);
+    }
+    out[leaf] = best;
+  }
+}
+
+} // namespace canny::constraints
+
+namespace canny::constraints {
+
+void Constraints::hessianBound(int group, int leaf, const Interval* box, Interval* hess) const {
+  const int n = dimension();
+  std::vector<HTransform<Interval>> X;
+  space_->bodyTransformsAt(box, X);
+  std::vector<std::pair<PrimitiveRef, Interval>> prims;
+  const Interval lb = leafBound(group, leaf, X, &prims);
+  // The leaf value is, at every point, the value of one of its primitives; a
+  // primitive whose range misses the leaf's range is never that one. With a
+  // single candidate the leaf equals it on the whole box (no kink there).
+  const PrimitiveRef* only = nullptr;
+  int count = 0;
+  for (const auto& pr : prims)
+    if (algebra::overlaps(pr.second, lb)) {
+      only = &pr.first;
+      ++count;
+    }
+  if (count != 1) {
+    for (int i = 0; i < n * n; ++i) hess[i] = Interval::entire();
+    return;
+  }
+  using DDI = algebra::Dual<DI, Eigen::Dynamic>;
+  std::vector<DDI> xd(n);
+  algebra::seedHessianVariables(box, n, xd.data());
+  std::vector<HTransform<DDI>> XD;
+  space_->bodyTransformsAt(xd.data(), XD);
+  HTransform<DDI> XP, XQ;
+  const PairSpec& p = pairs_.at(group);
+  pairTransforms(p, robot_, XD, XP, XQ);
+  const DDI v = primitiveFraction(*only, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) hess[i * n + j] = v.grad(i).grad(j);
+}
+
+} // namespace canny::constraints

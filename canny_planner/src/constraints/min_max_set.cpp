@@ -13,6 +13,15 @@ void MinMaxSet::candidateGroups(const algebra::Interval* box, std::vector<int>& 
   for (int i = 0; i < numGroups(); ++i) out.push_back(i);
 }
 
+void MinMaxSet::groupBounds(int group, const algebra::Interval* box, algebra::Interval* out) const {
+  for (int j = 0; j < numLeaves(group); ++j) out[j] = bound(group, j, box);
+}
+
+void MinMaxSet::hessianBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* hess) const {
+  const int n = dimension();
+  for (int i = 0; i < n * n; ++i) hess[i] = algebra::Interval::entire();
+}
+
 std::string MinMaxSet::leafName(int group, int leaf) const {
   return "group " + std::to_string(group) + " leaf " + std::to_string(leaf);
 }

@@ -23,7 +23,7 @@ double maxWidth(const Box& X, int* arg = nullptr) {
   return w;
 }
 
-enum class Step { Excluded, Proven, Shrunk, Split };
+enum class Step { Excluded, Proven, Shrunk, Split, NoJacobian };
 
 // One Krawczyk step; on Shrunk, X is replaced by X ∩ K.
 Step krawczykStep(const SquareSystem& sys, Box& X, CertifiedRoot* root) {
@@ -32,9 +32,9 @@ Step krawczykStep(const SquareSystem& sys, Box& X, CertifiedRoot* root) {
   bool jac = sys.box(X.data(), F.data(), J.data());
   for (int i = 0; i < n; ++i)
     if (!F[i].containsZero()) return Step::Excluded;
-  if (!jac) return Step::Split;
+  if (!jac) return Step::NoJacobian;
   for (const auto& j : J)
-    if (!j.isFinite()) return Step::Split;
+    if (!j.isFinite()) return Step::NoJacobian;
   Eigen::VectorXd c(n);
   for (int i = 0; i < n; ++i) c[i] = X[i].mid();
   Eigen::VectorXd Fc(n);
@@ -134,7 +134,7 @@ bool krawczykProve(const SquareSystem& sys, const std::vector<Interval>& X, Cert
 }
 
 KrawczykResult solveSquareSystem(const SquareSystem& sys, const std::vector<Interval>& X0,
-                                 const KrawczykOptions& opt) {
+                                 const KrawczykOptions& opt, const BoxExclusion& exclude) {
   KrawczykResult res;
   std::vector<Box> stack{X0};
   while (!stack.empty()) {
@@ -144,6 +144,7 @@ KrawczykResult solveSquareSystem(const SquareSystem& sys, const std::vector<Inte
       res.undecided.push_back(X);
       continue;
     }
+    if (exclude && exclude(X.data())) continue;
     ++res.boxesProcessed;
     CertifiedRoot root;
     Step s = krawczykStep(sys, X, &root);
@@ -170,7 +171,8 @@ KrawczykResult solveSquareSystem(const SquareSystem& sys, const std::vector<Inte
       continue;
     }
     int k = 0;
-    if (maxWidth(X, &k) < opt.minWidth) {
+    const double w = maxWidth(X, &k);
+    if (w < opt.minWidth || (s == Step::NoJacobian && w < opt.noJacobianWidth)) {
       res.undecided.push_back(X);
       continue;
     }

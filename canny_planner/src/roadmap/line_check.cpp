@@ -120,11 +120,10 @@ Interval rhoBound(const constraints::MinMaxSet& set, const Interval* box) {
   Interval rho = Interval::entire();
   bool first = true;
   for (int g : groups) {
+    std::vector<Interval> bs(set.numLeaves(g));
+    set.groupBounds(g, box, bs.data());
     Interval mx;
-    for (int j = 0; j < set.numLeaves(g); ++j) {
-      Interval b = set.bound(g, j, box);
-      mx = (j == 0) ? b : algebra::max(mx, b);
-    }
+    for (int j = 0; j < set.numLeaves(g); ++j) mx = (j == 0) ? bs[j] : algebra::max(mx, bs[j]);
     rho = first ? mx : algebra::min(rho, mx);
     first = false;
   }

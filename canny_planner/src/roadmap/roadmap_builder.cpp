@@ -82,8 +82,12 @@ LevelResult buildLine(const constraints::MinMaxSet& set, const std::vector<Eigen
 
 // ------------------------------------------------------------ localize (DESIGN §5 step 1)
 struct Localized {
-  std::set<std::vector<LeafId>> combos;
+  /// Candidate strata with the boundary boxes they were seen in: outside those
+  /// boxes some leaf of the combination cannot vanish or cannot be its group's
+  /// maximum, so no point of that stratum lies there.
+  std::map<std::vector<LeafId>, std::vector<Box>> combos;
   int freeBoxes = 0, blockedBoxes = 0, boundaryBoxes = 0;
+  int crowded = 0;  ///< boxes with more possibly decisive leaves than combinations kept
 };
 
 void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int maxDepth, Localized& out) {
@@ -94,11 +98,9 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
   bool blocked = false, anyOpen = false;
   for (int g : groups) {
     std::vector<Interval> b(set.numLeaves(g));
+    set.groupBounds(g, X.data(), b.data());
     Interval mx;
-    for (int j = 0; j < set.numLeaves(g); ++j) {
-      b[j] = set.bound(g, j, X.data());
-      mx = j == 0 ? b[j] : algebra::max(mx, b[j]);
-    }
+    for (int j = 0; j < set.numLeaves(g); ++j) mx = j == 0 ? b[j] : algebra::max(mx, b[j]);
     if (mx.certainlyPositive()) continue;
     if (mx.certainlyNegative()) blocked = true;
     anyOpen = true;
@@ -125,14 +127,24 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
   }
   ++out.boundaryBoxes;
   std::sort(decisive.begin(), decisive.end());
-  if (decisive.size() > 8) decisive.resize(8);  // crowded box: keep the pairs it can hold, note below
+  if (decisive.size() > 10) {  // crowded box: strata of the leaves left out would be missed
+    decisive.resize(10);
+    ++out.crowded;
+  }
   const int n = static_cast<int>(decisive.size());
   for (int mask = 1; mask < (1 << n); ++mask) {
+    if (__builtin_popcount(static_cast<unsigned>(mask)) > m) continue;
     std::vector<LeafId> c;
     for (int i = 0; i < n; ++i)
       if (mask & (1 << i)) c.push_back(decisive[i]);
-    if (static_cast<int>(c.size()) <= m) out.combos.insert(c);
+    out.combos[c].push_back(X);
   }
+}
+
+bool meets(const Box& a, const Interval* b) {
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i].hi() < b[i].lo() || b[i].hi() < a[i].lo()) return false;
+  return true;
 }
 
 struct Event {
@@ -258,8 +270,12 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   res.stats.freeBoxes = loc.freeBoxes;
   res.stats.blockedBoxes = loc.blockedBoxes;
   res.stats.boundaryBoxes = loc.boundaryBoxes;
-  std::vector<std::vector<LeafId>> combos(loc.combos.begin(), loc.combos.end());
+  std::vector<std::vector<LeafId>> combos;
+  for (const auto& kv : loc.combos) combos.push_back(kv.first);
   res.stats.strata = static_cast<int>(combos.size());
+  if (loc.crowded > 0)
+    note(res.stats, std::to_string(loc.crowded) + " localization box(es) with more than 10 possibly decisive leaves "
+                    "at the depth limit (strata of the leaves left out not searched)");
 
   // 2. Events.
   progress(0.05, "events");
@@ -273,8 +289,16 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     SquareSystem sys = ev.system(spec.atoms);
     KrawczykOptions ko = opt.solver;
     ko.minWidth = std::max(ko.minWidth, 1e-9 * scale);
+    ko.noJacobianWidth *= scale;
     if (spec.exclusionOnly) ko.maxBoxes = std::min(ko.maxBoxes, 20000);
-    KrawczykResult kr = solveSquareSystem(sys, box, ko);
+    // Only where localization saw this combination can its stratum (hence the event) lie.
+    const std::vector<Box>& where = loc.combos.at(spec.leaves);
+    BoxExclusion outside = [&where](const Interval* X) {
+      for (const auto& w : where)
+        if (meets(w, X)) return false;
+      return true;
+    };
+    KrawczykResult kr = solveSquareSystem(sys, box, ko, outside);
     for (auto& r : kr.roots) {
       Certainty c = stratumMembership(set, spec.leaves, r.box.data());
       if (c == Certainty::Refuted) continue;

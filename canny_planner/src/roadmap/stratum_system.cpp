@@ -38,7 +38,7 @@ std::string EventSpec::key() const {
 }
 
 AtomEvaluator::AtomEvaluator(const constraints::MinMaxSet& set)
-    : set_(set), hess_(hessianBoundsOf(set)), n_(set.dimension()) {}
+    : set_(set), hess_(set.providesHessianBounds()), n_(set.dimension()) {}
 
 void AtomEvaluator::point(const Atom& t, const double* x, double& v, double* grad) const {
   const int n = n_;
@@ -89,10 +89,8 @@ bool AtomEvaluator::box(const Atom& t, const Interval* X, Interval& v, Interval*
   const int n = n_;
   std::vector<Interval> g(n), H(n * n);
   auto hessB = [&](LeafId id, Interval* out) {
-    if (hess_) hess_->hessianBound(id.group, id.leaf, X, out);
-    else
-      for (int i = 0; i < n * n; ++i) out[i] = Interval::entire();
-    return hess_ != nullptr;
+    set_.hessianBound(id.group, id.leaf, X, out);
+    return hess_;
   };
   switch (t.kind) {
     case Atom::Value:
@@ -215,9 +213,11 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
     bool hasZero = false;
     for (const auto& z : zero) hasZero = hasZero || z.group == g;
     int best = -1;  // -1 all negative, 1 some positive, 2 unknown
+    std::vector<Interval> bs(set.numLeaves(g));
+    set.groupBounds(g, X, bs.data());
     for (int j = 0; j < set.numLeaves(g); ++j) {
       if (std::find(zero.begin(), zero.end(), LeafId{g, j}) != zero.end()) continue;
-      Interval b = set.bound(g, j, X);
+      const Interval& b = bs[j];
       if (b.certainlyPositive()) best = 1;
       else if (!b.certainlyNegative() && best == -1) best = 2;
     }

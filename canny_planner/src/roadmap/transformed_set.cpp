@@ -32,12 +32,6 @@ Eigen::MatrixXd genericRotation(int n, std::uint64_t seed) {
   return Q;
 }
 
-const HessianBounds* hessianBoundsOf(const constraints::MinMaxSet& set) {
-  const auto* h = dynamic_cast<const HessianBounds*>(&set);
-  if (const auto* r = dynamic_cast<const RotatedSet*>(&set)) return r->hasHessianBounds() ? h : nullptr;
-  if (const auto* s = dynamic_cast<const SliceSet*>(&set)) return s->hasHessianBounds() ? h : nullptr;
-  return h;
-}
 
 // ---------------------------------------------------------------- RotatedSet
 
@@ -49,7 +43,6 @@ RotatedSet::RotatedSet(std::shared_ptr<const constraints::MinMaxSet> base, Eigen
   if (base_->numEqualities() != 0)
     throw Error("RotatedSet: equality constraints (manifold charts) are not supported by the roadmap yet");
   if (static_cast<int>(base_->box().size()) != n_) throw Error("RotatedSet: base box size differs from dimension");
-  baseHessian_ = hessianBoundsOf(*base_);
   Qt_ = Q_.transpose();
   box_ = multiplyEnclose(Q_, base_->box().data());
   // A margin keeps S (and its vertices on the rotated box's extreme points)
@@ -122,6 +115,15 @@ Interval RotatedSet::bound(int group, int leaf, const Interval* box) const {
   return base_->bound(group, leaf, X.data());
 }
 
+void RotatedSet::groupBounds(int group, const Interval* box, Interval* out) const {
+  if (isFace(group)) {
+    out[0] = bound(group, 0, box);
+    return;
+  }
+  std::vector<Interval> X = baseBox(box);
+  base_->groupBounds(group, X.data(), out);
+}
+
 void RotatedSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
   if (isFace(group)) {
     Face f = faceOf(base_->box(), group - base_->numGroups());
@@ -139,12 +141,17 @@ void RotatedSet::hessianBound(int group, int leaf, const Interval* box, Interval
     for (int i = 0; i < n_ * n_; ++i) hess[i] = Interval(0.0);
     return;
   }
-  if (!baseHessian_) {
+  if (!base_->providesHessianBounds()) {
     for (int i = 0; i < n_ * n_; ++i) hess[i] = Interval::entire();
     return;
   }
   std::vector<Interval> X = baseBox(box), Hx(n_ * n_);
-  baseHessian_->hessianBound(group, leaf, X.data(), Hx.data());
+  base_->hessianBound(group, leaf, X.data(), Hx.data());
+  for (const auto& h : Hx)
+    if (!h.isFinite()) {  // a possible kink: no enclosure, whatever the rotation
+      for (int i = 0; i < n_ * n_; ++i) hess[i] = Interval::entire();
+      return;
+    }
   // H_y = Q Hx Q^T, column by column.
   std::vector<Interval> tmp(n_ * n_);
   for (int j = 0; j < n_; ++j) {
@@ -183,7 +190,6 @@ std::string RotatedSet::leafName(int group, int leaf) const {
 SliceSet::SliceSet(std::shared_ptr<const constraints::MinMaxSet> parent, double c)
     : parent_(std::move(parent)), c_(c), n_(parent_->dimension() - 1) {
   if (n_ < 1) throw Error("SliceSet: cannot slice a set of dimension " + std::to_string(parent_->dimension()));
-  parentHessian_ = hessianBoundsOf(*parent_);
   box_.assign(parent_->box().begin() + 1, parent_->box().end());
 }
 
@@ -223,6 +229,10 @@ Interval SliceSet::bound(int group, int leaf, const Interval* box) const {
   return parent_->bound(group, leaf, lift(box).data());
 }
 
+void SliceSet::groupBounds(int group, const Interval* box, Interval* out) const {
+  parent_->groupBounds(group, lift(box).data(), out);
+}
+
 void SliceSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
   std::vector<Interval> g(n_ + 1);
   parent_->gradientBound(group, leaf, lift(box).data(), g.data());
@@ -231,12 +241,12 @@ void SliceSet::gradientBound(int group, int leaf, const Interval* box, Interval*
 
 void SliceSet::hessianBound(int group, int leaf, const Interval* box, Interval* hess) const {
   int m = n_ + 1;
-  if (!parentHessian_) {
+  if (!parent_->providesHessianBounds()) {
     for (int i = 0; i < n_ * n_; ++i) hess[i] = Interval::entire();
     return;
   }
   std::vector<Interval> h(m * m);
-  parentHessian_->hessianBound(group, leaf, lift(box).data(), h.data());
+  parent_->hessianBound(group, leaf, lift(box).data(), h.data());
   for (int i = 0; i < n_; ++i)
     for (int j = 0; j < n_; ++j) hess[i * n_ + j] = h[(i + 1) * m + j + 1];
 }

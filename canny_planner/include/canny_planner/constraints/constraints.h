@@ -153,6 +153,13 @@ public:
   void hessian(int group, int leaf, const double* x, double* hess) const override;
   algebra::Interval bound(int group, int leaf, const algebra::Interval* box) const override;
   void gradientBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* grad) const override;
+  /// All wedges of a pair at once (one chain evaluation, each primitive once).
+  void groupBounds(int group, const algebra::Interval* box, algebra::Interval* out) const override;
+  bool providesHessianBounds() const override { return true; }
+  /// Hessian enclosure of the leaf's only possible critical primitive when
+  /// exactly one primitive can be critical in the box (the leaf equals it
+  /// there, so it is smooth); entire intervals when the box may hold a kink.
+  void hessianBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* hess) const override;
   double equalityValue(int k, const double* x) const override;
   void equalityGradient(int k, const double* x, double* grad) const override;
   void equalityHessian(int k, const double* x, double* hess) const override;

@@ -50,6 +50,19 @@ public:
   virtual void gradientBound(int group, int leaf, const algebra::Interval* box,
                              algebra::Interval* grad) const = 0;
 
+  /// Enclosures of every leaf of a group over a box into out (numLeaves(group)
+  /// intervals), each containing bound(group, j, box). Implementations share
+  /// work between the leaves of a group; the default calls bound() per leaf.
+  virtual void groupBounds(int group, const algebra::Interval* box, algebra::Interval* out) const;
+
+  /// True when hessianBound() gives finite enclosures (somewhere).
+  virtual bool providesHessianBounds() const { return false; }
+  /// Certified enclosure of the Hessian of g_ij over a box, row-major
+  /// dimension() x dimension(), valid where g_ij is C^2 on the whole box; a
+  /// leaf that may have a kink in the box (piecewise smooth) must return
+  /// entire intervals there. The default returns entire intervals.
+  virtual void hessianBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* hess) const;
+
   /// Equality k: value, gradient, enclosure (no-ops when numEqualities() == 0).
   virtual double equalityValue(int k, const double* x) const { return 0.0; }
   virtual void equalityGradient(int k, const double* x, double* grad) const {}

@@ -1,16 +1,14 @@
 #pragma once
 /// \file
-/// \brief Three-valued results of certified decisions (DESIGN.md §4).
+/// \brief Three-valued results of certified decisions (DESIGN.md §4): the
+/// roadmap uses canny::Certainty of algebra/certainty.h; LeafId names a leaf.
 
-#include <string>
+#include "canny_planner/algebra/certainty.h"
 
 namespace canny::roadmap {
 
-enum class Certainty { Proven, Refuted, Undecided };
-
-inline const char* toString(Certainty c) {
-  return c == Certainty::Proven ? "proven" : (c == Certainty::Refuted ? "refuted" : "undecided");
-}
+using ::canny::Certainty;
+using ::canny::toString;
 
 /// A leaf of the min-max tree: (group, leaf).
 struct LeafId {

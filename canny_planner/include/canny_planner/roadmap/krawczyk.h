@@ -26,6 +26,10 @@ struct SquareSystem {
 struct KrawczykOptions {
   double minWidth = 1e-9;  ///< boxes narrower than this are reported undecided
   int maxBoxes = 200000;   ///< subdivision budget; what is left is undecided
+  /// A box without a Jacobian enclosure (no Hessian bounds, or a possible kink
+  /// of a piecewise smooth leaf) can only be excluded; below this width it is
+  /// reported undecided instead of being split on [0, inf).
+  double noJacobianWidth = 0.0;
 };
 
 struct CertifiedRoot {
@@ -39,9 +43,14 @@ struct KrawczykResult {
   int boxesProcessed = 0;
 };
 
-/// Every solution of F = 0 in X lies in a root box or an undecided box.
+/// Returns true for a box (n intervals) that the caller knows to hold no
+/// solution of interest (e.g. outside every region where the stratum can lie).
+using BoxExclusion = std::function<bool(const algebra::Interval* X)>;
+
+/// Every solution of F = 0 in X that lies in no excluded box lies in a root
+/// box or an undecided box.
 KrawczykResult solveSquareSystem(const SquareSystem& sys, const std::vector<algebra::Interval>& X,
-                                 const KrawczykOptions& opt = {});
+                                 const KrawczykOptions& opt = {}, const BoxExclusion& exclude = {});
 
 /// Krawczyk test on one box: true with `root` filled when the box provably
 /// holds exactly one solution.

@@ -28,7 +28,9 @@ struct BuildOptions {
   int localizeDepth = 4;        ///< bisections per coordinate when localizing [1, 8]
   int threads = 2;              ///< slice builds in parallel at the top level [1, 2]
   TraceOptions trace;
-  KrawczykOptions solver;
+  /// Event solver; boxes where a piecewise smooth leaf may have a kink (no
+  /// Jacobian enclosure) stop splitting at 1e-4 x box scale (undecided).
+  KrawczykOptions solver{1e-9, 200000, 1e-4};
   /// Progress: fraction in [0, 1] and stage name. Called from the building thread.
   std::function<void(double, const std::string&)> progress;
   /// Set to true (from any thread) to stop; the build returns with stats.cancelled.

@@ -60,11 +60,11 @@ public:
   SquareSystem system(const std::vector<Atom>& atoms) const;
   /// Value and Jacobian of a curve's equations at a point.
   void curve(const CurveSpec& c, const double* x, Eigen::VectorXd& F, Eigen::MatrixXd& J) const;
-  bool hasHessianBounds() const { return hess_ != nullptr; }
+  bool hasHessianBounds() const { return hess_; }
 
 private:
   const constraints::MinMaxSet& set_;
-  const class HessianBounds* hess_;
+  bool hess_;
   int n_;
 };
 

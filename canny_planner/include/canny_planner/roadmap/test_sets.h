@@ -11,7 +11,6 @@
 #include <Eigen/Core>
 
 #include "canny_planner/constraints/min_max_set.h"
-#include "canny_planner/roadmap/second_order.h"
 
 namespace canny::roadmap {
 
@@ -44,9 +43,9 @@ private:
   std::vector<Term> terms_;
 };
 
-/// \brief MinMaxSet whose leaves are polynomials; implements HessianBounds.
+/// \brief MinMaxSet whose leaves are polynomials, with Hessian enclosures.
 /// Leaf enclosures intersect the natural extension with the mean-value form.
-class PolynomialSet : public constraints::MinMaxSet, public HessianBounds {
+class PolynomialSet : public constraints::MinMaxSet {
 public:
   PolynomialSet(std::string name, std::vector<algebra::Interval> box,
                 std::vector<std::vector<Polynomial>> groups);
@@ -62,6 +61,7 @@ public:
   algebra::Interval bound(int group, int leaf, const algebra::Interval* box) const override;
   void gradientBound(int group, int leaf, const algebra::Interval* box,
                      algebra::Interval* grad) const override;
+  bool providesHessianBounds() const override { return true; }
   void hessianBound(int group, int leaf, const algebra::Interval* box,
                     algebra::Interval* hess) const override;
   std::string leafName(int group, int leaf) const override;

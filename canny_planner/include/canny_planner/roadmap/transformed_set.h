@@ -11,7 +11,6 @@
 #include <Eigen/Core>
 
 #include "canny_planner/constraints/min_max_set.h"
-#include "canny_planner/roadmap/second_order.h"
 
 namespace canny::roadmap {
 
@@ -26,7 +25,7 @@ Eigen::MatrixXd genericRotation(int n, std::uint64_t seed);
 /// set is S itself, closed and bounded, and its box is an enclosure of Q * box.
 /// Q is any invertible matrix; the inverse map used is exactly Qinv = Q^T as
 /// given, so what is decided for the rotated set holds for S.
-class RotatedSet : public constraints::MinMaxSet, public HessianBounds {
+class RotatedSet : public constraints::MinMaxSet {
 public:
   RotatedSet(std::shared_ptr<const constraints::MinMaxSet> base, Eigen::MatrixXd Q);
 
@@ -40,13 +39,15 @@ public:
   algebra::Interval bound(int group, int leaf, const algebra::Interval* box) const override;
   void gradientBound(int group, int leaf, const algebra::Interval* box,
                      algebra::Interval* grad) const override;
+  void groupBounds(int group, const algebra::Interval* box, algebra::Interval* out) const override;
+  bool providesHessianBounds() const override { return base_->providesHessianBounds(); }
   void hessianBound(int group, int leaf, const algebra::Interval* box,
                     algebra::Interval* hess) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
   std::string leafName(int group, int leaf) const override;
 
   /// True when the base set supplies Hessian enclosures.
-  bool hasHessianBounds() const { return baseHessian_ != nullptr; }
+  bool hasHessianBounds() const { return base_->providesHessianBounds(); }
   Eigen::VectorXd toBase(const Eigen::VectorXd& y) const { return Qt_ * y; }
   Eigen::VectorXd fromBase(const Eigen::VectorXd& x) const { return Q_ * x; }
   const Eigen::MatrixXd& rotation() const { return Q_; }
@@ -56,14 +57,13 @@ private:
   bool isFace(int group) const { return group >= base_->numGroups(); }
 
   std::shared_ptr<const constraints::MinMaxSet> base_;
-  const HessianBounds* baseHessian_;
   int n_;
   Eigen::MatrixXd Q_, Qt_;
   std::vector<algebra::Interval> box_;
 };
 
 /// \brief The slice S ∩ {x1 = c} in coordinates (x2, ..., xn). Keeps its parent alive.
-class SliceSet : public constraints::MinMaxSet, public HessianBounds {
+class SliceSet : public constraints::MinMaxSet {
 public:
   SliceSet(std::shared_ptr<const constraints::MinMaxSet> parent, double c);
 
@@ -78,26 +78,25 @@ public:
   algebra::Interval bound(int group, int leaf, const algebra::Interval* box) const override;
   void gradientBound(int group, int leaf, const algebra::Interval* box,
                      algebra::Interval* grad) const override;
+  void groupBounds(int group, const algebra::Interval* box, algebra::Interval* out) const override;
+  bool providesHessianBounds() const override { return parent_->providesHessianBounds(); }
   void hessianBound(int group, int leaf, const algebra::Interval* box,
                     algebra::Interval* hess) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
   std::string leafName(int group, int leaf) const override { return parent_->leafName(group, leaf); }
 
   double value() const { return c_; }
-  bool hasHessianBounds() const { return parentHessian_ != nullptr; }
+  bool hasHessianBounds() const { return parent_->providesHessianBounds(); }
 
 private:
   std::vector<double> lift(const double* x) const;
   std::vector<algebra::Interval> lift(const algebra::Interval* box) const;
 
   std::shared_ptr<const constraints::MinMaxSet> parent_;
-  const HessianBounds* parentHessian_;
   double c_;
   int n_;
   std::vector<algebra::Interval> box_;
 };
 
-/// True when set (a RotatedSet, SliceSet or any HessianBounds) can bound Hessians.
-const HessianBounds* hessianBoundsOf(const constraints::MinMaxSet& set);
 
 } // namespace canny::roadmap

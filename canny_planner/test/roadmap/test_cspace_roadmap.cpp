@@ -1,0 +1,161 @@
+// Roadmaps of robot configuration spaces (constraints::Constraints, wedge
+// leaves) against a brute-force flood fill of free space on a grid.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "canny_planner/constraints/constraints.h"
+#include "canny_planner/cspace/group_spec.h"
+#include "canny_planner/geometry/scene_loader.h"
+#include "canny_planner/roadmap/roadmap.h"
+
+using namespace canny;
+
+namespace {
+
+std::string configFile(const std::string& rel) { return std::string(CANNY_SOURCE_DIR) + "/config/" + rel; }
+
+std::shared_ptr<const constraints::Constraints> problem(const std::string& robot, const geometry::Scene& scene) {
+  auto model = std::make_shared<const cspace::RobotModel>(
+      cspace::RobotModel::fromUrdfFile(configFile("robots/" + robot + ".urdf")));
+  auto space = std::make_shared<const cspace::ConfigurationSpace>(
+      model, cspace::loadGroupSpecFile(configFile("robots/" + robot + ".yaml")));
+  return constraints::Constraints::build(space, scene);
+}
+
+/// Components of the free cells of an N^d grid of cell centres over the joint
+/// box (d = 2 or 3), face neighbours joined.
+int floodFill(const constraints::Constraints& c, int N, std::vector<int>* labelOut = nullptr) {
+  const int d = c.dimension();
+  const auto& box = c.box();
+  long total = 1;
+  for (int i = 0; i < d; ++i) total *= N;
+  std::vector<char> free(total);
+  constraints::EvaluationWorkspace ws;
+  std::vector<double> x(d);
+  for (long k = 0; k < total; ++k) {
+    long r = k;
+    for (int i = 0; i < d; ++i) {
+      x[i] = box[i].lo() + (r % N + 0.5) * box[i].width() / N;
+      r /= N;
+    }
+    free[k] = c.isFree(x.data(), ws);
+  }
+  std::vector<int> label(total, -1);
+  int comps = 0;
+  std::vector<long> stack;
+  for (long s = 0; s < total; ++s) {
+    if (!free[s] || label[s] >= 0) continue;
+    label[s] = comps;
+    stack.push_back(s);
+    while (!stack.empty()) {
+      long k = stack.back();
+      stack.pop_back();
+      long stride = 1;
+      for (int i = 0; i < d; ++i, stride *= N) {
+        long ci = (k / stride) % N;
+        for (int dir : {-1, 1}) {
+          if (ci + dir < 0 || ci + dir >= N) continue;
+          long nb = k + dir * stride;
+          if (free[nb] && label[nb] < 0) {
+            label[nb] = comps;
+            stack.push_back(nb);
+          }
+        }
+      }
+    }
+    ++comps;
+  }
+  if (labelOut) *labelOut = label;
+  return comps;
+}
+
+Eigen::VectorXd coords(const constraints::Constraints& c, std::vector<double> joints) {
+  std::vector<double> u = c.space().toCoordinates(joints);
+  return Eigen::Map<Eigen::VectorXd>(u.data(), static_cast<int>(u.size()));
+}
+
+// 2R arm, a wall beside the base on +x: link 1 crosses it at joint1 = 0
+// whatever joint2 does, and the limits (+-3.0) keep joint1 from going round.
+const char* kWallScene = R"(frame: world
+objects:
+  - id: wall
+    type: box
+    dimensions: [0.12, 0.14, 0.3]
+    position: [0.3, 0, 0.15]
+)";
+
+// 2R arm, one pillar in reach of link 2 only: link 2 folds past it.
+const char* kPillarScene = R"(frame: world
+objects:
+  - id: pillar
+    type: box
+    dimensions: [0.15, 0.15, 0.3]
+    position: [0.75, 0.3, 0.15]
+)";
+
+}  // namespace
+
+// The flood fill alone: the scenes of the roadmap tests below and the
+// product's two_rooms scene separate free space as their comments claim.
+TEST(CspaceFloodFill, ScenesHaveTheClaimedComponents) {
+  EXPECT_EQ(floodFill(*problem("planar_2r", geometry::loadSceneString(kWallScene, ".")), 160), 2);
+  EXPECT_EQ(floodFill(*problem("planar_2r", geometry::loadSceneString(kPillarScene, ".")), 160), 1);
+  // two_rooms: joint1 = 0 is blocked by east_wall whatever joints 2 and 3 do
+  // (link 1 alone reaches it) and the limits +-2.8 keep joint1 from going round.
+  auto rooms = problem("default_arm", geometry::loadSceneFile(configFile("scenes/two_rooms.yaml")));
+  std::vector<int> label;
+  EXPECT_GE(floodFill(*rooms, 40, &label), 2);
+  constraints::EvaluationWorkspace ws;
+  for (double j2 : {-2.0, 0.0, 2.0})
+    for (double j3 : {-2.0, 0.0, 2.0}) {
+      Eigen::VectorXd x = coords(*rooms, {0.0, j2, j3});
+      EXPECT_FALSE(rooms->isFree(x.data(), ws));
+    }
+  Eigen::VectorXd up = coords(*rooms, {1.5708, 0.0, 0.0}), down = coords(*rooms, {-1.5708, 0.0, 0.0});
+  EXPECT_TRUE(rooms->isFree(up.data(), ws));
+  EXPECT_TRUE(rooms->isFree(down.data(), ws));
+}
+
+// Acceptance tests of the roadmap on robot configuration spaces. Disabled:
+// the build of these 2-D wedge-leaf sets does not finish in the test budget
+// yet (event systems at kinks and degenerate leaf pairs; docs/roadmap.md,
+// Limits). Run with --gtest_also_run_disabled_tests.
+TEST(CspaceRoadmap, DISABLED_Planar2RWallSplitsFreeSpace) {
+  auto c = problem("planar_2r", geometry::loadSceneString(kWallScene, "."));
+  ASSERT_EQ(c->dimension(), 2);
+  const int grid = floodFill(*c, 160);
+  EXPECT_EQ(grid, 2);
+  roadmap::BuildOptions opt;
+  opt.threads = 1;
+  auto rm = roadmap::Roadmap::build(c, opt);
+  EXPECT_EQ(rm->numComponents(), grid);
+  Eigen::VectorXd a = coords(*c, {1.5, 0.3}), b = coords(*c, {-1.5, -0.3});
+  roadmap::QueryResult q = rm->query(a, b);
+  if (rm->certified()) {
+    EXPECT_EQ(q.status, roadmap::QueryStatus::ProvenNoPath) << q.reason;
+  } else {
+    // An uncertified build never claims that no path exists.
+    EXPECT_NE(q.status, roadmap::QueryStatus::ProvenNoPath);
+    EXPECT_NE(q.status, roadmap::QueryStatus::PathFound);
+  }
+  std::string notes;
+  for (const auto& n : rm->stats().notes) notes += n + "\n";
+  EXPECT_TRUE(rm->certified()) << rm->stats().undecided << " undecided:\n" << notes;
+  roadmap::QueryResult same = rm->query(a, coords(*c, {2.5, -1.0}));
+  EXPECT_EQ(same.status, roadmap::QueryStatus::PathFound) << same.reason;
+}
+
+TEST(CspaceRoadmap, DISABLED_Planar2RPillarOneComponent) {
+  auto c = problem("planar_2r", geometry::loadSceneString(kPillarScene, "."));
+  const int grid = floodFill(*c, 160);
+  EXPECT_EQ(grid, 1);
+  roadmap::BuildOptions opt;
+  opt.threads = 1;
+  auto rm = roadmap::Roadmap::build(c, opt);
+  EXPECT_EQ(rm->numComponents(), grid);
+  roadmap::QueryResult q = rm->query(coords(*c, {-0.5, 0.0}), coords(*c, {1.2, 0.0}));
+  EXPECT_EQ(q.status, roadmap::QueryStatus::PathFound) << q.reason;
+}
