@@ -1,0 +1,140 @@
+#pragma once
+/// \file
+/// \brief Certified cell decomposition of a 1-3 dimensional configuration box
+/// (DESIGN.md §5 step 1, "Localize"), and queries answered from it.
+///
+/// The coordinate box is bisected adaptively (2^d children per split). Each
+/// box is classified by interval evaluation of rho (5.3): min over the
+/// candidate groups (broad phase) of max over the group's leaves of the
+/// certified enclosures of Constraints::groupBounds(). A box is
+///  - free when every group has a leaf whose lower bound is > 0 (so rho > 0
+///    on the whole closed box),
+///  - blocked when some group has every leaf's upper bound < 0 (rho < 0 on the
+///    closed box), or when an equality enclosure excludes 0 (no manifold point),
+///  - undecided otherwise, at maxDepth or when the leaf budget is spent.
+/// Groups proven free over a box are dropped for its children, so the work
+/// shrinks towards the C-obstacle boundary.
+///
+/// Queries. A path runs through face-adjacent free cells: start, cell centre,
+/// shared-face centre, next centre, ..., goal. Consecutive points lie in one
+/// closed convex free cell, so every segment is certified free in the
+/// algebraic coordinates. A query point in an undecided cell is linked to a
+/// nearby free cell centre by an exact segment check
+/// (collision::PathChecker::checkCoordinates, accepted only when
+/// !colliding && certified).
+/// "No path" is proven when start and goal lie in different connected
+/// components of the union of the non-blocked closed cells, where two cells
+/// are adjacent when they intersect at all (faces, edges, corners): every
+/// free configuration lies in that union, so a path would stay inside one
+/// component.
+///
+/// This is NOT the silhouette roadmap of §4.5: it is complete only up to
+/// the resolution of the decomposition (an answer can be "not found" when
+/// the passages are narrower than the undecided band), but every PathFound
+/// and ProvenNoPath answer is certified.
+///
+/// Immutable once built; query() is const and thread-safe.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "canny_planner/collision/path_checker.h"
+#include "canny_planner/constraints/constraints.h"
+
+namespace canny::planner {
+
+/// Tunable parameters with their ranges.
+struct CellOptions {
+  int maxDepth = 7;            ///< bisections of every axis at most [1, 12]
+  long maxCells = 4000000;     ///< leaf budget; beyond it cells stay undecided [1e3, 1e8]
+  int linkAttempts = 24;       ///< exact segment checks to link a query point in an undecided cell [0, 1000]
+  std::function<void(double, const std::string&)> progress;  ///< fraction, stage
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct CellStats {
+  long freeCells = 0, blockedCells = 0, undecidedCells = 0;
+  int freeComponents = 0;      ///< components of the face-adjacent free cells
+  int openComponents = 0;      ///< components of the non-blocked cells (intersection adjacency)
+  double seconds = 0.0;
+  bool cancelled = false;
+};
+
+enum class CellQueryStatus { PathFound, ProvenNoPath, NotFound };
+const char* toString(CellQueryStatus s);
+
+struct CellQueryResult {
+  CellQueryStatus status = CellQueryStatus::NotFound;
+  std::string reason;
+  std::vector<std::vector<double>> path;   ///< algebraic coordinates, start to goal
+};
+
+class CellDecomposition {
+public:
+  /// \brief Subdivides problem->box() and classifies the leaves (see file comment).
+  /// \throws canny::Error for dimension > 3 (naming it), a null problem or
+  ///         options out of range.
+  /// Complexity: O(leaves * candidate groups * leaves per group) bound
+  /// evaluations, O(leaves * 3^d * maxDepth) for adjacency.
+  static std::shared_ptr<const CellDecomposition> build(std::shared_ptr<const constraints::Constraints> problem,
+                                                        const CellOptions& options = {});
+
+  const CellStats& stats() const { return stats_; }
+  int maxDepth() const { return depth_; }
+
+  /// \brief start/goal in algebraic coordinates (problem->space().toCoordinates(jointValues)).
+  /// \throws canny::Error for a wrong size or a non-finite entry.
+  CellQueryResult query(const std::vector<double>& start, const std::vector<double>& goal,
+                        const collision::PathChecker& checker) const;
+
+  /// Text with a trailing checksum line; deserialize() throws canny::Error on a bad checksum or
+  /// a problem hash mismatch (Constraints::contentHash()).
+  std::string serialize() const;
+  static std::shared_ptr<const CellDecomposition> deserialize(const std::string& text,
+      std::shared_ptr<const constraints::Constraints> problem);
+
+  /// Leaves for plotting: lower and upper corners and kind (0 free, 1 blocked, 2 undecided).
+  void forEachCell(const std::function<void(const std::vector<double>&, const std::vector<double>&, int)>& f) const;
+
+  /// Kind of leaf (0 free, 1 blocked, 2 undecided).
+  enum Kind : std::uint8_t { Free = 0, Blocked = 1, Undecided = 2 };
+
+private:
+  struct Node {
+    int firstChild = -1;  ///< first of 2^d consecutive children, -1 for a leaf
+    int leaf = -1;        ///< index into leaves_ for a leaf
+  };
+  struct Leaf {
+    int lo[3] = {0, 0, 0};  ///< lower corner in units of 2^-maxDepth of the box
+    int size = 0;           ///< edge length in the same units
+    Kind kind = Undecided;
+  };
+
+  CellDecomposition() = default;
+  /// Leaves, adjacency and components from nodes_ (after build or deserialize).
+  void finish();
+  double coord(int axis, long k) const;
+  std::vector<double> centre(int leaf) const;
+  /// Leaf containing the fine unit cell p (each in [0, 2^maxDepth)).
+  int locateFine(const int* p) const;
+  /// A leaf whose closed box contains x, or -1 outside the box.
+  int locate(const std::vector<double>& x) const;
+  std::vector<double> faceCentre(int a, int b) const;
+
+  std::shared_ptr<const constraints::Constraints> problem_;
+  int dim_ = 0;
+  int depth_ = 0;
+  int linkAttempts_ = 24;
+  std::vector<Node> nodes_;      ///< breadth-first order, root first
+  std::vector<Leaf> leaves_;
+  std::vector<int> freeComp_;    ///< per leaf: free component, -1 unless free
+  std::vector<int> openComp_;    ///< per leaf: open component, -1 for blocked
+  std::vector<int> adjStart_, adj_;  ///< face adjacency of free leaves (CSR)
+  CellStats stats_;
+};
+
+} // namespace canny::planner

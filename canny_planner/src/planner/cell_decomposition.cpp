@@ -1,0 +1,594 @@
+#include "canny_planner/planner/cell_decomposition.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <queue>
+#include <sstream>
+
+#include "canny_planner/algebra/error.h"
+
+namespace canny::planner {
+
+using algebra::Interval;
+
+namespace {
+
+namespace magic {
+/// Nodes between two looks at the cancel flag.
+constexpr long kCancelStride = 256;
+constexpr const char* kHeader = "canny_cell_decomposition 1";
+} // namespace magic
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(int a, int b) { parent[find(a)] = find(b); }
+};
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string hex64(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+double dist2(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return s;
+}
+
+bool accepted(const collision::SegmentReport& r) { return !r.colliding && r.certified; }
+
+} // namespace
+
+const char* toString(CellQueryStatus s) {
+  switch (s) {
+    case CellQueryStatus::PathFound: return "PathFound";
+    case CellQueryStatus::ProvenNoPath: return "ProvenNoPath";
+    case CellQueryStatus::NotFound: return "NotFound";
+  }
+  return "?";
+}
+
+double CellDecomposition::coord(int axis, long k) const {
+  const Interval& b = problem_->box()[axis];
+  const long n = 1L << depth_;
+  if (k <= 0) return b.lo();
+  if (k >= n) return b.hi();
+  // Monotone in k (each operation is), so neighbouring cells share the same double face.
+  const double x = b.lo() + (b.hi() - b.lo()) * std::ldexp(static_cast<double>(k), -depth_);
+  return std::min(x, b.hi());
+}
+
+std::vector<double> CellDecomposition::centre(int leaf) const {
+  const Leaf& L = leaves_[leaf];
+  std::vector<double> c(dim_);
+  for (int i = 0; i < dim_; ++i) c[i] = 0.5 * (coord(i, L.lo[i]) + coord(i, L.lo[i] + L.size));
+  return c;
+}
+
+std::shared_ptr<const CellDecomposition> CellDecomposition::build(
+    std::shared_ptr<const constraints::Constraints> problem, const CellOptions& options) {
+  if (!problem) throw Error("CellDecomposition::build: null problem");
+  const int d = problem->dimension();
+  if (d < 1 || d > 3)
+    throw Error("CellDecomposition::build: configuration space of dimension " + std::to_string(d) +
+                " (certified cell decomposition supports 1 to 3 coordinates; use the roadmap planner)");
+  if (options.maxDepth < 1 || options.maxDepth > 12)
+    throw Error("CellDecomposition::build: maxDepth " + std::to_string(options.maxDepth) + " outside [1, 12]");
+  if (options.linkAttempts < 0 || options.linkAttempts > 1000)
+    throw Error("CellDecomposition::build: linkAttempts " + std::to_string(options.linkAttempts) + " outside [0, 1000]");
+  if (options.maxCells < 1000 || options.maxCells > 100000000)
+    throw Error("CellDecomposition::build: maxCells " + std::to_string(options.maxCells) + " outside [1e3, 1e8]");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::shared_ptr<CellDecomposition> cd(new CellDecomposition());
+  cd->problem_ = std::move(problem);
+  cd->dim_ = d;
+  cd->depth_ = options.maxDepth;
+  cd->linkAttempts_ = options.linkAttempts;
+  const constraints::Constraints& P = *cd->problem_;
+  const int nChildren = 1 << d;
+  const int nEq = P.numEqualities();
+
+  // Frontier of one level: node index, lower fine corner, groups still undecided.
+  struct Pending {
+    int node;
+    int lo[3];
+    int groupsBegin, groupsEnd;  // into pool
+  };
+  std::vector<int> pool, nextPool;
+  std::vector<Pending> frontier, next;
+  std::vector<Kind> nodeKind;  // per node, for leaves
+  {
+    std::vector<int> all;
+    P.candidateGroups(P.box().data(), all);
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    pool = all;
+    frontier.push_back({0, {0, 0, 0}, 0, static_cast<int>(pool.size())});
+  }
+  cd->nodes_.emplace_back();
+  nodeKind.push_back(Undecided);
+  long leafCount = 1;
+  long processed = 0;
+  bool cancelled = false;
+  std::vector<Interval> box(d), leafBounds;
+  std::vector<int> cand, kept;
+  for (int level = 0; level <= options.maxDepth && !frontier.empty(); ++level) {
+    if (options.progress)
+      options.progress(static_cast<double>(level) / (options.maxDepth + 1),
+                       "cell decomposition: level " + std::to_string(level) + ", " +
+                           std::to_string(frontier.size()) + " boxes");
+    const int size = 1 << (options.maxDepth - level);
+    next.clear();
+    nextPool.clear();
+    for (const Pending& pn : frontier) {
+      if (!cancelled && options.cancel && (++processed % magic::kCancelStride) == 0 && options.cancel->load())
+        cancelled = true;
+      if (cancelled) continue;  // stays undecided
+      for (int i = 0; i < d; ++i)
+        box[i] = Interval(cd->coord(i, pn.lo[i]), cd->coord(i, pn.lo[i] + size));
+      bool blocked = false;
+      for (int k = 0; k < nEq && !blocked; ++k)
+        if (!P.equalityBound(k, box.data()).containsZero()) blocked = true;
+      // Groups the broad phase still considers here, among the parent's.
+      cand.clear();
+      if (!blocked && level > 0 && pn.groupsEnd > pn.groupsBegin) {
+        P.candidateGroups(box.data(), cand);
+        std::sort(cand.begin(), cand.end());
+      }
+      kept.clear();
+      for (int gi = pn.groupsBegin; gi < pn.groupsEnd && !blocked; ++gi) {
+        const int g = pool[gi];
+        if (level > 0 && !std::binary_search(cand.begin(), cand.end(), g)) continue;
+        leafBounds.resize(P.numLeaves(g));
+        P.groupBounds(g, box.data(), leafBounds.data());
+        double maxLo = -HUGE_VAL, maxHi = -HUGE_VAL;
+        for (const Interval& b : leafBounds) {
+          maxLo = std::max(maxLo, b.lo());
+          maxHi = std::max(maxHi, b.hi());
+        }
+        if (maxHi < 0.0) blocked = true;        // this pair collides everywhere in the box
+        else if (!(maxLo > 0.0)) kept.push_back(g);  // undecided pair
+      }
+      if (blocked) {
+        nodeKind[pn.node] = Blocked;
+        continue;
+      }
+      if (kept.empty()) {
+        nodeKind[pn.node] = Free;
+        continue;
+      }
+      if (level == options.maxDepth || leafCount + nChildren - 1 > options.maxCells) continue;  // undecided
+      const int first = static_cast<int>(cd->nodes_.size());
+      cd->nodes_[pn.node].firstChild = first;
+      leafCount += nChildren - 1;
+      const int gb = static_cast<int>(nextPool.size());
+      nextPool.insert(nextPool.end(), kept.begin(), kept.end());
+      const int ge = static_cast<int>(nextPool.size());
+      const int half = size / 2;
+      for (int c = 0; c < nChildren; ++c) {
+        cd->nodes_.emplace_back();
+        nodeKind.push_back(Undecided);
+        Pending ch{first + c, {pn.lo[0], pn.lo[1], pn.lo[2]}, gb, ge};
+        for (int i = 0; i < d; ++i)
+          if (c & (1 << i)) ch.lo[i] += half;
+        next.push_back(ch);
+      }
+    }
+    frontier.swap(next);
+    pool.swap(nextPool);
+  }
+  // Leaves in node order.
+  for (size_t n = 0; n < cd->nodes_.size(); ++n)
+    if (cd->nodes_[n].firstChild < 0) {
+      cd->nodes_[n].leaf = static_cast<int>(cd->leaves_.size());
+      Leaf L;
+      L.kind = nodeKind[n];
+      cd->leaves_.push_back(L);
+    }
+  cd->stats_.cancelled = cancelled;
+  if (options.progress) options.progress(0.95, "cell decomposition: adjacency and components");
+  cd->finish();
+  cd->stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (options.progress) options.progress(1.0, "cell decomposition: done");
+  return cd;
+}
+
+int CellDecomposition::locateFine(const int* p) const {
+  int n = 0;
+  int level = 0;
+  while (nodes_[n].firstChild >= 0) {
+    int c = 0;
+    for (int i = 0; i < dim_; ++i) c |= ((p[i] >> (depth_ - level - 1)) & 1) << i;
+    n = nodes_[n].firstChild + c;
+    ++level;
+  }
+  return nodes_[n].leaf;
+}
+
+void CellDecomposition::finish() {
+  // Corners and sizes of the leaves by descending the tree (breadth first).
+  {
+    struct Item { int node, level, lo[3]; };
+    std::vector<Item> stack{{0, 0, {0, 0, 0}}};
+    while (!stack.empty()) {
+      const Item it = stack.back();
+      stack.pop_back();
+      const Node& nd = nodes_[it.node];
+      const int size = 1 << (depth_ - it.level);
+      if (nd.firstChild < 0) {
+        Leaf& L = leaves_[nd.leaf];
+        for (int i = 0; i < 3; ++i) L.lo[i] = it.lo[i];
+        L.size = size;
+        continue;
+      }
+      for (int c = 0; c < (1 << dim_); ++c) {
+        Item ch{nd.firstChild + c, it.level + 1, {it.lo[0], it.lo[1], it.lo[2]}};
+        for (int i = 0; i < dim_; ++i)
+          if (c & (1 << i)) ch.lo[i] += size / 2;
+        stack.push_back(ch);
+      }
+    }
+  }
+  const int nl = static_cast<int>(leaves_.size());
+  const int n = 1 << depth_;
+  stats_.freeCells = stats_.blockedCells = stats_.undecidedCells = 0;
+  for (const Leaf& L : leaves_)
+    (L.kind == Free ? stats_.freeCells : L.kind == Blocked ? stats_.blockedCells : stats_.undecidedCells)++;
+  // Every pair of intersecting leaves is found from the smaller one (or both when
+  // equal): along an axis where the two overlap, the larger contains the
+  // smaller's range, so the probe at the smaller's lower corner lies in it; where
+  // they touch, the probe one unit beyond the smaller's face does.
+  UnionFind freeUf(nl), openUf(nl);
+  std::vector<std::pair<int, int>> faceEdges;
+  int nDirs = 1;
+  for (int i = 0; i < dim_; ++i) nDirs *= 3;
+  for (int a = 0; a < nl; ++a) {
+    const Leaf& A = leaves_[a];
+    if (A.kind == Blocked) continue;
+    for (int code = 0; code < nDirs; ++code) {
+      int p[3] = {0, 0, 0};
+      int nonzero = 0, rest = code;
+      bool inside = true;
+      for (int i = 0; i < dim_; ++i) {
+        const int delta = rest % 3 - 1;
+        rest /= 3;
+        if (delta != 0) ++nonzero;
+        p[i] = delta < 0 ? A.lo[i] - 1 : delta > 0 ? A.lo[i] + A.size : A.lo[i];
+        if (p[i] < 0 || p[i] >= n) inside = false;
+      }
+      if (nonzero == 0 || !inside) continue;
+      const int b = locateFine(p);
+      const Leaf& B = leaves_[b];
+      if (B.size < A.size || B.kind == Blocked) continue;
+      openUf.unite(a, b);
+      if (nonzero == 1 && A.kind == Free && B.kind == Free) {
+        freeUf.unite(a, b);
+        faceEdges.emplace_back(a, b);
+      }
+    }
+  }
+  freeComp_.assign(nl, -1);
+  openComp_.assign(nl, -1);
+  std::vector<int> freeLabel(nl, -1), openLabel(nl, -1);
+  int nf = 0, no = 0;
+  for (int a = 0; a < nl; ++a) {
+    if (leaves_[a].kind == Blocked) continue;
+    const int ro = openUf.find(a);
+    if (openLabel[ro] < 0) openLabel[ro] = no++;
+    openComp_[a] = openLabel[ro];
+    if (leaves_[a].kind != Free) continue;
+    const int rf = freeUf.find(a);
+    if (freeLabel[rf] < 0) freeLabel[rf] = nf++;
+    freeComp_[a] = freeLabel[rf];
+  }
+  stats_.freeComponents = nf;
+  stats_.openComponents = no;
+  // CSR of face adjacency (both directions, duplicates removed).
+  std::vector<std::pair<int, int>> both;
+  both.reserve(faceEdges.size() * 2);
+  for (auto [a, b] : faceEdges) {
+    both.emplace_back(a, b);
+    both.emplace_back(b, a);
+  }
+  std::sort(both.begin(), both.end());
+  both.erase(std::unique(both.begin(), both.end()), both.end());
+  adjStart_.assign(nl + 1, 0);
+  for (auto& e : both) ++adjStart_[e.first + 1];
+  for (int i = 0; i < nl; ++i) adjStart_[i + 1] += adjStart_[i];
+  adj_.resize(both.size());
+  for (size_t i = 0; i < both.size(); ++i) adj_[i] = both[i].second;
+}
+
+int CellDecomposition::locate(const std::vector<double>& x) const {
+  const int n = 1 << depth_;
+  int p[3] = {0, 0, 0};
+  for (int i = 0; i < dim_; ++i) {
+    const Interval& b = problem_->box()[i];
+    if (!(x[i] >= b.lo() && x[i] <= b.hi())) return -1;
+    long k = static_cast<long>(std::floor((x[i] - b.lo()) / (b.hi() - b.lo()) * n));
+    k = std::clamp(k, 0L, static_cast<long>(n - 1));
+    // Correct the rounding so that coord(k) <= x <= coord(k + 1) holds exactly.
+    while (k > 0 && coord(i, k) > x[i]) --k;
+    while (k < n - 1 && coord(i, k + 1) < x[i]) ++k;
+    p[i] = static_cast<int>(k);
+  }
+  return locateFine(p);
+}
+
+std::vector<double> CellDecomposition::faceCentre(int a, int b) const {
+  const Leaf& A = leaves_[a];
+  const Leaf& B = leaves_[b];
+  std::vector<double> c(dim_);
+  for (int i = 0; i < dim_; ++i) {
+    const int lo = std::max(A.lo[i], B.lo[i]);
+    const int hi = std::min(A.lo[i] + A.size, B.lo[i] + B.size);
+    c[i] = lo == hi ? coord(i, lo) : 0.5 * (coord(i, lo) + coord(i, hi));
+  }
+  return c;
+}
+
+CellQueryResult CellDecomposition::query(const std::vector<double>& start, const std::vector<double>& goal,
+                                         const collision::PathChecker& checker) const {
+  CellQueryResult r;
+  for (const auto* v : {&start, &goal}) {
+    const char* what = v == &start ? "start" : "goal";
+    if (static_cast<int>(v->size()) != dim_)
+      throw Error(std::string("CellDecomposition::query: ") + what + " has " + std::to_string(v->size()) +
+                  " coordinates, expected " + std::to_string(dim_));
+    for (double x : *v)
+      if (!std::isfinite(x)) throw Error(std::string("CellDecomposition::query: non-finite ") + what + " coordinate");
+  }
+  const int ls = locate(start), lg = locate(goal);
+  if (ls < 0 || lg < 0) {
+    r.reason = std::string(ls < 0 ? "start" : "goal") + " lies outside the configuration box";
+    return r;
+  }
+  for (int which = 0; which < 2; ++which) {
+    const constraints::Evaluation e = problem_->evaluate(which == 0 ? start : goal);
+    if (!e.free) {
+      r.reason = std::string(which == 0 ? "start" : "goal") + " configuration is in collision (rho = " +
+                 std::to_string(e.rho) + ")";
+      return r;
+    }
+  }
+  if (openComp_[ls] < 0 || openComp_[lg] < 0) {
+    // Cannot happen for free points (a blocked cell holds none); report rather than guess.
+    r.reason = "a query point lies in a cell proven blocked (inconsistent with its evaluation)";
+    return r;
+  }
+  if (openComp_[ls] != openComp_[lg]) {
+    r.status = CellQueryStatus::ProvenNoPath;
+    r.reason = "start and goal lie in different components of the non-blocked cells (" +
+               std::to_string(stats_.openComponents) + " components); every free configuration lies in them";
+    return r;
+  }
+  if (problem_->numEqualities() > 0) {
+    r.reason = "cell paths need a chart without equalities (circle or quaternion coordinates present)";
+    return r;
+  }
+  if (ls == lg && leaves_[ls].kind == Free) {
+    r.status = CellQueryStatus::PathFound;
+    r.reason = "start and goal in one free cell";
+    r.path = {start, goal};
+    return r;
+  }
+  const bool startFree = leaves_[ls].kind == Free, goalFree = leaves_[lg].kind == Free;
+  if (!startFree || !goalFree) {
+    if (accepted(checker.checkCoordinates(start, goal))) {
+      r.status = CellQueryStatus::PathFound;
+      r.reason = "direct segment certified by the exact path checker";
+      r.path = {start, goal};
+      return r;
+    }
+  }
+  // Links: (free component, free leaf) reached from a point, certified.
+  std::vector<int> freeLeaves;
+  auto links = [&](const std::vector<double>& x, int leaf, const std::vector<std::pair<int, int>>* wanted) {
+    std::vector<std::pair<int, int>> out;
+    if (leaves_[leaf].kind == Free) {
+      out.emplace_back(freeComp_[leaf], leaf);
+      return out;
+    }
+    if (freeLeaves.empty())
+      for (int i = 0; i < static_cast<int>(leaves_.size()); ++i)
+        if (leaves_[i].kind == Free) freeLeaves.push_back(i);
+    std::vector<std::pair<double, int>> byDist;
+    byDist.reserve(freeLeaves.size());
+    for (int f : freeLeaves) byDist.emplace_back(dist2(x, centre(f)), f);
+    std::sort(byDist.begin(), byDist.end());
+    int attempts = 0;
+    for (const auto& df : byDist) {
+      const int f = df.second;
+      if (attempts >= linkAttempts_) break;
+      bool known = false;
+      for (auto& o : out) known = known || o.first == freeComp_[f];
+      if (known) continue;
+      ++attempts;
+      if (!accepted(checker.checkCoordinates(x, centre(f)))) continue;
+      out.emplace_back(freeComp_[f], f);
+      bool done = false;
+      if (wanted)
+        for (auto& w : *wanted) done = done || w.first == freeComp_[f];
+      if (done) break;
+    }
+    return out;
+  };
+  // The side in a free cell first: the other side may stop at its component.
+  std::vector<std::pair<int, int>> ls1, lg1;
+  if (startFree || !goalFree) {
+    ls1 = links(start, ls, nullptr);
+    lg1 = links(goal, lg, &ls1);
+  } else {
+    lg1 = links(goal, lg, nullptr);
+    ls1 = links(start, ls, &lg1);
+  }
+  if (ls1.empty() || lg1.empty()) {
+    r.reason = std::string(ls1.empty() ? "start" : "goal") + " lies in an undecided cell and no certified link to a " +
+               "free cell was found in " + std::to_string(linkAttempts_) + " attempts";
+    return r;
+  }
+  int sLeaf = -1, gLeaf = -1;
+  for (auto& a : ls1)
+    for (auto& b : lg1)
+      if (sLeaf < 0 && a.first == b.first) {
+        sLeaf = a.second;
+        gLeaf = b.second;
+      }
+  if (sLeaf < 0) {
+    r.reason = "start and goal are connected only through undecided cells (different free components; "
+               "refine with a larger maxDepth)";
+    return r;
+  }
+  // Dijkstra over face-adjacent free cells, distance between centres.
+  const int nl = static_cast<int>(leaves_.size());
+  std::vector<double> dist(nl, HUGE_VAL);
+  std::vector<int> prev(nl, -1);
+  using QE = std::pair<double, int>;
+  std::priority_queue<QE, std::vector<QE>, std::greater<QE>> pq;
+  dist[sLeaf] = 0.0;
+  pq.emplace(0.0, sLeaf);
+  while (!pq.empty()) {
+    const auto [dd, a] = pq.top();
+    pq.pop();
+    if (dd > dist[a]) continue;
+    if (a == gLeaf) break;
+    const std::vector<double> ca = centre(a);
+    for (int k = adjStart_[a]; k < adjStart_[a + 1]; ++k) {
+      const int b = adj_[k];
+      const double nd = dd + std::sqrt(dist2(ca, centre(b)));
+      if (nd < dist[b]) {
+        dist[b] = nd;
+        prev[b] = a;
+        pq.emplace(nd, b);
+      }
+    }
+  }
+  if (!(dist[gLeaf] < HUGE_VAL)) {  // same component implies reachable; keep the guard honest
+    r.reason = "free-cell search did not reach the goal cell";
+    return r;
+  }
+  std::vector<int> cells;
+  for (int a = gLeaf; a >= 0; a = prev[a]) cells.push_back(a);
+  std::reverse(cells.begin(), cells.end());
+  auto push = [&](const std::vector<double>& x) {
+    if (r.path.empty() || r.path.back() != x) r.path.push_back(x);
+  };
+  push(start);
+  push(centre(cells.front()));
+  for (size_t i = 1; i < cells.size(); ++i) {
+    push(faceCentre(cells[i - 1], cells[i]));
+    push(centre(cells[i]));
+  }
+  push(goal);
+  r.status = CellQueryStatus::PathFound;
+  r.reason = "path through " + std::to_string(cells.size()) + " certified free cells";
+  return r;
+}
+
+std::string CellDecomposition::serialize() const {
+  std::ostringstream os;
+  os << magic::kHeader << "\n";
+  os << "hash " << problem_->contentHash() << "\n";
+  os << "dim " << dim_ << " depth " << depth_ << " link_attempts " << linkAttempts_ << "\n";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", stats_.seconds);
+  os << "seconds " << buf << " cancelled " << (stats_.cancelled ? 1 : 0) << "\n";
+  os << "nodes " << nodes_.size() << "\n";
+  // One character per node in breadth-first order: S split, 0/1/2 leaf kind.
+  std::string codes(nodes_.size(), 'S');
+  for (size_t n = 0; n < nodes_.size(); ++n)
+    if (nodes_[n].firstChild < 0) codes[n] = static_cast<char>('0' + leaves_[nodes_[n].leaf].kind);
+  for (size_t i = 0; i < codes.size(); i += 100) os << codes.substr(i, 100) << "\n";
+  std::string body = os.str();
+  return body + "checksum " + hex64(fnv1a(body)) + "\n";
+}
+
+std::shared_ptr<const CellDecomposition> CellDecomposition::deserialize(
+    const std::string& text, std::shared_ptr<const constraints::Constraints> problem) {
+  if (!problem) throw Error("CellDecomposition::deserialize: null problem");
+  const size_t pos = text.rfind("checksum ");
+  if (pos == std::string::npos || (pos > 0 && text[pos - 1] != '\n'))
+    throw Error("CellDecomposition::deserialize: no checksum line");
+  const std::string body = text.substr(0, pos);
+  std::string sum = text.substr(pos + 9);
+  while (!sum.empty() && (sum.back() == '\n' || sum.back() == '\r')) sum.pop_back();
+  if (sum != hex64(fnv1a(body)))
+    throw Error("CellDecomposition::deserialize: checksum mismatch (corrupt cell decomposition)");
+  std::istringstream is(body);
+  std::string line, key, hash;
+  std::getline(is, line);
+  if (line != magic::kHeader) throw Error("CellDecomposition::deserialize: unknown header '" + line + "'");
+  std::shared_ptr<CellDecomposition> cd(new CellDecomposition());
+  size_t nNodes = 0;
+  int cancelled = 0;
+  std::string k1, k2, k3;
+  if (!(is >> key >> hash) || key != "hash") throw Error("CellDecomposition::deserialize: missing hash");
+  if (hash != problem->contentHash())
+    throw Error("CellDecomposition::deserialize: problem hash mismatch (file " + hash + ", problem " +
+                problem->contentHash() + ")");
+  if (!(is >> k1 >> cd->dim_ >> k2 >> cd->depth_ >> k3 >> cd->linkAttempts_) || k1 != "dim" || k2 != "depth")
+    throw Error("CellDecomposition::deserialize: bad dimension line");
+  if (!(is >> k1 >> cd->stats_.seconds >> k2 >> cancelled) || k1 != "seconds")
+    throw Error("CellDecomposition::deserialize: bad statistics line");
+  if (!(is >> k1 >> nNodes) || k1 != "nodes") throw Error("CellDecomposition::deserialize: bad node count");
+  if (cd->dim_ != problem->dimension() || cd->depth_ < 1 || cd->depth_ > 12)
+    throw Error("CellDecomposition::deserialize: dimension or depth does not fit the problem");
+  std::string codes, chunk;
+  while (is >> chunk) codes += chunk;
+  if (codes.size() != nNodes || nNodes == 0) throw Error("CellDecomposition::deserialize: node count mismatch");
+  cd->problem_ = std::move(problem);
+  cd->stats_.cancelled = cancelled != 0;
+  const int nChildren = 1 << cd->dim_;
+  cd->nodes_.resize(nNodes);
+  size_t nextFree = 1;
+  for (size_t n = 0; n < nNodes; ++n) {
+    const char c = codes[n];
+    if (c == 'S') {
+      if (nextFree + nChildren > nNodes) throw Error("CellDecomposition::deserialize: truncated tree");
+      cd->nodes_[n].firstChild = static_cast<int>(nextFree);
+      nextFree += nChildren;
+    } else if (c >= '0' && c <= '2') {
+      cd->nodes_[n].leaf = static_cast<int>(cd->leaves_.size());
+      Leaf L;
+      L.kind = static_cast<Kind>(c - '0');
+      cd->leaves_.push_back(L);
+    } else {
+      throw Error(std::string("CellDecomposition::deserialize: bad node code '") + c + "'");
+    }
+  }
+  if (nextFree != nNodes) throw Error("CellDecomposition::deserialize: tree does not use every node");
+  cd->finish();
+  return cd;
+}
+
+void CellDecomposition::forEachCell(
+    const std::function<void(const std::vector<double>&, const std::vector<double>&, int)>& f) const {
+  std::vector<double> lo(dim_), hi(dim_);
+  for (const Leaf& L : leaves_) {
+    for (int i = 0; i < dim_; ++i) {
+      lo[i] = coord(i, L.lo[i]);
+      hi[i] = coord(i, L.lo[i] + L.size);
+    }
+    f(lo, hi, L.kind);
+  }
+}
+
+} // namespace canny::planner
