@@ -35,8 +35,9 @@ target_link_libraries(canny_cli PRIVATE canny_warnings)
 file(GLOB CANNY_PLAN_SRCS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/canny_plan/main.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/canny_plan/cmd_*.cpp)
+find_package(ZLIB REQUIRED)
 add_executable(canny_plan ${CANNY_PLAN_SRCS})
-target_link_libraries(canny_plan PRIVATE canny_cli canny_core canny_warnings)
+target_link_libraries(canny_plan PRIVATE canny_cli canny_core canny_warnings ZLIB::ZLIB)
 
 # ---------------------------------------------------------------- benchmarks
 file(GLOB CANNY_BENCH_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

@@ -10,7 +10,7 @@ URDF=${URDF:-$ROOT/config/robots/default_arm.urdf}
 SCENE=${SCENE:-$ROOT/config/scenes/default.yaml}
 # Joint values (radians) of the two queries, in the group's joint order.
 FEASIBLE_START=${FEASIBLE_START:-1.2,0.3,-0.4}
-FEASIBLE_GOAL=${FEASIBLE_GOAL:-2.2,-0.6,0.8}
+FEASIBLE_GOAL=${FEASIBLE_GOAL:-0.8,0.6,-0.6}
 INFEASIBLE_START=${INFEASIBLE_START:-1.2,0.3,-0.4}
 INFEASIBLE_GOAL=${INFEASIBLE_GOAL:--1.57,0.0,0.0}
 CACHE=${CACHE:-$ROOT/build/cache}

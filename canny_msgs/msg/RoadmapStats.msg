@@ -2,7 +2,8 @@
 
 # Content hash of robot + planning group + scene the roadmap was built for.
 string key
-# "roadmap" (free space, ch. 4) or "voronoi" (simplified Voronoi diagram, ch. 5)
+# "roadmap" (silhouette roadmap of free space, ch. 4), "cells" (certified
+# cell decomposition) or "voronoi" (simplified Voronoi diagram, ch. 5)
 string planner
 
 uint32 dimension
@@ -13,6 +14,12 @@ uint32 slices
 uint32 nodes
 uint32 edges
 uint32 components
+
+# Cell decomposition only: certified free, certified blocked and undecided
+# cells (components then counts the components of the non-blocked cells).
+uint32 free_cells
+uint32 blocked_cells
+uint32 undecided_cells
 
 # Seconds spent building (0 when loaded from the cache).
 float64 build_time

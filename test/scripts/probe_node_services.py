@@ -150,7 +150,7 @@ class NodeServices(unittest.TestCase):
         self.assertTrue(self.wait_free(FREE, True).free, 'an empty OctoMap did not clear it')
 
     def test_f_plan_requests(self):
-        req = PlanPathRequest(start=js(HIT), goal=js(FREE), planner='roadmap', allowed_planning_time=5)
+        req = PlanPathRequest(start=js(HIT), goal=js(FREE), planner='cells', allowed_planning_time=5)
         res = self.plan(req)
         self.assertEqual(res.error_code, res.START_STATE_IN_COLLISION, res.message)
         self.assertIn('block', res.message)
@@ -162,8 +162,9 @@ class NodeServices(unittest.TestCase):
         self.assertNotEqual(res.error_code, res.SUCCESS)
         self.assertIn('bogus', res.message)
         # Timed out: a forced rebuild cannot finish within a millisecond.
-        self.build(planner='roadmap', wait=False, force=True)
-        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), allowed_planning_time=0.001))
+        self.build(planner='cells', wait=False, force=True)
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='cells',
+                                        allowed_planning_time=0.001))
         self.assertEqual(res.error_code, res.TIMED_OUT, res.message)
         # Other services keep answering during the build.
         answers = []
@@ -175,7 +176,8 @@ class NodeServices(unittest.TestCase):
             w.join(30)
         self.assertEqual(answers, [True] * 4)
         # Feasible: wait for the roadmap, plan, replay through the exact checker.
-        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), allowed_planning_time=300))
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='cells',
+                                        allowed_planning_time=300))
         self.assertEqual(res.error_code, res.SUCCESS, res.message)
         self.assertTrue(res.certified)
         pts = res.trajectory.points
@@ -190,13 +192,13 @@ class NodeServices(unittest.TestCase):
         rep = self.check_path(trajectory=res.trajectory)
         self.assertFalse(rep.colliding, rep.message)
         self.assertTrue(rep.certified)
-        st = self.get_roadmap(planner='roadmap', include_graph=True)
+        st = self.get_roadmap(planner='cells', include_graph=False)
         self.assertEqual(st.state, 'ready')
-        self.assertGreater(st.stats.nodes, 0)
-        self.assertEqual(len(st.graph.nodes), st.stats.nodes)
+        self.assertGreater(st.stats.free_cells, 0)
+        self.assertTrue(st.stats.certified)
 
     def test_g_markers(self):
-        self.build(planner='roadmap', wait=True, force=False)
+        self.build(planner='cells', wait=True, force=False)
         msg = rospy.wait_for_message(NODE + '/roadmap_markers', MarkerArray, timeout=60)
         self.assertEqual(msg.markers[0].action, Marker.DELETEALL)
         seen = set()
@@ -209,9 +211,7 @@ class NodeServices(unittest.TestCase):
         namespaces = {m.ns for m in msg.markers[1:]}
         self.assertIn('bounds', namespaces)
         self.assertIn('cobstacle', namespaces)
-        self.assertTrue(namespaces & {'silhouette', 'slice', 'link'}, namespaces)
-        ws = rospy.wait_for_message(NODE + '/workspace_markers', MarkerArray, timeout=30)
-        self.assertEqual(ws.markers[0].action, Marker.DELETEALL)
+        self.assertIn('free_cells', namespaces)
 
 
 if __name__ == '__main__':

@@ -7,7 +7,8 @@ Starts its own Xvfb (a free display, chosen by Xvfb itself through
   and the panel's own "planner panel ready" line, which needs the URDF and
   the node's group_joints),
 - the node publishes the roadmap markers, and a screenshot of the 3D view
-  shows them: enough pixels of the silhouette, slice and linking colours.
+  shows them: enough pixels of the silhouette, slice and linking colours
+  (or, for the certified cell decomposition, of the free-cell colour).
 Exactly the Xvfb and rviz processes it started are stopped afterwards (by
 pid, also on failure). The last screenshot is kept (path printed); with
 CANNY_RVIZ_SHOT=file.png it is also copied there (docs/images/rviz_demo.png).
@@ -29,6 +30,7 @@ import rostest
 # Marker colours of the contract (0-255), as rviz draws them (markers are unlit).
 ROADMAP_COLOURS = {
     'silhouette': (26, 115, 255),
+    'free_cells': (0, 204, 204),
     'slice': (38, 204, 64),
     'link': (255, 153, 0),
 }

@@ -149,7 +149,7 @@ PlanStatus validateState(const constraints::Constraints& c, const std::vector<do
   return bad;
 }
 
-PlanResult plan(const constraints::Constraints& c, const roadmap::Roadmap& roadmap,
+PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structure,
                 const collision::PathChecker& checker, const std::vector<double>& start,
                 const std::vector<double>& goal, const PlanOptions& opt) {
   const auto t0 = Clock::now();
@@ -160,54 +160,77 @@ PlanResult plan(const constraints::Constraints& c, const roadmap::Roadmap& roadm
   };
   std::string msg;
   PlanStatus s = validateState(c, start, "start", msg);
+  if (s == PlanStatus::Success) s = validateState(c, goal, "goal", msg);
   if (s != PlanStatus::Success) {
     r.status = s;
     r.message = msg;
     return finish(r);
   }
-  s = validateState(c, goal, "goal", msg);
-  if (s != PlanStatus::Success) {
-    r.status = s;
-    r.message = msg;
+  if (!structure) {
+    r.status = PlanStatus::NotFound;
+    r.message = "no roadmap or cell decomposition to plan on";
     return finish(r);
   }
   const auto& space = c.space();
-  const Eigen::VectorXd cs = toEigen(space.toCoordinates(start));
-  const Eigen::VectorXd cg = toEigen(space.toCoordinates(goal));
+  const std::vector<double> csv = space.toCoordinates(start), cgv = space.toCoordinates(goal);
+  const Eigen::VectorXd cs = toEigen(csv), cg = toEigen(cgv);
 
-  ExecutedPath exec(c, checker, opt, r);
-  roadmap::QueryResult q = roadmap.query(cs, cg);
+  // Ask the structure: a coordinate path, a certified "none", or a reason.
+  std::vector<Eigen::VectorXd> coordPath;
+  bool provenNone = false;
+  std::string method, why;
+  if (structure.cells) {
+    method = "certified cell decomposition";
+    CellQueryResult cq = structure.cells->query(csv, cgv, checker);
+    if (cq.status == CellQueryStatus::ProvenNoPath) {
+      provenNone = true;
+      why = cq.reason.empty() ? "blocked cells separate start and goal" : cq.reason;
+    } else if (cq.status == CellQueryStatus::PathFound) {
+      for (const auto& p : cq.path) coordPath.push_back(toEigen(p));
+    } else {
+      why = cq.reason;
+    }
+  } else {
+    method = "silhouette roadmap";
+    roadmap::QueryResult q = structure.roadmap->query(cs, cg);
+    if (q.status == roadmap::QueryStatus::ProvenNoPath) {
+      provenNone = true;
+      why = "start and goal lie in different components of the certified roadmap (" +
+            std::to_string(structure.roadmap->numComponents()) + " components)";
+    } else if (q.status == roadmap::QueryStatus::PathFound) {
+      coordPath = q.path;
+    } else {
+      why = std::string(roadmap::toString(q.status)) + (q.reason.empty() ? "" : " (" + q.reason + ")");
+    }
+  }
   if (cancelled(opt)) {
     r.status = PlanStatus::Cancelled;
     r.message = "cancelled";
     return finish(r);
   }
-  if (q.status == roadmap::QueryStatus::ProvenNoPath) {
+  if (provenNone) {
     r.status = PlanStatus::NoPathExists;
     r.certified = true;
-    r.message = "no path exists: start and goal lie in different connected components of free "
-                "space (certified roadmap, " + std::to_string(roadmap.numComponents()) +
-                " components)";
+    r.message = "no path exists (certified by the " + method + "): " + why;
     return finish(r);
   }
-  if (q.status == roadmap::QueryStatus::PathFound) {
-    r.roadmapSegments = static_cast<int>(q.path.size()) - 1;
+  ExecutedPath exec(c, checker, opt, r);
+  if (coordPath.size() >= 2) {
+    r.roadmapSegments = static_cast<int>(coordPath.size()) - 1;
     std::vector<Joints> w{start};
     bool ok = true;
-    for (size_t i = 0; ok && i + 1 < q.path.size(); ++i) ok = exec.append(q.path[i], q.path[i + 1], 0, w);
+    for (size_t i = 0; ok && i + 1 < coordPath.size(); ++i) ok = exec.append(coordPath[i], coordPath[i + 1], 0, w);
     if (ok) {
-      w.back() = goal; // toJointValues round trip: keep the requested goal exactly
-      if (!exec.certified(w[w.size() > 1 ? w.size() - 2 : 0], goal)) ok = false;
+      // toJointValues round trip: end exactly at the requested goal.
+      w.back() = goal;
+      if (w.size() >= 2 && !exec.certified(w[w.size() - 2], goal)) ok = false;
     }
     if (ok) {
       r.waypoints = opt.shorten ? exec.shorten(w) : w;
       r.status = PlanStatus::Success;
       r.certified = true;
-      r.message = "path found on the roadmap; every segment certified collision-free as executed "
-                  "(joint-linear)";
-      if (q.uncertifiedSegments > 0)
-        r.message += " (" + std::to_string(q.uncertifiedSegments) +
-                     " roadmap segments were not certified in S; the executed segments are)";
+      r.message = "path found by the " + method +
+                  "; every segment certified collision-free as executed (joint-linear)";
       summarize(c, opt, r);
       return finish(r);
     }
@@ -216,23 +239,22 @@ PlanResult plan(const constraints::Constraints& c, const roadmap::Roadmap& roadm
       r.message = "cancelled";
       return finish(r);
     }
-    msg = "the roadmap path could not be certified as executed within " +
+    why = "the " + method + " path could not be certified as executed within " +
           std::to_string(opt.maxSubdivisionDepth) + " bisections";
   } else {
-    msg = std::string("roadmap query: ") + roadmap::toString(q.status) +
-          (q.reason.empty() ? "" : " (" + q.reason + ")");
+    why = method + ": " + why;
   }
   // The straight joint-linear segment is always a valid answer when it is certified.
   if (exec.certified(start, goal)) {
     r.waypoints = {start, goal};
     r.status = PlanStatus::Success;
     r.certified = true;
-    r.message = "direct segment certified collision-free as executed; " + msg;
+    r.message = "direct segment certified collision-free as executed; " + why;
     summarize(c, opt, r);
     return finish(r);
   }
   r.status = PlanStatus::NotFound;
-  r.message = "no path found (not certified): " + msg;
+  r.message = "no path found (not certified): " + why;
   return finish(r);
 }
 

@@ -16,6 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kMagic = "canny_roadmap 1";
+constexpr const char* kCellMagic = "canny_cells 1";
 
 std::string hex(std::uint64_t v) {
   char buf[20];
@@ -46,25 +47,43 @@ std::string encode(const roadmap::Roadmap& rm, const std::string& key) {
   return body + "checksum " + hex(roadmap::fnv1a(body)) + "\n";
 }
 
-std::shared_ptr<const roadmap::Roadmap> decode(const std::string& text, const std::string& expectedKey,
-                                               std::shared_ptr<const constraints::MinMaxSet> set,
-                                               const roadmap::BuildOptions& opt, const std::string& source) {
+std::string encodeCells(const CellDecomposition& cells, const std::string& key) {
+  std::string body = std::string(kCellMagic) + "\nkey " + key + "\n" + cells.serialize();
+  if (body.back() != '\n') body += '\n';
+  return body + "checksum " + hex(roadmap::fnv1a(body)) + "\n";
+}
+
+/// Checks the outer checksum and returns the body.
+std::string verified(const std::string& text, const std::string& source) {
   const auto pos = text.rfind("checksum ");
   if (pos == std::string::npos) throw Error(source + ": no checksum line (truncated file)");
   const std::string body = text.substr(0, pos);
   std::string sum = text.substr(pos + 9);
   while (!sum.empty() && std::isspace(static_cast<unsigned char>(sum.back()))) sum.pop_back();
   if (sum != hex(roadmap::fnv1a(body))) throw Error(source + ": checksum mismatch (corrupted file)");
-  std::istringstream in(body);
-  std::string line;
-  std::getline(in, line);
-  if (line != kMagic) throw Error(source + ": not a roadmap file (first line '" + line + "')");
+  return body;
+}
+
+void checkKey(std::istream& in, const std::string& expectedKey, const std::string& source) {
   std::string word, key;
   in >> word >> key;
   if (word != "key") throw Error(source + ": missing key line");
   if (key != expectedKey)
-    throw Error(source + ": roadmap was built for another robot/scene (key " + key + ", expected " +
+    throw Error(source + ": built for another robot/scene/planner (key " + key + ", expected " +
                 expectedKey + ")");
+  std::string rest;
+  std::getline(in, rest);
+}
+
+std::shared_ptr<const roadmap::Roadmap> decode(const std::string& text, const std::string& expectedKey,
+                                               std::shared_ptr<const constraints::MinMaxSet> set,
+                                               const roadmap::BuildOptions& opt, const std::string& source) {
+  const std::string body = verified(text, source);
+  std::istringstream in(body);
+  std::string line, word;
+  std::getline(in, line);
+  if (line != kMagic) throw Error(source + ": not a roadmap file (first line '" + line + "')");
+  checkKey(in, expectedKey, source);
   roadmap::BuildStats st;
   int cancelled = 0;
   in >> word >> st.strata >> st.silhouetteCurves >> st.criticalPoints >> st.slices >> st.undecided >>
@@ -88,6 +107,27 @@ std::shared_ptr<const roadmap::Roadmap> decode(const std::string& text, const st
   rest << in.rdbuf();
   roadmap::RoadmapGraph g = roadmap::RoadmapGraph::deserialize(rest.str());
   return roadmap::Roadmap::restore(std::move(set), opt, std::move(g), st, seconds);
+}
+
+RoadmapHandle decodeAny(const std::string& text, const std::string& key,
+                        std::shared_ptr<const constraints::Constraints> problem,
+                        const RoadmapServiceOptions& opt, const std::string& source) {
+  RoadmapHandle h;
+  h.key = key;
+  h.fromCache = true;
+  if (text.rfind(kCellMagic, 0) == 0) {
+    const std::string body = verified(text, source);
+    std::istringstream in(body);
+    std::string line;
+    std::getline(in, line);
+    checkKey(in, key, source);
+    std::stringstream rest;
+    rest << in.rdbuf();
+    h.cells = CellDecomposition::deserialize(rest.str(), problem);
+  } else {
+    h.roadmap = decode(text, key, problem, opt.build, source);
+  }
+  return h;
 }
 
 std::string readAll(const std::string& path) {
@@ -118,12 +158,30 @@ std::string roadmapKey(const constraints::Constraints& problem, const RoadmapSer
   return k;
 }
 
-void saveRoadmapFile(const roadmap::Roadmap& rm, const std::string& key, const std::string& path) {
+bool knownPlanner(const std::string& name) { return name == "roadmap" || name == "cells"; }
+
+bool RoadmapHandle::certified() const {
+  if (roadmap) return roadmap->certified();
+  return cells && !cells->stats().cancelled;
+}
+
+bool RoadmapHandle::cancelled() const {
+  if (roadmap) return roadmap->stats().cancelled;
+  return cells && cells->stats().cancelled;
+}
+
+double RoadmapHandle::buildSeconds() const {
+  if (roadmap) return roadmap->buildSeconds();
+  return cells ? cells->stats().seconds : 0.0;
+}
+
+void saveRoadmapFile(const RoadmapHandle& h, const std::string& path) {
+  if (!h) throw Error("saveRoadmapFile: nothing to save");
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw Error("cannot write roadmap file '" + tmp + "'");
-    out << encode(rm, key);
+    out << (h.roadmap ? encode(*h.roadmap, h.key) : encodeCells(*h.cells, h.key));
     out.flush();
     if (!out) throw Error("writing roadmap file '" + tmp + "' failed");
   }
@@ -139,11 +197,7 @@ RoadmapHandle loadRoadmapFile(std::shared_ptr<const constraints::Constraints> pr
                               const RoadmapServiceOptions& opt) {
   const std::string text = readAll(path);
   if (text.empty()) throw Error("roadmap file '" + path + "' is missing or empty");
-  RoadmapHandle h;
-  h.key = roadmapKey(*problem, opt);
-  h.roadmap = decode(text, h.key, problem, opt.build, path);
-  h.fromCache = true;
-  return h;
+  return decodeAny(text, roadmapKey(*problem, opt), problem, opt, path);
 }
 
 RoadmapHandle loadCachedRoadmap(std::shared_ptr<const constraints::Constraints> problem,
@@ -155,8 +209,7 @@ RoadmapHandle loadCachedRoadmap(std::shared_ptr<const constraints::Constraints> 
   const std::string text = readAll(path);
   if (text.empty()) return h;
   try {
-    h.roadmap = decode(text, h.key, problem, opt.build, path);
-    h.fromCache = true;
+    h = decodeAny(text, h.key, problem, opt, path);
   } catch (const Error& e) {
     h.cacheNote = std::string("cached roadmap rejected: ") + e.what();
   }
@@ -165,15 +218,24 @@ RoadmapHandle loadCachedRoadmap(std::shared_ptr<const constraints::Constraints> 
 
 RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> problem,
                             const RoadmapServiceOptions& opt) {
+  if (!knownPlanner(opt.planner))
+    throw Error("unknown planner '" + opt.planner + "' (use 'roadmap' or 'cells')");
   RoadmapHandle h = loadCachedRoadmap(problem, opt);
-  if (h.roadmap) return h;
-  h.roadmap = roadmap::Roadmap::build(problem, opt.build);
+  if (h) return h;
+  if (opt.planner == "cells") {
+    CellOptions co = opt.cells;
+    if (!co.progress) co.progress = opt.build.progress;
+    if (!co.cancel) co.cancel = opt.build.cancel;
+    h.cells = CellDecomposition::build(problem, co);
+  } else {
+    h.roadmap = roadmap::Roadmap::build(problem, opt.build);
+  }
   h.fromCache = false;
-  if (!opt.cacheDir.empty() && !h.roadmap->stats().cancelled) {
+  if (!opt.cacheDir.empty() && !h.cancelled()) {
     std::error_code ec;
     fs::create_directories(opt.cacheDir, ec);
     if (ec) throw Error("cannot create cache folder '" + opt.cacheDir + "': " + ec.message());
-    saveRoadmapFile(*h.roadmap, h.key, cachePath(opt, h.key));
+    saveRoadmapFile(h, cachePath(opt, h.key));
   }
   return h;
 }

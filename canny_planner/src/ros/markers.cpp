@@ -182,6 +182,28 @@ MarkerArray roadmapMarkers(const constraints::Constraints& c, const roadmap::Roa
   return out;
 }
 
+MarkerArray cellMarkers(const constraints::Constraints& c, const planner::CellDecomposition& cells,
+                        const MarkerSettings& s) {
+  // Reuse the box and C-obstacle layers of the roadmap view.
+  MarkerArray out = roadmapMarkers(c, roadmap::RoadmapGraph(), s);
+  Marker freeCells = base(s.cspaceFrame, "free_cells", Marker::POINTS, 0.0, 0.8, 0.8);
+  freeCells.scale.x = freeCells.scale.y = 0.01;
+  Marker undecided = base(s.cspaceFrame, "undecided_cells", Marker::POINTS, 1.0, 0.85, 0.0);
+  undecided.scale.x = undecided.scale.y = 0.008;
+  const size_t cap = 60000;
+  cells.forEachCell([&](const std::vector<double>& lo, const std::vector<double>& hi, int kind) {
+    if (kind == 1) return;
+    Marker& m = kind == 0 ? freeCells : undecided;
+    if (m.points.size() >= cap) return;
+    std::vector<double> mid(lo.size());
+    for (size_t i = 0; i < lo.size(); ++i) mid[i] = 0.5 * (lo[i] + hi[i]);
+    m.points.push_back(cspacePoint(c.space().toJointValues(mid), s.cspaceScale));
+  });
+  if (!freeCells.points.empty()) out.markers.push_back(freeCells);
+  if (!undecided.points.empty()) out.markers.push_back(undecided);
+  return out;
+}
+
 MarkerArray workspaceMarkers(const constraints::Constraints& c, const roadmap::RoadmapGraph& g,
                              const MarkerSettings& s) {
   MarkerArray out;

@@ -210,9 +210,9 @@ struct PlannerNode::Impl {
 
   // ------------------------------------------------------------ roadmaps
   bool plannerSupported(const std::string& p, std::string& error) const {
-    if (p == "roadmap") return true;
+    if (planner::knownPlanner(p)) return true;
     error = p == "voronoi" ? "planner 'voronoi' (simplified Voronoi diagram) is not available in this build"
-                           : "unknown planner '" + p + "' (use 'roadmap' or 'voronoi')";
+                           : "unknown planner '" + p + "' (use 'roadmap', 'cells' or 'voronoi')";
     return false;
   }
 
@@ -235,6 +235,19 @@ struct PlannerNode::Impl {
     s.key = st.key;
     s.planner = plannerName;
     s.message = st.message;
+    if (st.handle.cells) {
+      const auto& cs = st.handle.cells->stats();
+      s.free_cells = cs.freeCells;
+      s.blocked_cells = cs.blockedCells;
+      s.undecided_cells = cs.undecidedCells;
+      s.components = cs.openComponents;
+      s.nodes = cs.freeCells;
+      s.build_time = st.handle.fromCache ? 0.0 : cs.seconds;
+      s.loaded_from_cache = st.handle.fromCache;
+      s.certified = st.handle.certified();
+      s.undecided = cs.undecidedCells;
+      return;
+    }
     if (!st.handle.roadmap) return;
     const auto& rm = *st.handle.roadmap;
     s.dimension = rm.rotatedSet().dimension();
@@ -268,8 +281,12 @@ struct PlannerNode::Impl {
     if (st.state != BuildState::Ready || key == lastMarkersKey) return;
     lastMarkersKey = key;
     try {
-      roadmapPub.publish(roadmapMarkers(*p, st.handle.roadmap->graph(), markers));
-      workspacePub.publish(workspaceMarkers(*p, st.handle.roadmap->graph(), markers));
+      if (st.handle.roadmap) {
+        roadmapPub.publish(roadmapMarkers(*p, st.handle.roadmap->graph(), markers));
+        workspacePub.publish(workspaceMarkers(*p, st.handle.roadmap->graph(), markers));
+      } else if (st.handle.cells) {
+        roadmapPub.publish(cellMarkers(*p, *st.handle.cells, markers));
+      }
     } catch (const std::exception& e) {
       ROS_WARN_STREAM("canny_planner: markers not published: " << e.what());
     }
@@ -355,7 +372,7 @@ struct PlannerNode::Impl {
       return;
     }
     res.roadmap_source = st.handle.fromCache ? "cache" : "built";
-    planner::PlanResult r = planner::plan(*p, *st.handle.roadmap, *chk, qs, qg);
+    planner::PlanResult r = planner::plan(*p, st.handle, *chk, qs, qg);
     res.message = r.message;
     res.certified = r.certified;
     switch (r.status) {

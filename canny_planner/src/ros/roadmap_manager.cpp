@@ -81,25 +81,25 @@ void RoadmapManager::run(std::shared_ptr<Job> job, std::shared_ptr<const constra
       h = planner::loadCachedRoadmap(problem, opt);
       if (!h.cacheNote.empty()) ROS_WARN_STREAM("canny_planner: " << h.cacheNote << "; rebuilding");
     }
-    if (h.roadmap) {
+    if (h) {
       ++cacheHits_;
     } else {
       planner::RoadmapServiceOptions buildOpt = opt;
       buildOpt.cacheDir.clear();
       h = planner::obtainRoadmap(problem, buildOpt);
-      if (!h.roadmap->stats().cancelled && !opt.cacheDir.empty()) {
+      if (!h.cancelled() && !opt.cacheDir.empty()) {
         try {
           std::error_code ec;
           std::filesystem::create_directories(opt.cacheDir, ec);
-          planner::saveRoadmapFile(*h.roadmap, h.key, opt.cacheDir + "/" + h.key + ".roadmap");
+          planner::saveRoadmapFile(h, opt.cacheDir + "/" + h.key + ".roadmap");
         } catch (const std::exception& e) {
           ROS_WARN_STREAM("canny_planner: roadmap not cached: " << e.what());
         }
       }
-      lastBuildSeconds_ = h.roadmap->buildSeconds();
+      lastBuildSeconds_ = h.buildSeconds();
     }
     result.handle = h;
-    if (h.roadmap->stats().cancelled) {
+    if (h.cancelled()) {
       result.state = BuildState::Cancelled;
       result.message = "build cancelled";
     } else {

@@ -46,7 +46,7 @@ int runPlan(const Args& args, std::ostream& out) {
   } else {
     planner::RoadmapHandle h = roadmapFromArgs(args, con);
     rmJson = roadmapStatsJson(h);
-    r = planner::plan(*con, *h.roadmap, checker, start, goal, popt);
+    r = planner::plan(*con, h, checker, start, goal, popt);
   }
   std::ostringstream o;
   o << "{\"status\": " << jsonString(cliStatus(r.status)) << ", \"detail\": " << jsonString(planner::toString(r.status))
@@ -62,7 +62,7 @@ int runPlan(const Args& args, std::ostream& out) {
 
 const bool reg = registerCommand(
     "plan",
-    {"plan --urdf R.urdf [--scene S.yaml] --start v1,... --goal w1,... [--roadmap FILE] [--cache-dir D | --no-cache]",
+    {"plan --urdf R.urdf [--scene S.yaml] --start v1,... --goal w1,... [--planner roadmap|cells] [--roadmap FILE] [--cache-dir D | --no-cache]",
      {"no-cache", "no-shorten"},
      runPlan});
 

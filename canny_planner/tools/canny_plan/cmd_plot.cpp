@@ -237,10 +237,10 @@ int runPlot(const Args& args, std::ostream& out) {
     if (auto dir = args.optional("cache-dir")) opt.cacheDir = *dir;
     if (args.has("no-cache")) opt.cacheDir.clear();
     opt.build.seed = static_cast<std::uint64_t>(args.number("seed", 1.0));
-    opt.planner = args.optional("planner").value_or("roadmap");
+    opt.planner = args.optional("planner").value_or("cells");
     planner::RoadmapHandle h = planner::obtainRoadmap(con, opt);
     roadmapJson = roadmapStatsJson(h);
-    if (args.has("roadmap")) {
+    if (args.has("roadmap") && h.roadmap) {
       const roadmap::RoadmapGraph& g = h.roadmap->graph();
       auto joints = [&](const Eigen::VectorXd& c) {
         return space.toJointValues(std::vector<double>(c.data(), c.data() + c.size()));
@@ -266,7 +266,7 @@ int runPlot(const Args& args, std::ostream& out) {
       if (s == planner::PlanStatus::Success) s = planner::validateState(*con, *goal, "goal", why);
       if (s == planner::PlanStatus::Success) {
         collision::PathChecker checker(con);
-        r = planner::plan(*con, *h.roadmap, checker, *start, *goal);
+        r = planner::plan(*con, h, checker, *start, *goal);
       } else {
         r.status = s;
         r.message = why;

@@ -1,5 +1,6 @@
-// canny_plan roadmap: build the roadmap of a robot among a scene and print its
-// statistics; --out writes the graph (text, checksummed).
+// canny_plan roadmap: build the roadmap (--planner roadmap, the default) or the
+// certified cell decomposition (--planner cells) of a robot among a scene and
+// print its statistics; --out writes it (text, checksummed).
 #include <fstream>
 #include <sstream>
 
@@ -13,12 +14,21 @@ std::shared_ptr<const constraints::Constraints> loadRobotAndScene(const Args& ar
 
 /// JSON object of roadmap statistics (shared with `plan`).
 std::string roadmapStatsJson(const planner::RoadmapHandle& h) {
+  std::ostringstream o;
+  if (h.cells) {
+    const auto& st = h.cells->stats();
+    o << "{\"planner\": \"cells\", \"free_cells\": " << st.freeCells << ", \"blocked_cells\": " << st.blockedCells
+      << ", \"undecided_cells\": " << st.undecidedCells << ", \"components\": " << st.openComponents
+      << ", \"free_components\": " << st.freeComponents << ", \"build_s\": " << jsonNumber(st.seconds)
+      << ", \"certified\": " << (h.certified() ? "true" : "false")
+      << ", \"from_cache\": " << (h.fromCache ? "true" : "false") << ", \"key\": " << jsonString(h.key) << "}";
+    return o.str();
+  }
   const auto& rm = *h.roadmap;
   const auto& st = rm.stats();
   int components = 0;
   rm.graph().componentLabels(&components);
-  std::ostringstream o;
-  o << "{\"nodes\": " << rm.graph().nodes().size() << ", \"edges\": " << rm.graph().edges().size()
+  o << "{\"planner\": \"roadmap\", \"nodes\": " << rm.graph().nodes().size() << ", \"edges\": " << rm.graph().edges().size()
     << ", \"components\": " << components << ", \"critical_points\": " << st.criticalPoints
     << ", \"slices\": " << st.slices << ", \"strata\": " << st.strata
     << ", \"silhouette_curves\": " << st.silhouetteCurves << ", \"undecided\": " << st.undecided
@@ -46,14 +56,14 @@ int runRoadmap(const Args& args, std::ostream& out) {
                   "planner"});
   auto con = loadRobotAndScene(args, false);
   planner::RoadmapHandle h = roadmapFromArgs(args, con);
-  if (auto file = args.optional("out")) planner::saveRoadmapFile(*h.roadmap, h.key, *file);
+  if (auto file = args.optional("out")) planner::saveRoadmapFile(h, *file);
   out << roadmapStatsJson(h) << std::endl;
   return 0;
 }
 
 const bool reg = registerCommand(
     "roadmap",
-    {"roadmap --urdf R.urdf [--scene S.yaml] [--out FILE] [--cache-dir D | --no-cache] [--seed N]",
+    {"roadmap --urdf R.urdf [--scene S.yaml] [--planner roadmap|cells] [--out FILE] [--cache-dir D | --no-cache] [--seed N]",
      {"no-cache"},
      runRoadmap});
 

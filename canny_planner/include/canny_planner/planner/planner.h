@@ -13,6 +13,7 @@
 
 #include "canny_planner/collision/path_checker.h"
 #include "canny_planner/constraints/constraints.h"
+#include "canny_planner/planner/roadmap_service.h"
 #include "canny_planner/roadmap/roadmap.h"
 
 namespace canny::planner {
@@ -55,9 +56,10 @@ struct PlanResult {
   int certifiedChecks = 0;   ///< joint-linear segment checks run
 };
 
-/// \brief Plans on a built roadmap. Thread-safe (all inputs immutable).
+/// \brief Plans on a built roadmap or cell decomposition (whichever the handle
+/// holds). Thread-safe (all inputs immutable).
 /// \param[in] start, goal joint values in the group's order (radians, metres).
-PlanResult plan(const constraints::Constraints& constraints, const roadmap::Roadmap& roadmap,
+PlanResult plan(const constraints::Constraints& constraints, const RoadmapHandle& structure,
                 const collision::PathChecker& checker, const std::vector<double>& start,
                 const std::vector<double>& goal, const PlanOptions& options = {});
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "canny_planner/constraints/constraints.h"
+#include "canny_planner/planner/cell_decomposition.h"
 #include "canny_planner/roadmap/roadmap.h"
 
 namespace canny::planner {
@@ -18,19 +19,41 @@ struct RoadmapServiceOptions {
   /// Cache folder; empty = no cache. Default: $CANNY_CACHE_DIR, else
   /// $XDG_CACHE_HOME/canny_planner, else $HOME/.cache/canny_planner.
   std::string cacheDir = defaultCacheDir();
-  /// "roadmap" (free space, ch. 4). Other planners join the key.
+  /// "roadmap": the silhouette roadmap (ch. 4); "cells": the certified cell
+  /// decomposition (the localization step of the roadmap construction, a
+  /// complete-within-its-resolution method of its own). Joins the key.
   std::string planner = "roadmap";
   roadmap::BuildOptions build;
+  /// Cell decomposition defaults for services: a bounded build (about 1 ms per
+  /// cell on robot spaces), cells beyond the budget stay undecided.
+  CellOptions cells = defaultCellOptions();
+
+  static CellOptions defaultCellOptions() {
+    CellOptions c;
+    c.maxDepth = 6;
+    c.maxCells = 20000;
+    return c;
+  }
 
   static std::string defaultCacheDir();
 };
 
+/// \brief What a planner name builds: exactly one of the two is set.
 struct RoadmapHandle {
   std::shared_ptr<const roadmap::Roadmap> roadmap;
+  std::shared_ptr<const CellDecomposition> cells;
   bool fromCache = false;
   std::string key;          ///< cache key (hash of problem, planner and build seed)
   std::string cacheNote;    ///< why a cached file was not used, if one was rejected
+
+  explicit operator bool() const { return roadmap || cells; }
+  bool certified() const;
+  bool cancelled() const;
+  double buildSeconds() const;
 };
+
+/// Planner names accepted by obtainRoadmap(): "roadmap", "cells".
+bool knownPlanner(const std::string& name);
 
 /// The cache key of a problem for a planner and build options.
 std::string roadmapKey(const constraints::Constraints& problem, const RoadmapServiceOptions& opt);
@@ -45,7 +68,7 @@ RoadmapHandle loadCachedRoadmap(std::shared_ptr<const constraints::Constraints> 
                                 const RoadmapServiceOptions& opt);
 
 /// Writes a roadmap file atomically (temporary file + rename).
-void saveRoadmapFile(const roadmap::Roadmap& roadmap, const std::string& key, const std::string& path);
+void saveRoadmapFile(const RoadmapHandle& handle, const std::string& path);
 
 /// Reads a roadmap file written for this problem.
 /// \throws canny::Error when the file is missing, corrupted (checksum) or for another problem (key).

@@ -12,6 +12,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "canny_planner/constraints/constraints.h"
+#include "canny_planner/planner/cell_decomposition.h"
 #include "canny_planner/roadmap/roadmap_graph.h"
 
 namespace canny::ros_glue {
@@ -30,6 +31,12 @@ visualization_msgs::MarkerArray roadmapMarkers(const constraints::Constraints& p
 visualization_msgs::MarkerArray workspaceMarkers(const constraints::Constraints& problem,
                                                  const roadmap::RoadmapGraph& graph,
                                                  const MarkerSettings& settings);
+/// The certified cell decomposition: centres of free cells (ns `free_cells`,
+/// POINTS, rgb 0.0 0.8 0.8), undecided cells (ns `undecided_cells`, POINTS,
+/// rgb 1.0 0.85 0.0), plus the joint-limit box and C-obstacle boundary.
+visualization_msgs::MarkerArray cellMarkers(const constraints::Constraints& problem,
+                                            const planner::CellDecomposition& cells,
+                                            const MarkerSettings& settings);
 /// Path as joint-value waypoints (group order).
 visualization_msgs::MarkerArray pathMarkers(const constraints::Constraints& problem,
                                             const std::vector<std::vector<double>>& waypoints,
