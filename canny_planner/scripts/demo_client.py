@@ -61,7 +61,8 @@ def main():
     print('canny_planner demo: joints %s' % ', '.join(names))
     build(planner=args.planner, wait=False, force=False)
     last = -1.0
-    while not rospy.is_shutdown():
+    deadline = time.time() + 600
+    while not rospy.is_shutdown() and time.time() < deadline:
         st = get_rm(planner=args.planner, include_graph=False)
         if st.progress != last:
             print('  roadmap %-9s %5.1f%%' % (st.state, 100.0 * st.progress))

@@ -48,9 +48,10 @@ PlannerPanel::PlannerPanel(QWidget* parent) : rviz::Panel(parent) {
 
   auto* form = new QFormLayout();
   planner_ = new QComboBox(this);
+  planner_->addItem("cells");
   planner_->addItem("roadmap");
   planner_->addItem("voronoi");
-  planner_->setToolTip("roadmap: free-space roadmap (ch. 4); voronoi: maximum clearance (ch. 5)");
+  planner_->setToolTip("cells: certified cell decomposition; roadmap: silhouette roadmap (ch. 4); voronoi: maximum clearance (ch. 5, not yet available)");
   planTime_ = new QDoubleSpinBox(this);
   planTime_->setRange(0.0, 3600.0);
   planTime_->setSuffix(" s");

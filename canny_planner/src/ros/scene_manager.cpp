@@ -157,6 +157,12 @@ bool SceneManager::apply(const canny_msgs::Octomap& msg, std::string& error) {
     error = "octomap '" + name + "': " + error;
     return false;
   }
+  if (msg.data.empty()) {
+    // An empty tree: nothing is occupied, the obstacle goes away.
+    octomaps_.erase(name);
+    ++version_;
+    return true;
+  }
   try {
     octomap::OcTree tree(msg.resolution);
     std::stringstream ss;

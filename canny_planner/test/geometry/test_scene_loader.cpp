@@ -20,15 +20,19 @@ const Obstacle& find(const Scene& s, const std::string& id) {
 TEST(SceneLoader, ExampleScenesLoad) {
   const Scene d = loadSceneFile(kScenes + "default.yaml");
   EXPECT_EQ(d.frame, "world");
-  ASSERT_EQ(d.obstacles.size(), 4u);
+  // Four obstacles around the arm plus the two walls beside the base that
+  // split its free space into two rooms (as in two_rooms.yaml).
+  ASSERT_EQ(d.obstacles.size(), 6u);
   for (const auto& o : d.obstacles) {
+    const bool wall = o.id == "east_wall" || o.id == "west_wall";
     ASSERT_EQ(o.pieces.size(), 1u);
     test::expectConsistent(o.pieces[0]);
     // Every obstacle spans z 0..0.5 and keeps clear of the folded arm.
     const Aabb box = boundingBox(o.pieces[0]);
     EXPECT_NEAR(box.min.z(), 0.0, 1e-9);
     EXPECT_NEAR(box.max.z(), 0.5, 1e-9);
-    for (const auto& v : o.pieces[0].vertices) EXPECT_GT(v.head<2>().norm(), 0.6);
+    if (!wall)
+      for (const auto& v : o.pieces[0].vertices) EXPECT_GT(v.head<2>().norm(), 0.6);
   }
   EXPECT_TRUE(find(d, "post_south").pieces[0].conservative);
   EXPECT_EQ(find(d, "post_south").pieces[0].name, "post_south/cylinder");

@@ -9,12 +9,12 @@
 
 namespace {
 
-struct Run {
+struct PathCheckRun {
   int status;
   std::string out;
 };
 
-Run run(const std::string& args) {
+PathCheckRun run(const std::string& args) {
   const std::string cmd = std::string(CANNY_PLAN_EXE) + " path-check " + args + " 2>&1";
   std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
   std::string out;
@@ -36,7 +36,7 @@ double field(const std::string& json, const std::string& key) {
 
 TEST(CliPathCheck, ThinWallReportedWithEntryParameter) {
   // free_box is 0.3 m long in x: it enters the 2 mm wall at x = -0.151.
-  const Run r = run(kRobot + " --from=-0.5,0,0.5,0,0,0,1 --to 0.5,0,0.5,0,0,0,1");
+  const PathCheckRun r = run(kRobot + " --from=-0.5,0,0.5,0,0,0,1 --to 0.5,0,0.5,0,0,0,1");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("\"colliding\": true"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"certified\": true"), std::string::npos) << r.out;
@@ -46,11 +46,11 @@ TEST(CliPathCheck, ThinWallReportedWithEntryParameter) {
 }
 
 TEST(CliPathCheck, JointLinearAndFree) {
-  const Run a = run(kRobot + " --from=-0.5,0,0.5,0,0,0,1 --to=0.5,0,0.5,0,0,0,1 --joint-linear");
+  const PathCheckRun a = run(kRobot + " --from=-0.5,0,0.5,0,0,0,1 --to=0.5,0,0.5,0,0,0,1 --joint-linear");
   ASSERT_EQ(a.status, 0) << a.out;
   EXPECT_NE(a.out.find("\"interpolation\": \"joint-linear\""), std::string::npos) << a.out;
   EXPECT_NEAR(field(a.out, "first_contact"), 0.349, 1e-8) << a.out;
-  const Run f = run(kRobot + " --from=-0.5,0,0.5,0,0,0,1 --to=-0.5,0.5,0.5,0,0,0,1");
+  const PathCheckRun f = run(kRobot + " --from=-0.5,0,0.5,0,0,0,1 --to=-0.5,0.5,0.5,0,0,0,1");
   ASSERT_EQ(f.status, 0) << f.out;
   EXPECT_NE(f.out.find("\"colliding\": false"), std::string::npos) << f.out;
   EXPECT_NE(f.out.find("\"first_contact\": null"), std::string::npos) << f.out;

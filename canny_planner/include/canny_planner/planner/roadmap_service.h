@@ -31,7 +31,7 @@ struct RoadmapServiceOptions {
   static CellOptions defaultCellOptions() {
     CellOptions c;
     c.maxDepth = 6;
-    c.maxCells = 20000;
+    c.maxCells = 5000;
     return c;
   }
 
