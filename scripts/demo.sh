@@ -46,8 +46,8 @@ roslaunch "$ROOT/launch/$launch" urdf:="$URDF" scene:="$SCENE" cache_dir:="$CACH
 pids+=($!)
 
 status=0
-rosrun canny_planner demo_client.py --feasible "$FEASIBLE_START" "$FEASIBLE_GOAL" \
-  --infeasible "$INFEASIBLE_START" "$INFEASIBLE_GOAL" || status=$?
+rosrun canny_planner demo_client.py --feasible-start="$FEASIBLE_START" --feasible-goal="$FEASIBLE_GOAL" \
+  --infeasible-start="$INFEASIBLE_START" --infeasible-goal="$INFEASIBLE_GOAL" || status=$?
 if [[ "${RVIZ:-0}" == "1" && $status -eq 0 ]]; then
   echo "rviz is open; press Enter to stop"
   read -r _ || true

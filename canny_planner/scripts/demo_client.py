@@ -2,8 +2,10 @@
 """The demo client: waits for the planning node, shows roadmap build progress,
 asks for a feasible and an infeasible motion, and prints both answers.
 
-Usage: demo_client.py [--feasible START GOAL] [--infeasible START GOAL]
-where START and GOAL are comma-separated joint values in the group's order.
+Usage: demo_client.py [--feasible-start=Q --feasible-goal=Q]
+                      [--infeasible-start=Q --infeasible-goal=Q]
+where Q is comma-separated joint values in the group's order (write
+--flag=-1.2,0.3 with '=' so that negative values are not read as flags).
 Prints whether each answer is the one the scene implies (a path; a certified
 NO_PATH_EXISTS). Exit status 0 when the node answered every request (with a
 path, a certified answer or an honest "not found"), 1 when a service failed
@@ -44,11 +46,14 @@ def show(title, res):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--node', default='/canny_planner')
-    ap.add_argument('--feasible', nargs=2, metavar=('START', 'GOAL'))
-    ap.add_argument('--infeasible', nargs=2, metavar=('START', 'GOAL'))
+    for kind in ('feasible', 'infeasible'):
+        ap.add_argument('--%s-start' % kind)
+        ap.add_argument('--%s-goal' % kind)
     ap.add_argument('--planner', default='cells')
     ap.add_argument('--strict', action='store_true')
     args, _ = ap.parse_known_args(rospy.myargv()[1:])
+    args.feasible = (args.feasible_start, args.feasible_goal) if args.feasible_start else None
+    args.infeasible = (args.infeasible_start, args.infeasible_goal) if args.infeasible_start else None
     rospy.init_node('canny_demo_client', anonymous=True)
     node = args.node
     for srv in ('plan_path', 'get_roadmap', 'build_roadmap'):
@@ -71,11 +76,15 @@ def main():
             break
         time.sleep(0.2)
     s = st.stats
-    print('  roadmap: %d nodes, %d edges, %d components, %d critical points, %d slices, '
-          'built in %.2f s%s, certified=%s' % (s.nodes, s.edges, s.components, s.critical_points,
-                                                s.slices, s.build_time,
-                                                ' (from cache)' if s.loaded_from_cache else '',
-                                                s.certified))
+    source = ' (from cache)' if s.loaded_from_cache else ''
+    if s.planner == 'cells':
+        print('  cell decomposition: %d free, %d blocked, %d undecided cells, %d components of the '
+              'non-blocked cells, built in %.2f s%s' % (s.free_cells, s.blocked_cells, s.undecided_cells,
+                                                       s.components, s.build_time, source))
+    else:
+        print('  roadmap: %d nodes, %d edges, %d components, %d critical points, %d slices, '
+              'built in %.2f s%s, certified=%s' % (s.nodes, s.edges, s.components, s.critical_points,
+                                                    s.slices, s.build_time, source, s.certified))
     served = st.state == 'ready'
     ok = served
     if args.feasible:
