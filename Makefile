@@ -26,8 +26,10 @@ help:
 deps:
 	@bash scripts/install_deps.sh config/debian-packages.txt
 
+# The devel space's Python folder must exist before catkin's first configure:
+# catkin snapshots PYTHONPATH for the tests then, and leaves out missing folders.
 build: deps
-	@mkdir -p $(WS) && touch $(WS)/CATKIN_IGNORE
+	@mkdir -p $(WS) $(DEVEL)/lib/python3/dist-packages && touch $(WS)/CATKIN_IGNORE
 	$(CATKIN)
 
 # Builds the test executables, runs every gtest and rostest, gates on
