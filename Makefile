@@ -46,5 +46,21 @@ demo: build
 bench: build
 	@$(ROSENV) bash scripts/bench.sh $(if $(QUICK),--quick,)
 
+# Reliability (docs/reliability.md). fuzz: libFuzzer targets, FUZZ_TIME s each;
+# sanitize: the core unit tests under ASan + UBSan; soak: the full soak test
+# (SOAK_TIME s of load; make test runs a 45 s version).
+.PHONY: fuzz sanitize soak
+FUZZ_TIME ?= 60
+SOAK_TIME ?= 480
+fuzz: deps
+	@WS=$(WS) FUZZ_TIME=$(FUZZ_TIME) JOBS=$(JOBS) bash scripts/fuzz.sh
+
+sanitize: deps
+	@JOBS=$(JOBS) bash scripts/sanitize.sh
+
+soak: build
+	@$(ROSENV) rostest canny_tests soak.test duration:=$(SOAK_TIME) time_limit:=$$(( $(SOAK_TIME) + 120 )) \
+	  report:=$(WS)/soak_report.json && cat $(WS)/soak_report.json
+
 clean:
 	rm -rf $(WS)
