@@ -6,6 +6,7 @@
 
 #include "canny_planner/algebra/error.h"
 #include "pair_exact.h"
+#include "sweep.h"
 
 namespace canny::collision {
 
@@ -29,48 +30,12 @@ PathChecker::PathChecker(std::shared_ptr<const constraints::Constraints> constra
     throw Error("PathChecker: rootWidth outside [1e-15, 1e-3]");
   if (!(options_.jointLinearMinWidth >= 1e-14 && options_.jointLinearMinWidth <= 1e-2))
     throw Error("PathChecker: jointLinearMinWidth outside [1e-14, 1e-2]");
+  if (!(options_.jointLinearMaxNodes >= 100 && options_.jointLinearMaxNodes <= 100000000))
+    throw Error("PathChecker: jointLinearMaxNodes outside [100, 1e8]");
+  model_ = std::make_shared<const SweepModel>(*constraints_);
 }
 
 namespace detail {
-
-/// Broad phase shared by both interpolations: bisects [0, 1] over the pairs
-/// that are not proven apart; `leaf` receives the survivors at full depth.
-void broadPhase(const std::vector<PairGeometry>& pairs, const std::function<void(double, double, std::vector<HTI>&)>& poses,
-                int maxDepth, PathCheckStats& stats,
-                const std::function<void(double, double, const std::vector<int>&, const std::vector<HTI>&)>& leaf) {
-  std::vector<int> all(pairs.size());
-  for (size_t k = 0; k < pairs.size(); ++k) all[k] = static_cast<int>(k);
-  std::function<void(double, double, int, const std::vector<int>&)> rec = [&](double a, double b, int depth,
-                                                                              const std::vector<int>& active) {
-    ++stats.nodes;
-    std::vector<HTI> XI;
-    poses(a, b, XI);
-    std::vector<int> next;
-    std::vector<IntervalPiece> placedP(pairs.size()), placedQ(pairs.size());
-    for (int k : active) {
-      ++stats.pairsConsidered;
-      const PairGeometry& g = pairs[k];
-      const bool apart = g.bodyQ < 0
-                             ? sphereBoxApart(g.centerP, g.radiusP, XI[g.bodyP], g.boxQ)
-                             : spheresApart(g.centerP, g.radiusP, XI[g.bodyP], g.centerQ, g.radiusQ, XI[g.bodyQ]);
-      if (apart) continue;
-      IntervalPiece P, Q;
-      P.place(*g.P, XI[g.bodyP]);
-      Q.place(*g.Q, g.bodyQ >= 0 ? XI[g.bodyQ] : HTI::identity());
-      if (separatedByFace(P, Q)) continue;
-      next.push_back(k);
-    }
-    if (next.empty()) return;
-    if (depth >= maxDepth) {
-      leaf(a, b, next, XI);
-      return;
-    }
-    const double m = 0.5 * (a + b);
-    rec(a, m, depth + 1, next);
-    rec(m, b, depth + 1, next);
-  };
-  rec(0.0, 1.0, 0, all);
-}
 
 /// Static collisions of the root body ("link x obstacle"): colliding on all of [0, 1].
 void addStatic(const constraints::Constraints& c, TruthSet& total, std::vector<std::string>& names) {
@@ -118,6 +83,60 @@ void fillReport(const constraints::Constraints& c, const std::vector<PairGeometr
   if (!rep.intervals.empty()) rep.firstContact = rep.intervals.front().first;
 }
 
+
+/// Names a contact proven by the sweep (or by the joint-linear leaf test):
+/// the critical primitive of the pair at the first proven colliding point at
+/// or after s.
+bool nameByEvaluation(const constraints::Constraints& c, const SegmentMotion& motion, const TruthSet& total,
+                      std::int64_t tag, double s, Contact& ct) {
+  const int k = tagPair(tag);
+  double at = s;
+  for (const Span& in : total.inner)
+    if (in.hi >= s) {
+      at = std::max(s, in.lo);
+      break;
+    }
+  const constraints::Evaluation ev = c.evaluate(motion.coordinatesAt(at));
+  const auto& spec = c.pairs()[k];
+  ct.link = c.robotPieces()[spec.robotPiece].link;
+  ct.selfCollision = spec.self;
+  ct.obstacle = spec.self ? c.robotPieces()[spec.other].link : c.obstaclePieces()[spec.other].obstacle;
+  ct.type = ContactType::A;
+  for (const auto& cl : ev.critical) {
+    if (cl.group != k) continue;
+    ct.type = cl.primitive.type == constraints::PrimitiveType::A   ? ContactType::A
+              : cl.primitive.type == constraints::PrimitiveType::B ? ContactType::B
+                                                                   : ContactType::C;
+    ct.featureRobot = cl.primitive.a;
+    ct.featureOther = cl.primitive.b;
+    ct.features = c.primitiveName(k, cl.primitive);
+    break;
+  }
+  return true;
+}
+
+/// Report of a sweep stopped at its first proven collision (stopAtFirstCollision).
+void stoppedReport(const constraints::Constraints& c, const std::vector<PairGeometry>& pairs, const SweepResult& sr,
+                   const SegmentMotion& motion, SegmentReport& rep) {
+  TruthSet total;
+  const std::int64_t tag = makeTag(sr.provenPair, kSweepTag);
+  total.outer.push_back({sr.freeUntil, 1.0, tag, tag});
+  total.inner.push_back({sr.provenAt, sr.provenAt, tag, tag});
+  std::vector<std::string> none;
+  fillReport(c, pairs, total, none,
+             [&](std::int64_t t, double s, Contact& ct) { return nameByEvaluation(c, motion, total, t, s, ct); }, rep);
+}
+
+/// stopAtFirstCollision with a root-body piece overlapping an obstacle: colliding throughout.
+bool staticOnly(const constraints::Constraints& c, const std::vector<PairGeometry>& pairs, SegmentReport& rep) {
+  if (c.staticCollisions().empty()) return false;
+  TruthSet total;
+  std::vector<std::string> names;
+  addStatic(c, total, names);
+  fillReport(c, pairs, total, names, [](std::int64_t, double, Contact&) { return false; }, rep);
+  return true;
+}
+
 } // namespace detail
 
 SegmentReport PathChecker::checkCoordinates(const std::vector<double>& c0, const std::vector<double>& c1) const {
@@ -134,36 +153,56 @@ SegmentReport PathChecker::checkCoordinates(const std::vector<double>& c0, const
                     " is not finite");
   }
   SegmentReport rep;
-  const std::vector<HTP> X = algebraicBodyTransforms(space, c0, c1);
-  const std::vector<PairGeometry> pairs = pairGeometries(*constraints_);
-  // Suspect s-ranges per pair (adjacent broad-phase leaves merged into runs).
+  const std::vector<PairGeometry>& pairs = model_->geometry;
+  if (options_.stopAtFirstCollision && staticOnly(*constraints_, pairs, rep)) return rep;
+  const AlgebraicMotion motion(space, c0, c1);
+  // The polynomial poses are only built when some pair reaches the exact step.
+  std::vector<HTP> X;
+  auto poly = [&]() -> const std::vector<HTP>& {
+    if (X.empty()) X = motion.polynomialTransforms();
+    return X;
+  };
+  // Full reports solve adjacent finest ranges of a pair as one run, after the sweep.
   std::vector<std::vector<std::pair<double, double>>> runs(pairs.size());
-  broadPhase(
-      pairs, [&](double a, double b, std::vector<HTI>& XI) { encloseTransforms(X, a, b, XI); },
-      options_.broadPhaseDepth, rep.stats,
-      [&](double a, double b, const std::vector<int>& active, const std::vector<HTI>&) {
-        for (int k : active) {
-          auto& r = runs[k];
-          if (!r.empty() && r.back().second == a) r.back().second = b;
-          else r.push_back({a, b});
-        }
-      });
+  const LeafTest leaf = [&](int k, double a, double b) -> TruthSet {
+    if (options_.stopAtFirstCollision) return exactPairOverlap(k, pairs[k], poly(), a, b, options_, rep.stats);
+    auto& r = runs[k];
+    if (!r.empty() && r.back().second == a) r.back().second = b;
+    else r.push_back({a, b});
+    return TruthSet::none();
+  };
+  SweepOptions so;
+  so.leafWidth = std::ldexp(1.0, -options_.broadPhaseDepth);
+  so.maxNodes = options_.jointLinearMaxNodes;
+  so.stopAtFirstCollision = options_.stopAtFirstCollision;
+  SweepResult sr = sweep(*model_, motion, so, leaf, rep.stats);
+  if (sr.stopped) {
+    stoppedReport(*constraints_, pairs, sr, motion, rep);
+    return rep;
+  }
   std::vector<TruthSet> parts;
-  for (size_t k = 0; k < pairs.size(); ++k)
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    if (!sr.perPair[k].certainlyEmpty()) parts.push_back(std::move(sr.perPair[k]));
     for (const auto& r : runs[k]) {
-      TruthSet t = exactPairOverlap(static_cast<int>(k), pairs[k], X, r.first, r.second, options_, rep.stats);
+      TruthSet t = exactPairOverlap(static_cast<int>(k), pairs[k], poly(), r.first, r.second, options_, rep.stats);
       if (!t.certainlyEmpty()) parts.push_back(std::move(t));
     }
+  }
   TruthSet total = orAll(std::move(parts));
   for (Span& sp : total.outer) {
-    if (sp.tagLo >= 0 && sp.lo > 0.0)
-      sp.lo = refineEndpoint(pairs[tagPair(sp.tagLo)], X, tagPrimitive(sp.tagLo), sp.lo, true, options_);
-    if (sp.tagHi >= 0 && sp.hi < 1.0)
-      sp.hi = refineEndpoint(pairs[tagPair(sp.tagHi)], X, tagPrimitive(sp.tagHi), sp.hi, false, options_);
+    if (sp.tagLo >= 0 && tagPrimitive(sp.tagLo) != kSweepTag && sp.lo > 0.0)
+      sp.lo = refineEndpoint(pairs[tagPair(sp.tagLo)], poly(), tagPrimitive(sp.tagLo), sp.lo, true, options_);
+    if (sp.tagHi >= 0 && tagPrimitive(sp.tagHi) != kSweepTag && sp.hi < 1.0)
+      sp.hi = refineEndpoint(pairs[tagPair(sp.tagHi)], poly(), tagPrimitive(sp.tagHi), sp.hi, false, options_);
   }
   std::vector<std::string> staticNames;
   addStatic(*constraints_, total, staticNames);
-  fillReport(*constraints_, pairs, total, staticNames, [](std::int64_t, double, Contact&) { return false; }, rep);
+  fillReport(*constraints_, pairs, total, staticNames,
+             [&](std::int64_t tag, double s, Contact& ct) {
+               if (tagPrimitive(tag) != kSweepTag) return false;
+               return nameByEvaluation(*constraints_, motion, total, tag, s, ct);
+             },
+             rep);
   return rep;
 }
 

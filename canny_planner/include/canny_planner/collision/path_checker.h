@@ -20,20 +20,21 @@
 /// root isolation (algebra/root_isolation.h), and the true-intervals are
 /// merged through the wedge AND-OR predicate (2.13) of every pair with the
 /// interval lists of interval_list.h in divide-and-conquer order.
-/// Broad phase: bounding spheres of the link pieces and certified separating
-/// planes, both from interval enclosures of the link poses over bisected
-/// s-ranges, so far pairs cost nothing and near pairs are only solved on the
-/// s-ranges where they may touch. Self-collision (§2.5): link-link pairs of
+/// Pruning (both interpolations): a certified sweep over s (sweep.h in the
+/// sources) bisects [0, 1] adaptively for all pairs at once; at each node the
+/// chain is evaluated once at the midpoint in ball arithmetic and each piece
+/// gets a bound on how far its points move over the node, so a pair is
+/// proven free by bounding spheres or a separating plane with a margin above
+/// that bound, or proven colliding by a point deep inside both pieces. Only
+/// the s-ranges where a pair changes state reach the exact step. Self-collision (§2.5): link-link pairs of
 /// the Constraints object use the generalized two-body forms.
 ///
 /// Joint-linear segments (Interpolation::JointLinear) are what controllers
 /// execute: joint angles linear in s (floating joints: position linear,
-/// rotation by slerp). They are not polynomial in s; they are checked by
-/// certified interval evaluation over s-subintervals (intervals of cos/sin
-/// of each joint angle) with adaptive bisection: a range is free when a
-/// bounding test or a separating face plane is proven, colliding when the
-/// wedge predicate is proven true for all its primitives' enclosures, and
-/// bisected otherwise down to `jointLinearMinWidth`.
+/// rotation by slerp). They are not polynomial in s; they are checked by the
+/// same certified sweep down to `jointLinearMinWidth`, where the interval
+/// wedge predicate (2.13) over the subinterval (intervals of cos/sin of each
+/// joint angle) decides what is left.
 ///
 /// **Which one the planner uses:** every segment the planner returns is
 /// executed joint-linearly, so it must pass checkJointValues(...,
@@ -57,18 +58,30 @@
 
 namespace canny::collision {
 
+namespace detail {
+struct SweepModel;
+}
+
 /// Tunable parameters with their ranges (one place, for the node's rosparams).
 struct PathCheckOptions {
-  /// Bisection depth of the broad phase over s, [0, 20].
-  int broadPhaseDepth = 5;
+  /// Algebraic segments: the certified sweep bisects a pair that it cannot
+  /// decide by bounds down to s-ranges of width 2^-broadPhaseDepth, which are
+  /// then solved exactly (polynomials, root isolation), [0, 20].
+  int broadPhaseDepth = 10;
   /// Roots are refined to this width in s, [1e-15, 1e-3].
   double rootWidth = 1e-12;
   /// Joint-linear: subintervals narrower than this stay undecided, [1e-14, 1e-2].
   double jointLinearMinWidth = 1e-9;
-  /// Joint-linear: subdivision nodes per segment before giving up, [100, 1e8].
+  /// Both interpolations: pair x subinterval tests per segment before giving up
+  /// (what is left is undecided), [100, 1e8].
   long jointLinearMaxNodes = 2000000;
   /// Root isolation subdivision budget per polynomial, [100, 1e8].
   long maxRootNodes = 200000;
+  /// Answer "free or not" only: stop at the first proven collision (in
+  /// increasing s). The report then holds one interval [first, 1] where
+  /// `first` is a lower bound of the first contact (everything before it is
+  /// proven free) and the rest of the segment is not examined.
+  bool stopAtFirstCollision = false;
 };
 
 enum class Interpolation { Algebraic, JointLinear };
@@ -91,7 +104,7 @@ struct Contact {
 };
 
 struct PathCheckStats {
-  long pairsConsidered = 0;     ///< pair x broad-phase node tests
+  long pairsConsidered = 0;     ///< pair x sweep node tests
   long pairsExact = 0;          ///< pair runs solved with polynomials
   long literalsByInterval = 0;  ///< primitives decided by an enclosure
   long literalsByPolynomial = 0;///< primitives solved as polynomials
@@ -141,6 +154,7 @@ private:
 
   std::shared_ptr<const constraints::Constraints> constraints_;
   PathCheckOptions options_;
+  std::shared_ptr<const detail::SweepModel> model_;  ///< static data of the sweep
 };
 
 } // namespace canny::collision
