@@ -96,22 +96,26 @@ bool nameByEvaluation(const constraints::Constraints& c, const SegmentMotion& mo
       at = std::max(s, in.lo);
       break;
     }
-  const constraints::Evaluation ev = c.evaluate(motion.coordinatesAt(at));
+  const std::vector<double> x = motion.coordinatesAt(at);
   const auto& spec = c.pairs()[k];
   ct.link = c.robotPieces()[spec.robotPiece].link;
   ct.selfCollision = spec.self;
   ct.obstacle = spec.self ? c.robotPieces()[spec.other].link : c.obstaclePieces()[spec.other].obstacle;
-  ct.type = ContactType::A;
-  for (const auto& cl : ev.critical) {
-    if (cl.group != k) continue;
-    ct.type = cl.primitive.type == constraints::PrimitiveType::A   ? ContactType::A
-              : cl.primitive.type == constraints::PrimitiveType::B ? ContactType::B
-                                                                   : ContactType::C;
-    ct.featureRobot = cl.primitive.a;
-    ct.featureOther = cl.primitive.b;
-    ct.features = c.primitiveName(k, cl.primitive);
-    break;
-  }
+  // The pair's own critical primitive (5.4) at that point: the decisive
+  // primitive of its largest wedge (only this pair is evaluated).
+  constraints::PlacedPiece P, Q;
+  c.placePair(k, x.data(), P, Q);
+  constraints::WedgeWorkspace ws;
+  int leaf = 0;
+  constraints::pairValue(P, Q, ws, &leaf);
+  constraints::PrimitiveRef pr;
+  constraints::wedgeValue(P, Q, ws, leaf, &pr);
+  ct.type = pr.type == constraints::PrimitiveType::A   ? ContactType::A
+            : pr.type == constraints::PrimitiveType::B ? ContactType::B
+                                                       : ContactType::C;
+  ct.featureRobot = pr.a;
+  ct.featureOther = pr.b;
+  ct.features = c.primitiveName(k, pr);
   return true;
 }
 

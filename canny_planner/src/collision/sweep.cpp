@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 
 #include "ball.h"
@@ -89,12 +90,12 @@ public:
   SweepResult run() {
     std::vector<int> all(M_.pairs.size());
     for (size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
-    if (!all.empty()) visit(0.0, 1.0, all);
-    if (res_.stopped) {
-      res_.freeUntil = res_.provenAt;
+    if (all.empty()) return std::move(res_);
+    if (opt_.stopAtFirstCollision) breadthFirst(std::move(all));
+    else visit(0.0, 1.0, all);
+    if (res_.stopped)
       for (const TruthSet& t : res_.perPair)
         if (!t.outer.empty()) res_.freeUntil = std::min(res_.freeUntil, t.outer.front().lo);
-    }
     return std::move(res_);
   }
 
@@ -310,10 +311,11 @@ private:
     return n;
   }
 
-  /// A point inside both pieces at the midpoint (double heuristic): the
-  /// centroid of the vertices of each inside the other and of the edge parts
-  /// clipped to the other.
-  bool commonPoint(const SweepModel::Pair& p, Eigen::Vector3d& x) {
+  /// Candidate points inside both pieces at the midpoint (double heuristic,
+  /// certified afterwards): the vertices of each inside the other, the
+  /// midpoints of their edges clipped to the other, and the centroid of these.
+  void commonPoints(const SweepModel::Pair& p, std::vector<Eigen::Vector3d>& out) {
+    out.clear();
     const Placed& P = faces(p.piece);
     const std::vector<Eigen::Vector3d>* qv;
     const std::vector<Eigen::Vector3d>* qn;
@@ -328,10 +330,15 @@ private:
       qv = &M_.obstacles[p.other].shape->vertices;
       qs = M_.obstacles[p.other].shape;
     }
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int count = 0;
-    auto clip = [&](const std::vector<Eigen::Vector3d>& V, const geometry::Polyhedron& S,
-                    const std::vector<Eigen::Vector3d>& N, const std::vector<double>& C) {
+    auto inside = [](const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& N, const std::vector<double>& C) {
+      for (size_t f = 0; f < N.size(); ++f)
+        if (N[f].dot(x) - C[f] >= 0) return false;
+      return true;
+    };
+    auto collect = [&](const std::vector<Eigen::Vector3d>& V, const geometry::Polyhedron& S,
+                       const std::vector<Eigen::Vector3d>& N, const std::vector<double>& C) {
+      for (const auto& v : V)
+        if (inside(v, N, C)) out.push_back(v);
       for (const auto& e : S.edges) {
         const Eigen::Vector3d &p0 = V[e.v0], &p1 = V[e.v1];
         double t0 = 0, t1 = 1;
@@ -341,22 +348,21 @@ private:
           else if (d0 > 0) t0 = std::max(t0, d0 / (d0 - d1));
           else if (d1 > 0) t1 = std::min(t1, d0 / (d0 - d1));
         }
-        if (t0 < t1) {
-          sum += p0 + 0.5 * (t0 + t1) * (p1 - p0);
-          ++count;
-        }
+        if (t0 < t1) out.push_back(p0 + 0.5 * (t0 + t1) * (p1 - p0));
       }
     };
-    clip(P.v, *M_.pieces[p.piece].shape, *qn, *qc);
-    clip(*qv, *qs, P.n, P.c);
-    if (count == 0) return false;
-    x = sum / count;
-    return true;
+    collect(P.v, *M_.pieces[p.piece].shape, *qn, *qc);
+    collect(*qv, *qs, P.n, P.c);
+    if (out.size() > 1) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto& x : out) c += x;
+      out.push_back(c / static_cast<double>(out.size()));
+    }
   }
 
-  /// Certified depth margin: x lies inside the piece (robot piece `piece`)
-  /// at every s of the node, by more than `delta` (0: at the midpoint only).
-  bool deepInPiece(int piece, const Eigen::Vector3d& x, double delta) {
+  /// Certified lower bound of the depth of x inside robot piece `piece` at
+  /// the midpoint (distance to the nearest face plane; <= 0: not proven inside).
+  double depthInPiece(int piece, const Eigen::Vector3d& x) {
     const SweepModel::Piece& sp = M_.pieces[piece];
     const BodyPose& X = poses_[sp.body];
     const Eigen::Vector3d r = x - X.t;
@@ -370,24 +376,41 @@ private:
       cmax = std::max(cmax, std::fabs(f.offset));
     }
     const double err = 2 * eX + 16 * kU * (xb.lpNorm<Eigen::Infinity>() + cmax) + sp.faceSlack;
-    return depth > upper(delta + err);
+    return depth * (1 - 4 * kU) - upper(err);
   }
 
-  bool deepInObstacle(int o, const Eigen::Vector3d& x) {
+  double depthInObstacle(int o, const Eigen::Vector3d& x) {
     const auto& ob = M_.obstacles[o];
     double depth = std::numeric_limits<double>::infinity(), cmax = 0;
     for (const auto& f : ob.shape->faces) {
       depth = std::min(depth, f.offset - f.normal.dot(x));
       cmax = std::max(cmax, std::fabs(f.offset));
     }
-    return depth > upper(16 * kU * (x.lpNorm<Eigen::Infinity>() + cmax) + ob.faceSlack);
+    return depth * (1 - 4 * kU) - upper(16 * kU * (x.lpNorm<Eigen::Infinity>() + cmax) + ob.faceSlack);
   }
 
-  bool deepInBoth(const SweepModel::Pair& p, const Eigen::Vector3d& x, bool whole) {
-    const double dP = whole ? place(p.piece).delta : 0.0;
-    if (!deepInPiece(p.piece, x, dP)) return false;
-    if (!p.self) return deepInObstacle(p.other, x);
-    return deepInPiece(p.other, x, whole ? place(p.other).delta : 0.0);
+  /// Overlap proofs from the candidate points. Over the node: with depths dP,
+  /// dQ of x and motion bounds delta_P, delta_Q, the pair overlaps for every
+  /// s in [a, b] when (dP > delta_P and dQ > delta_Q: x stays in both), or
+  /// (dP > 0 and dQ > delta_P + delta_Q: the material point of P at x stays
+  /// in the ball of radius dQ that moves with Q), or symmetrically. At the
+  /// midpoint: dP > 0 and dQ > 0.
+  void overlapProofs(const SweepModel::Pair& p, bool& whole, bool& atMid) {
+    whole = atMid = false;
+    commonPoints(p, pts_);
+    const double eP = place(p.piece).delta, eQ = p.self ? place(p.other).delta : 0.0;
+    const double both = upper(eP + eQ);
+    for (const auto& x : pts_) {
+      const double dP = depthInPiece(p.piece, x);
+      if (!(dP > 0)) continue;
+      const double dQ = p.self ? depthInPiece(p.other, x) : depthInObstacle(p.other, x);
+      if (!(dQ > 0)) continue;
+      atMid = true;
+      if ((dP > eP && dQ > eQ) || dQ > both || dP > both) {
+        whole = true;
+        return;
+      }
+    }
   }
 
   Verdict test(int k, bool& collidesAtMid) {
@@ -403,19 +426,23 @@ private:
       axis_[k] = a;
       return planeSeparates(a, P, Q) ? Verdict::Free : Verdict::Undecided;
     }
-    Eigen::Vector3d x;
-    if (!commonPoint(p, x)) return Verdict::Undecided;
-    if (deepInBoth(p, x, true)) return Verdict::Colliding;
-    collidesAtMid = deepInBoth(p, x, false);
-    return Verdict::Undecided;
+    bool whole = false;
+    overlapProofs(p, whole, collidesAtMid);
+    return whole ? Verdict::Colliding : Verdict::Undecided;
   }
 
   // ------------------------------------------------------------ recursion
+  /// Breadth first visits s out of order: spans are sorted and coalesced at the end.
+  void put(IntervalList& l, const Span& s) const {
+    if (opt_.stopAtFirstCollision) l.push_back(s);
+    else appendSpan(l, s);
+  }
+
   void add(int k, const Span& s, bool proven, bool unresolved) {
     TruthSet& t = res_.perPair[k];
-    appendSpan(t.outer, s);
-    if (proven) appendSpan(t.inner, s);
-    if (unresolved) appendSpan(t.unresolved, s);
+    put(t.outer, s);
+    if (proven) put(t.inner, s);
+    if (unresolved) put(t.unresolved, s);
   }
 
   void stopAt(int k, double s) {
@@ -424,7 +451,9 @@ private:
     res_.provenPair = k;
   }
 
-  void visit(double a, double b, const std::vector<int>& active) {
+  /// Tests the active pairs on [a, b]; returns those left undecided (empty
+  /// after a stop). Finest nodes go to the leaf test.
+  std::vector<int> process(double a, double b, const std::vector<int>& active) {
     ++stats_.nodes;
     setupNode(a, b);
     std::vector<int> next;
@@ -441,30 +470,76 @@ private:
       if (v == Verdict::Free) continue;
       if (v == Verdict::Colliding) {
         add(k, {a, b, tag, tag}, true, false);
-        if (opt_.stopAtFirstCollision) return stopAt(k, a);
+        if (opt_.stopAtFirstCollision) {
+          stopAt(k, a);
+          return {};
+        }
         continue;
       }
       if (atMid && opt_.stopAtFirstCollision) {
         add(k, {m_, m_, tag, tag}, true, false);
-        return stopAt(k, m_);
+        stopAt(k, m_);
+        return {};
       }
       next.push_back(k);
     }
-    if (next.empty()) return;
-    const double m = m_;
-    if (b - a <= opt_.leafWidth || !(m > a && m < b)) {
+    if (next.empty()) return next;
+    if (b - a <= opt_.leafWidth || !(m_ > a && m_ < b)) {
       for (int k : next) {
         const TruthSet t = leaf_(k, a, b);
-        for (const Span& s : t.outer) appendSpan(res_.perPair[k].outer, s);
-        for (const Span& s : t.inner) appendSpan(res_.perPair[k].inner, s);
-        for (const Span& s : t.unresolved) appendSpan(res_.perPair[k].unresolved, s);
-        if (opt_.stopAtFirstCollision && !t.inner.empty()) return stopAt(k, t.inner.front().lo);
+        for (const Span& s : t.outer) put(res_.perPair[k].outer, s);
+        for (const Span& s : t.inner) put(res_.perPair[k].inner, s);
+        for (const Span& s : t.unresolved) put(res_.perPair[k].unresolved, s);
+        if (opt_.stopAtFirstCollision && !t.inner.empty()) {
+          stopAt(k, t.inner.front().lo);
+          break;
+        }
       }
-      return;
+      next.clear();
     }
+    return next;
+  }
+
+  /// Full reports: depth first, left first, so every pair's spans come in increasing s.
+  void visit(double a, double b, const std::vector<int>& active) {
+    const std::vector<int> next = process(a, b, active);
+    if (next.empty()) return;
+    const double m = m_;
     visit(a, m, next);
-    if (res_.stopped) return;
     visit(m, b, next);
+  }
+
+  /// "Free or not": breadth first (coarse midpoints first, like bisection
+  /// order sampling), stopping at the first proven collision.
+  void breadthFirst(std::vector<int> all) {
+    struct Node {
+      double a, b;
+      std::vector<int> active;
+    };
+    std::deque<Node> queue;
+    queue.push_back({0.0, 1.0, std::move(all)});
+    while (!queue.empty() && !res_.stopped) {
+      Node n = std::move(queue.front());
+      queue.pop_front();
+      std::vector<int> next = process(n.a, n.b, n.active);
+      if (res_.stopped) {
+        res_.freeUntil = std::min(res_.provenAt, n.a);
+        break;
+      }
+      if (next.empty()) continue;
+      const double m = m_;
+      queue.push_back({n.a, m, next});
+      queue.push_back({m, n.b, std::move(next)});
+    }
+    for (const Node& n : queue) res_.freeUntil = std::min(res_.freeUntil, n.a);
+    // Spans came level by level: restore the sorted, coalesced lists.
+    for (TruthSet& t : res_.perPair)
+      for (IntervalList* l : {&t.outer, &t.inner, &t.unresolved}) {
+        std::sort(l->begin(), l->end(), [](const Span& x, const Span& y) { return x.lo < y.lo; });
+        IntervalList merged;
+        for (const Span& s : *l) appendSpan(merged, s);
+        *l = std::move(merged);
+      }
   }
 
   const SweepModel& M_;
@@ -483,6 +558,7 @@ private:
   std::vector<double> ang_, lin_;
   std::vector<Placed> placed_;
   std::vector<Eigen::Vector3d> axis_;
+  std::vector<Eigen::Vector3d> pts_;
   std::vector<std::vector<Eigen::Vector3d>> obsNormals_;
   std::vector<std::vector<double>> obsOffsets_;
 };

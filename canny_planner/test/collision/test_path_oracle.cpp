@@ -4,11 +4,17 @@
 // collision outside every reported interval is a false negative (must be 0).
 // Default: 1-12 segments per robot and interpolation (ur5_like: 1, its
 // cluttered segments take seconds each), step 1e-3. CANNY_FULL=1:
-// 100000 segments, step 1e-4 (hours; see docs/path_checking.md).
+// 100000 segments, step 1e-4 (see docs/path_checking.md);
+// CANNY_ORACLE_SEGMENTS=N overrides the segment count (e.g. for a robot
+// whose 100000 do not fit the time at hand). Each robot prints one summary
+// line: segments, samples, false negatives, false positives (reported
+// collisions that no sample sees: contacts shorter than the step, or
+// touching), uncertified reports, and the checker's own time.
 
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 
@@ -47,10 +53,12 @@ TEST_P(PathOracle, NoFalseNegatives) {
   auto cons = testing::buildFromConfig(c.robot, randomBoxes(rng, c.extent, 8));
   const PathChecker checker(cons);
   const auto& space = cons->space();
-  const int segments = full() ? 100000 : c.segments;
+  int segments = full() ? 100000 : c.segments;
+  if (const char* n = std::getenv("CANNY_ORACLE_SEGMENTS")) segments = std::max(1, std::atoi(n));
   const double step = full() ? 1e-4 : 1e-3;
   constexpr double kTol = 1e-9;
-  long misses = 0, samples = 0, colliding = 0, uncertified = 0;
+  long misses = 0, samples = 0, colliding = 0, uncertified = 0, falsePositives = 0;
+  double checkSeconds = 0;
   constraints::EvaluationWorkspace ws;
   for (int k = 0; k < segments; ++k) {
     const auto q0 = testing::randomJointValues(space, rng), q1 = testing::randomJointValues(space, rng);
@@ -58,6 +66,7 @@ TEST_P(PathOracle, NoFalseNegatives) {
       if (std::getenv("CANNY_DEBUG")) std::cerr << "segment " << k << " interp " << int(in) << std::endl;
       const auto t0 = std::chrono::steady_clock::now();
       const SegmentReport r = checker.checkJointValues(q0, q1, in);
+      checkSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (std::getenv("CANNY_DEBUG")) {
         std::cerr << "ms " << std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         std::cerr << "interp " << int(in) << " colliding " << r.colliding << " cert " << r.certified << ":";
@@ -68,12 +77,14 @@ TEST_P(PathOracle, NoFalseNegatives) {
       uncertified += !r.certified;
       const auto c0 = space.toCoordinates(q0), c1 = space.toCoordinates(q1);
       const int n = static_cast<int>(std::lround(1.0 / step));
+      bool anySample = false;
       for (int i = 0; i <= n; ++i) {
         const double s = i * step;
         const auto x = in == Interpolation::Algebraic ? testing::algebraicPoint(space, c0, c1, s)
                                                       : space.toCoordinates(testing::jointLinearPoint(space, q0, q1, s));
         ++samples;
         if (cons->isFree(x.data(), ws)) continue;
+        anySample = true;
         bool covered = false;
         for (const auto& iv : r.intervals) covered |= (iv.first - kTol <= s && s <= iv.second + kTol);
         if (!covered) {
@@ -82,8 +93,13 @@ TEST_P(PathOracle, NoFalseNegatives) {
                         << ": sample s=" << s << " collides but is not reported";
         }
       }
+      falsePositives += r.colliding && !anySample;
     }
   }
+  std::cout << "oracle " << c.robot << ": segments " << segments << " x 2 interpolations, step " << step
+            << ", samples " << samples << ", false negatives " << misses << ", false positives " << falsePositives
+            << ", colliding " << colliding << ", uncertified " << uncertified << ", checker " << checkSeconds
+            << " s" << std::endl;
   RecordProperty("samples", std::to_string(samples));
   RecordProperty("colliding_segments", std::to_string(colliding));
   RecordProperty("uncertified_segments", std::to_string(uncertified));
