@@ -19,7 +19,7 @@ for exe in "$BIN"/bench_*; do
   [[ -x "$exe" ]] || continue
   name=$(basename "$exe")
   args=()
-  [[ $quick == 1 && "$name" == bench_algebra ]] && args=(--quick)
+  [[ $quick == 1 ]] && grep -qa -e '--quick' "$exe" && args=(--quick)  # every bench that parses --quick
   echo "running $name ${args[*]:-}"
   if timeout 1500 "$exe" "${args[@]}" >"$tmp/$name.out" 2>"$tmp/$name.err"; then
     names+=("$name")
