@@ -129,6 +129,7 @@ void stoppedReport(const constraints::Constraints& c, const std::vector<PairGeom
   std::vector<std::string> none;
   fillReport(c, pairs, total, none,
              [&](std::int64_t t, double s, Contact& ct) { return nameByEvaluation(c, motion, total, t, s, ct); }, rep);
+  rep.contacts.front().s = sr.provenAt;  // the proven colliding point, not the lower bound
 }
 
 /// stopAtFirstCollision with a root-body piece overlapping an obstacle: colliding throughout.

@@ -27,6 +27,14 @@ constexpr double kU = magic::kUnitRoundoff;
 
 double upper(double x) { return x * magic::kRadiusSafety + magic::kTinyRadius; }
 
+/// h * (sum over the joints above the piece of angular rate x lever + linear rate).
+double pieceDelta(const SweepModel::Piece& p, const std::vector<double>& ang, const std::vector<double>& lin,
+                  double h) {
+  double v = 0;
+  for (const auto& [j, lever] : p.lever) v += ang[j] * lever + lin[j];
+  return upper(upper(v) * h);
+}
+
 /// Pairwise non-parallel directions among the edges of a polyhedron.
 std::vector<Eigen::Vector3d> uniqueDirections(const geometry::Polyhedron& p) {
   std::vector<Eigen::Vector3d> out;
@@ -136,11 +144,7 @@ private:
     motion_.rates(a, b, ang_, lin_);
   }
 
-  double deltaOf(const SweepModel::Piece& p) const {
-    double v = 0;
-    for (const auto& [j, lever] : p.lever) v += ang_[j] * lever + lin_[j];
-    return upper(upper(v) * h_);
-  }
+  double deltaOf(const SweepModel::Piece& p) const { return pieceDelta(p, ang_, lin_, h_); }
 
   Placed& place(int piece) {
     Placed& P = placed_[piece];
@@ -636,6 +640,13 @@ SweepModel::SweepModel(const constraints::Constraints& c) {
   }
   for (const auto& ps : c.pairs()) pairs.push_back({ps.robotPiece, ps.other, ps.self});
   geometry = pairGeometries(c);
+}
+
+double motionBound(const SweepModel& model, const SegmentMotion& motion, int piece, double a, double b) {
+  std::vector<double> ang, lin;
+  motion.rates(a, b, ang, lin);
+  const double m = 0.5 * (a + b);
+  return pieceDelta(model.pieces[piece], ang, lin, upper(std::max(m - a, b - m)));
 }
 
 SweepResult sweep(const SweepModel& model, const SegmentMotion& motion, const SweepOptions& options,

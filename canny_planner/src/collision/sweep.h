@@ -96,6 +96,11 @@ struct SweepResult {
   int provenPair = -1;
 };
 
+/// \brief The sweep's motion bound of a robot piece over [a, b]: no point of
+/// the piece is farther than this from where its material point is at
+/// s = (a + b) / 2, for any s in [a, b].
+double motionBound(const SweepModel& model, const SegmentMotion& motion, int piece, double a, double b);
+
 /// \brief Runs the sweep over [0, 1]. `leaf` is called in increasing s per pair.
 SweepResult sweep(const SweepModel& model, const SegmentMotion& motion, const SweepOptions& options,
                   const LeafTest& leaf, PathCheckStats& stats);

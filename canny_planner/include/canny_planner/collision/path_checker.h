@@ -80,7 +80,10 @@ struct PathCheckOptions {
   /// Answer "free or not" only: stop at the first proven collision (in
   /// increasing s). The report then holds one interval [first, 1] where
   /// `first` is a lower bound of the first contact (everything before it is
-  /// proven free) and the rest of the segment is not examined.
+  /// proven free) and the rest of the segment is not examined; its contact
+  /// carries the proven colliding point as `s`. The s-range is explored
+  /// breadth first (coarse midpoints first), so a collision anywhere is
+  /// found early.
   bool stopAtFirstCollision = false;
 };
 
