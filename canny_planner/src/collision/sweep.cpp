@@ -99,6 +99,7 @@ public:
     std::vector<int> all(M_.pairs.size());
     for (size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
     if (all.empty()) return std::move(res_);
+    if (opt_.stopAtFirstCollision && probeCollision(all)) return std::move(res_);
     if (opt_.stopAtFirstCollision) breadthFirst(std::move(all));
     else visit(0.0, 1.0, all);
     if (res_.stopped)
@@ -256,9 +257,10 @@ private:
   }
 
   /// Certified: the plane with normal a separates P(s) and Q(s) for all s in the node.
-  static bool planeSeparates(const Eigen::Vector3d& a, const Placed& P, const Other& Q) {
+  static bool planeSeparates(const Eigen::Vector3d& a, const Placed& P, const Other& Q, double* gapOut = nullptr) {
     double rev;
     const double gap = gapAlong(a, P.v, *Q.v, rev);
+    if (gapOut) *gapOut = gap;
     const double na = a.norm() * (1 + 4 * kU);
     const double need = na * (P.delta + Q.delta + 2 * P.eV + 2 * Q.eV) +
                         32 * kU * a.lpNorm<Eigen::Infinity>() * (P.maxAbs + Q.maxAbs) + magic::kTinyRadius;
@@ -293,7 +295,9 @@ private:
       qd = &M_.obstacles[p.other].edgeDirs;
     }
     for (const auto& n : *qn) tryAxis(n);
-    if (bestGap > P.delta + Q.delta) return bestGap;
+    // Edge-edge axes only where no face plane separates at all: a positive
+    // face gap too small for the motion bounds shrinks with the node instead.
+    if (bestGap > 0) return bestGap;
     const auto& pd = edges(p.piece).dirs;
     for (const auto& d1 : pd)
       for (const auto& d2 : *qd) tryAxis(d1.cross(d2));
@@ -504,6 +508,39 @@ private:
     return next;
   }
 
+  /// "Free or not": the double predicate at a few parameters in bisection
+  /// order; where it sees a collision, a certified overlap at that very
+  /// parameter (zero motion bound) ends the check.
+  bool probeCollision(const std::vector<int>& all) {
+    if (!M_.constraints) return false;
+    constraints::EvaluationWorkspace ws;
+    int done = 0;
+    for (int level = 0; done < opt_.probes; ++level) {
+      const int n = 1 << level;
+      for (int i = 0; i < n && done < opt_.probes; ++i, ++done) {
+        const double s = (2.0 * i + 1) / (2.0 * n);
+        const std::vector<double> x = motion_.coordinatesAt(s);
+        if (M_.constraints->isFree(x.data(), ws)) continue;
+        setupNode(s, s);
+        for (int k : all) {
+          const SweepModel::Pair& p = M_.pairs[k];
+          if (spheresApart(p)) continue;
+          Eigen::Vector3d a = Eigen::Vector3d::Zero();
+          if (bestAxis(p, a) > 0) continue;
+          bool whole = false, atMid = false;
+          overlapProofs(p, whole, atMid);
+          if (!atMid) continue;
+          const std::int64_t tag = makeTag(k, kSweepTag);
+          add(k, {s, s, tag, tag}, true, false);
+          stopAt(k, s);
+          res_.freeUntil = 0.0;  // nothing before s was examined
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
   /// Full reports: depth first, left first, so every pair's spans come in increasing s.
   void visit(double a, double b, const std::vector<int>& active) {
     const std::vector<int> next = process(a, b, active);
@@ -640,6 +677,7 @@ SweepModel::SweepModel(const constraints::Constraints& c) {
   }
   for (const auto& ps : c.pairs()) pairs.push_back({ps.robotPiece, ps.other, ps.self});
   geometry = pairGeometries(c);
+  constraints = &c;
 }
 
 double motionBound(const SweepModel& model, const SegmentMotion& motion, int piece, double a, double b) {

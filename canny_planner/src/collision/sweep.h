@@ -72,12 +72,17 @@ struct SweepModel {
   std::vector<Pair> pairs;
   std::vector<PairGeometry> geometry;  ///< per pair, for the leaf tests
   int numBodies = 0;
+  const constraints::Constraints* constraints = nullptr;
 
   explicit SweepModel(const constraints::Constraints& c);
 };
 
 struct SweepOptions {
   double leafWidth = 1e-9;
+  /// stopAtFirstCollision: parameters probed first (bisection order) with the
+  /// constraints' double predicate; a collision it sees is then proven at that
+  /// parameter with the sweep's own certificate (the probe only guides).
+  int probes = 15;
   long maxNodes = 2000000;  ///< pair x node tests
   bool stopAtFirstCollision = false;
 };
