@@ -6,7 +6,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
-BIN="$ROOT/build/devel/lib/canny_planner"
+BIN="${CANNY_BENCH_BIN:-$ROOT/build/devel/lib/canny_planner}"  # CANNY_BENCH_BIN: another build folder
 OUT="$ROOT/docs/benchmarks"
 mkdir -p "$OUT"
 quick=0
@@ -69,7 +69,12 @@ def flat(prefix, v, rows):
             flat('%s[%d]' % (prefix, i), x, rows)
     else:
         rows.append((prefix, v))
+sys.path.insert(0, os.path.join(os.environ['CANNY_SOURCE_DIR'], 'canny_planner', 'bench'))
+from render_planners import planners_tables
 for n in names:
+    if n == 'bench_planners' and isinstance(results[n], dict) and 'scenes' in results[n]:
+        lines += ['## %s' % n, ''] + planners_tables(results[n])
+        continue
     lines += ['## %s' % n, '', '| metric | value |', '|---|---|']
     rows = []
     flat('', results[n], rows)
