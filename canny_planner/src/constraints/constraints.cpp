@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <set>
 
 #include "canny_planner/algebra/dual.h"
@@ -42,6 +43,12 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
   c->options_ = options;
   const cspace::RobotModel& robot = space->robot();
   const auto& bodies = robot.bodies();
+  std::mt19937_64 rng(options.perturbationSeed);
+  auto axis = [](std::mt19937_64& g) {
+    std::normal_distribution<double> n(0.0, 1.0);
+    Eigen::Vector3d a(n(g), n(g), n(g));
+    return Eigen::Vector3d(a.normalized());
+  };
 
   for (size_t b = 0; b < bodies.size(); ++b) {
     for (size_t k = 0; k < bodies[b].pieces.size(); ++k) {
@@ -53,6 +60,7 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
       rp.link = bodies[b].pieceLinks[k];
       rp.source = src;
       rp.shape = convexVersion(src);
+      if (options.perturbation > 0.0) rp.shape = geometry::insetTurned(rp.shape, options.perturbation, axis(rng));
       const geometry::BoundingSphere s = geometry::boundingSphere(rp.shape);
       rp.center = s.center;
       rp.radius = s.radius;
@@ -81,6 +89,7 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
       op.obstacle = ob.id;
       op.source = geometry::transformed(piece, X_RS);
       op.shape = convexVersion(op.source);
+      if (options.perturbation > 0.0) op.shape = geometry::insetTurned(op.shape, options.perturbation, axis(rng));
       const geometry::Aabb a = geometry::boundingBox(op.shape);
       op.box = {a.min, a.max};
       boxes.push_back(op.box);
@@ -140,6 +149,11 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
   for (const auto& op : c->obstacles_) {
     h.add(op.obstacle);
     for (const auto& v : op.shape.vertices) h.add(v);
+  }
+  if (options.perturbation > 0.0) {
+    h.add("perturbation " + std::to_string(options.perturbation) + " " + std::to_string(options.perturbationSeed));
+    for (const auto& rp : c->robot_)
+      for (const auto& v : rp.shape.vertices) h.add(v);
   }
   c->hash_ = h.hex();
   return c;

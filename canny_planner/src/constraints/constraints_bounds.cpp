@@ -317,3 +317,136 @@ void Constraints::hessianBound(int group, int leaf, const Interval* box, Interva
 }
 
 } // namespace canny::constraints
+
+namespace canny::constraints {
+
+// ---------------------------------------------------------------- pieces
+
+int Constraints::numPieces(int group) const {
+  const PairSpec& p = pairs_.at(group);
+  const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
+  const geometry::Polyhedron& Q = otherShape(p);
+  return static_cast<int>(P.faces.size() * Q.vertices.size() + P.vertices.size() * Q.faces.size() +
+                          P.edges.size() * Q.edges.size());
+}
+
+PrimitiveRef Constraints::pieceRef(int group, int piece) const {
+  const PairSpec& p = pairs_.at(group);
+  const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
+  const geometry::Polyhedron& Q = otherShape(p);
+  const int nA = static_cast<int>(P.faces.size() * Q.vertices.size());
+  const int nB = static_cast<int>(P.vertices.size() * Q.faces.size());
+  PrimitiveRef r;
+  if (piece < 0 || piece >= numPieces(group))
+    throw Error("Constraints: piece " + std::to_string(piece) + " of group " + std::to_string(group) +
+                " out of range");
+  if (piece < nA) {
+    r.type = PrimitiveType::A;
+    r.a = piece / static_cast<int>(Q.vertices.size());
+    r.b = piece % static_cast<int>(Q.vertices.size());
+  } else if (piece < nA + nB) {
+    r.type = PrimitiveType::B;
+    r.a = (piece - nA) / static_cast<int>(Q.faces.size());
+    r.b = (piece - nA) % static_cast<int>(Q.faces.size());
+  } else {
+    r.type = PrimitiveType::C;
+    r.a = (piece - nA - nB) / static_cast<int>(Q.edges.size());
+    r.b = (piece - nA - nB) % static_cast<int>(Q.edges.size());
+  }
+  return r;
+}
+
+int Constraints::pieceIndex(int group, const PrimitiveRef& r) const {
+  const PairSpec& p = pairs_.at(group);
+  const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
+  const geometry::Polyhedron& Q = otherShape(p);
+  const int nA = static_cast<int>(P.faces.size() * Q.vertices.size());
+  const int nB = static_cast<int>(P.vertices.size() * Q.faces.size());
+  switch (r.type) {
+    case PrimitiveType::A: return r.a * static_cast<int>(Q.vertices.size()) + r.b;
+    case PrimitiveType::B: return nA + r.a * static_cast<int>(Q.faces.size()) + r.b;
+    case PrimitiveType::C:
+    default: return nA + nB + r.a * static_cast<int>(Q.edges.size()) + r.b;
+  }
+}
+
+template <class S>
+S Constraints::primitiveAt(int group, const PrimitiveRef& r, const S* x) const {
+  std::vector<HTransform<S>> X;
+  space_->bodyTransformsAt(x, X);
+  HTransform<S> XP, XQ;
+  const PairSpec& p = pairs_.at(group);
+  pairTransforms(p, robot_, X, XP, XQ);
+  return primitiveFraction(r, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
+}
+
+void Constraints::candidatePieces(int group, int leaf, const Interval* box, std::vector<int>& out,
+                                  bool* degenerate) const {
+  std::vector<HTransform<Interval>> X;
+  space_->bodyTransformsAt(box, X);
+  std::vector<std::pair<PrimitiveRef, Interval>> prims;
+  const Interval lb = leafBound(group, leaf, X, &prims);
+  out.clear();
+  if (degenerate) *degenerate = false;
+  // The leaf's value is, at every point, one of its primitives' values; a
+  // primitive whose range misses the leaf's range is never that one.
+  for (const auto& pr : prims) {
+    if (!algebra::overlaps(pr.second, lb)) continue;
+    if (pr.second.lo() == 0.0 && pr.second.hi() == 0.0) {
+      if (degenerate) *degenerate = true;
+      continue;
+    }
+    out.push_back(pieceIndex(group, pr.first));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+double Constraints::pieceValue(int group, int piece, const double* x) const {
+  return primitiveAt(group, pieceRef(group, piece), x);
+}
+
+void Constraints::pieceGradient(int group, int piece, const double* x, double* grad) const {
+  const int n = dimension();
+  std::vector<D> xd(n);
+  for (int i = 0; i < n; ++i) xd[i] = D::variable(x[i], i, n);
+  const D v = primitiveAt(group, pieceRef(group, piece), xd.data());
+  for (int i = 0; i < n; ++i) grad[i] = v.grad(i);
+}
+
+void Constraints::pieceHessian(int group, int piece, const double* x, double* hess) const {
+  const int n = dimension();
+  std::vector<DD> xd(n);
+  algebra::seedHessianVariables(x, n, xd.data());
+  const DD v = primitiveAt(group, pieceRef(group, piece), xd.data());
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) hess[i * n + j] = v.grad(i).grad(j);
+}
+
+Interval Constraints::pieceBound(int group, int piece, const Interval* box) const {
+  return primitiveAt(group, pieceRef(group, piece), box);
+}
+
+void Constraints::pieceGradientBound(int group, int piece, const Interval* box, Interval* grad) const {
+  const int n = dimension();
+  std::vector<DI> xd(n);
+  for (int i = 0; i < n; ++i) xd[i] = DI::variable(box[i], i, n);
+  const DI v = primitiveAt(group, pieceRef(group, piece), xd.data());
+  for (int i = 0; i < n; ++i) grad[i] = v.grad(i);
+}
+
+void Constraints::pieceHessianBound(int group, int piece, const Interval* box, Interval* hess) const {
+  using DDI = algebra::Dual<DI, Eigen::Dynamic>;
+  const int n = dimension();
+  std::vector<DDI> xd(n);
+  algebra::seedHessianVariables(box, n, xd.data());
+  const DDI v = primitiveAt(group, pieceRef(group, piece), xd.data());
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) hess[i * n + j] = v.grad(i).grad(j);
+}
+
+std::string Constraints::pieceName(int group, int piece) const {
+  return primitiveName(group, pieceRef(group, piece));
+}
+
+} // namespace canny::constraints

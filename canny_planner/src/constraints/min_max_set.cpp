@@ -22,6 +22,12 @@ void MinMaxSet::hessianBound(int group, int leaf, const algebra::Interval* box, 
   for (int i = 0; i < n * n; ++i) hess[i] = algebra::Interval::entire();
 }
 
+void MinMaxSet::candidatePieces(int group, int leaf, const algebra::Interval* box, std::vector<int>& out,
+                                bool* degenerate) const {
+  out.assign(1, leaf);
+  if (degenerate) *degenerate = false;
+}
+
 std::string MinMaxSet::leafName(int group, int leaf) const {
   return "group " + std::to_string(group) + " leaf " + std::to_string(leaf);
 }

@@ -26,6 +26,26 @@ Polyhedron transformed(const Polyhedron& body, const Eigen::Isometry3d& X_AB) {
   return out;
 }
 
+Polyhedron insetTurned(const Polyhedron& convex, double angle, const Eigen::Vector3d& axis) {
+  if (!isConvex(convex)) throw canny::Error("insetTurned('" + convex.name + "'): body is not convex");
+  const Eigen::Vector3d c = centroid(convex);
+  double inner = std::numeric_limits<double>::infinity(), outer = 0.0;
+  for (const auto& f : convex.faces) inner = std::min(inner, -faceDistance(f, c));
+  for (const auto& v : convex.vertices) outer = std::max(outer, (v - c).norm());
+  if (!(inner > 0.0)) throw canny::Error("insetTurned('" + convex.name + "'): centroid not interior");
+  // A point p of the body scaled by (1 - s) about c is at least s * inner
+  // inside every face; the turn moves it by at most |angle| (1 - s) outer.
+  const double turn = std::abs(angle) * outer;
+  const double s = std::min(0.5, 1.001 * turn / (inner + turn)) + 1e-12;
+  Polyhedron out = convex;
+  for (auto& v : out.vertices) v = c + (1.0 - s) * (v - c);
+  for (auto& f : out.faces) f.offset = (1.0 - s) * f.offset + s * f.normal.dot(c);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  X.translation() = c - X.linear() * c;
+  return transformed(out, X);
+}
+
 bool isConvex(const Polyhedron& body, double tolerance) {
   double scale = 0.0;
   {

@@ -57,10 +57,28 @@ LevelResult buildLine(const constraints::MinMaxSet& set, const std::vector<Eigen
       note(res.stats, "line: undecided piece of width " + std::to_string(line.undecided[i].second - line.undecided[i].first));
   auto at = [&](double t) { return Eigen::VectorXd(p0 + t * (p1 - p0)); };
   std::vector<std::pair<double, int>> runNodes;
+  // The piece of a leaf that vanishes at a run end (the stratum that a
+  // silhouette curve crossing this line follows there).
+  auto pieceAt = [&](LeafId leaf, const Eigen::VectorXd& x) {
+    std::vector<Interval> X(x.size());
+    for (int i = 0; i < x.size(); ++i) X[i] = Interval(x[i]);
+    std::vector<int> cand;
+    set.candidatePieces(leaf.group, leaf.leaf, X.data(), cand);
+    int best = cand.empty() ? leaf.leaf : cand[0];
+    double bestV = 1e300;
+    for (int p : cand) {
+      double v = std::abs(set.pieceValue(leaf.group, p, x.data()));
+      if (v < bestV) {
+        bestV = v;
+        best = p;
+      }
+    }
+    return LeafId{leaf.group, best};
+  };
   for (const auto& r : line.free) {
     RoadmapNode a{at(r.t0), NodeKind::Event, Certainty::Proven, {}, ""}, b{at(r.t1), NodeKind::Event, Certainty::Proven, {}, ""};
-    if (r.leaf0.valid()) a.leaves = {r.leaf0};
-    if (r.leaf1.valid()) b.leaves = {r.leaf1};
+    if (r.leaf0.valid()) a.leaves = {pieceAt(r.leaf0, a.x)};
+    if (r.leaf1.valid()) b.leaves = {pieceAt(r.leaf1, b.x)};
     int ia = res.graph.addNode(a), ib = res.graph.addNode(b);
     res.graph.addEdge({ia, ib, {a.x, b.x}, EdgeKind::Slice, "L"});
   }
@@ -82,12 +100,14 @@ LevelResult buildLine(const constraints::MinMaxSet& set, const std::vector<Eigen
 
 // ------------------------------------------------------------ localize (DESIGN §5 step 1)
 struct Localized {
-  /// Candidate strata with the boundary boxes they were seen in: outside those
-  /// boxes some leaf of the combination cannot vanish or cannot be its group's
+  /// Candidate strata (combinations of pieces) with the boundary boxes they
+  /// were seen in: outside those boxes some piece of the combination cannot
+  /// vanish, cannot be its leaf's value, or its leaf cannot be its group's
   /// maximum, so no point of that stratum lies there.
   std::map<std::vector<LeafId>, std::vector<Box>> combos;
   int freeBoxes = 0, blockedBoxes = 0, boundaryBoxes = 0;
-  int crowded = 0;  ///< boxes with more possibly decisive leaves than combinations kept
+  int crowded = 0;  ///< boxes with more possibly decisive pieces than combinations kept
+  bool degenerate = false;  ///< some leaf has a piece that is identically zero on a box
 };
 
 void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int maxDepth, Localized& out) {
@@ -95,6 +115,7 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
   std::vector<int> groups;
   set.candidateGroups(X.data(), groups);
   std::vector<LeafId> decisive;
+  std::vector<int> pieces;
   bool blocked = false, anyOpen = false;
   for (int g : groups) {
     std::vector<Interval> b(set.numLeaves(g));
@@ -104,9 +125,19 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
     if (mx.certainlyPositive()) continue;
     if (mx.certainlyNegative()) blocked = true;
     anyOpen = true;
-    for (int j = 0; j < set.numLeaves(g); ++j)
-      if (b[j].containsZero() && b[j].hi() >= mx.lo()) decisive.push_back({g, j});
+    // Leaves that may be the group's maximum and vanish here; of those, the
+    // pieces that may be the leaf's value and vanish (strata are by piece).
+    for (int j = 0; j < set.numLeaves(g); ++j) {
+      if (!b[j].containsZero() || b[j].hi() < mx.lo()) continue;
+      bool degenerate = false;
+      set.candidatePieces(g, j, X.data(), pieces, &degenerate);
+      if (degenerate) out.degenerate = true;
+      for (int p : pieces)
+        if (set.pieceBound(g, p, X.data()).containsZero()) decisive.push_back({g, p});
+    }
   }
+  std::sort(decisive.begin(), decisive.end());
+  decisive.erase(std::unique(decisive.begin(), decisive.end()), decisive.end());
   if (blocked) {
     ++out.blockedBoxes;
     return;
@@ -126,9 +157,8 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
     return;
   }
   ++out.boundaryBoxes;
-  std::sort(decisive.begin(), decisive.end());
-  if (decisive.size() > 10) {  // crowded box: strata of the leaves left out would be missed
-    decisive.resize(10);
+  if (decisive.size() > 16) {  // crowded box: strata of the pieces left out would be missed
+    decisive.resize(16);
     ++out.crowded;
   }
   const int n = static_cast<int>(decisive.size());
@@ -222,16 +252,27 @@ std::vector<int> mergeSlice(const constraints::MinMaxSet& set, RoadmapGraph& par
       }
       int node = parent.addNode({q, NodeKind::Link, Certainty::Proven, curve.leaves, "crossing"});
       parent.splitEdge(static_cast<int>(e), static_cast<int>(i), q, node);
-      // Matching child node: same vanishing leaves, nearest.
+      // Matching child node: the nearest with the same vanishing pieces, else
+      // (a line's run ends name the first vanishing leaf's piece) the nearest
+      // in the same groups.
+      auto groupsOf = [](const std::vector<LeafId>& ls) {
+        std::vector<int> g;
+        for (const auto& l : ls) g.push_back(l.group);
+        std::sort(g.begin(), g.end());
+        g.erase(std::unique(g.begin(), g.end()), g.end());
+        return g;
+      };
       int best = -1;
-      double bestD = 1e-6 * scale;
-      for (size_t k = 0; k < child.graph.nodes().size(); ++k) {
-        const auto& cn = child.graph.nodes()[k];
-        if (cn.leaves != curve.leaves) continue;
-        double d = (parent.nodes()[map[k]].x - q).norm();
-        if (d < bestD) {
-          bestD = d;
-          best = static_cast<int>(k);
+      for (int pass = 0; pass < 2 && best < 0; ++pass) {
+        double bestD = 1e-6 * scale;
+        for (size_t k = 0; k < child.graph.nodes().size(); ++k) {
+          const auto& cn = child.graph.nodes()[k];
+          if (pass == 0 ? cn.leaves != curve.leaves : groupsOf(cn.leaves) != groupsOf(curve.leaves)) continue;
+          double d = (parent.nodes()[map[k]].x - q).norm();
+          if (d < bestD) {
+            bestD = d;
+            best = static_cast<int>(k);
+          }
         }
       }
       if (best < 0) {
@@ -273,9 +314,12 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   std::vector<std::vector<LeafId>> combos;
   for (const auto& kv : loc.combos) combos.push_back(kv.first);
   res.stats.strata = static_cast<int>(combos.size());
+  if (loc.degenerate)
+    note(res.stats, "a leaf has a piece that vanishes identically on a box (a contact holding on an open set, "
+                    "e.g. parallel edges sliding along each other): no curve follows it");
   if (loc.crowded > 0)
-    note(res.stats, std::to_string(loc.crowded) + " localization box(es) with more than 10 possibly decisive leaves "
-                    "at the depth limit (strata of the leaves left out not searched)");
+    note(res.stats, std::to_string(loc.crowded) + " localization box(es) with more than 16 possibly decisive pieces "
+                    "at the depth limit (strata of the pieces left out not searched)");
 
   // 2. Events.
   progress(0.05, "events");
@@ -291,14 +335,21 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     ko.minWidth = std::max(ko.minWidth, 1e-9 * scale);
     ko.noJacobianWidth *= scale;
     if (spec.exclusionOnly) ko.maxBoxes = std::min(ko.maxBoxes, 20000);
-    // Only where localization saw this combination can its stratum (hence the event) lie.
+    // Only where localization saw this combination can its stratum (hence
+    // the event) lie: solve in each of those boxes (closed, so a root on a
+    // shared face is found from both sides and kept once).
     const std::vector<Box>& where = loc.combos.at(spec.leaves);
-    BoxExclusion outside = [&where](const Interval* X) {
-      for (const auto& w : where)
-        if (meets(w, X)) return false;
-      return true;
-    };
-    KrawczykResult kr = solveSquareSystem(sys, box, ko, outside);
+    KrawczykResult kr;
+    for (const Box& w : where) {
+      KrawczykResult part = solveSquareSystem(sys, w, ko);
+      for (auto& r : part.roots) {
+        bool seen = false;
+        for (const auto& q : kr.roots) seen = seen || meets(q.box, r.box.data());
+        if (!seen) kr.roots.push_back(std::move(r));
+      }
+      for (auto& u : part.undecided) kr.undecided.push_back(std::move(u));
+      kr.boxesProcessed += part.boxesProcessed;
+    }
     for (auto& r : kr.roots) {
       Certainty c = stratumMembership(set, spec.leaves, r.box.data());
       if (c == Certainty::Refuted) continue;

@@ -45,28 +45,28 @@ void AtomEvaluator::point(const Atom& t, const double* x, double& v, double* gra
   std::vector<double> g(n), H(n * n);
   switch (t.kind) {
     case Atom::Value:
-      v = set_.value(t.a.group, t.a.leaf, x);
-      set_.gradient(t.a.group, t.a.leaf, x, grad);
+      v = set_.pieceValue(t.a.group, t.a.leaf, x);
+      set_.pieceGradient(t.a.group, t.a.leaf, x, grad);
       return;
     case Atom::Partial:
-      set_.gradient(t.a.group, t.a.leaf, x, g.data());
-      set_.hessian(t.a.group, t.a.leaf, x, H.data());
+      set_.pieceGradient(t.a.group, t.a.leaf, x, g.data());
+      set_.pieceHessian(t.a.group, t.a.leaf, x, H.data());
       v = g[t.j];
       for (int i = 0; i < n; ++i) grad[i] = H[t.j * n + i];
       return;
     case Atom::Cross: {  // ∂1 a ∂2 b - ∂2 a ∂1 b (0-based coordinates 1, 2)
       std::vector<double> gb(n), Hb(n * n);
-      set_.gradient(t.a.group, t.a.leaf, x, g.data());
-      set_.hessian(t.a.group, t.a.leaf, x, H.data());
-      set_.gradient(t.b.group, t.b.leaf, x, gb.data());
-      set_.hessian(t.b.group, t.b.leaf, x, Hb.data());
+      set_.pieceGradient(t.a.group, t.a.leaf, x, g.data());
+      set_.pieceHessian(t.a.group, t.a.leaf, x, H.data());
+      set_.pieceGradient(t.b.group, t.b.leaf, x, gb.data());
+      set_.pieceHessian(t.b.group, t.b.leaf, x, Hb.data());
       v = g[1] * gb[2] - g[2] * gb[1];
       for (int i = 0; i < n; ++i)
         grad[i] = H[n + i] * gb[2] + g[1] * Hb[2 * n + i] - H[2 * n + i] * gb[1] - g[2] * Hb[n + i];
       return;
     }
     case Atom::SecondPartial: {
-      set_.hessian(t.a.group, t.a.leaf, x, H.data());
+      set_.pieceHessian(t.a.group, t.a.leaf, x, H.data());
       v = H[t.j * n + t.j];
       // Third derivatives are not part of the interface: central differences,
       // used only for Newton refinement, never for a proof.
@@ -74,9 +74,9 @@ void AtomEvaluator::point(const Atom& t, const double* x, double& v, double* gra
       for (int i = 0; i < n; ++i) {
         double h = 1e-6 * (1.0 + std::abs(x[i]));
         y[i] = x[i] + h;
-        set_.hessian(t.a.group, t.a.leaf, y.data(), Hp.data());
+        set_.pieceHessian(t.a.group, t.a.leaf, y.data(), Hp.data());
         y[i] = x[i] - h;
-        set_.hessian(t.a.group, t.a.leaf, y.data(), Hm.data());
+        set_.pieceHessian(t.a.group, t.a.leaf, y.data(), Hm.data());
         y[i] = x[i];
         grad[i] = (Hp[t.j * n + t.j] - Hm[t.j * n + t.j]) / (2 * h);
       }
@@ -89,16 +89,16 @@ bool AtomEvaluator::box(const Atom& t, const Interval* X, Interval& v, Interval*
   const int n = n_;
   std::vector<Interval> g(n), H(n * n);
   auto hessB = [&](LeafId id, Interval* out) {
-    set_.hessianBound(id.group, id.leaf, X, out);
+    set_.pieceHessianBound(id.group, id.leaf, X, out);
     return hess_;
   };
   switch (t.kind) {
     case Atom::Value:
-      v = set_.bound(t.a.group, t.a.leaf, X);
-      set_.gradientBound(t.a.group, t.a.leaf, X, grad);
+      v = set_.pieceBound(t.a.group, t.a.leaf, X);
+      set_.pieceGradientBound(t.a.group, t.a.leaf, X, grad);
       return true;
     case Atom::Partial: {
-      set_.gradientBound(t.a.group, t.a.leaf, X, g.data());
+      set_.pieceGradientBound(t.a.group, t.a.leaf, X, g.data());
       bool ok = hessB(t.a, H.data());
       v = g[t.j];
       for (int i = 0; i < n; ++i) grad[i] = H[t.j * n + i];
@@ -106,8 +106,8 @@ bool AtomEvaluator::box(const Atom& t, const Interval* X, Interval& v, Interval*
     }
     case Atom::Cross: {
       std::vector<Interval> gb(n), Hb(n * n);
-      set_.gradientBound(t.a.group, t.a.leaf, X, g.data());
-      set_.gradientBound(t.b.group, t.b.leaf, X, gb.data());
+      set_.pieceGradientBound(t.a.group, t.a.leaf, X, g.data());
+      set_.pieceGradientBound(t.b.group, t.b.leaf, X, gb.data());
       bool ok = hessB(t.a, H.data()) && hessB(t.b, Hb.data());
       v = g[1] * gb[2] - g[2] * gb[1];
       for (int i = 0; i < n; ++i)
@@ -204,31 +204,44 @@ std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>
 }
 
 Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const Interval* X) {
+  // `zero` names pieces ({group, piece}) assumed to vanish at the point. It
+  // lies on the boundary stratum of those pieces when every other group is
+  // positive and, in each group with a zero piece, every leaf is negative or
+  // equals (as its only candidate pieces) some of the zero pieces.
   std::vector<int> groups;
   set.candidateGroups(X, groups);
   for (const auto& z : zero)
     if (std::find(groups.begin(), groups.end(), z.group) == groups.end()) groups.push_back(z.group);
   Certainty c = Certainty::Proven;
+  std::vector<int> cand;
   for (int g : groups) {
     bool hasZero = false;
     for (const auto& z : zero) hasZero = hasZero || z.group == g;
-    int best = -1;  // -1 all negative, 1 some positive, 2 unknown
     std::vector<Interval> bs(set.numLeaves(g));
     set.groupBounds(g, X, bs.data());
-    for (int j = 0; j < set.numLeaves(g); ++j) {
-      if (std::find(zero.begin(), zero.end(), LeafId{g, j}) != zero.end()) continue;
-      const Interval& b = bs[j];
-      if (b.certainlyPositive()) best = 1;
-      else if (!b.certainlyNegative() && best == -1) best = 2;
-    }
-    if (hasZero) {
-      // The zero leaves must be the group's maximum: every other leaf negative.
-      if (best == 1) return Certainty::Refuted;
-      if (best == 2) c = Certainty::Undecided;
-    } else {
+    if (!hasZero) {
+      int best = -1;  // -1 all negative, 1 some positive, 2 unknown
+      for (const auto& b : bs) {
+        if (b.certainlyPositive()) best = 1;
+        else if (!b.certainlyNegative() && best == -1) best = 2;
+      }
       if (best == -1) return Certainty::Refuted;
       if (best == 2) c = Certainty::Undecided;
+      continue;
     }
+    bool anyZeroLeaf = false, unknown = false;
+    for (int j = 0; j < set.numLeaves(g); ++j) {
+      if (bs[j].certainlyNegative()) continue;
+      if (bs[j].certainlyPositive()) return Certainty::Refuted;  // the pair is apart: interior of S
+      bool degenerate = false;
+      set.candidatePieces(g, j, X, cand, &degenerate);
+      bool allZero = !cand.empty() && !degenerate;
+      for (int p : cand) allZero = allZero && std::find(zero.begin(), zero.end(), LeafId{g, p}) != zero.end();
+      if (allZero) anyZeroLeaf = true;
+      else unknown = true;
+    }
+    if (unknown) c = Certainty::Undecided;
+    else if (!anyZeroLeaf) return Certainty::Refuted;
   }
   return c;
 }

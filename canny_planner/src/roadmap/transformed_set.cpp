@@ -1,5 +1,6 @@
 #include "canny_planner/roadmap/transformed_set.h"
 
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -81,29 +82,18 @@ double RotatedSet::value(int group, int leaf, const double* y) const {
 }
 
 void RotatedSet::gradient(int group, int leaf, const double* y, double* grad) const {
-  Eigen::Map<Eigen::VectorXd> g(grad, n_);
-  if (isFace(group)) {
-    Face f = faceOf(base_->box(), group - base_->numGroups());
-    g = f.sign * Qt_.row(f.coord).transpose();
-    return;
-  }
-  Eigen::Map<const Eigen::VectorXd> yv(y, n_);
-  Eigen::VectorXd x = Qt_ * yv, gx(n_);
+  if (isFace(group)) return faceGradient(group, grad);
+  Eigen::VectorXd x = Qt_ * Eigen::Map<const Eigen::VectorXd>(y, n_), gx(n_);
   base_->gradient(group, leaf, x.data(), gx.data());
-  g = Q_ * gx;
+  Eigen::Map<Eigen::VectorXd>(grad, n_) = Q_ * gx;
 }
 
 void RotatedSet::hessian(int group, int leaf, const double* y, double* hess) const {
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> H(hess, n_, n_);
-  if (isFace(group)) {
-    H.setZero();
-    return;
-  }
-  Eigen::Map<const Eigen::VectorXd> yv(y, n_);
-  Eigen::VectorXd x = Qt_ * yv;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Hx(n_, n_);
+  if (isFace(group)) return std::fill(hess, hess + n_ * n_, 0.0);
+  Eigen::VectorXd x = Qt_ * Eigen::Map<const Eigen::VectorXd>(y, n_);
+  std::vector<double> Hx(n_ * n_);
   base_->hessian(group, leaf, x.data(), Hx.data());
-  H = Q_ * Hx * Qt_;
+  rotateHessian(Hx.data(), hess);
 }
 
 Interval RotatedSet::bound(int group, int leaf, const Interval* box) const {
@@ -125,33 +115,98 @@ void RotatedSet::groupBounds(int group, const Interval* box, Interval* out) cons
 }
 
 void RotatedSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
-  if (isFace(group)) {
-    Face f = faceOf(base_->box(), group - base_->numGroups());
-    for (int i = 0; i < n_; ++i) grad[i] = Interval(f.sign * Qt_(f.coord, i));
-    return;
-  }
+  if (isFace(group)) return faceGradientBound(group, grad);
   std::vector<Interval> X = baseBox(box), gx(n_);
   base_->gradientBound(group, leaf, X.data(), gx.data());
-  std::vector<Interval> g = multiplyEnclose(Q_, gx.data());
-  for (int i = 0; i < n_; ++i) grad[i] = g[i];
+  rotateGradientBound(gx.data(), grad);
 }
 
 void RotatedSet::hessianBound(int group, int leaf, const Interval* box, Interval* hess) const {
-  if (isFace(group)) {
-    for (int i = 0; i < n_ * n_; ++i) hess[i] = Interval(0.0);
-    return;
-  }
-  if (!base_->providesHessianBounds()) {
-    for (int i = 0; i < n_ * n_; ++i) hess[i] = Interval::entire();
-    return;
-  }
+  if (isFace(group)) return std::fill(hess, hess + n_ * n_, Interval(0.0));
+  if (!base_->providesHessianBounds()) return std::fill(hess, hess + n_ * n_, Interval::entire());
   std::vector<Interval> X = baseBox(box), Hx(n_ * n_);
   base_->hessianBound(group, leaf, X.data(), Hx.data());
-  for (const auto& h : Hx)
-    if (!h.isFinite()) {  // a possible kink: no enclosure, whatever the rotation
-      for (int i = 0; i < n_ * n_; ++i) hess[i] = Interval::entire();
-      return;
-    }
+  rotateHessianBound(Hx.data(), hess);
+}
+
+int RotatedSet::numPieces(int group) const { return isFace(group) ? 1 : base_->numPieces(group); }
+
+void RotatedSet::candidatePieces(int group, int leaf, const Interval* box, std::vector<int>& out,
+                                 bool* degenerate) const {
+  if (isFace(group)) return MinMaxSet::candidatePieces(group, leaf, box, out, degenerate);
+  std::vector<Interval> X = baseBox(box);
+  base_->candidatePieces(group, leaf, X.data(), out, degenerate);
+}
+
+double RotatedSet::pieceValue(int group, int piece, const double* y) const {
+  if (isFace(group)) return value(group, 0, y);
+  Eigen::VectorXd x = Qt_ * Eigen::Map<const Eigen::VectorXd>(y, n_);
+  return base_->pieceValue(group, piece, x.data());
+}
+
+void RotatedSet::pieceGradient(int group, int piece, const double* y, double* grad) const {
+  if (isFace(group)) return faceGradient(group, grad);
+  Eigen::VectorXd x = Qt_ * Eigen::Map<const Eigen::VectorXd>(y, n_), gx(n_);
+  base_->pieceGradient(group, piece, x.data(), gx.data());
+  Eigen::Map<Eigen::VectorXd>(grad, n_) = Q_ * gx;
+}
+
+void RotatedSet::pieceHessian(int group, int piece, const double* y, double* hess) const {
+  if (isFace(group)) return std::fill(hess, hess + n_ * n_, 0.0);
+  Eigen::VectorXd x = Qt_ * Eigen::Map<const Eigen::VectorXd>(y, n_);
+  std::vector<double> Hx(n_ * n_);
+  base_->pieceHessian(group, piece, x.data(), Hx.data());
+  rotateHessian(Hx.data(), hess);
+}
+
+Interval RotatedSet::pieceBound(int group, int piece, const Interval* box) const {
+  if (isFace(group)) return bound(group, 0, box);
+  std::vector<Interval> X = baseBox(box);
+  return base_->pieceBound(group, piece, X.data());
+}
+
+void RotatedSet::pieceGradientBound(int group, int piece, const Interval* box, Interval* grad) const {
+  if (isFace(group)) return faceGradientBound(group, grad);
+  std::vector<Interval> X = baseBox(box), gx(n_);
+  base_->pieceGradientBound(group, piece, X.data(), gx.data());
+  rotateGradientBound(gx.data(), grad);
+}
+
+void RotatedSet::pieceHessianBound(int group, int piece, const Interval* box, Interval* hess) const {
+  if (isFace(group)) return std::fill(hess, hess + n_ * n_, Interval(0.0));
+  if (!base_->providesHessianBounds()) return std::fill(hess, hess + n_ * n_, Interval::entire());
+  std::vector<Interval> X = baseBox(box), Hx(n_ * n_);
+  base_->pieceHessianBound(group, piece, X.data(), Hx.data());
+  rotateHessianBound(Hx.data(), hess);
+}
+
+std::string RotatedSet::pieceName(int group, int piece) const {
+  return isFace(group) ? leafName(group, 0) : base_->pieceName(group, piece);
+}
+
+void RotatedSet::faceGradient(int group, double* grad) const {
+  Face f = faceOf(base_->box(), group - base_->numGroups());
+  Eigen::Map<Eigen::VectorXd>(grad, n_) = f.sign * Qt_.row(f.coord).transpose();
+}
+
+void RotatedSet::faceGradientBound(int group, Interval* grad) const {
+  Face f = faceOf(base_->box(), group - base_->numGroups());
+  for (int i = 0; i < n_; ++i) grad[i] = Interval(f.sign * Qt_(f.coord, i));
+}
+
+void RotatedSet::rotateHessian(const double* Hx, double* hess) const {
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::Map<RowMajor>(hess, n_, n_) = Q_ * Eigen::Map<const RowMajor>(Hx, n_, n_) * Qt_;
+}
+
+void RotatedSet::rotateGradientBound(const Interval* gx, Interval* grad) const {
+  std::vector<Interval> g = multiplyEnclose(Q_, gx);
+  std::copy(g.begin(), g.end(), grad);
+}
+
+void RotatedSet::rotateHessianBound(const Interval* Hx, Interval* hess) const {
+  for (int i = 0; i < n_ * n_; ++i)
+    if (!Hx[i].isFinite()) return std::fill(hess, hess + n_ * n_, Interval::entire());  // a possible kink
   // H_y = Q Hx Q^T, column by column.
   std::vector<Interval> tmp(n_ * n_);
   for (int j = 0; j < n_; ++j) {
@@ -214,15 +269,13 @@ double SliceSet::value(int group, int leaf, const double* x) const {
 void SliceSet::gradient(int group, int leaf, const double* x, double* grad) const {
   std::vector<double> g(n_ + 1);
   parent_->gradient(group, leaf, lift(x).data(), g.data());
-  for (int i = 0; i < n_; ++i) grad[i] = g[i + 1];
+  std::copy(g.begin() + 1, g.end(), grad);
 }
 
 void SliceSet::hessian(int group, int leaf, const double* x, double* hess) const {
-  int m = n_ + 1;
-  std::vector<double> h(m * m);
+  std::vector<double> h((n_ + 1) * (n_ + 1));
   parent_->hessian(group, leaf, lift(x).data(), h.data());
-  for (int i = 0; i < n_; ++i)
-    for (int j = 0; j < n_; ++j) hess[i * n_ + j] = h[(i + 1) * m + j + 1];
+  restrictHessian(h.data(), hess);
 }
 
 Interval SliceSet::bound(int group, int leaf, const Interval* box) const {
@@ -236,23 +289,63 @@ void SliceSet::groupBounds(int group, const Interval* box, Interval* out) const 
 void SliceSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
   std::vector<Interval> g(n_ + 1);
   parent_->gradientBound(group, leaf, lift(box).data(), g.data());
-  for (int i = 0; i < n_; ++i) grad[i] = g[i + 1];
+  std::copy(g.begin() + 1, g.end(), grad);
 }
 
 void SliceSet::hessianBound(int group, int leaf, const Interval* box, Interval* hess) const {
-  int m = n_ + 1;
-  if (!parent_->providesHessianBounds()) {
-    for (int i = 0; i < n_ * n_; ++i) hess[i] = Interval::entire();
-    return;
-  }
-  std::vector<Interval> h(m * m);
+  if (!parent_->providesHessianBounds()) return std::fill(hess, hess + n_ * n_, Interval::entire());
+  std::vector<Interval> h((n_ + 1) * (n_ + 1));
   parent_->hessianBound(group, leaf, lift(box).data(), h.data());
-  for (int i = 0; i < n_; ++i)
-    for (int j = 0; j < n_; ++j) hess[i * n_ + j] = h[(i + 1) * m + j + 1];
+  restrictHessian(h.data(), hess);
+}
+
+void SliceSet::candidatePieces(int group, int leaf, const Interval* box, std::vector<int>& out,
+                               bool* degenerate) const {
+  parent_->candidatePieces(group, leaf, lift(box).data(), out, degenerate);
+}
+
+double SliceSet::pieceValue(int group, int piece, const double* x) const {
+  return parent_->pieceValue(group, piece, lift(x).data());
+}
+
+void SliceSet::pieceGradient(int group, int piece, const double* x, double* grad) const {
+  std::vector<double> g(n_ + 1);
+  parent_->pieceGradient(group, piece, lift(x).data(), g.data());
+  std::copy(g.begin() + 1, g.end(), grad);
+}
+
+void SliceSet::pieceHessian(int group, int piece, const double* x, double* hess) const {
+  std::vector<double> h((n_ + 1) * (n_ + 1));
+  parent_->pieceHessian(group, piece, lift(x).data(), h.data());
+  restrictHessian(h.data(), hess);
+}
+
+Interval SliceSet::pieceBound(int group, int piece, const Interval* box) const {
+  return parent_->pieceBound(group, piece, lift(box).data());
+}
+
+void SliceSet::pieceGradientBound(int group, int piece, const Interval* box, Interval* grad) const {
+  std::vector<Interval> g(n_ + 1);
+  parent_->pieceGradientBound(group, piece, lift(box).data(), g.data());
+  std::copy(g.begin() + 1, g.end(), grad);
+}
+
+void SliceSet::pieceHessianBound(int group, int piece, const Interval* box, Interval* hess) const {
+  if (!parent_->providesHessianBounds()) return std::fill(hess, hess + n_ * n_, Interval::entire());
+  std::vector<Interval> h((n_ + 1) * (n_ + 1));
+  parent_->pieceHessianBound(group, piece, lift(box).data(), h.data());
+  restrictHessian(h.data(), hess);
 }
 
 void SliceSet::candidateGroups(const Interval* box, std::vector<int>& out) const {
   parent_->candidateGroups(lift(box).data(), out);
+}
+
+template <class T>
+void SliceSet::restrictHessian(const T* h, T* hess) const {
+  const int m = n_ + 1;
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j) hess[i * n_ + j] = h[(i + 1) * m + j + 1];
 }
 
 } // namespace canny::roadmap

@@ -17,12 +17,19 @@ namespace {
 
 std::string configFile(const std::string& rel) { return std::string(CANNY_SOURCE_DIR) + "/config/" + rel; }
 
-std::shared_ptr<const constraints::Constraints> problem(const std::string& robot, const geometry::Scene& scene) {
+std::shared_ptr<const constraints::Constraints> problem(const std::string& robot, const geometry::Scene& scene,
+                                                        const constraints::ConstraintsOptions& options = {}) {
   auto model = std::make_shared<const cspace::RobotModel>(
       cspace::RobotModel::fromUrdfFile(configFile("robots/" + robot + ".urdf")));
   auto space = std::make_shared<const cspace::ConfigurationSpace>(
       model, cspace::loadGroupSpecFile(configFile("robots/" + robot + ".yaml")));
-  return constraints::Constraints::build(space, scene);
+  return constraints::Constraints::build(space, scene, options);
+}
+
+constraints::ConstraintsOptions perturbed(double angle) {
+  constraints::ConstraintsOptions o;
+  o.perturbation = angle;
+  return o;
 }
 
 /// Components of the free cells of an N^d grid of cell centres over the joint
@@ -119,17 +126,19 @@ TEST(CspaceFloodFill, ScenesHaveTheClaimedComponents) {
   EXPECT_TRUE(rooms->isFree(down.data(), ws));
 }
 
-// Acceptance tests of the roadmap on robot configuration spaces. Disabled:
-// the build of these 2-D wedge-leaf sets does not finish in the test budget
-// yet (event systems at kinks and degenerate leaf pairs; docs/roadmap.md,
-// Limits). Run with --gtest_also_run_disabled_tests.
+// Acceptance tests of the roadmap on robot configuration spaces (pieces, the
+// general-position perturbation). Disabled: the build of these 2-D sets does
+// not finish in the test budget yet: most localization boxes hold more than
+// 16 co-vanishing near-duplicate primitives (docs/roadmap.md, Limits). Run
+// with --gtest_also_run_disabled_tests.
 TEST(CspaceRoadmap, DISABLED_Planar2RWallSplitsFreeSpace) {
-  auto c = problem("planar_2r", geometry::loadSceneString(kWallScene, "."));
+  auto c = problem("planar_2r", geometry::loadSceneString(kWallScene, "."), perturbed(1e-2));
   ASSERT_EQ(c->dimension(), 2);
   const int grid = floodFill(*c, 160);
   EXPECT_EQ(grid, 2);
   roadmap::BuildOptions opt;
   opt.threads = 1;
+  opt.localizeDepth = 8;
   auto rm = roadmap::Roadmap::build(c, opt);
   EXPECT_EQ(rm->numComponents(), grid);
   Eigen::VectorXd a = coords(*c, {1.5, 0.3}), b = coords(*c, {-1.5, -0.3});
@@ -149,11 +158,12 @@ TEST(CspaceRoadmap, DISABLED_Planar2RWallSplitsFreeSpace) {
 }
 
 TEST(CspaceRoadmap, DISABLED_Planar2RPillarOneComponent) {
-  auto c = problem("planar_2r", geometry::loadSceneString(kPillarScene, "."));
+  auto c = problem("planar_2r", geometry::loadSceneString(kPillarScene, "."), perturbed(1e-2));
   const int grid = floodFill(*c, 160);
   EXPECT_EQ(grid, 1);
   roadmap::BuildOptions opt;
   opt.threads = 1;
+  opt.localizeDepth = 8;
   auto rm = roadmap::Roadmap::build(c, opt);
   EXPECT_EQ(rm->numComponents(), grid);
   roadmap::QueryResult q = rm->query(coords(*c, {-0.5, 0.0}), coords(*c, {1.2, 0.0}));

@@ -28,6 +28,7 @@
 /// Immutable after build(); every method is const and thread-safe. Scratch
 /// space for the fast path lives in EvaluationWorkspace.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -106,6 +107,16 @@ struct EvaluationWorkspace {
 struct ConstraintsOptions {
   /// Skip pairs whose bounding volumes are apart in isFree() (broad phase).
   bool broadPhase = true;
+  /// General position for the roadmap (thesis §4.3): when > 0, every convex
+  /// piece (robot and obstacle) is turned by this angle (rad) about a seeded
+  /// random axis through its centroid and shrunk so that it stays inside the
+  /// original (geometry::insetTurned). Parallel features of real scenes (a
+  /// planar arm's vertical edges against upright boxes) then stop giving
+  /// identical or identically-zero primitives. The perturbed free space
+  /// contains the true one, so "no path" proven for it holds for the true
+  /// scene; paths must be certified against unperturbed constraints.
+  double perturbation = 0.0;
+  std::uint64_t perturbationSeed = 1;
 };
 
 class Constraints final : public MinMaxSet {
@@ -160,6 +171,22 @@ public:
   /// exactly one primitive can be critical in the box (the leaf equals it
   /// there, so it is smooth); entire intervals when the box may hold a kink.
   void hessianBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* hess) const override;
+  /// Pieces: the distinct primitives of a pair, numbered A (face of the
+  /// first piece x vertex of the other), then B, then C (the +C form; -C of
+  /// the tree is the same function up to sign, so the same piece).
+  int numPieces(int group) const override;
+  void candidatePieces(int group, int leaf, const algebra::Interval* box, std::vector<int>& out,
+                       bool* degenerate = nullptr) const override;
+  double pieceValue(int group, int piece, const double* x) const override;
+  void pieceGradient(int group, int piece, const double* x, double* grad) const override;
+  void pieceHessian(int group, int piece, const double* x, double* hess) const override;
+  algebra::Interval pieceBound(int group, int piece, const algebra::Interval* box) const override;
+  void pieceGradientBound(int group, int piece, const algebra::Interval* box, algebra::Interval* grad) const override;
+  void pieceHessianBound(int group, int piece, const algebra::Interval* box, algebra::Interval* hess) const override;
+  std::string pieceName(int group, int piece) const override;
+  /// The primitive of a piece and the piece of a primitive (sign ignored).
+  PrimitiveRef pieceRef(int group, int piece) const;
+  int pieceIndex(int group, const PrimitiveRef& r) const;
   double equalityValue(int k, const double* x) const override;
   void equalityGradient(int k, const double* x, double* grad) const override;
   void equalityHessian(int k, const double* x, double* hess) const override;
@@ -179,6 +206,10 @@ private:
   /// receives every primitive of the leaf with its enclosure.
   algebra::Interval leafBound(int group, int leaf, const std::vector<cspace::HTransform<algebra::Interval>>& X,
                               std::vector<std::pair<PrimitiveRef, algebra::Interval>>* prims) const;
+
+  /// Primitive r of a pair at coordinates x (double, duals or intervals).
+  template <class S>
+  S primitiveAt(int group, const PrimitiveRef& r, const S* x) const;
 
   std::shared_ptr<const cspace::ConfigurationSpace> space_;
   std::vector<RobotPiece> robot_;

@@ -63,6 +63,42 @@ public:
   /// entire intervals there. The default returns entire intervals.
   virtual void hessianBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* hess) const;
 
+  /// \name Smooth pieces of piecewise smooth leaves
+  /// A leaf built as a min/max combination of smooth functions equals one of
+  /// them at every point. Those functions are the group's pieces (numbered
+  /// per group; a function shared by several leaves is one piece). The
+  /// roadmap stratifies by pieces, so every curve and event system it solves
+  /// is smooth; corners of a leaf are points where two of its pieces tie.
+  /// For a set of smooth leaves the pieces are the leaves themselves (the
+  /// defaults below: piece j of a group is leaf j).
+  ///@{
+  virtual int numPieces(int group) const { return numLeaves(group); }
+  /// Pieces that may equal the value of `leaf` somewhere in the box (sorted,
+  /// unique; a superset is allowed, a missing piece is not). A piece whose
+  /// enclosure over the box is exactly zero (a contact that holds on an open
+  /// set, so it bounds no curve) is left out and sets *degenerate.
+  virtual void candidatePieces(int group, int leaf, const algebra::Interval* box, std::vector<int>& out,
+                               bool* degenerate = nullptr) const;
+  virtual double pieceValue(int group, int piece, const double* x) const { return value(group, piece, x); }
+  virtual void pieceGradient(int group, int piece, const double* x, double* grad) const {
+    gradient(group, piece, x, grad);
+  }
+  virtual void pieceHessian(int group, int piece, const double* x, double* hess) const {
+    hessian(group, piece, x, hess);
+  }
+  virtual algebra::Interval pieceBound(int group, int piece, const algebra::Interval* box) const {
+    return bound(group, piece, box);
+  }
+  virtual void pieceGradientBound(int group, int piece, const algebra::Interval* box, algebra::Interval* grad) const {
+    gradientBound(group, piece, box, grad);
+  }
+  /// Hessian enclosure of a piece (finite wherever providesHessianBounds()).
+  virtual void pieceHessianBound(int group, int piece, const algebra::Interval* box, algebra::Interval* hess) const {
+    hessianBound(group, piece, box, hess);
+  }
+  virtual std::string pieceName(int group, int piece) const { return leafName(group, piece); }
+  ///@}
+
   /// Equality k: value, gradient, enclosure (no-ops when numEqualities() == 0).
   virtual double equalityValue(int k, const double* x) const { return 0.0; }
   virtual void equalityGradient(int k, const double* x, double* grad) const {}

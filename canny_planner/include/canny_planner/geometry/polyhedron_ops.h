@@ -32,6 +32,13 @@ struct BoundingSphere {
 /// \throws canny::Error if X_AB's linear part is not a rotation.
 Polyhedron transformed(const Polyhedron& body, const Eigen::Isometry3d& X_AB);
 
+/// \brief A convex body turned by `angle` (rad) about `axis` through its
+/// centroid and shrunk about the centroid just enough that the result lies
+/// inside `convex` (every point of the result is inside every face plane of
+/// the original): the general-position perturbation of the roadmap, which
+/// may only make obstacles smaller. Throws for a non-convex body.
+Polyhedron insetTurned(const Polyhedron& convex, double angle, const Eigen::Vector3d& axis);
+
 /// \brief True when every vertex lies on the inner side of every face plane
 /// (n . p <= c + tolerance * scale). For a closed connected shell this is
 /// convexity of the solid and of each face.

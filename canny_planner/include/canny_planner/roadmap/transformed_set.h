@@ -45,6 +45,16 @@ public:
                     algebra::Interval* hess) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
   std::string leafName(int group, int leaf) const override;
+  int numPieces(int group) const override;
+  void candidatePieces(int group, int leaf, const algebra::Interval* box, std::vector<int>& out,
+                       bool* degenerate = nullptr) const override;
+  double pieceValue(int group, int piece, const double* x) const override;
+  void pieceGradient(int group, int piece, const double* x, double* grad) const override;
+  void pieceHessian(int group, int piece, const double* x, double* hess) const override;
+  algebra::Interval pieceBound(int group, int piece, const algebra::Interval* box) const override;
+  void pieceGradientBound(int group, int piece, const algebra::Interval* box, algebra::Interval* grad) const override;
+  void pieceHessianBound(int group, int piece, const algebra::Interval* box, algebra::Interval* hess) const override;
+  std::string pieceName(int group, int piece) const override;
 
   /// True when the base set supplies Hessian enclosures.
   bool hasHessianBounds() const { return base_->providesHessianBounds(); }
@@ -55,6 +65,11 @@ public:
 private:
   std::vector<algebra::Interval> baseBox(const algebra::Interval* box) const;
   bool isFace(int group) const { return group >= base_->numGroups(); }
+  void faceGradient(int group, double* grad) const;
+  void faceGradientBound(int group, algebra::Interval* grad) const;
+  void rotateHessian(const double* Hx, double* hess) const;
+  void rotateGradientBound(const algebra::Interval* gx, algebra::Interval* grad) const;
+  void rotateHessianBound(const algebra::Interval* Hx, algebra::Interval* hess) const;
 
   std::shared_ptr<const constraints::MinMaxSet> base_;
   int n_;
@@ -84,6 +99,16 @@ public:
                     algebra::Interval* hess) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
   std::string leafName(int group, int leaf) const override { return parent_->leafName(group, leaf); }
+  int numPieces(int group) const override { return parent_->numPieces(group); }
+  void candidatePieces(int group, int leaf, const algebra::Interval* box, std::vector<int>& out,
+                       bool* degenerate = nullptr) const override;
+  double pieceValue(int group, int piece, const double* x) const override;
+  void pieceGradient(int group, int piece, const double* x, double* grad) const override;
+  void pieceHessian(int group, int piece, const double* x, double* hess) const override;
+  algebra::Interval pieceBound(int group, int piece, const algebra::Interval* box) const override;
+  void pieceGradientBound(int group, int piece, const algebra::Interval* box, algebra::Interval* grad) const override;
+  void pieceHessianBound(int group, int piece, const algebra::Interval* box, algebra::Interval* hess) const override;
+  std::string pieceName(int group, int piece) const override { return parent_->pieceName(group, piece); }
 
   double value() const { return c_; }
   bool hasHessianBounds() const { return parent_->providesHessianBounds(); }
@@ -91,6 +116,8 @@ public:
 private:
   std::vector<double> lift(const double* x) const;
   std::vector<algebra::Interval> lift(const algebra::Interval* box) const;
+  template <class T>
+  void restrictHessian(const T* h, T* hess) const;
 
   std::shared_ptr<const constraints::MinMaxSet> parent_;
   double c_;

@@ -1,0 +1,169 @@
+// Smooth pieces of the wedge leaves (MinMaxSet piece interface) and the
+// general-position perturbation of ConstraintsOptions.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "canny_planner/constraints/constraints.h"
+#include "canny_planner/geometry/polyhedron_ops.h"
+#include "canny_planner/geometry/shapes.h"
+#include "oracle_scene.h"
+
+using namespace canny;
+using namespace canny::constraints;
+using algebra::Interval;
+
+class Pieces : public ::testing::TestWithParam<const char*> {};
+
+// At every sampled point of a random box the leaf's value is the value of one
+// of its candidate pieces over that box; piece bounds and gradient bounds
+// enclose the samples; piece gradients match central differences; the
+// piece numbering round-trips through pieceRef / pieceIndex.
+TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
+  const std::string name = GetParam();
+  auto cs = fixtures::loadSpace(name);
+  auto con = Constraints::build(cs, fixtures::oracleScene(name, 7));
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> G(0, con->numGroups() - 1);
+  std::uniform_real_distribution<double> W(0.001, 0.03), U(0, 1);
+  const int n = con->dimension();
+  for (int it = 0; it < 30; ++it) {
+    const int g = G(rng);
+    for (int p = 0; p < con->numPieces(g); p += 7) EXPECT_EQ(con->pieceIndex(g, con->pieceRef(g, p)), p);
+    std::uniform_int_distribution<int> L(0, con->numLeaves(g) - 1);
+    const int l = L(rng);
+    auto x = fixtures::randomCoordinates(*cs, rng);
+    std::vector<Interval> box(n);
+    for (int i = 0; i < n; ++i) {
+      const double w = W(rng);
+      box[i] = Interval(x[i] - w, x[i] + w);
+    }
+    std::vector<int> cand;
+    bool degenerate = false;
+    con->candidatePieces(g, l, box.data(), cand, &degenerate);
+    ASSERT_TRUE(std::is_sorted(cand.begin(), cand.end()));
+    for (int s = 0; s < 10; ++s) {
+      std::vector<double> y(n);
+      for (int i = 0; i < n; ++i) y[i] = box[i].lo() + box[i].width() * U(rng);
+      const double v = con->value(g, l, y.data());
+      bool matched = false;
+      for (int p : cand) matched = matched || std::fabs(con->pieceValue(g, p, y.data()) - v) <= 1e-9 * (1 + std::fabs(v));
+      // The critical primitive of the leaf is one of the candidates (or an exactly-zero piece left out).
+      const int crit = con->pieceIndex(g, con->criticalPrimitive(g, l, y.data()));
+      EXPECT_TRUE(matched || (degenerate && v == 0.0)) << name << " leaf value " << v << " is no candidate's";
+      EXPECT_TRUE(std::binary_search(cand.begin(), cand.end(), crit) || (degenerate && v == 0.0)) << name;
+    }
+    for (int p : cand) {
+      const Interval b = con->pieceBound(g, p, box.data());
+      std::vector<Interval> gb(n), hb(n * n);
+      con->pieceGradientBound(g, p, box.data(), gb.data());
+      con->pieceHessianBound(g, p, box.data(), hb.data());
+      for (const auto& h : hb) EXPECT_TRUE(h.isFinite()) << name << " piece Hessian bound not finite";
+      std::vector<double> y(n), gy(n), hy(n * n);
+      for (int i = 0; i < n; ++i) y[i] = box[i].lo() + box[i].width() * U(rng);
+      EXPECT_TRUE(b.contains(con->pieceValue(g, p, y.data()))) << name;
+      con->pieceGradient(g, p, y.data(), gy.data());
+      con->pieceHessian(g, p, y.data(), hy.data());
+      for (int i = 0; i < n; ++i) {
+        EXPECT_TRUE(gb[i].contains(gy[i])) << name << " gradient " << i;
+        auto yp = y, ym = y;
+        const double h = 1e-6;
+        yp[i] += h;
+        ym[i] -= h;
+        const double fd = (con->pieceValue(g, p, yp.data()) - con->pieceValue(g, p, ym.data())) / (2 * h);
+        EXPECT_NEAR(gy[i], fd, 1e-5 * (1 + std::fabs(fd))) << name << " coord " << i;
+        for (int j = 0; j < n; ++j) EXPECT_TRUE(hb[i * n + j].contains(hy[i * n + j])) << name << " Hessian";
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, Pieces, ::testing::Values("planar_2r", "planar_3r", "puma3", "default_arm"),
+                         [](const auto& info) { return std::string(info.param); });
+
+// A planar arm among upright boxes: vertical edges give identically-zero type C
+// pieces (reported degenerate); the perturbation removes them.
+TEST(Pieces, PerturbationRemovesIdenticallyZeroPieces) {
+  auto cs = fixtures::loadSpace("planar_2r");
+  geometry::Scene scene;
+  scene.frame = "world";
+  geometry::Obstacle ob;
+  ob.id = "pillar";
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.75, 0.3, 0.15);
+  ob.pieces.push_back(geometry::transformed(geometry::makeBox(Eigen::Vector3d(0.15, 0.15, 0.3)), X));
+  scene.obstacles.push_back(ob);
+  auto countDegenerate = [&](const Constraints& c) {
+    int deg = 0;
+    std::vector<Interval> box = c.box();
+    std::vector<int> cand;
+    for (int g = 0; g < c.numGroups(); ++g)
+      for (int l = 0; l < c.numLeaves(g); ++l) {
+        bool d = false;
+        c.candidatePieces(g, l, box.data(), cand, &d);
+        deg += d;
+      }
+    return deg;
+  };
+  auto plain = Constraints::build(cs, scene);
+  ConstraintsOptions o;
+  o.perturbation = 1e-2;
+  auto turned = Constraints::build(cs, scene, o);
+  EXPECT_GT(countDegenerate(*plain), 0);
+  EXPECT_EQ(countDegenerate(*turned), 0);
+  EXPECT_NE(plain->contentHash(), turned->contentHash());
+}
+
+// The perturbed pieces lie inside the originals, so the perturbed free space
+// contains the true one: free stays free at random configurations, and the
+// perturbation only frees configurations within a small distance of contact.
+TEST(Pieces, PerturbedFreeSpaceContainsTheTrueOne) {
+  for (const char* name : {"planar_3r", "puma3", "ur5_like"}) {
+    auto cs = fixtures::loadSpace(name);
+    const geometry::Scene scene = fixtures::oracleScene(name, 11);
+    ConstraintsOptions o;
+    o.perturbation = 1e-2;
+    auto plain = Constraints::build(cs, scene), turned = Constraints::build(cs, scene, o);
+    std::mt19937 rng(3);
+    EvaluationWorkspace ws;
+    int free = 0, blocked = 0, freed = 0;
+    for (int it = 0; it < 3000; ++it) {
+      auto x = fixtures::randomCoordinates(*cs, rng);
+      const bool f0 = plain->isFree(x.data(), ws), f1 = turned->isFree(x.data(), ws);
+      if (f0) EXPECT_TRUE(f1) << name << ": a free configuration collides after the perturbation";
+      free += f0;
+      blocked += !f0;
+      freed += !f0 && f1;
+    }
+    EXPECT_GT(free, 0) << name;
+    EXPECT_GT(blocked, 0) << name;
+    EXPECT_LT(freed, blocked / 10 + 1) << name;
+  }
+}
+
+TEST(InsetTurned, StaysInsideTheOriginalAndKeepsTopology) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> N(0, 1);
+  const geometry::Polyhedron box = geometry::makeBox(Eigen::Vector3d(0.4, 0.1, 0.25));
+  for (double angle : {1e-4, 1e-2, 0.2}) {
+    const Eigen::Vector3d axis(N(rng), N(rng), N(rng));
+    const geometry::Polyhedron t = geometry::insetTurned(box, angle, axis);
+    ASSERT_EQ(t.vertices.size(), box.vertices.size());
+    ASSERT_EQ(t.faces.size(), box.faces.size());
+    EXPECT_TRUE(geometry::isConvex(t));
+    for (const auto& v : t.vertices)
+      for (const auto& f : box.faces) EXPECT_LE(geometry::faceDistance(f, v), 0.0) << angle;
+    EXPECT_LT(geometry::volume(t), geometry::volume(box));
+    EXPECT_GT(geometry::volume(t), geometry::volume(box) * (1 - 30 * angle));
+    // The faces turned by at most the angle, and some face by at least half of it.
+    double most = 0.0;
+    for (size_t f = 0; f < box.faces.size(); ++f) {
+      const double a = std::acos(std::min(1.0, t.faces[f].normal.dot(box.faces[f].normal)));
+      EXPECT_LE(a, angle * (1 + 1e-6) + 1e-7);
+      most = std::max(most, a);
+    }
+    EXPECT_GE(most, 0.5 * angle);
+  }
+}
