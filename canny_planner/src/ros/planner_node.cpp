@@ -51,7 +51,8 @@ struct PlannerNode::Impl {
   planner::ProblemSpec spec;              ///< robot + group (scene comes from `scene`)
   std::unique_ptr<SceneManager> scene;
   std::shared_ptr<const constraints::Constraints> problem;
-  std::shared_ptr<const collision::PathChecker> checker;
+  std::shared_ptr<const collision::PathChecker> checker;      ///< full reports (~check_path)
+  std::shared_ptr<const collision::PathChecker> planChecker;  ///< free-or-not decisions (planning)
   long problemSceneVersion = -1;
   sensor_msgs::JointState currentState;
   bool haveCurrentState = false;
@@ -151,6 +152,9 @@ struct PlannerNode::Impl {
       try {
         problem = planner::buildProblem(s);
         checker = std::make_shared<const collision::PathChecker>(problem);
+        collision::PathCheckOptions decide;
+        decide.stopAtFirstCollision = true;
+        planChecker = std::make_shared<const collision::PathChecker>(problem, decide);
         problemSceneVersion = scene->version();
       } catch (const std::exception& e) {
         error = std::string("scene rejected: ") + e.what();
@@ -313,7 +317,7 @@ struct PlannerNode::Impl {
     {
       std::lock_guard<std::mutex> lock(mutex);
       p = currentProblem(err);
-      chk = checker;
+      chk = planChecker;
       if (p && start.name.empty()) {
         if (!haveCurrentState) {
           res.error_code = PlanRes::INVALID_ROBOT_STATE;

@@ -33,7 +33,10 @@ int runPlan(const Args& args, std::ostream& out) {
   auto con = loadRobotAndScene(args, false);
   planner::PlanOptions popt;
   popt.shorten = !args.has("no-shorten");
-  collision::PathChecker checker(con);
+  // Planning needs free-or-not answers only (every returned segment is certified free).
+  collision::PathCheckOptions decide;
+  decide.stopAtFirstCollision = true;
+  collision::PathChecker checker(con, decide);
   // Invalid states are answered before any roadmap is built.
   std::string why;
   planner::PlanResult r;
