@@ -67,7 +67,7 @@ struct Settings {
   double oursQueryCapFactor = 10;   ///< our queries are cancelled at this many budgets
   double oursRowSeconds = 45, quickOursRowSeconds = 15;  ///< query time per planner and scene, then skip
   double buildGrace = 10;           ///< seconds a cancelled build may take to return before the row is killed
-  double omplHardFactor = 3;        ///< an OMPL row is killed after this many budgets per query (+ grace)
+  double omplHardFactor = 2;        ///< an OMPL row is killed after this many budgets per query (+ grace)
   int clearanceSamples = 8;         ///< interior samples per segment for the FCL clearance
   int separatorSamples = 2000;      ///< configurations drawn on each separating band
   long maxDrawTries = 4000000;      ///< rejection sampling per configuration

@@ -125,7 +125,7 @@ inline std::vector<SceneDef> benchScenes() {
   {
     SceneDef* s = add("planar_2r_narrow", "planar_2r", "planar_2r_narrow.yaml",
                        "2R arm, arc wall with a slot; half the goals put link2 through the slot", 0.5, false);
-    s->tipGoal = {"link2", Eigen::Vector3d(0.44, 0, 0.15), 0.80, 60 * M_PI / 180};
+    s->tipGoal = {"link2", Eigen::Vector3d(0.44, 0, 0.15), 0.90, 60 * M_PI / 180};
   }
   {
     SceneDef* s = add("planar_2r_infeasible", "planar_2r", "planar_2r_infeasible.yaml",
