@@ -114,4 +114,39 @@ std::vector<Polyhedron> loadOctomapFile(const std::string& path, const Eigen::Is
   return octreeBoxes(tree, X_SO, name);
 }
 
+void checkOctreeData(const std::string& data, bool binary, const std::string& name) {
+  // The streams are depth-first: every node's record, then its children's.
+  // Walking the child codes with a stack of depths gives each record's offset
+  // and depth without building the tree.
+  constexpr int kTreeDepth = 16;
+  const size_t record = binary ? 2 : sizeof(float) + 1;
+  std::vector<int> pending{0};
+  size_t pos = 0;
+  while (!pending.empty()) {
+    const int depth = pending.back();
+    pending.pop_back();
+    if (data.size() - pos < record)
+      throw canny::Error("octomap '" + name + "': data ends inside the node record at byte " +
+                         std::to_string(pos) + " of " + std::to_string(data.size()));
+    int children = 0;
+    if (binary) {
+      for (size_t b = 0; b < 2; ++b) {
+        const auto codes = static_cast<unsigned char>(data[pos + b]);
+        for (int i = 0; i < 4; ++i) children += ((codes >> (2 * i)) & 3u) == 3u;
+      }
+    } else {
+      const auto mask = static_cast<unsigned char>(data[pos + sizeof(float)]);
+      for (int i = 0; i < 8; ++i) children += (mask >> i) & 1u;
+    }
+    if (children > 0 && depth + 1 > (binary ? kTreeDepth - 1 : kTreeDepth))
+      throw canny::Error("octomap '" + name + "': the node at byte " + std::to_string(pos) +
+                         " has children below the tree depth " + std::to_string(kTreeDepth));
+    pending.insert(pending.end(), children, depth + 1);
+    pos += record;
+  }
+  if (pos != data.size())
+    throw canny::Error("octomap '" + name + "': " + std::to_string(data.size() - pos) +
+                       " bytes after the end of the tree");
+}
+
 } // namespace canny::geometry

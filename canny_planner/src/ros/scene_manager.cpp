@@ -164,6 +164,13 @@ bool SceneManager::apply(const canny_msgs::Octomap& msg, std::string& error) {
     return true;
   }
   try {
+    // octomap's readers recurse without bound on truncated or crafted data.
+    geometry::checkOctreeData(std::string(msg.data.begin(), msg.data.end()), msg.binary, name);
+  } catch (const Error& e) {
+    error = e.what();
+    return false;
+  }
+  try {
     octomap::OcTree tree(msg.resolution);
     std::stringstream ss;
     ss.write(reinterpret_cast<const char*>(msg.data.data()), static_cast<std::streamsize>(msg.data.size()));

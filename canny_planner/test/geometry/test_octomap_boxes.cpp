@@ -1,4 +1,6 @@
 #include <random>
+#include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -133,6 +135,53 @@ TEST(OctomapBoxes, MissingFileIsNamed) {
   } catch (const canny::Error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/map.bt"), std::string::npos);
   }
+}
+
+std::string encoded(const octomap::OcTree& tree, bool binary) {
+  std::stringstream ss;
+  if (binary)
+    tree.writeBinaryData(ss);
+  else
+    tree.writeData(ss);
+  return ss.str();
+}
+
+TEST(OctomapBoxes, CheckOctreeDataAcceptsWhatOctomapWrites) {
+  octomap::OcTree tree(0.05);
+  test::fillSceneOctree(tree);
+  for (bool binary : {true, false}) {
+    const std::string data = encoded(tree, binary);
+    EXPECT_NO_THROW(checkOctreeData(data, binary, "fixture")) << binary;
+  }
+}
+
+TEST(OctomapBoxes, CheckOctreeDataRejectsTruncationAndTrailingBytes) {
+  octomap::OcTree tree(0.05);
+  test::fillSceneOctree(tree);
+  for (bool binary : {true, false}) {
+    const std::string data = encoded(tree, binary);
+    for (size_t n = 0; n < data.size(); ++n)
+      EXPECT_THROW(checkOctreeData(data.substr(0, n), binary, "cut"), canny::Error) << n;
+    EXPECT_THROW(checkOctreeData(data + '\0', binary, "long"), canny::Error);
+  }
+}
+
+// Found by fuzz_octomap: child codes "inner" all the way down. octomap's
+// reader recursed past the tree depth and past the end of the data, without
+// bound; the check rejects it at once.
+TEST(OctomapBoxes, CheckOctreeDataRejectsNodesBelowTheTreeDepth) {
+  const std::string fuzzed("\x00\xc0\x03\x03\x03\x00\x03\x00\x03\x00\x73\x03\x00\x03\x00\x03\x00\x03\x00\x03"
+                           "\xff\x00\xf7\xf7\xf7\xf7\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff"
+                           "\xff\xff\x72\xf7\xf7\xf7\xf7\xf7\xff\x00\x00\x55\x00\xff", 54);
+  EXPECT_THROW(checkOctreeData(fuzzed, true, "fuzzed"), canny::Error);
+  // A chain of single inner children: 15 levels are fine, 16 are not.
+  std::string chain;
+  for (int d = 0; d < 15; ++d) chain += std::string("\x03\x00", 2);
+  EXPECT_NO_THROW(checkOctreeData(chain + std::string("\x01\x00", 2), true, "chain"));
+  EXPECT_THROW(checkOctreeData(chain + std::string("\x03\x00", 2) + std::string("\x01\x00", 2), true, "deep"),
+               canny::Error);
+  EXPECT_THROW(checkOctreeData(std::string(4096, '\xff'), true, "all inner"), canny::Error);
+  EXPECT_THROW(checkOctreeData(std::string(4096, '\xff'), false, "all children"), canny::Error);
 }
 
 } // namespace

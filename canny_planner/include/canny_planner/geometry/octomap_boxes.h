@@ -41,6 +41,15 @@ std::vector<CellBox> mergeOccupiedCells(const octomap::OcTree& tree);
 std::vector<Polyhedron> octreeBoxes(const octomap::OcTree& tree, const Eigen::Isometry3d& X_SO,
                                     const std::string& name = "octomap");
 
+/// \brief Checks that `data` is exactly one OcTree in octomap's binary encoding
+/// (`binary`: 2 bytes of child codes per inner node) or its full encoding (a
+/// float and a child mask per node), with no node below the tree depth 16.
+/// octomap's readers check neither the stream state nor the depth: on a
+/// truncated or crafted stream they recurse without bound (a hang that eats
+/// memory), so untrusted data (OctoMap messages) goes through this first.
+/// \throws canny::Error naming `name` and the byte offset at fault.
+void checkOctreeData(const std::string& data, bool binary, const std::string& name);
+
 /// \brief Reads a binary octree (.bt) and calls octreeBoxes().
 /// \throws canny::Error naming the file if it is missing or unreadable.
 std::vector<Polyhedron> loadOctomapFile(const std::string& path, const Eigen::Isometry3d& X_SO,
