@@ -14,6 +14,13 @@ option(CANNY_CORE_ONLY "Build only the ROS-free core, CLI, unit tests and benchm
 
 include(cmake/core.cmake)
 
+# -DCANNY_FUZZ=ON (clang, with CANNY_CORE_ONLY): the libFuzzer targets of fuzz/
+# (scripts/fuzz.sh, make fuzz).
+option(CANNY_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+if(CANNY_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # ---------------------------------------------------------------- catkin
 if(NOT CANNY_CORE_ONLY)
   find_package(catkin REQUIRED COMPONENTS

@@ -1,0 +1,32 @@
+<?xml version="1.0"?>
+<!-- A planar 2R arm: revolute joints about z, box links 0.5 and 0.4 m. -->
+<robot name="planar_2r">
+  <link name="base_link">
+    <collision>
+      <origin xyz="0 0 0.035" rpy="0 0 0"/>
+      <geometry><box size="0.12 0.12 0.07"/></geometry>
+    </collision>
+  </link>
+  <joint name="joint1" type="revolute">
+    <parent link="base_link"/><child link="link1"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3.0" upper="3.0" effort="50" velocity="1.5"/>
+  </joint>
+  <link name="link1">
+    <collision>
+      <origin xyz="0.25 0 0.15" rpy="0 0 0"/>
+      <geometry><box size="0.58 0.08 0.1"/></geometry>
+    </collision>
+  </link>
+  <joint name="joint2" type="revolute">
+    <parent link="link1"/><child link="link2"/>
+    <origin xyz="0.5 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-2.9" upper="2.9" effort="30" velocity="1.5"/>
+  </joint>
+  <link name="link2">
+    <collision>
+      <origin xyz="0.2 0 0.15" rpy="0 0 0"/>
+      <geometry><box size="0.48 0.07 0.08"/></geometry>
+    </collision>
+  </link>
+</robot>
