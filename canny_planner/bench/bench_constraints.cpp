@@ -2,9 +2,11 @@
 // wedge-form constraints (Constraints::isFree, our AABB-tree broad phase)
 // against FCL's collide on the same convex pieces (FCL's dynamic AABB tree
 // for the obstacles, the same self-collision pairs), measured in one run.
-// Also counts disagreements between the two over the configurations.
+// Also counts disagreements between the two over the configurations. The two
+// sides alternate on blocks of configurations (same blocks for both).
 // Usage: bench_constraints [configs per robot, default 20000] [seed, default 1]
 // Prints one JSON object; speed is the ratio ours / FCL (< 1: we are faster).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -77,13 +79,10 @@ int main(int argc, char** argv) {
 
     constraints::EvaluationWorkspace ws;
     std::vector<char> ours(n), theirs(n);
-    auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < n; ++i) ours[i] = con->isFree(configs[i].data(), ws);
-    auto t1 = std::chrono::steady_clock::now();
     std::vector<cspace::HTransform<double>> X;
-    for (int i = 0; i < n; ++i) {
+    auto fclFree = [&](const double* x) {
       // FCL needs the same forward kinematics; it is part of its cost as of ours.
-      cs->bodyTransformsAt(configs[i].data(), X);
+      cs->bodyTransformsAt(x, X);
       for (size_t k = 0; k < w.robotObj.size(); ++k) {
         w.robotObj[k]->setTransform(fixtures::toFclPose(X[con->robotPieces()[k].body]));
         w.robotObj[k]->computeAABB();
@@ -96,13 +95,28 @@ int main(int argc, char** argv) {
       for (const auto& p : con->pairs()) {
         if (d.hit) break;
         if (!p.self) continue;
+        // What FCL's self-collision broad phase does before the narrow phase.
+        if (!w.robotObj[p.robotPiece]->getAABB().overlap(w.robotObj[p.other]->getAABB())) continue;
         collideCallback(w.robotObj[p.robotPiece].get(), w.robotObj[p.other].get(), &d);
       }
-      theirs[i] = !d.hit;
+      return !d.hit;
+    };
+    // Both sides take turns on blocks of the same configurations, so that a
+    // change of machine load in the run falls on both alike.
+    constexpr int kBlock = 250;
+    double ourNs = 0.0, fclNs = 0.0;
+    for (int b0 = 0; b0 < n; b0 += kBlock) {
+      const int b1 = std::min(n, b0 + kBlock);
+      auto t0 = std::chrono::steady_clock::now();
+      for (int i = b0; i < b1; ++i) ours[i] = con->isFree(configs[i].data(), ws);
+      auto t1 = std::chrono::steady_clock::now();
+      for (int i = b0; i < b1; ++i) theirs[i] = fclFree(configs[i].data());
+      auto t2 = std::chrono::steady_clock::now();
+      ourNs += std::chrono::duration<double, std::nano>(t1 - t0).count();
+      fclNs += std::chrono::duration<double, std::nano>(t2 - t1).count();
     }
-    auto t2 = std::chrono::steady_clock::now();
-    const double ourNs = std::chrono::duration<double, std::nano>(t1 - t0).count() / n;
-    const double fclNs = std::chrono::duration<double, std::nano>(t2 - t1).count() / n;
+    ourNs /= n;
+    fclNs /= n;
     int disagree = 0, freeCount = 0;
     for (int i = 0; i < n; ++i) {
       disagree += ours[i] != theirs[i];
