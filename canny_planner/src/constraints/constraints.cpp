@@ -286,8 +286,16 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords) const {
 
 bool Constraints::isFree(const double* x, EvaluationWorkspace& ws) const {
   space_->bodyTransformsAt(x, ws.X);
-  ws.placed.resize(robot_.size());
-  ws.isPlaced.assign(robot_.size(), 0);
+  const int nR = static_cast<int>(robot_.size()), nG = static_cast<int>(pairs_.size());
+  ws.placed.resize(nR);
+  ws.isPlaced.assign(nR, 0);
+  ws.centers.resize(nR);
+  for (int i = 0; i < nR; ++i) {
+    const cspace::Vec3<double> c = ws.X[robot_[i].body].apply(robot_[i].center);
+    ws.centers[i] = Eigen::Vector3d(c.x, c.y, c.z);
+  }
+  // Hints survive a workspace passed between constraint sets; they are only tried first.
+  if (static_cast<int>(ws.hints.size()) < nG) ws.hints.resize(nG, -1);
   auto placed = [&](int i) -> const PlacedPiece& {
     if (!ws.isPlaced[i]) {
       Eigen::Matrix3d R;
@@ -298,32 +306,62 @@ bool Constraints::isFree(const double* x, EvaluationWorkspace& ws) const {
     }
     return ws.placed[i];
   };
-  auto sphereBox = [&](int i) {
-    const RobotPiece& rp = robot_[i];
-    const auto& X = ws.X[rp.body];
-    const cspace::Vec3<double> c = X.apply(rp.center);
-    const Eigen::Vector3d cc(c.x, c.y, c.z), r = Eigen::Vector3d::Constant(rp.radius);
-    return Box3{cc - r, cc + r};
+  auto boxesOverlap = [](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& lo2,
+                         const Eigen::Vector3d& hi2) {
+    return (lo.array() <= hi2.array()).all() && (lo2.array() <= hi.array()).all();
   };
-  PlacedPiece Q;
+  const bool broad = options_.broadPhase;
+  // Cheapest test first: bounding sphere against the obstacle's box, then the
+  // placed piece's box, then the wedge form.
+  auto obstacleApart = [&](int i, int j, int g) {
+    const Box3& b = obstacles_[j].box;
+    if (broad) {
+      const Eigen::Vector3d& c = ws.centers[i];
+      const double r = robot_[i].radius;
+      if ((b.lo - c).cwiseMax(c - b.hi).cwiseMax(0.0).squaredNorm() > r * r) return true;
+    }
+    const PlacedPiece& P = placed(i);
+    if (broad && !boxesOverlap(P.lo, P.hi, b.lo, b.hi)) return true;
+    return pairSeparated(P, obstacles_[j].shape, ws.wedge, &ws.hints[g]);
+  };
+  auto selfApart = [&](int a, int b, int g) {
+    if (broad) {
+      const double r = robot_[a].radius + robot_[b].radius;
+      if ((ws.centers[a] - ws.centers[b]).squaredNorm() > r * r) return true;
+    }
+    const PlacedPiece &P = placed(a), &Q = placed(b);
+    if (broad && !boxesOverlap(P.lo, P.hi, Q.lo, Q.hi)) return true;
+    return pairSeparated(P, Q, ws.wedge, &ws.hints[g]);
+  };
+  auto apart = [&](int g) {
+    const PairSpec& p = pairs_[g];
+    return p.self ? selfApart(p.robotPiece, p.other, g) : obstacleApart(p.robotPiece, p.other, g);
+  };
+  // The pair found in collision last time is the likeliest to collide again.
+  const int last = ws.lastHit >= 0 && ws.lastHit < nG ? ws.lastHit : -1;
+  if (last >= 0 && !apart(last)) return false;
   // Robot against obstacles.
-  for (size_t i = 0; i < robot_.size(); ++i) {
+  for (int i = 0; i < nR; ++i) {
     if (robot_[i].body == 0) continue;
     ws.near.clear();
-    if (options_.broadPhase) {
-      tree_.query(sphereBox(static_cast<int>(i)), ws.near);
+    if (broad) {
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(robot_[i].radius);
+      tree_.query(Box3{ws.centers[i] - r, ws.centers[i] + r}, ws.near);
     } else {
       for (int j = 0; j < static_cast<int>(obstacles_.size()); ++j) ws.near.push_back(j);
     }
     for (int j : ws.near) {
-      Q.place(obstacles_[j].shape, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
-      if (!pairSeparated(placed(static_cast<int>(i)), Q, ws.wedge)) return false;
+      const int g = obstacleGroupBase_[i] + j;
+      if (g == last || obstacleApart(i, j, g)) continue;
+      ws.lastHit = g;
+      return false;
     }
   }
-  for (const auto& p : pairs_) {
-    if (!p.self) continue;
-    if (options_.broadPhase && !sphereBox(p.robotPiece).overlaps(sphereBox(p.other))) continue;
-    if (!pairSeparated(placed(p.robotPiece), placed(p.other), ws.wedge)) return false;
+  for (int g = 0; g < nG; ++g) {
+    const PairSpec& p = pairs_[g];
+    if (!p.self || g == last || selfApart(p.robotPiece, p.other, g)) continue;
+    ws.lastHit = g;
+    return false;
   }
   return true;
 }

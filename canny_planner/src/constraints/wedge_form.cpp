@@ -26,6 +26,11 @@ void PlacedPiece::place(const geometry::Polyhedron& body, const Eigen::Matrix3d&
   }
   directions.resize(body.edges.size());
   for (size_t i = 0; i < directions.size(); ++i) directions[i] = R * body.edges[i].direction;
+  lo = hi = vertices.empty() ? t : vertices[0];
+  for (const auto& v : vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
 }
 
 void fillVertexFaceTables(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws) {
@@ -144,29 +149,135 @@ double pairValue(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws,
   return best;
 }
 
-bool pairSeparated(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws) {
-  fillVertexFaceTables(P, Q, ws);
-  // A face with every vertex of the other piece strictly outside: each wedge
-  // of its edges has that face's A value in all four clauses, so it is > 0.
-  const size_t fP = P.normals.size(), fQ = Q.normals.size();
-  for (size_t f = 0; f < fP; ++f) {
-    bool all = true;
-    for (size_t v = 0; v < Q.vertices.size() && all; ++v) all = ws.aQP[v * fP + f] > 0;
-    if (all) return true;
+namespace {
+
+/// Read access to a piece in the common frame: placed copies, or a static
+/// piece whose own frame is the common frame (the same values as placing it
+/// with the identity, without the copy).
+struct PlacedView {
+  const PlacedPiece& p;
+  const geometry::Polyhedron& shape() const { return *p.shape; }
+  int numVertices() const { return static_cast<int>(p.vertices.size()); }
+  int numFaces() const { return static_cast<int>(p.normals.size()); }
+  const Eigen::Vector3d& vertex(int i) const { return p.vertices[i]; }
+  const Eigen::Vector3d& normal(int f) const { return p.normals[f]; }
+  double offset(int f) const { return p.offsets[f]; }
+  const Eigen::Vector3d& direction(int e) const { return p.directions[e]; }
+};
+
+struct FixedView {
+  const geometry::Polyhedron& s;
+  const geometry::Polyhedron& shape() const { return s; }
+  int numVertices() const { return static_cast<int>(s.vertices.size()); }
+  int numFaces() const { return static_cast<int>(s.faces.size()); }
+  const Eigen::Vector3d& vertex(int i) const { return s.vertices[i]; }
+  const Eigen::Vector3d& normal(int f) const { return s.faces[f].normal; }
+  double offset(int f) const { return s.faces[f].offset; }
+  const Eigen::Vector3d& direction(int e) const { return s.edges[e].direction; }
+};
+
+/// typeC() on views (the same expression).
+template <class A, class B>
+double typeCOf(const A& P, int eP, const B& Q, int eQ) {
+  const Eigen::Vector3d& qP = P.vertex(P.shape().edges[eP].v0);
+  const Eigen::Vector3d& qQ = Q.vertex(Q.shape().edges[eQ].v0);
+  return (qQ - qP).dot(P.direction(eP).cross(Q.direction(eQ)));
+}
+
+/// A values of the vertices of O against the faces of W, computed on first
+/// read with fillVertexFaceTables()'s expression.
+template <class WV, class OV>
+struct LazyTable {
+  const WV& W;
+  const OV& O;
+  double* a;
+  char* known;
+  int nV;
+  double operator()(int f, int v) const {
+    const int k = f * nV + v;
+    if (!known[k]) {
+      a[k] = W.normal(f).dot(O.vertex(v)) - W.offset(f);
+      known[k] = 1;
+    }
+    return a[k];
   }
-  for (size_t f = 0; f < fQ; ++f) {
-    bool all = true;
-    for (size_t v = 0; v < P.vertices.size() && all; ++v) all = ws.aPQ[v * fQ + f] > 0;
-    if (all) return true;
+  /// Every vertex of O strictly outside face f of W.
+  bool faceSeparates(int f) const {
+    for (int v = 0; v < nV; ++v)
+      if (!((*this)(f, v) > 0)) return false;
+    return true;
   }
-  const int eP = static_cast<int>(P.shape->edges.size());
-  const int n = eP + static_cast<int>(Q.shape->edges.size());
-  for (int l = 0; l < n; ++l) {
-    const double v = l < eP ? wedgeOf<false>(P, Q, ws.aQP, l, true, nullptr)
-                            : wedgeOf<false>(Q, P, ws.aPQ, l - eP, false, nullptr);
-    if (v > 0) return true;
+};
+
+/// Sign of wedgeOf(): true iff F(e, g) of (2.12) is > 0 for every edge g of
+/// O. Clause by clause, reading only what the verdict needs; C is computed
+/// only when exactly one of clauses 3 and 4 lacks a positive A value.
+template <class WV, class OV>
+bool wedgePositive(const WV& W, const OV& O, const LazyTable<WV, OV>& aOW, int e, bool wIsP, int& killer) {
+  const geometry::Edge& we = W.shape().edges[e];
+  const int L = we.leftFace, R = we.rightFace;
+  const auto& oEdges = O.shape().edges;
+  const int nE = static_cast<int>(oEdges.size());
+  const int start = killer >= 0 && killer < nE ? killer : 0;
+  for (int k = 0; k < nE; ++k) {
+    const int g = start + k < nE ? start + k : start + k - nE;
+    const int H = oEdges[g].v1, T = oEdges[g].v0;
+    const double hl = aOW(L, H), hr = aOW(R, H);
+    bool positive = std::max(hl, hr) > 0;
+    if (positive) {
+      const double tl = aOW(L, T), tr = aOW(R, T);
+      const bool c3 = std::max(hl, tr) > 0, c4 = std::max(hr, tl) > 0;
+      positive = std::max(tl, tr) > 0 && (c3 || c4);
+      if (positive && !(c3 && c4)) {
+        // c is -C as in wedgeOf(): clause 3 is max(.., c), clause 4 max(.., -c).
+        const double c = -(wIsP ? typeCOf(W, e, O, g) : typeCOf(O, g, W, e));
+        positive = c3 ? -c > 0 : c > 0;
+      }
+    }
+    if (!positive) {
+      killer = g;
+      return false;
+    }
+  }
+  return true;
+}
+
+template <class PV, class QV>
+bool separated(const PV& P, const QV& Q, WedgeWorkspace& ws, int* hint) {
+  const int fP = P.numFaces(), fQ = Q.numFaces(), vP = P.numVertices(), vQ = Q.numVertices();
+  const int eP = static_cast<int>(P.shape().edges.size()), eQ = static_cast<int>(Q.shape().edges.size());
+  ws.lazyQP.resize(static_cast<size_t>(fP) * vQ);
+  ws.knownQP.assign(static_cast<size_t>(fP) * vQ, 0);
+  ws.lazyPQ.resize(static_cast<size_t>(fQ) * vP);
+  ws.knownPQ.assign(static_cast<size_t>(fQ) * vP, 0);
+  const LazyTable<PV, QV> aQP{P, Q, ws.lazyQP.data(), ws.knownQP.data(), vQ};
+  const LazyTable<QV, PV> aPQ{Q, P, ws.lazyPQ.data(), ws.knownPQ.data(), vP};
+  // Witnesses: faces of P, faces of Q, wedges of P's edges, wedges of Q's edges.
+  auto witnesses = [&](int w) {
+    if (w < fP) return aQP.faceSeparates(w);
+    if (w < fP + fQ) return aPQ.faceSeparates(w - fP);
+    const int l = w - fP - fQ;
+    return l < eP ? wedgePositive(P, Q, aQP, l, true, ws.killer) : wedgePositive(Q, P, aPQ, l - eP, false, ws.killer);
+  };
+  const int n = fP + fQ + eP + eQ;
+  const int h = hint && *hint >= 0 && *hint < n ? *hint : -1;
+  if (h >= 0 && witnesses(h)) return true;
+  for (int w = 0; w < n; ++w) {
+    if (w == h || !witnesses(w)) continue;
+    if (hint) *hint = w;
+    return true;
   }
   return false;
+}
+
+} // namespace
+
+bool pairSeparated(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, int* hint) {
+  return separated(PlacedView{P}, PlacedView{Q}, ws, hint);
+}
+
+bool pairSeparated(const PlacedPiece& P, const geometry::Polyhedron& Q, WedgeWorkspace& ws, int* hint) {
+  return separated(PlacedView{P}, FixedView{Q}, ws, hint);
 }
 
 } // namespace canny::constraints

@@ -191,6 +191,46 @@ TEST_P(Properties, GradientsMatchFiniteDifferencesAndBoundsEnclose) {
 INSTANTIATE_TEST_SUITE_P(Robots, Properties, ::testing::Values("planar_3r", "ur5_like", "free_box", "se2_polygon"),
                          [](const auto& info) { return std::string(info.param); });
 
+TEST(Constraints, SeparationHintsAndReusedWorkspacesKeepTheAnswer) {
+  // pairSeparated() with any hint (none, carried from the previous call,
+  // garbage) and with the static obstacle taken in place agrees with the sign
+  // of pairValue(); isFree() with one workspace carried over configurations
+  // (hints, last colliding pair, two constraint sets) agrees with evaluate().
+  std::mt19937 garbage(7);
+  for (const char* name : {"ur5_like", "puma3", "planar_3r"}) {
+    auto cs = fixtures::loadSpace(name);
+    auto con = Constraints::build(cs, fixtures::oracleScene(name, 42));
+    auto other = Constraints::build(cs, fixtures::oracleScene(name, 43));
+    std::vector<int> hints(con->numGroups(), -1);
+    EvaluationWorkspace ws;
+    WedgeWorkspace w, w2;
+    std::mt19937 rng(11);
+    int freeCount = 0, checked = 0;
+    for (int it = 0; it < 150; ++it) {
+      const auto x = fixtures::randomCoordinates(*cs, rng);
+      for (int g = 0; g < con->numGroups(); ++g) {
+        PlacedPiece P, Q;
+        con->placePair(g, x.data(), P, Q);
+        const bool sep = pairValue(P, Q, w) > 0;
+        EXPECT_EQ(sep, pairSeparated(P, Q, w2)) << name << " group " << g;
+        EXPECT_EQ(sep, pairSeparated(P, Q, w2, &hints[g])) << name << " group " << g;
+        int junk = static_cast<int>(garbage() % 200) - 20;
+        EXPECT_EQ(sep, pairSeparated(P, Q, w2, &junk)) << name << " group " << g;
+        const PairSpec& p = con->pairs()[g];
+        if (!p.self) EXPECT_EQ(sep, pairSeparated(P, con->obstaclePieces()[p.other].shape, w2, &hints[g]));
+        ++checked;
+      }
+      const bool f = con->isFree(x.data(), ws);
+      EXPECT_EQ(f, con->evaluate(x).rho > 0) << name << " config " << it;
+      freeCount += f;
+      if (it % 3 == 0) EXPECT_EQ(other->isFree(x.data(), ws), other->evaluate(x).rho > 0) << name;
+    }
+    EXPECT_GT(freeCount, 0) << name;
+    EXPECT_LT(freeCount, 150) << name;
+    EXPECT_GT(checked, 0);
+  }
+}
+
 TEST(Constraints, CriticalLeavesNameTheirFeatures) {
   auto cs = fixtures::loadSpace("default_arm");
   geometry::Scene scene;

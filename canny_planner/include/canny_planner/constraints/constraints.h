@@ -100,8 +100,12 @@ struct EvaluationWorkspace {
   std::vector<cspace::HTransform<double>> X;
   std::vector<PlacedPiece> placed;
   std::vector<char> isPlaced;
+  std::vector<Eigen::Vector3d> centers; ///< bounding-sphere centres of the robot pieces, root frame
   std::vector<int> near;
   WedgeWorkspace wedge;
+  /// Per group: the separating face or wedge found last (pairSeparated()'s hint).
+  std::vector<int> hints;
+  int lastHit = -1; ///< group found in collision last, tried first
 };
 
 struct ConstraintsOptions {

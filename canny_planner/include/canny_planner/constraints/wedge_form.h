@@ -55,6 +55,7 @@ struct PlacedPiece {
   std::vector<Eigen::Vector3d> normals;
   std::vector<double> offsets;
   std::vector<Eigen::Vector3d> directions;
+  Eigen::Vector3d lo, hi; ///< axis-aligned bounds of the placed vertices
   void place(const geometry::Polyhedron& body, const Eigen::Matrix3d& R, const Eigen::Vector3d& t);
 };
 
@@ -62,6 +63,11 @@ struct PlacedPiece {
 struct WedgeWorkspace {
   std::vector<double> aQP; ///< vertex of Q vs face of P, [v * nFacesP + f]
   std::vector<double> aPQ; ///< vertex of P vs face of Q, [v * nFacesQ + f]
+  /// pairSeparated()'s lazily filled A values, face-major ([f * nVerticesQ + v]
+  /// and [f * nVerticesP + v]), with flags for the entries computed so far.
+  std::vector<double> lazyQP, lazyPQ;
+  std::vector<char> knownQP, knownPQ;
+  int killer = 0; ///< edge that last showed a wedge non-positive (scan starts there)
 };
 
 /// Number of leaves (wedges) of a pair: edges of P plus edges of Q.
@@ -81,9 +87,21 @@ double wedgeValue(const PlacedPiece& P, const PlacedPiece& Q, const WedgeWorkspa
 /// \brief Pair value max over wedges; `bestLeaf` receives the arg max.
 double pairValue(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, int* bestLeaf = nullptr);
 
-/// \brief Sign-only test with early exits: true iff pairValue() > 0 (a
-/// separating face found in the tables is a wedge whose value is positive).
-bool pairSeparated(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws);
+/// \brief Sign-only test with early exits: true iff pairValue() > 0.
+///
+/// A face of one piece with every vertex of the other strictly outside makes
+/// each wedge of its edges positive; otherwise wedges are tried in turn, each
+/// abandoned at the first edge whose F of (2.12) is <= 0. A values are
+/// computed only when a test reads them, with the same expression as
+/// fillVertexFaceTables(), so the answer is the sign of pairValue() exactly.
+/// \param[in,out] hint when non-null: a witness of an earlier call (face of P
+///   0 .. F_P-1, face of Q F_P .. F_P+F_Q-1, wedge F_P+F_Q+leaf, -1 none) tried
+///   first; receives the witness found. Any value is safe; it only orders work.
+/// Leaves aQP / aPQ unspecified.
+bool pairSeparated(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, int* hint = nullptr);
+/// \brief pairSeparated() with Q taken as placed in its own frame (a static
+/// obstacle piece stored in the common frame), without copying it.
+bool pairSeparated(const PlacedPiece& P, const geometry::Polyhedron& Q, WedgeWorkspace& ws, int* hint = nullptr);
 
 /// \brief Type C value of edges eP of P and eQ of Q.
 double typeC(const PlacedPiece& P, int eP, const PlacedPiece& Q, int eQ);
