@@ -341,7 +341,12 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     const std::vector<Box>& where = loc.combos.at(spec.leaves);
     KrawczykResult kr;
     for (const Box& w : where) {
-      KrawczykResult part = solveSquareSystem(sys, w, ko);
+      if (cancelled(opt)) {
+        res.stats.cancelled = true;
+        return res;
+      }
+      // A cancel drops the remaining boxes at once (the build then returns cancelled).
+      KrawczykResult part = solveSquareSystem(sys, w, ko, [&opt](const Interval*) { return cancelled(opt); });
       for (auto& r : part.roots) {
         bool seen = false;
         for (const auto& q : kr.roots) seen = seen || meets(q.box, r.box.data());
@@ -349,6 +354,10 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
       }
       for (auto& u : part.undecided) kr.undecided.push_back(std::move(u));
       kr.boxesProcessed += part.boxesProcessed;
+    }
+    if (cancelled(opt)) {
+      res.stats.cancelled = true;
+      return res;
     }
     for (auto& r : kr.roots) {
       Certainty c = stratumMembership(set, spec.leaves, r.box.data());

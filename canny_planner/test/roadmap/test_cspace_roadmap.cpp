@@ -2,7 +2,10 @@
 // leaves) against a brute-force flood fill of free space on a grid.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <memory>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -168,4 +171,28 @@ TEST(CspaceRoadmap, DISABLED_Planar2RPillarOneComponent) {
   EXPECT_EQ(rm->numComponents(), grid);
   roadmap::QueryResult q = rm->query(coords(*c, {-0.5, 0.0}), coords(*c, {1.2, 0.0}));
   EXPECT_EQ(q.status, roadmap::QueryStatus::PathFound) << q.reason;
+}
+
+// A cancel reaches a robot build that is busy in its event systems: the build
+// returns, marked cancelled, instead of running to its end.
+TEST(CspaceRoadmap, CancelStopsABusyBuild) {
+  auto c = problem("planar_2r", geometry::loadSceneString(kPillarScene, "."), perturbed(1e-2));
+  std::atomic<bool> stop{false};
+  roadmap::BuildOptions opt;
+  opt.threads = 1;
+  opt.localizeDepth = 5;
+  opt.cancel = &stop;
+  std::atomic<bool> inEvents{false};
+  opt.progress = [&](double, const std::string& stage) {
+    if (stage == "events") inEvents = true;
+  };
+  std::thread canceller([&] {
+    while (!inEvents) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    stop = true;
+  });
+  auto rm = roadmap::Roadmap::build(c, opt);
+  canceller.join();
+  EXPECT_TRUE(rm->stats().cancelled);
+  EXPECT_FALSE(rm->certified());
 }
