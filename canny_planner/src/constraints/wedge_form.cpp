@@ -15,7 +15,18 @@ const char* primitiveTypeName(PrimitiveType t) {
 }
 
 void PlacedPiece::place(const geometry::Polyhedron& body, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+  placeWithoutDirections(body, R, t);
+  directions.resize(body.edges.size());
+  for (size_t i = 0; i < directions.size(); ++i) directions[i] = R * body.edges[i].direction;
+  hasDirections = true;
+}
+
+void PlacedPiece::placeWithoutDirections(const geometry::Polyhedron& body, const Eigen::Matrix3d& R,
+                                         const Eigen::Vector3d& t) {
   shape = &body;
+  rotation = R;
+  hasDirections = false;
+  directions.clear();
   vertices.resize(body.vertices.size());
   for (size_t i = 0; i < vertices.size(); ++i) vertices[i] = R * body.vertices[i] + t;
   normals.resize(body.faces.size());
@@ -24,8 +35,6 @@ void PlacedPiece::place(const geometry::Polyhedron& body, const Eigen::Matrix3d&
     normals[i] = R * body.faces[i].normal;
     offsets[i] = body.faces[i].offset + normals[i].dot(t);
   }
-  directions.resize(body.edges.size());
-  for (size_t i = 0; i < directions.size(); ++i) directions[i] = R * body.edges[i].direction;
   lo = hi = vertices.empty() ? t : vertices[0];
   for (const auto& v : vertices) {
     lo = lo.cwiseMin(v);
@@ -156,13 +165,33 @@ namespace {
 /// with the identity, without the copy).
 struct PlacedView {
   const PlacedPiece& p;
+  Eigen::Vector3d* turned = nullptr; ///< with `known`: directions turned so far, when p has none
+  char* known = nullptr;
   const geometry::Polyhedron& shape() const { return *p.shape; }
   int numVertices() const { return static_cast<int>(p.vertices.size()); }
   int numFaces() const { return static_cast<int>(p.normals.size()); }
   const Eigen::Vector3d& vertex(int i) const { return p.vertices[i]; }
   const Eigen::Vector3d& normal(int f) const { return p.normals[f]; }
   double offset(int f) const { return p.offsets[f]; }
-  const Eigen::Vector3d& direction(int e) const { return p.directions[e]; }
+  const Eigen::Vector3d& direction(int e) const {
+    if (p.hasDirections) return p.directions[e];
+    if (!known[e]) {
+      turned[e] = p.rotation * p.shape->edges[e].direction;
+      known[e] = 1;
+    }
+    return turned[e];
+  }
+  /// A view of p whose missing directions are turned into `dirs` on demand.
+  static PlacedView of(const PlacedPiece& p, std::vector<Eigen::Vector3d>& dirs, std::vector<char>& flags) {
+    PlacedView v{p};
+    if (!p.hasDirections) {
+      dirs.resize(p.shape->edges.size());
+      flags.assign(p.shape->edges.size(), 0);
+      v.turned = dirs.data();
+      v.known = flags.data();
+    }
+    return v;
+  }
 };
 
 struct FixedView {
@@ -273,11 +302,12 @@ bool separated(const PV& P, const QV& Q, WedgeWorkspace& ws, int* hint) {
 } // namespace
 
 bool pairSeparated(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, int* hint) {
-  return separated(PlacedView{P}, PlacedView{Q}, ws, hint);
+  return separated(PlacedView::of(P, ws.turnedP, ws.knownTurnedP), PlacedView::of(Q, ws.turnedQ, ws.knownTurnedQ), ws,
+                   hint);
 }
 
 bool pairSeparated(const PlacedPiece& P, const geometry::Polyhedron& Q, WedgeWorkspace& ws, int* hint) {
-  return separated(PlacedView{P}, FixedView{Q}, ws, hint);
+  return separated(PlacedView::of(P, ws.turnedP, ws.knownTurnedP), FixedView{Q}, ws, hint);
 }
 
 } // namespace canny::constraints

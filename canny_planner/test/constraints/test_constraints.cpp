@@ -217,13 +217,24 @@ TEST(Constraints, SeparationHintsAndReusedWorkspacesKeepTheAnswer) {
         int junk = static_cast<int>(garbage() % 200) - 20;
         EXPECT_EQ(sep, pairSeparated(P, Q, w2, &junk)) << name << " group " << g;
         const PairSpec& p = con->pairs()[g];
-        if (!p.self) EXPECT_EQ(sep, pairSeparated(P, con->obstaclePieces()[p.other].shape, w2, &hints[g]));
+        if (!p.self) {
+          EXPECT_EQ(sep, pairSeparated(P, con->obstaclePieces()[p.other].shape, w2, &hints[g]));
+        }
+        // Pieces placed without edge directions (isFree's placement).
+        const Eigen::Vector3d t = P.vertices[0] - P.rotation * P.shape->vertices[0];
+        PlacedPiece full, lean;
+        full.place(*P.shape, P.rotation, t);
+        lean.placeWithoutDirections(*P.shape, P.rotation, t);
+        EXPECT_FALSE(lean.hasDirections);
+        EXPECT_EQ(pairValue(full, Q, w) > 0, pairSeparated(lean, Q, w2)) << name << " group " << g;
         ++checked;
       }
       const bool f = con->isFree(x.data(), ws);
       EXPECT_EQ(f, con->evaluate(x).rho > 0) << name << " config " << it;
       freeCount += f;
-      if (it % 3 == 0) EXPECT_EQ(other->isFree(x.data(), ws), other->evaluate(x).rho > 0) << name;
+      if (it % 3 == 0) {
+        EXPECT_EQ(other->isFree(x.data(), ws), other->evaluate(x).rho > 0) << name;
+      }
     }
     EXPECT_GT(freeCount, 0) << name;
     EXPECT_LT(freeCount, 150) << name;

@@ -56,7 +56,12 @@ struct PlacedPiece {
   std::vector<double> offsets;
   std::vector<Eigen::Vector3d> directions;
   Eigen::Vector3d lo, hi; ///< axis-aligned bounds of the placed vertices
+  Eigen::Matrix3d rotation; ///< R of the placement
+  bool hasDirections = true; ///< false after placeWithoutDirections()
   void place(const geometry::Polyhedron& body, const Eigen::Matrix3d& R, const Eigen::Vector3d& t);
+  /// place() leaving `directions` empty; only for pairSeparated(), which
+  /// turns the few it reads (type C) with the same product R * d.
+  void placeWithoutDirections(const geometry::Polyhedron& body, const Eigen::Matrix3d& R, const Eigen::Vector3d& t);
 };
 
 /// \brief Scratch tables of one pair evaluation (A values of both kinds).
@@ -67,6 +72,9 @@ struct WedgeWorkspace {
   /// and [f * nVerticesP + v]), with flags for the entries computed so far.
   std::vector<double> lazyQP, lazyPQ;
   std::vector<char> knownQP, knownPQ;
+  /// Edge directions turned on demand for pieces placed without them.
+  std::vector<Eigen::Vector3d> turnedP, turnedQ;
+  std::vector<char> knownTurnedP, knownTurnedQ;
   int killer = 0; ///< edge that last showed a wedge non-positive (scan starts there)
 };
 
