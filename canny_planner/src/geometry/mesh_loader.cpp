@@ -1,5 +1,6 @@
 #include "canny_planner/geometry/mesh_loader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -43,14 +44,23 @@ std::vector<int> weld(const std::vector<Eigen::Vector3d>& in, double tol,
                       std::vector<Eigen::Vector3d>& out) {
   struct CellHash {
     std::size_t operator()(const std::array<long long, 3>& c) const {
-      return std::hash<long long>()(c[0] * 73856093LL ^ c[1] * 19349663LL ^ c[2] * 83492791LL);
+      // Unsigned: wraps instead of overflowing for far cells.
+      const auto u = [](long long v) { return static_cast<unsigned long long>(v); };
+      return std::hash<unsigned long long>()(u(c[0]) * 73856093ULL ^ u(c[1]) * 19349663ULL ^ u(c[2]) * 83492791ULL);
     }
   };
   std::unordered_map<std::array<long long, 3>, std::vector<int>, CellHash> grid;
   std::vector<int> map(in.size());
   for (std::size_t i = 0; i < in.size(); ++i) {
     std::array<long long, 3> c;
-    for (int k = 0; k < 3; ++k) c[k] = static_cast<long long>(std::floor(in[i][k] / tol));
+    // Saturated: a tolerance that underflows to 0 (a mesh of ~1e-300 m) or a
+    // vertex ~1e18 tolerances away would overflow the conversion (found by
+    // fuzz_collision_object).
+    constexpr double kCellLimit = 4.0e18;
+    for (int k = 0; k < 3; ++k) {
+      const double q = std::floor(in[i][k] / tol);
+      c[k] = std::isnan(q) ? 0 : static_cast<long long>(std::clamp(q, -kCellLimit, kCellLimit));
+    }
     int found = -1;
     for (int dx = -1; dx <= 1 && found < 0; ++dx)
       for (int dy = -1; dy <= 1 && found < 0; ++dy)
