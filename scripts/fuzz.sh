@@ -45,6 +45,7 @@ nice cmake --build "$DIR/build" -j"$JOBS" --target "${TARGETS[@]}"
 export CANNY_SOURCE_DIR="$ROOT"
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export LSAN_OPTIONS="suppressions=$ROOT/canny_planner/fuzz/lsan.supp:print_suppressions=0"
 summary="$DIR/summary.txt"
 : >"$summary"
 status=0
