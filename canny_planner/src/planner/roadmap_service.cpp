@@ -1,10 +1,12 @@
 #include "canny_planner/planner/roadmap_service.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <signal.h>
 #include <unistd.h>
 
 #include "canny_planner/algebra/error.h"
@@ -175,8 +177,31 @@ double RoadmapHandle::buildSeconds() const {
   return cells ? cells->stats().seconds : 0.0;
 }
 
+namespace {
+
+// Temporary files "<path>.tmp.<pid>" of writers that were killed before
+// their rename: removed when their process no longer exists.
+void removeOrphanedTemporaries(const std::string& path) {
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  const std::string prefix = p.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string pid = name.substr(prefix.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+    const long n = std::stol(pid);
+    if (n == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(n), 0) != 0 && errno == ESRCH) fs::remove(it->path(), ec);
+  }
+}
+
+}  // namespace
+
 void saveRoadmapFile(const RoadmapHandle& h, const std::string& path) {
   if (!h) throw Error("saveRoadmapFile: nothing to save");
+  removeOrphanedTemporaries(path);
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

@@ -148,5 +148,23 @@ TEST_F(RoadmapCache, AKilledWriterLeavesTheOldFileInPlace) {
   EXPECT_EQ(readFile(path()), good);
 }
 
+// The next write removes temporaries of writers that no longer run, and
+// leaves those of live processes (a concurrent writer) alone.
+TEST_F(RoadmapCache, OrphanedTemporariesAreRemovedOnTheNextWrite) {
+  const RoadmapHandle built = obtainRoadmap(problem_, opt_);
+  // A pid beyond the kernel's limit (pid_max <= 2^22) cannot be running.
+  const std::string dead = path() + ".tmp.99999999", live = path() + ".tmp." + std::to_string(::getppid());
+  writeFile(dead, "torn");
+  writeFile(live, "in progress");
+  writeFile(path() + ".tmp.notapid", "kept");
+  saveRoadmapFile(built, path());
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(path() + ".tmp.notapid"));
+  const RoadmapHandle again = loadCachedRoadmap(problem_, opt_);
+  ASSERT_TRUE(again.cells);
+  EXPECT_EQ(again.cells->serialize(), built.cells->serialize());
+}
+
 } // namespace
 } // namespace canny::planner
