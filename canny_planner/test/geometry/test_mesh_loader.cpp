@@ -58,6 +58,25 @@ TEST(MeshLoader, SoupIsWeldedMergedAndConvex) {
   test::expectConsistent(pieces[0]);
 }
 
+// Regression (found by fuzz_collision_object): welding a mesh of tiny extent
+// (the weld tolerance underflows to 0) converted infinite cell coordinates to
+// integers (undefined behaviour, reported under make sanitize). Such a mesh
+// either welds or is rejected with an error naming it.
+TEST(MeshLoader, ExtremeExtentsWeldWithoutOverflow) {
+  for (double s : {1e-320, 1e-300, 1.0}) {  // 1e-320: denormal, the weld tolerance is 0
+    std::vector<Eigen::Vector3d> v;
+    std::vector<std::array<int, 3>> t;
+    appendBoxSoup({0, 0, 0}, {s, 2 * s, 3 * s}, v, t);
+    try {
+      const auto pieces = polyhedraFromTriangles(v, t, "tiny");
+      ASSERT_EQ(pieces.size(), 1u) << s;
+      EXPECT_EQ(pieces[0].vertices.size(), 8u) << s;
+    } catch (const canny::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("tiny"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(MeshLoader, InsideOutAndMixedOrientationIsRepaired) {
   std::vector<Eigen::Vector3d> v;
   std::vector<std::array<int, 3>> t;
