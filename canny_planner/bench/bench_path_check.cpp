@@ -32,15 +32,7 @@
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/narrowphase/continuous_collision.h>
 
-// Benchmarks get no CANNY_SOURCE_DIR: take $CANNY_SOURCE_DIR, else this file's repository.
-#ifndef CANNY_SOURCE_DIR
-static const char* benchSourceDir() {
-  if (const char* e = std::getenv("CANNY_SOURCE_DIR")) return e;
-  static const std::string dir = std::string(__FILE__) + "/../../..";
-  return dir.c_str();
-}
-#define CANNY_SOURCE_DIR benchSourceDir()
-#endif
+#include "bench_source_dir.h"
 #include "../test/collision/path_fixtures.h"
 #include "../test/constraints/oracle_scene.h"
 
