@@ -102,7 +102,9 @@ TraceResult traceCurve(const AtomEvaluator& ev, const CurveSpec& c, const std::v
     double bestTau = 2;
     Eigen::VectorXd seg = y - x;
     for (size_t e = 0; e < events.size(); ++e) {
-      if (static_cast<int>(e) == start && travelled == 0) continue;
+      // Events at the start point (the same point solved by another system,
+      // e.g. a polygon vertex touching a vertex) are the start itself.
+      if (travelled == 0 && (events[e] - events[start]).norm() <= 1e-9 * (1.0 + events[start].norm())) continue;
       double tau = (events[e] - x).dot(seg) / seg.squaredNorm();
       if (tau < -0.05 || tau > 1.05) continue;
       double dist = (events[e] - (x + std::clamp(tau, 0.0, 1.0) * seg)).norm();

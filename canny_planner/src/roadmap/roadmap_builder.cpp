@@ -393,8 +393,19 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
       curves[c.key()] = c;
       onCurve[c.key()].push_back(static_cast<int>(i));
     }
+  // Events at one point (several systems vanishing at the same configuration,
+  // as where a polygon vertex touches a vertex) are one node.
+  std::vector<int> same(events.size());
+  for (size_t i = 0; i < events.size(); ++i) {
+    same[i] = static_cast<int>(i);
+    for (size_t j = 0; j < i; ++j)
+      if ((events[j].x - events[i].x).norm() <= 1e-9 * (1.0 + events[i].x.norm())) {
+        same[i] = same[j];
+        break;
+      }
+  }
   auto nodeOf = [&](int ei) {
-    Event& e = events[ei];
+    Event& e = events[same[ei]];
     if (e.node < 0)
       e.node = res.graph.addNode({e.x, e.spec.kind == EventKind::Critical || e.spec.kind == EventKind::Fold
                                            ? NodeKind::Critical : NodeKind::Event,
@@ -426,7 +437,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
           for (int i = 0; i < m; ++i) mb[i] = Interval(mid[i]);
           if (stratumMembership(set, curve.leaves, mb.data()) == Certainty::Refuted) continue;
         }
-        if (tr.status != TraceResult::ReachedEvent) {
+        if (tr.status != TraceResult::ReachedEvent || tr.polyline.size() < 2) {
           note(res.stats, "trace of " + key + " did not reach an event (status " + std::to_string(tr.status) + ")");
           continue;
         }
@@ -479,11 +490,14 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   // 4. Critical values: x1 of every node in S (events and critical points).
   std::vector<double> values;
   for (const auto& n : res.graph.nodes()) values.push_back(n.x[0]);
-  for (auto& e : events)
-    if (e.node < 0) {
-      bool isolated = e.spec.kind == EventKind::Critical && e.certainty != Certainty::Refuted;
-      if (isolated) values.push_back(nodeOf(static_cast<int>(&e - &events[0])) >= 0 ? e.x[0] : e.x[0]);
+  for (size_t i = 0; i < events.size(); ++i) {
+    const Event& e = events[i];
+    // An isolated critical point (no curve traced through it) still needs its slices.
+    if (events[same[i]].node < 0 && e.spec.kind == EventKind::Critical && e.certainty != Certainty::Refuted) {
+      nodeOf(static_cast<int>(i));
+      values.push_back(e.x[0]);
     }
+  }
   res.stats.criticalPoints = static_cast<int>(values.size());
   std::sort(values.begin(), values.end());
   std::vector<double> uniq;

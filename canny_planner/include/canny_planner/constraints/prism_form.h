@@ -1,0 +1,117 @@
+#pragma once
+/// \file
+/// \brief The exact planar form of a configuration space whose robot moves in
+/// the horizontal plane among vertical prisms (the polygonal case of thesis
+/// §2.1 and figure 1.1, written over the 3-D pieces of constraints::Constraints).
+///
+/// When every movable body turns only about the vertical axis and translates
+/// only horizontally, and every piece involved is a prism along z (faces
+/// vertical or horizontal, the top cap straight above the bottom one), two
+/// pieces overlap exactly when their height ranges overlap (a constant) and
+/// their horizontal cross-sections overlap. Two convex polygons are apart iff
+/// some edge of one has every vertex of the other strictly outside its line
+/// (separating axes of the polygons' edges). So per pair:
+///
+///   pair value = max over vertical faces f of either piece of
+///                min over the bottom-cap vertices v of the other piece of
+///                A(f, v)    (type A / B primitive of (2.3))
+///
+/// and pairs whose height ranges are apart are always free and left out.
+/// This is the same set as the wedge form of Constraints (same sign
+/// everywhere), with one smooth piece per contact of a polygon vertex with a
+/// polygon edge (2 x 4 x 4 pieces for two boxes instead of 240): no type C
+/// primitive (they vanish identically or repeat a face's separating axis for
+/// parallel prisms) and no pair of primitives equal up to the height of the
+/// vertex, so the roadmap needs no perturbation on these spaces.
+///
+/// The reduction is decided exactly from the kinematic tree and the piece
+/// geometry (structural zeros, exact equality of cap coordinates; face
+/// normals, rounded from the vertices, within 1e-12 of horizontal); heights
+/// within 1e-9 m of touching are refused, as are non-prism pieces: build()
+/// then returns null with the reason, and callers use the wedge form.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "canny_planner/constraints/constraints.h"
+#include "canny_planner/constraints/min_max_set.h"
+
+namespace canny::constraints {
+
+class PrismForm final : public MinMaxSet {
+public:
+  /// \brief The planar form of `c`, or null when it does not apply (reason in *why).
+  static std::shared_ptr<const PrismForm> build(std::shared_ptr<const Constraints> c, std::string* why = nullptr);
+
+  const Constraints& constraints() const { return *c_; }
+  std::shared_ptr<const Constraints> constraintsPtr() const { return c_; }
+  /// The Constraints group of a group of this form.
+  int sourceGroup(int group) const { return pairs_.at(group).group; }
+  /// Constraints pairs left out because their height ranges are apart.
+  int numDroppedPairs() const { return dropped_; }
+  /// The primitive of a piece (a type A or B primitive of the Constraints pair).
+  PrimitiveRef pieceRef(int group, int piece) const;
+
+  int dimension() const override { return c_->dimension(); }
+  const std::vector<algebra::Interval>& box() const override { return c_->box(); }
+  int numEqualities() const override { return c_->numEqualities(); }
+  int numGroups() const override { return static_cast<int>(pairs_.size()); }
+  int numLeaves(int group) const override;
+  double value(int group, int leaf, const double* x) const override;
+  void gradient(int group, int leaf, const double* x, double* grad) const override;
+  void hessian(int group, int leaf, const double* x, double* hess) const override;
+  algebra::Interval bound(int group, int leaf, const algebra::Interval* box) const override;
+  void gradientBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* grad) const override;
+  void groupBounds(int group, const algebra::Interval* box, algebra::Interval* out) const override;
+  bool providesHessianBounds() const override { return true; }
+  void hessianBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* hess) const override;
+
+  int numPieces(int group) const override;
+  void candidatePieces(int group, int leaf, const algebra::Interval* box, std::vector<int>& out,
+                       bool* degenerate = nullptr) const override;
+  double pieceValue(int group, int piece, const double* x) const override;
+  void pieceGradient(int group, int piece, const double* x, double* grad) const override;
+  void pieceHessian(int group, int piece, const double* x, double* hess) const override;
+  algebra::Interval pieceBound(int group, int piece, const algebra::Interval* box) const override;
+  void pieceGradientBound(int group, int piece, const algebra::Interval* box, algebra::Interval* grad) const override;
+  void pieceHessianBound(int group, int piece, const algebra::Interval* box, algebra::Interval* hess) const override;
+  std::string pieceName(int group, int piece) const override;
+
+  double equalityValue(int k, const double* x) const override { return c_->equalityValue(k, x); }
+  void equalityGradient(int k, const double* x, double* grad) const override { c_->equalityGradient(k, x, grad); }
+  void equalityHessian(int k, const double* x, double* hess) const override { c_->equalityHessian(k, x, hess); }
+  algebra::Interval equalityBound(int k, const algebra::Interval* box) const override {
+    return c_->equalityBound(k, box);
+  }
+  void equalityGradientBound(int k, const algebra::Interval* box, algebra::Interval* grad) const override {
+    c_->equalityGradientBound(k, box, grad);
+  }
+  void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
+  std::string leafName(int group, int leaf) const override;
+
+private:
+  /// One Constraints pair in the planar form.
+  struct Pair {
+    int group = -1;              ///< Constraints group
+    std::vector<int> facesP;     ///< vertical faces of the robot piece
+    std::vector<int> facesQ;     ///< vertical faces of the other piece
+    std::vector<int> capP, capQ; ///< bottom-cap vertices (one per vertical edge)
+  };
+  PrismForm() = default;
+  /// Constraints piece index of piece k of leaf `leaf` (k-th vertex of the other cap).
+  int sourcePiece(int group, int leaf, int k) const;
+  int leafSize(int group, int leaf) const;
+  /// Vertex of the other cap minimizing the leaf at x.
+  int argMin(int group, int leaf, const double* x) const;
+  /// Piece enclosures of a leaf and the leaf enclosure (their min).
+  algebra::Interval leafEnclosure(int group, int leaf, const algebra::Interval* box,
+                                  std::vector<algebra::Interval>& pieces) const;
+
+  std::shared_ptr<const Constraints> c_;
+  std::vector<Pair> pairs_;
+  std::vector<int> fromSource_; ///< Constraints group -> group here, -1 if dropped
+  int dropped_ = 0;
+};
+
+} // namespace canny::constraints

@@ -1,0 +1,362 @@
+#include "canny_planner/constraints/prism_form.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "canny_planner/algebra/error.h"
+
+namespace canny::constraints {
+namespace {
+
+using algebra::Interval;
+
+/// Heights closer than this (m) to touching are refused (no exact decision of the overlap).
+constexpr double kHeightMargin = 1e-9;
+/// A face normal this close to horizontal (vertical) is that of a side (cap)
+/// face; the solid itself is checked exactly (cap vertices straight above each other).
+constexpr double kNormalTolerance = 1e-12;
+
+/// A convex piece that is a prism along z, exactly: its vertical faces and
+/// its bottom-cap vertices (one below every top vertex), or false with why.
+bool prismFeatures(const geometry::Polyhedron& S, std::vector<int>& vertical, std::vector<int>& cap, double& zlo,
+                   double& zhi, std::string& why) {
+  vertical.clear();
+  cap.clear();
+  zlo = std::numeric_limits<double>::infinity();
+  zhi = -zlo;
+  for (const auto& v : S.vertices) {
+    zlo = std::min(zlo, v.z());
+    zhi = std::max(zhi, v.z());
+  }
+  if (!(zhi > zlo)) {
+    why = "piece '" + S.name + "' has no height";
+    return false;
+  }
+  std::vector<int> top;
+  for (size_t i = 0; i < S.vertices.size(); ++i) {
+    const double z = S.vertices[i].z();
+    if (z == zlo) {
+      cap.push_back(static_cast<int>(i));
+    } else if (z == zhi) {
+      top.push_back(static_cast<int>(i));
+    } else {
+      why = "piece '" + S.name + "' has a vertex between its bottom and top";
+      return false;
+    }
+  }
+  if (top.size() != cap.size()) {
+    why = "piece '" + S.name + "': top and bottom caps differ";
+    return false;
+  }
+  for (int t : top) {
+    const bool below = std::any_of(cap.begin(), cap.end(), [&](int b) {
+      return S.vertices[b].x() == S.vertices[t].x() && S.vertices[b].y() == S.vertices[t].y();
+    });
+    if (!below) {
+      why = "piece '" + S.name + "': top vertex " + std::to_string(t) + " has no vertex straight below it";
+      return false;
+    }
+  }
+  for (size_t f = 0; f < S.faces.size(); ++f) {
+    const Eigen::Vector3d& n = S.faces[f].normal;
+    // Normals are rounded from exact vertex data; the caps above fix the solid.
+    if (std::abs(n.z()) <= kNormalTolerance) {
+      vertical.push_back(static_cast<int>(f));
+    } else if (!(std::abs(n.x()) <= kNormalTolerance && std::abs(n.y()) <= kNormalTolerance)) {
+      why = "piece '" + S.name + "': face " + std::to_string(f) + " is neither vertical nor horizontal";
+      return false;
+    }
+  }
+  if (vertical.size() < 3) {
+    why = "piece '" + S.name + "' has fewer than three side faces";
+    return false;
+  }
+  return true;
+}
+
+/// Every movable body keeps its z axis along the root's: rotations about z and
+/// horizontal translations only (exact structural test on the tree).
+bool planarMotion(const cspace::RobotModel& robot, std::string& why) {
+  for (const auto& b : robot.bodies()) {
+    if (b.joint < 0) continue;
+    const Eigen::Matrix3d& R = b.X_PJ.linear();
+    if (R(0, 2) != 0.0 || R(1, 2) != 0.0 || R(2, 0) != 0.0 || R(2, 1) != 0.0) {
+      why = "joint '" + robot.joints()[b.joint].name + "': its frame tilts the vertical axis";
+      return false;
+    }
+    const cspace::JointModel& j = robot.joints()[b.joint];
+    const Eigen::Vector3d& a = j.axis;
+    bool ok = false;
+    switch (j.kind) {
+      case cspace::JointKind::Revolute:
+      case cspace::JointKind::Continuous:
+      case cspace::JointKind::Planar: ok = a.x() == 0.0 && a.y() == 0.0; break;
+      case cspace::JointKind::Prismatic: ok = a.z() == 0.0; break;
+      case cspace::JointKind::Floating: ok = false; break;
+    }
+    if (!ok) {
+      why = std::string(cspace::jointKindName(j.kind)) + " joint '" + j.name + "' moves out of the horizontal plane";
+      return false;
+    }
+  }
+  return true;
+}
+
+} // namespace
+
+std::shared_ptr<const PrismForm> PrismForm::build(std::shared_ptr<const Constraints> c, std::string* why) {
+  std::string reason;
+  auto fail = [&](const std::string& r) -> std::shared_ptr<const PrismForm> {
+    if (why) *why = r;
+    return nullptr;
+  };
+  if (!c) return fail("no constraints");
+  const cspace::ConfigurationSpace& space = c->space();
+  if (!planarMotion(space.robot(), reason)) return fail(reason);
+  // Height of every body frame and the sign of its z axis (constant under planar motion).
+  std::vector<double> mid;
+  for (const auto& iv : space.box()) mid.push_back(iv.mid());
+  const std::vector<Eigen::Isometry3d> poses = space.bodyPoses(mid);
+
+  struct Features {
+    std::vector<int> vertical, cap;
+    double zlo = 0.0, zhi = 0.0;
+  };
+  auto robotFeatures = [&](int i, Features& f) {
+    const RobotPiece& rp = c->robotPieces()[i];
+    if (!prismFeatures(rp.shape, f.vertical, f.cap, f.zlo, f.zhi, reason)) return false;
+    const Eigen::Isometry3d& X = poses[rp.body];
+    const double s = X.linear()(2, 2), z0 = X.translation().z();
+    const double a = s * f.zlo + z0, b = s * f.zhi + z0;
+    f.zlo = std::min(a, b);
+    f.zhi = std::max(a, b);
+    return true;
+  };
+
+  std::shared_ptr<PrismForm> p(new PrismForm());
+  p->c_ = c;
+  p->fromSource_.assign(c->numGroups(), -1);
+  for (int g = 0; g < c->numGroups(); ++g) {
+    const PairSpec& spec = c->pairs()[g];
+    Features a, b;
+    if (!robotFeatures(spec.robotPiece, a)) return fail(reason);
+    if (spec.self) {
+      if (!robotFeatures(spec.other, b)) return fail(reason);
+    } else if (!prismFeatures(c->obstaclePieces()[spec.other].shape, b.vertical, b.cap, b.zlo, b.zhi, reason)) {
+      return fail(reason);
+    }
+    const double overlap = std::min(a.zhi, b.zhi) - std::max(a.zlo, b.zlo);
+    if (std::abs(overlap) <= kHeightMargin)
+      return fail("pair '" + c->leafName(g, 0).substr(0, c->leafName(g, 0).find(':')) +
+                  "': heights touch within 1e-9 m");
+    if (overlap < 0.0) {
+      ++p->dropped_;
+      continue;
+    }
+    Pair pr;
+    pr.group = g;
+    pr.facesP = a.vertical;
+    pr.facesQ = b.vertical;
+    pr.capP = a.cap;
+    pr.capQ = b.cap;
+    p->fromSource_[g] = static_cast<int>(p->pairs_.size());
+    p->pairs_.push_back(std::move(pr));
+  }
+  return p;
+}
+
+int PrismForm::numLeaves(int group) const {
+  const Pair& p = pairs_.at(group);
+  return static_cast<int>(p.facesP.size() + p.facesQ.size());
+}
+
+int PrismForm::leafSize(int group, int leaf) const {
+  const Pair& p = pairs_[group];
+  return static_cast<int>(leaf < static_cast<int>(p.facesP.size()) ? p.capQ.size() : p.capP.size());
+}
+
+int PrismForm::numPieces(int group) const {
+  const Pair& p = pairs_.at(group);
+  return static_cast<int>(p.facesP.size() * p.capQ.size() + p.facesQ.size() * p.capP.size());
+}
+
+PrimitiveRef PrismForm::pieceRef(int group, int piece) const {
+  const Pair& p = pairs_.at(group);
+  const int nA = static_cast<int>(p.facesP.size() * p.capQ.size());
+  PrimitiveRef r;
+  if (piece < 0 || piece >= numPieces(group))
+    throw Error("PrismForm: piece " + std::to_string(piece) + " of group " + std::to_string(group) + " out of range");
+  if (piece < nA) {
+    r.type = PrimitiveType::A;
+    r.a = p.facesP[piece / p.capQ.size()];
+    r.b = p.capQ[piece % p.capQ.size()];
+  } else {
+    const int k = piece - nA;
+    r.type = PrimitiveType::B;
+    r.a = p.capP[k % p.capP.size()];
+    r.b = p.facesQ[k / p.capP.size()];
+  }
+  return r;
+}
+
+int PrismForm::sourcePiece(int group, int leaf, int k) const {
+  const Pair& p = pairs_[group];
+  const int nP = static_cast<int>(p.facesP.size());
+  const int piece = leaf < nP ? leaf * static_cast<int>(p.capQ.size()) + k
+                              : nP * static_cast<int>(p.capQ.size()) + (leaf - nP) * static_cast<int>(p.capP.size()) + k;
+  return c_->pieceIndex(p.group, pieceRef(group, piece));
+}
+
+int PrismForm::argMin(int group, int leaf, const double* x) const {
+  int best = 0;
+  double v = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < leafSize(group, leaf); ++k) {
+    const double w = c_->pieceValue(pairs_[group].group, sourcePiece(group, leaf, k), x);
+    if (w < v) {
+      v = w;
+      best = k;
+    }
+  }
+  return best;
+}
+
+double PrismForm::value(int group, int leaf, const double* x) const {
+  double v = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < leafSize(group, leaf); ++k)
+    v = std::min(v, c_->pieceValue(pairs_[group].group, sourcePiece(group, leaf, k), x));
+  return v;
+}
+
+void PrismForm::gradient(int group, int leaf, const double* x, double* grad) const {
+  c_->pieceGradient(pairs_[group].group, sourcePiece(group, leaf, argMin(group, leaf, x)), x, grad);
+}
+
+void PrismForm::hessian(int group, int leaf, const double* x, double* hess) const {
+  c_->pieceHessian(pairs_[group].group, sourcePiece(group, leaf, argMin(group, leaf, x)), x, hess);
+}
+
+Interval PrismForm::leafEnclosure(int group, int leaf, const Interval* box, std::vector<Interval>& pieces) const {
+  const int n = leafSize(group, leaf);
+  pieces.resize(n);
+  Interval m;
+  for (int k = 0; k < n; ++k) {
+    pieces[k] = c_->pieceBound(pairs_[group].group, sourcePiece(group, leaf, k), box);
+    m = k == 0 ? pieces[k] : algebra::min(m, pieces[k]);
+  }
+  return m;
+}
+
+Interval PrismForm::bound(int group, int leaf, const Interval* box) const {
+  std::vector<Interval> pieces;
+  return leafEnclosure(group, leaf, box, pieces);
+}
+
+void PrismForm::groupBounds(int group, const Interval* box, Interval* out) const {
+  std::vector<Interval> pieces;
+  for (int l = 0; l < numLeaves(group); ++l) out[l] = leafEnclosure(group, l, box, pieces);
+}
+
+void PrismForm::candidatePieces(int group, int leaf, const Interval* box, std::vector<int>& out,
+                                bool* degenerate) const {
+  std::vector<Interval> pieces;
+  const Interval m = leafEnclosure(group, leaf, box, pieces);
+  out.clear();
+  if (degenerate) *degenerate = false;
+  const Pair& p = pairs_[group];
+  const int nP = static_cast<int>(p.facesP.size());
+  const int base = leaf < nP ? leaf * static_cast<int>(p.capQ.size())
+                             : nP * static_cast<int>(p.capQ.size()) + (leaf - nP) * static_cast<int>(p.capP.size());
+  // The leaf is the minimum of its pieces: a piece whose lower end lies above
+  // the smallest upper end is never the minimum in the box.
+  for (int k = 0; k < static_cast<int>(pieces.size()); ++k) {
+    if (!algebra::overlaps(pieces[k], m)) continue;
+    if (pieces[k].lo() == 0.0 && pieces[k].hi() == 0.0) {
+      if (degenerate) *degenerate = true;
+      continue;
+    }
+    out.push_back(base + k);
+  }
+}
+
+void PrismForm::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
+  std::vector<int> cand;
+  candidatePieces(group, leaf, box, cand);
+  const int n = dimension();
+  std::vector<Interval> g(n);
+  bool any = false;
+  for (int piece : cand) {
+    pieceGradientBound(group, piece, box, g.data());
+    for (int i = 0; i < n; ++i) grad[i] = any ? algebra::hull(grad[i], g[i]) : g[i];
+    any = true;
+  }
+  if (!any)
+    for (int i = 0; i < n; ++i) grad[i] = Interval::entire();
+}
+
+void PrismForm::hessianBound(int group, int leaf, const Interval* box, Interval* hess) const {
+  std::vector<int> cand;
+  bool degenerate = false;
+  candidatePieces(group, leaf, box, cand, &degenerate);
+  const int n = dimension();
+  if (cand.size() != 1 || degenerate) {
+    for (int i = 0; i < n * n; ++i) hess[i] = Interval::entire();
+    return;
+  }
+  pieceHessianBound(group, cand[0], box, hess);
+}
+
+double PrismForm::pieceValue(int group, int piece, const double* x) const {
+  const int g = pairs_.at(group).group;
+  return c_->pieceValue(g, c_->pieceIndex(g, pieceRef(group, piece)), x);
+}
+
+void PrismForm::pieceGradient(int group, int piece, const double* x, double* grad) const {
+  const int g = pairs_.at(group).group;
+  c_->pieceGradient(g, c_->pieceIndex(g, pieceRef(group, piece)), x, grad);
+}
+
+void PrismForm::pieceHessian(int group, int piece, const double* x, double* hess) const {
+  const int g = pairs_.at(group).group;
+  c_->pieceHessian(g, c_->pieceIndex(g, pieceRef(group, piece)), x, hess);
+}
+
+Interval PrismForm::pieceBound(int group, int piece, const Interval* box) const {
+  const int g = pairs_.at(group).group;
+  return c_->pieceBound(g, c_->pieceIndex(g, pieceRef(group, piece)), box);
+}
+
+void PrismForm::pieceGradientBound(int group, int piece, const Interval* box, Interval* grad) const {
+  const int g = pairs_.at(group).group;
+  c_->pieceGradientBound(g, c_->pieceIndex(g, pieceRef(group, piece)), box, grad);
+}
+
+void PrismForm::pieceHessianBound(int group, int piece, const Interval* box, Interval* hess) const {
+  const int g = pairs_.at(group).group;
+  c_->pieceHessianBound(g, c_->pieceIndex(g, pieceRef(group, piece)), box, hess);
+}
+
+std::string PrismForm::pieceName(int group, int piece) const {
+  return c_->primitiveName(pairs_.at(group).group, pieceRef(group, piece));
+}
+
+void PrismForm::candidateGroups(const Interval* box, std::vector<int>& out) const {
+  std::vector<int> src;
+  c_->candidateGroups(box, src);
+  out.clear();
+  for (int g : src)
+    if (fromSource_[g] >= 0) out.push_back(fromSource_[g]);
+}
+
+std::string PrismForm::leafName(int group, int leaf) const {
+  const Pair& p = pairs_.at(group);
+  const PairSpec& spec = c_->pairs()[p.group];
+  const std::string a = c_->robotPieces()[spec.robotPiece].shape.name;
+  const std::string b = spec.self ? c_->robotPieces()[spec.other].shape.name
+                                  : c_->obstaclePieces()[spec.other].shape.name;
+  const int nP = static_cast<int>(p.facesP.size());
+  return a + " x " + b + ": side face " + std::to_string(leaf < nP ? p.facesP[leaf] : p.facesQ[leaf - nP]) +
+         " of " + (leaf < nP ? a : b);
+}
+
+} // namespace canny::constraints

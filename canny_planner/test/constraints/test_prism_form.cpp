@@ -1,0 +1,142 @@
+// The planar (prism) form of Constraints: same free set as the wedge form,
+// pieces that enclose the leaves, refusal where the reduction does not hold.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "canny_planner/constraints/constraints.h"
+#include "canny_planner/constraints/prism_form.h"
+#include "canny_planner/geometry/polyhedron_ops.h"
+#include "canny_planner/geometry/shapes.h"
+#include "oracle_scene.h"
+
+using namespace canny;
+using namespace canny::constraints;
+using algebra::Interval;
+
+namespace {
+
+/// Upright boxes and a post at random yaw through the arm's layer, one box
+/// above it (its pairs are always free), none coplanar with a link face.
+geometry::Scene uprightScene(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  geometry::Scene scene;
+  auto add = [&](const std::string& id, geometry::Polyhedron p, double z) {
+    const double r = 0.3 + 0.8 * U(rng), a = 2 * M_PI * U(rng);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::AngleAxisd(2 * M_PI * U(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X.translation() = Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z);
+    geometry::Obstacle ob;
+    ob.id = id;
+    ob.pieces.push_back(geometry::transformed(p, X));
+    scene.obstacles.push_back(ob);
+  };
+  for (int i = 0; i < 6; ++i)
+    add("box" + std::to_string(i),
+        geometry::makeBox(Eigen::Vector3d(0.05 + 0.2 * U(rng), 0.05 + 0.2 * U(rng), 0.33), "box" + std::to_string(i)),
+        0.165);
+  add("post", geometry::makeCylinder(0.06, 0.33, 12, "post"), 0.165);
+  add("shelf", geometry::makeBox(Eigen::Vector3d(0.3, 0.3, 0.05), "shelf"), 0.6);
+  return scene;
+}
+
+double rhoOf(const MinMaxSet& s, const double* x) {
+  double rho = std::numeric_limits<double>::infinity();
+  for (int g = 0; g < s.numGroups(); ++g) {
+    double mx = -std::numeric_limits<double>::infinity();
+    for (int l = 0; l < s.numLeaves(g); ++l) mx = std::max(mx, s.value(g, l, x));
+    rho = std::min(rho, mx);
+  }
+  return rho;
+}
+
+} // namespace
+
+class PrismFormRobots : public ::testing::TestWithParam<const char*> {};
+
+// At random configurations the prism form and the wedge form agree on the
+// sign of rho (away from the boundary, where rounding may differ).
+TEST_P(PrismFormRobots, SameFreeSetAsTheWedgeForm) {
+  const std::string name = GetParam();
+  auto cs = fixtures::loadSpace(name);
+  auto con = Constraints::build(cs, uprightScene(3));
+  std::string why;
+  auto pf = PrismForm::build(con, &why);
+  ASSERT_TRUE(pf) << why;
+  EXPECT_GE(pf->numDroppedPairs(), 1);  // the shelf above the arm
+  EXPECT_LT(pf->numGroups(), con->numGroups());
+  std::mt19937 rng(11);
+  int free = 0, blocked = 0;
+  for (int it = 0; it < 3000; ++it) {
+    auto x = fixtures::randomCoordinates(*cs, rng);
+    const double a = rhoOf(*con, x.data()), b = rhoOf(*pf, x.data());
+    if (std::fabs(a) < 1e-9) continue;
+    ASSERT_EQ(a > 0, b > 0) << name << " wedge rho " << a << " prism rho " << b;
+    (a > 0 ? free : blocked)++;
+  }
+  EXPECT_GT(free, 100);
+  EXPECT_GT(blocked, 100);
+}
+
+// Leaf values are values of candidate pieces; piece bounds enclose samples;
+// every piece is a type A or B primitive (no type C).
+TEST_P(PrismFormRobots, PiecesEncloseTheLeaves) {
+  const std::string name = GetParam();
+  auto cs = fixtures::loadSpace(name);
+  auto pf = PrismForm::build(Constraints::build(cs, uprightScene(4)));
+  ASSERT_TRUE(pf);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> W(0.001, 0.05), U(0, 1);
+  const int n = pf->dimension();
+  for (int it = 0; it < 200; ++it) {
+    const int g = std::uniform_int_distribution<int>(0, pf->numGroups() - 1)(rng);
+    const int l = std::uniform_int_distribution<int>(0, pf->numLeaves(g) - 1)(rng);
+    auto x = fixtures::randomCoordinates(*cs, rng);
+    std::vector<Interval> box(n);
+    for (int i = 0; i < n; ++i) {
+      const double w = W(rng);
+      box[i] = Interval(x[i] - w, x[i] + w);
+    }
+    std::vector<int> cand;
+    pf->candidatePieces(g, l, box.data(), cand);
+    ASSERT_FALSE(cand.empty());
+    const Interval lb = pf->bound(g, l, box.data());
+    for (int s = 0; s < 5; ++s) {
+      std::vector<double> y(n);
+      for (int i = 0; i < n; ++i) y[i] = box[i].lo() + box[i].width() * U(rng);
+      const double v = pf->value(g, l, y.data());
+      EXPECT_TRUE(lb.contains(v));
+      bool matched = false;
+      for (int p : cand) {
+        const double pv = pf->pieceValue(g, p, y.data());
+        EXPECT_TRUE(pf->pieceBound(g, p, box.data()).contains(pv));
+        matched = matched || std::fabs(pv - v) <= 1e-12 * (1 + std::fabs(v));
+      }
+      EXPECT_TRUE(matched) << name << " leaf " << pf->leafName(g, l);
+    }
+    for (int p = 0; p < pf->numPieces(g); ++p) EXPECT_NE(pf->pieceRef(g, p).type, PrimitiveType::C);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Planar, PrismFormRobots, ::testing::Values("planar_2r", "planar_3r", "default_arm"));
+
+// Where the reduction does not hold the form is refused, naming the reason.
+TEST(PrismForm, RefusedForSpatialArmsAndNonPrismPieces) {
+  std::string why;
+  EXPECT_FALSE(PrismForm::build(Constraints::build(fixtures::loadSpace("puma3"), uprightScene(1)), &why));
+  EXPECT_NE(why.find("joint"), std::string::npos) << why;
+  geometry::Scene tilted = uprightScene(1);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  X.translation() = Eigen::Vector3d(0.6, 0.2, 0.15);
+  geometry::Obstacle ob;
+  ob.id = "leaning";
+  ob.pieces.push_back(geometry::transformed(geometry::makeBox(Eigen::Vector3d(0.1, 0.1, 0.3), "leaning/box"), X));
+  tilted.obstacles.push_back(ob);
+  why.clear();
+  EXPECT_FALSE(PrismForm::build(Constraints::build(fixtures::loadSpace("planar_2r"), tilted), &why));
+  EXPECT_NE(why.find("leaning/box"), std::string::npos) << why;
+}
