@@ -70,11 +70,22 @@ Interval operator*(const Interval& a, const Interval& b) {
   if (a.isEmpty() || b.isEmpty()) return Interval::empty();
   using detail::mulDown;
   using detail::mulUp;
-  double lo = std::min(std::min(mulDown(a.lo_, b.lo_), mulDown(a.lo_, b.hi_)),
-                       std::min(mulDown(a.hi_, b.lo_), mulDown(a.hi_, b.hi_)));
-  double hi = std::max(std::max(mulUp(a.lo_, b.lo_), mulUp(a.lo_, b.hi_)),
-                       std::max(mulUp(a.hi_, b.lo_), mulUp(a.hi_, b.hi_)));
-  return Interval::fromBoundsUnchecked(lo, hi);
+  const double al = a.lo_, ah = a.hi_, bl = b.lo_, bh = b.hi_;
+  // By signs: two directed products except when both straddle zero.
+  if (al >= 0.0) {
+    if (bl >= 0.0) return Interval::fromBoundsUnchecked(mulDown(al, bl), mulUp(ah, bh));
+    if (bh <= 0.0) return Interval::fromBoundsUnchecked(mulDown(ah, bl), mulUp(al, bh));
+    return Interval::fromBoundsUnchecked(mulDown(ah, bl), mulUp(ah, bh));
+  }
+  if (ah <= 0.0) {
+    if (bl >= 0.0) return Interval::fromBoundsUnchecked(mulDown(al, bh), mulUp(ah, bl));
+    if (bh <= 0.0) return Interval::fromBoundsUnchecked(mulDown(ah, bh), mulUp(al, bl));
+    return Interval::fromBoundsUnchecked(mulDown(al, bh), mulUp(al, bl));
+  }
+  if (bl >= 0.0) return Interval::fromBoundsUnchecked(mulDown(al, bh), mulUp(ah, bh));
+  if (bh <= 0.0) return Interval::fromBoundsUnchecked(mulDown(ah, bl), mulUp(al, bl));
+  return Interval::fromBoundsUnchecked(std::min(mulDown(al, bh), mulDown(ah, bl)),
+                                       std::max(mulUp(al, bl), mulUp(ah, bh)));
 }
 
 Interval operator/(const Interval& a, const Interval& b) {

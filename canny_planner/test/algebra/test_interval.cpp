@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <Eigen/Dense>
@@ -133,6 +135,32 @@ TEST(Interval, EigenMatrixProducts) {
   EXPECT_TRUE(dot.contains(1.05 * 0.3 - 0.4 - 0.05));
   V3 mixed = R * p.cast<Interval>();
   EXPECT_TRUE(mixed[0].contains(std::cos(th) * 0.3 + std::sin(th) * 0.2));
+}
+
+// The product by sign cases is the hull of the four endpoint products, to one
+// ulp, in every combination of signs (zero endpoints and points included).
+TEST(Interval, ProductIsTheEndpointHullInEverySignCase) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(-5, 5);
+  std::uniform_int_distribution<int> K(0, 3);
+  auto endpoint = [&]() {
+    switch (K(rng)) {
+      case 0: return 0.0;
+      case 1: return std::fabs(U(rng));
+      case 2: return -std::fabs(U(rng));
+      default: return U(rng);
+    }
+  };
+  for (int it = 0; it < 20000; ++it) {
+    const Interval x = Interval::hullOf(endpoint(), endpoint()), y = Interval::hullOf(endpoint(), endpoint());
+    const Interval p = x * y;
+    const LD c[4] = {LD(x.lo()) * y.lo(), LD(x.lo()) * y.hi(), LD(x.hi()) * y.lo(), LD(x.hi()) * y.hi()};
+    const LD lo = *std::min_element(c, c + 4), hi = *std::max_element(c, c + 4);
+    ASSERT_LE(LD(p.lo()), lo) << x << " * " << y;
+    ASSERT_GE(LD(p.hi()), hi) << x << " * " << y;
+    ASSERT_GE(p.lo(), std::nextafter(static_cast<double>(lo), -INFINITY) - 1e-300) << x << " * " << y;
+    ASSERT_LE(p.hi(), std::nextafter(static_cast<double>(hi), INFINITY) + 1e-300) << x << " * " << y;
+  }
 }
 
 }  // namespace

@@ -24,6 +24,11 @@ namespace canny::algebra {
 template <class T, int N>
 struct Dual;
 
+/// Largest derivative count of a Dual<T, Eigen::Dynamic>: its derivatives
+/// live inside the object (no heap allocation per operation), sized at run
+/// time up to this bound.
+inline constexpr int kMaxDualVariables = 16;
+
 namespace detail {
 inline double signOf(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
 inline Interval signOf(const Interval& x) { return signEnclosure(x); }
@@ -37,7 +42,8 @@ Dual<T, N> signOf(const Dual<T, N>& x) {
 template <class T, int N>
 struct Dual {
   using Scalar = T;
-  using Vec = Eigen::Matrix<T, N, 1>;
+  using Vec = std::conditional_t<N == Eigen::Dynamic, Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMaxDualVariables, 1>,
+                                 Eigen::Matrix<T, N, 1>>;
 
   T v;    ///< value
   Vec d;  ///< partial derivatives (empty = zero when N is Dynamic)
@@ -51,6 +57,9 @@ struct Dual {
   /// The independent variable number i of n: value x, derivative e_i.
   static Dual variable(const T& x, int i, int n = N) {
     int size = (N == Eigen::Dynamic) ? n : N;
+    if (size > kMaxDualVariables && N == Eigen::Dynamic)
+      throw Error("Dual::variable: " + std::to_string(size) + " variables, at most " +
+                  std::to_string(kMaxDualVariables) + " supported");
     if (i < 0 || i >= size) throw Error("Dual::variable: index " + std::to_string(i) +
                                         " outside 0.." + std::to_string(size - 1));
     Vec g = Vec::Constant(size, T(0.0));
