@@ -106,14 +106,27 @@ bool planarMotion(const cspace::RobotModel& robot, std::string& why) {
 } // namespace
 
 std::shared_ptr<const PrismForm> PrismForm::build(std::shared_ptr<const Constraints> c, std::string* why) {
-  std::string reason;
-  auto fail = [&](const std::string& r) -> std::shared_ptr<const PrismForm> {
-    if (why) *why = r;
+  std::string reason = "no constraints";
+  std::shared_ptr<PrismForm> p(new PrismForm());
+  if (!c || !p->analyse(*c, reason)) {
+    if (why) *why = reason;
     return nullptr;
-  };
-  if (!c) return fail("no constraints");
-  const cspace::ConfigurationSpace& space = c->space();
-  if (!planarMotion(space.robot(), reason)) return fail(reason);
+  }
+  p->c_ = std::move(c);
+  return p;
+}
+
+bool PrismForm::applies(const Constraints& c, std::string* why) {
+  PrismForm p;
+  std::string reason;
+  const bool ok = p.analyse(c, reason);
+  if (!ok && why) *why = reason;
+  return ok;
+}
+
+bool PrismForm::analyse(const Constraints& c, std::string& reason) {
+  const cspace::ConfigurationSpace& space = c.space();
+  if (!planarMotion(space.robot(), reason)) return false;
   // Height of every body frame and the sign of its z axis (constant under planar motion).
   std::vector<double> mid;
   for (const auto& iv : space.box()) mid.push_back(iv.mid());
@@ -124,7 +137,7 @@ std::shared_ptr<const PrismForm> PrismForm::build(std::shared_ptr<const Constrai
     double zlo = 0.0, zhi = 0.0;
   };
   auto robotFeatures = [&](int i, Features& f) {
-    const RobotPiece& rp = c->robotPieces()[i];
+    const RobotPiece& rp = c.robotPieces()[i];
     if (!prismFeatures(rp.shape, f.vertical, f.cap, f.zlo, f.zhi, reason)) return false;
     const Eigen::Isometry3d& X = poses[rp.body];
     const double s = X.linear()(2, 2), z0 = X.translation().z();
@@ -134,24 +147,26 @@ std::shared_ptr<const PrismForm> PrismForm::build(std::shared_ptr<const Constrai
     return true;
   };
 
-  std::shared_ptr<PrismForm> p(new PrismForm());
-  p->c_ = c;
-  p->fromSource_.assign(c->numGroups(), -1);
-  for (int g = 0; g < c->numGroups(); ++g) {
-    const PairSpec& spec = c->pairs()[g];
+  pairs_.clear();
+  dropped_ = 0;
+  fromSource_.assign(c.numGroups(), -1);
+  for (int g = 0; g < c.numGroups(); ++g) {
+    const PairSpec& spec = c.pairs()[g];
     Features a, b;
-    if (!robotFeatures(spec.robotPiece, a)) return fail(reason);
+    if (!robotFeatures(spec.robotPiece, a)) return false;
     if (spec.self) {
-      if (!robotFeatures(spec.other, b)) return fail(reason);
-    } else if (!prismFeatures(c->obstaclePieces()[spec.other].shape, b.vertical, b.cap, b.zlo, b.zhi, reason)) {
-      return fail(reason);
+      if (!robotFeatures(spec.other, b)) return false;
+    } else if (!prismFeatures(c.obstaclePieces()[spec.other].shape, b.vertical, b.cap, b.zlo, b.zhi, reason)) {
+      return false;
     }
     const double overlap = std::min(a.zhi, b.zhi) - std::max(a.zlo, b.zlo);
-    if (std::abs(overlap) <= kHeightMargin)
-      return fail("pair '" + c->leafName(g, 0).substr(0, c->leafName(g, 0).find(':')) +
-                  "': heights touch within 1e-9 m");
+    if (std::abs(overlap) <= kHeightMargin) {
+      const std::string name = c.leafName(g, 0);
+      reason = "pair '" + name.substr(0, name.find(':')) + "': heights touch within 1e-9 m";
+      return false;
+    }
     if (overlap < 0.0) {
-      ++p->dropped_;
+      ++dropped_;
       continue;
     }
     Pair pr;
@@ -160,10 +175,10 @@ std::shared_ptr<const PrismForm> PrismForm::build(std::shared_ptr<const Constrai
     pr.facesQ = b.vertical;
     pr.capP = a.cap;
     pr.capQ = b.cap;
-    p->fromSource_[g] = static_cast<int>(p->pairs_.size());
-    p->pairs_.push_back(std::move(pr));
+    fromSource_[g] = static_cast<int>(pairs_.size());
+    pairs_.push_back(std::move(pr));
   }
-  return p;
+  return true;
 }
 
 int PrismForm::numLeaves(int group) const {

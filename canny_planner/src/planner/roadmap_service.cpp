@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "canny_planner/algebra/error.h"
+#include "canny_planner/constraints/prism_form.h"
 
 namespace canny::planner {
 
@@ -127,7 +128,7 @@ RoadmapHandle decodeAny(const std::string& text, const std::string& key,
     rest << in.rdbuf();
     h.cells = CellDecomposition::deserialize(rest.str(), problem);
   } else {
-    h.roadmap = decode(text, key, problem, opt.build, source);
+    h.roadmap = decode(text, key, roadmapSet(problem), opt.build, source);
   }
   return h;
 }
@@ -155,9 +156,16 @@ std::string RoadmapServiceOptions::defaultCacheDir() {
 
 std::string roadmapKey(const constraints::Constraints& problem, const RoadmapServiceOptions& opt) {
   std::string k = problem.contentHash() + "-" + opt.planner + "-s" + std::to_string(opt.build.seed);
+  // The set a roadmap is built on is part of what it means.
+  if (opt.planner == "roadmap" && constraints::PrismForm::applies(problem)) k += "-prism";
   for (char& c : k)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   return k;
+}
+
+std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const constraints::Constraints> problem) {
+  if (auto prism = constraints::PrismForm::build(problem)) return prism;
+  return problem;
 }
 
 bool knownPlanner(const std::string& name) { return name == "roadmap" || name == "cells"; }
@@ -253,7 +261,7 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
     if (!co.cancel) co.cancel = opt.build.cancel;
     h.cells = CellDecomposition::build(problem, co);
   } else {
-    h.roadmap = roadmap::Roadmap::build(problem, opt.build);
+    h.roadmap = roadmap::Roadmap::build(roadmapSet(problem), opt.build);
   }
   h.fromCache = false;
   if (!opt.cacheDir.empty() && !h.cancelled()) {

@@ -231,14 +231,19 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
     }
     bool anyZeroLeaf = false, unknown = false;
     for (int j = 0; j < set.numLeaves(g); ++j) {
-      if (bs[j].certainlyNegative()) continue;
-      if (bs[j].certainlyPositive()) return Certainty::Refuted;  // the pair is apart: interior of S
+      // A leaf that can only be one of the zero pieces vanishes at the point,
+      // whatever the rounding of a point found by Newton's method gives it.
       bool degenerate = false;
       set.candidatePieces(g, j, X, cand, &degenerate);
       bool allZero = !cand.empty() && !degenerate;
       for (int p : cand) allZero = allZero && std::find(zero.begin(), zero.end(), LeafId{g, p}) != zero.end();
-      if (allZero) anyZeroLeaf = true;
-      else unknown = true;
+      if (allZero) {
+        anyZeroLeaf = true;
+        continue;
+      }
+      if (bs[j].certainlyNegative()) continue;
+      if (bs[j].certainlyPositive()) return Certainty::Refuted;  // the pair is apart: interior of S
+      unknown = true;
     }
     if (unknown) c = Certainty::Undecided;
     else if (!anyZeroLeaf) return Certainty::Refuted;

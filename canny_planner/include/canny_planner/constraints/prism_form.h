@@ -43,6 +43,8 @@ class PrismForm final : public MinMaxSet {
 public:
   /// \brief The planar form of `c`, or null when it does not apply (reason in *why).
   static std::shared_ptr<const PrismForm> build(std::shared_ptr<const Constraints> c, std::string* why = nullptr);
+  /// Whether build() would succeed.
+  static bool applies(const Constraints& c, std::string* why = nullptr);
 
   const Constraints& constraints() const { return *c_; }
   std::shared_ptr<const Constraints> constraintsPtr() const { return c_; }
@@ -99,6 +101,8 @@ private:
     std::vector<int> capP, capQ; ///< bottom-cap vertices (one per vertical edge)
   };
   PrismForm() = default;
+  /// Fills pairs_, fromSource_, dropped_ from c; false with the reason when the form does not apply.
+  bool analyse(const Constraints& c, std::string& why);
   /// Constraints piece index of piece k of leaf `leaf` (k-th vertex of the other cap).
   int sourcePiece(int group, int leaf, int k) const;
   int leafSize(int group, int leaf) const;

@@ -58,6 +58,10 @@ bool knownPlanner(const std::string& name);
 /// The cache key of a problem for a planner and build options.
 std::string roadmapKey(const constraints::Constraints& problem, const RoadmapServiceOptions& opt);
 
+/// The set the roadmap planner works on: the exact planar (prism) form of the
+/// problem where it applies (constraints::PrismForm), else the problem itself.
+std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const constraints::Constraints> problem);
+
 /// Loads the cached roadmap or builds (and caches) it.
 /// \throws canny::Error if the cache folder cannot be created or written.
 RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> problem,
