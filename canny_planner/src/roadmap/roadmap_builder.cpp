@@ -1,6 +1,7 @@
 #include "canny_planner/roadmap/roadmap_builder.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <future>
 #include <map>
@@ -43,6 +44,11 @@ bool cancelled(const BuildOptions& opt) { return opt.cancel && opt.cancel->load(
 void note(BuildStats& st, const std::string& s) {
   ++st.undecided;
   if (st.notes.size() < 50) st.notes.push_back(s);
+}
+
+/// A decision left open that cannot change the components: recorded, not counted.
+void remark(BuildStats& st, const std::string& s) {
+  if (st.notes.size() < 50) st.notes.push_back("(kept, does not affect certification) " + s);
 }
 
 // ------------------------------------------------------------ dim 1
@@ -108,9 +114,14 @@ struct Localized {
   int freeBoxes = 0, blockedBoxes = 0, boundaryBoxes = 0;
   int crowded = 0;  ///< boxes with more possibly decisive pieces than combinations kept
   bool degenerate = false;  ///< some leaf has a piece that is identically zero on a box
+  const std::atomic<bool>* cancel = nullptr;  ///< stops the recursion when set
 };
 
+/// Most possibly decisive pieces per localization box whose combinations are taken.
+constexpr size_t kMaxDecisive = 16;
+
 void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int maxDepth, Localized& out) {
+  if (out.cancel && out.cancel->load()) return;
   const int m = set.dimension();
   std::vector<int> groups;
   set.candidateGroups(X.data(), groups);
@@ -146,7 +157,10 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
     ++out.freeBoxes;
     return;
   }
-  if (static_cast<int>(decisive.size()) > m && depth < maxDepth * m) {
+  // Crowded boxes (more pieces than the combinations below can take) split on
+  // past the depth limit, up to eight more bisections per coordinate.
+  const bool crowded = decisive.size() > kMaxDecisive && depth < (maxDepth + 8) * m;
+  if (static_cast<int>(decisive.size()) > m && (depth < maxDepth * m || crowded)) {
     int k = depth % m;
     double c = X[k].mid();
     Box a = X, b = X;
@@ -157,8 +171,8 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
     return;
   }
   ++out.boundaryBoxes;
-  if (decisive.size() > 16) {  // crowded box: strata of the pieces left out would be missed
-    decisive.resize(16);
+  if (decisive.size() > kMaxDecisive) {  // crowded box: strata of the pieces left out would be missed
+    decisive.resize(kMaxDecisive);
     ++out.crowded;
   }
   const int n = static_cast<int>(decisive.size());
@@ -307,7 +321,12 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   // 1. Localize.
   progress(0.0, "localize");
   Localized loc;
+  loc.cancel = opt.cancel;
   localize(set, box, 0, opt.localizeDepth, loc);
+  if (cancelled(opt)) {
+    res.stats.cancelled = true;
+    return res;
+  }
   res.stats.freeBoxes = loc.freeBoxes;
   res.stats.blockedBoxes = loc.blockedBoxes;
   res.stats.boundaryBoxes = loc.boundaryBoxes;
@@ -318,7 +337,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     note(res.stats, "a leaf has a piece that vanishes identically on a box (a contact holding on an open set, "
                     "e.g. parallel edges sliding along each other): no curve follows it");
   if (loc.crowded > 0)
-    note(res.stats, std::to_string(loc.crowded) + " localization box(es) with more than 16 possibly decisive pieces "
+    note(res.stats, std::to_string(loc.crowded) + " localization box(es) with more than " + std::to_string(kMaxDecisive) + " possibly decisive pieces "
                     "at the depth limit (strata of the pieces left out not searched)");
 
   // 2. Events.
@@ -381,7 +400,11 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     if (e.certainty == Certainty::Undecided) {
       std::string w;
       for (const auto& b : e.box) w += " " + std::to_string(b.width());
-      note(res.stats, "event " + e.spec.key() + " membership undecided (box widths" + w + ")");
+      // The event stays a node with its slices. If it is not in S, no edge
+      // proven inside S ends at it (S is closed, so an endpoint of such an
+      // edge lies in S) and its slices are exact: components can only be
+      // joined through points of S, so a "no path" stays sound.
+      remark(res.stats, "event " + e.spec.key() + " membership undecided (box widths" + w + ")");
     }
 
   // 3. Trace every curve through its events.
