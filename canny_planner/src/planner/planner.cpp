@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "canny_planner/algebra/error.h"
 
@@ -48,12 +49,60 @@ class ExecutedPath {
 public:
   ExecutedPath(const constraints::Constraints& c, const collision::PathChecker& checker,
                const PlanOptions& o, PlanResult& r)
-      : space_(c.space()), checker_(checker), opt_(o), result_(r) {}
+      : constraints_(c), space_(c.space()), checker_(checker), opt_(o), result_(r) {}
 
   bool certified(const Joints& a, const Joints& b) {
     ++result_.certifiedChecks;
     auto rep = checker_.checkJointValues(a, b, collision::Interpolation::JointLinear);
     return !rep.colliding && rep.certified;
+  }
+
+  /// \brief x moved up the generalized gradient of rho until rho >= target
+  /// (a few Newton steps on the critical pairs, inside the box, charts kept on
+  /// their circles); x itself when it already clears or the push fails.
+  Eigen::VectorXd pushInside(const Eigen::VectorXd& x0, double target) const {
+    const int n = static_cast<int>(x0.size());
+    const auto& box = space_.box();
+    Eigen::VectorXd x = x0;
+    std::vector<double> g(n);
+    for (int it = 0; it < 20; ++it) {
+      const constraints::Evaluation ev = constraints_.evaluate(toStd(x));
+      if (ev.rho >= target) return x;
+      // One ascent direction per critical pair (its largest leaf), normalized, summed.
+      Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
+      std::vector<Eigen::VectorXd> grads;
+      int lastGroup = -1;
+      for (const auto& cl : ev.critical) {
+        if (cl.group == lastGroup) continue;
+        lastGroup = cl.group;
+        constraints_.gradient(cl.group, cl.leaf, x.data(), g.data());
+        Eigen::VectorXd gv = Eigen::Map<Eigen::VectorXd>(g.data(), n);
+        if (gv.norm() == 0.0) return x0;
+        grads.push_back(gv);
+        d += gv.normalized();
+      }
+      if (grads.empty() || d.norm() == 0.0) return x0;
+      double slope = std::numeric_limits<double>::infinity();
+      for (const auto& gv : grads) slope = std::min(slope, gv.dot(d));
+      if (!(slope > 0.0)) return x0;
+      x += d * (1.2 * (target - ev.rho) / slope);
+      for (int i = 0; i < n; ++i) x[i] = std::clamp(x[i], box[i].lo(), box[i].hi());
+      for (int k = 0; k < space_.numEqualities(); ++k) {
+        double r = 0.0;
+        for (int i : space_.equalityCoordinates(k)) r += x[i] * x[i];
+        r = std::sqrt(r);
+        for (int i : space_.equalityCoordinates(k)) x[i] /= r;
+      }
+    }
+    return constraints_.evaluate(toStd(x)).rho > 0.0 ? x : x0;
+  }
+
+  /// The roadmap path with its inner points pushed off the boundary.
+  std::vector<Eigen::VectorXd> offBoundary(const std::vector<Eigen::VectorXd>& path) const {
+    std::vector<Eigen::VectorXd> out = path;
+    if (opt_.boundaryOffset <= 0.0) return out;
+    for (size_t i = 1; i + 1 < out.size(); ++i) out[i] = pushInside(out[i], opt_.boundaryOffset);
+    return out;
   }
 
   /// Appends the waypoints after `a` up to and including `b`.
@@ -67,6 +116,7 @@ public:
     }
     if (depth >= opt_.maxSubdivisionDepth) return false;
     Eigen::VectorXd mid = 0.5 * (ca + cb);
+    if (opt_.boundaryOffset > 0.0) mid = pushInside(mid, opt_.boundaryOffset);
     return append(ca, mid, depth + 1, out) && append(mid, cb, depth + 1, out);
   }
 
@@ -94,6 +144,7 @@ public:
   }
 
 private:
+  const constraints::Constraints& constraints_;
   const cspace::ConfigurationSpace& space_;
   const collision::PathChecker& checker_;
   const PlanOptions& opt_;
@@ -192,7 +243,8 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     }
   } else {
     method = "silhouette roadmap";
-    roadmap::QueryResult q = structure.roadmap->query(cs, cg);
+    // Segments are certified below as executed (joint-linear), not as roadmap chords.
+    roadmap::QueryResult q = structure.roadmap->query(cs, cg, false);
     if (q.status == roadmap::QueryStatus::ProvenNoPath) {
       provenNone = true;
       why = "start and goal lie in different components of the certified roadmap (" +
@@ -217,6 +269,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   ExecutedPath exec(c, checker, opt, r);
   if (coordPath.size() >= 2) {
     r.roadmapSegments = static_cast<int>(coordPath.size()) - 1;
+    coordPath = exec.offBoundary(coordPath);
     std::vector<Joints> w{start};
     bool ok = true;
     for (size_t i = 0; ok && i + 1 < coordPath.size(); ++i) ok = exec.append(coordPath[i], coordPath[i + 1], 0, w);

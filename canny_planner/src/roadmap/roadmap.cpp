@@ -79,7 +79,7 @@ Certainty pointInSet(const constraints::MinMaxSet& set, const Eigen::VectorXd& y
 
 }  // namespace
 
-QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) const {
+QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, bool checkSegments) const {
   QueryResult res;
   const int n = rotated_->dimension();
   if (start.size() != n || goal.size() != n)
@@ -146,7 +146,8 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
   std::vector<Eigen::VectorXd> clean{path[0]};
   for (size_t i = 1; i < path.size(); ++i)
     if ((path[i] - clean.back()).norm() > 1e-14) clean.push_back(path[i]);
-  for (size_t i = 0; i + 1 < clean.size(); ++i)
+  if (!checkSegments) res.uncertifiedSegments = -1;
+  for (size_t i = 0; checkSegments && i + 1 < clean.size(); ++i)
     if (segmentInSet(*rotated_, clean[i], clean[i + 1]) != Certainty::Proven) ++res.uncertifiedSegments;
   for (auto& p : clean) {
     p = rotated_->toBase(p);

@@ -36,6 +36,10 @@ struct PlanOptions {
   int maxSubdivisionDepth = 12;   ///< bisections of a roadmap segment that does not
                                   ///< certify as executed [0, 30]
   int clearanceSamples = 16;      ///< rho samples per returned segment [1, 1000]
+  /// Roadmap curves of the free-space roadmap run along obstacle boundaries
+  /// (rho = 0); their points are pushed up the gradient of rho to at least
+  /// this generalized distance (m) before segments are certified [0, 0.05].
+  double boundaryOffset = 2e-3;
   const std::atomic<bool>* cancel = nullptr;
 };
 

@@ -21,7 +21,7 @@ struct QueryResult {
   QueryStatus status = QueryStatus::NotFound;
   std::string reason;
   std::vector<Eigen::VectorXd> path;   ///< original coordinates, start to goal
-  int uncertifiedSegments = 0;         ///< path segments the line check could not prove in S
+  int uncertifiedSegments = 0;         ///< path segments the line check could not prove in S (-1: not checked)
   double length = 0;
 };
 
@@ -50,8 +50,11 @@ public:
   const RotatedSet& rotatedSet() const { return *rotated_; }
 
   /// Plans from start to goal (original coordinates). ProvenNoPath only when
-  /// the roadmap and both link slices are certified.
-  QueryResult query(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) const;
+  /// the roadmap and both link slices are certified. With checkSegments, every
+  /// straight segment of the path is analysed by the line check
+  /// (uncertifiedSegments); callers that certify segments their own way (the
+  /// planner checks the executed, joint-linear motion) pass false.
+  QueryResult query(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, bool checkSegments = true) const;
 
 private:
   /// Fills graphOriginal_ from graphRotated_.
