@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "canny_planner/constraints/constraints.h"
+#include "canny_planner/constraints/prism_form.h"
 #include "canny_planner/cspace/group_spec.h"
 #include "canny_planner/geometry/scene_loader.h"
 #include "canny_planner/roadmap/roadmap.h"
@@ -98,13 +99,7 @@ objects:
 )";
 
 // 2R arm, one pillar in reach of link 2 only: link 2 folds past it.
-const char* kPillarScene = R"(frame: world
-objects:
-  - id: pillar
-    type: box
-    dimensions: [0.15, 0.15, 0.3]
-    position: [0.75, 0.3, 0.15]
-)";
+geometry::Scene pillarScene() { return geometry::loadSceneFile(configFile("scenes/planar_2r_pillar.yaml")); }
 
 }  // namespace
 
@@ -112,7 +107,7 @@ objects:
 // product's two_rooms scene separate free space as their comments claim.
 TEST(CspaceFloodFill, ScenesHaveTheClaimedComponents) {
   EXPECT_EQ(floodFill(*problem("planar_2r", geometry::loadSceneString(kWallScene, ".")), 160), 2);
-  EXPECT_EQ(floodFill(*problem("planar_2r", geometry::loadSceneString(kPillarScene, ".")), 160), 1);
+  EXPECT_EQ(floodFill(*problem("planar_2r", pillarScene()), 160), 1);
   // two_rooms: joint1 = 0 is blocked by east_wall whatever joints 2 and 3 do
   // (link 1 alone reaches it) and the limits +-2.8 keep joint1 from going round.
   auto rooms = problem("default_arm", geometry::loadSceneFile(configFile("scenes/two_rooms.yaml")));
@@ -129,11 +124,12 @@ TEST(CspaceFloodFill, ScenesHaveTheClaimedComponents) {
   EXPECT_TRUE(rooms->isFree(down.data(), ws));
 }
 
-// Acceptance tests of the roadmap on robot configuration spaces (pieces, the
-// general-position perturbation). Disabled: the build of these 2-D sets does
-// not finish in the test budget yet: most localization boxes hold more than
-// 16 co-vanishing near-duplicate primitives (docs/roadmap.md, Limits). Run
-// with --gtest_also_run_disabled_tests.
+// The same scenes through the perturbed wedge form, the route of robots the
+// prism form does not cover (spatial arms, non-prism pieces). Disabled: these
+// builds do not finish in the test budget yet: most localization boxes hold
+// more than 16 co-vanishing near-duplicate primitives (docs/roadmap.md,
+// Limits). Run with --gtest_also_run_disabled_tests. The prism-form tests at
+// the end of this file build these scenes, certified.
 TEST(CspaceRoadmap, DISABLED_Planar2RWallSplitsFreeSpace) {
   auto c = problem("planar_2r", geometry::loadSceneString(kWallScene, "."), perturbed(1e-2));
   ASSERT_EQ(c->dimension(), 2);
@@ -161,7 +157,7 @@ TEST(CspaceRoadmap, DISABLED_Planar2RWallSplitsFreeSpace) {
 }
 
 TEST(CspaceRoadmap, DISABLED_Planar2RPillarOneComponent) {
-  auto c = problem("planar_2r", geometry::loadSceneString(kPillarScene, "."), perturbed(1e-2));
+  auto c = problem("planar_2r", pillarScene(), perturbed(1e-2));
   const int grid = floodFill(*c, 160);
   EXPECT_EQ(grid, 1);
   roadmap::BuildOptions opt;
@@ -176,7 +172,7 @@ TEST(CspaceRoadmap, DISABLED_Planar2RPillarOneComponent) {
 // A cancel reaches a robot build that is busy in its event systems: the build
 // returns, marked cancelled, instead of running to its end.
 TEST(CspaceRoadmap, CancelStopsABusyBuild) {
-  auto c = problem("planar_2r", geometry::loadSceneString(kPillarScene, "."), perturbed(1e-2));
+  auto c = problem("planar_2r", pillarScene(), perturbed(1e-2));
   std::atomic<bool> stop{false};
   roadmap::BuildOptions opt;
   opt.threads = 1;
@@ -195,4 +191,48 @@ TEST(CspaceRoadmap, CancelStopsABusyBuild) {
   canceller.join();
   EXPECT_TRUE(rm->stats().cancelled);
   EXPECT_FALSE(rm->certified());
+}
+
+// The roadmap on the exact planar (prism) form of the 2R arm: no
+// perturbation, every decision certified, components as the flood fill.
+TEST(CspaceRoadmap, PrismFormPillarOneComponentCertified) {
+  auto c = problem("planar_2r", pillarScene());
+  std::string why;
+  auto pf = constraints::PrismForm::build(c, &why);
+  ASSERT_TRUE(pf) << why;
+  const int grid = floodFill(*c, 160);
+  EXPECT_EQ(grid, 1);
+  roadmap::BuildOptions opt;
+  opt.threads = 1;
+  opt.localizeDepth = 8;
+  auto rm = roadmap::Roadmap::build(pf, opt);
+  EXPECT_TRUE(rm->certified()) << (rm->stats().notes.empty() ? "" : rm->stats().notes[0]);
+  EXPECT_EQ(rm->numComponents(), grid);
+  EXPECT_GT(rm->stats().silhouetteCurves, 4);
+  // Every node in S to rounding (boundary nodes have rho = 0).
+  for (const auto& n : rm->graph().nodes()) {
+    std::vector<double> x(n.x.data(), n.x.data() + n.x.size());
+    EXPECT_GE(c->evaluate(x).rho, -1e-9);
+  }
+  roadmap::QueryResult q = rm->query(coords(*c, {-0.5, 0.0}), coords(*c, {1.2, 0.0}), false);
+  EXPECT_EQ(q.status, roadmap::QueryStatus::PathFound) << q.reason;
+}
+
+// The wall beside the base splits free space in two (joint1 cannot pass 0):
+// the prism-form roadmap finds both components and proves "no path" between
+// them; within one side it finds a path.
+TEST(CspaceRoadmap, PrismFormWallProvesNoPathBetweenSides) {
+  auto c = problem("planar_2r", geometry::loadSceneString(kWallScene, "."));
+  auto pf = constraints::PrismForm::build(c);
+  ASSERT_TRUE(pf);
+  roadmap::BuildOptions opt;
+  opt.threads = 1;
+  auto rm = roadmap::Roadmap::build(pf, opt);
+  EXPECT_TRUE(rm->certified()) << (rm->stats().notes.empty() ? "" : rm->stats().notes[0]);
+  EXPECT_EQ(rm->numComponents(), floodFill(*c, 160));
+  EXPECT_EQ(rm->numComponents(), 2);
+  roadmap::QueryResult across = rm->query(coords(*c, {1.0, 0.0}), coords(*c, {-1.0, 0.0}), false);
+  EXPECT_EQ(across.status, roadmap::QueryStatus::ProvenNoPath) << across.reason;
+  roadmap::QueryResult within = rm->query(coords(*c, {1.0, 0.0}), coords(*c, {2.5, -2.0}), false);
+  EXPECT_EQ(within.status, roadmap::QueryStatus::PathFound) << within.reason;
 }
