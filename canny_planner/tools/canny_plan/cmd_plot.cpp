@@ -246,8 +246,17 @@ int runPlot(const Args& args, std::ostream& out) {
         return space.toJointValues(std::vector<double>(c.data(), c.data() + c.size()));
       };
       for (const auto& e : g.edges()) {
+        // Straight in the algebraic coordinates (u = tan(theta/2)), curved in
+        // joint angles: each segment is drawn through 32 points of it.
         std::vector<std::vector<double>> q;
-        for (const auto& p : e.polyline) q.push_back(joints(p));
+        for (size_t i = 0; i < e.polyline.size(); ++i) {
+          if (i == 0) {
+            q.push_back(joints(e.polyline[0]));
+            continue;
+          }
+          for (int k = 1; k <= 32; ++k)
+            q.push_back(joints(e.polyline[i - 1] + (e.polyline[i] - e.polyline[i - 1]) * (k / 32.0)));
+        }
         Rgb c = e.kind == roadmap::EdgeKind::Silhouette ? colour::kSilhouette
                 : e.kind == roadmap::EdgeKind::Slice    ? colour::kSlice
                                                         : colour::kLink;
