@@ -215,13 +215,18 @@ PrimitiveRef PrismForm::pieceRef(int group, int piece) const {
   return r;
 }
 
-int PrismForm::sourcePiece(int group, int leaf, int k) const {
+int PrismForm::pieceOffset(int group, int leaf) const {
   const Pair& p = pairs_[group];
   const int nP = static_cast<int>(p.facesP.size());
-  const int piece = leaf < nP ? leaf * static_cast<int>(p.capQ.size()) + k
-                              : nP * static_cast<int>(p.capQ.size()) + (leaf - nP) * static_cast<int>(p.capP.size()) + k;
-  return c_->pieceIndex(p.group, pieceRef(group, piece));
+  return leaf < nP ? leaf * static_cast<int>(p.capQ.size())
+                   : nP * static_cast<int>(p.capQ.size()) + (leaf - nP) * static_cast<int>(p.capP.size());
 }
+
+int PrismForm::sourceIndex(int group, int piece) const {
+  return c_->pieceIndex(pairs_.at(group).group, pieceRef(group, piece));
+}
+
+int PrismForm::sourcePiece(int group, int leaf, int k) const { return sourceIndex(group, pieceOffset(group, leaf) + k); }
 
 int PrismForm::argMin(int group, int leaf, const double* x) const {
   int best = 0;
@@ -278,10 +283,7 @@ void PrismForm::candidatePieces(int group, int leaf, const Interval* box, std::v
   const Interval m = leafEnclosure(group, leaf, box, pieces);
   out.clear();
   if (degenerate) *degenerate = false;
-  const Pair& p = pairs_[group];
-  const int nP = static_cast<int>(p.facesP.size());
-  const int base = leaf < nP ? leaf * static_cast<int>(p.capQ.size())
-                             : nP * static_cast<int>(p.capQ.size()) + (leaf - nP) * static_cast<int>(p.capP.size());
+  const int base = pieceOffset(group, leaf);
   // The leaf is the minimum of its pieces: a piece whose lower end lies above
   // the smallest upper end is never the minimum in the box.
   for (int k = 0; k < static_cast<int>(pieces.size()); ++k) {
@@ -322,33 +324,27 @@ void PrismForm::hessianBound(int group, int leaf, const Interval* box, Interval*
 }
 
 double PrismForm::pieceValue(int group, int piece, const double* x) const {
-  const int g = pairs_.at(group).group;
-  return c_->pieceValue(g, c_->pieceIndex(g, pieceRef(group, piece)), x);
+  return c_->pieceValue(pairs_.at(group).group, sourceIndex(group, piece), x);
 }
 
 void PrismForm::pieceGradient(int group, int piece, const double* x, double* grad) const {
-  const int g = pairs_.at(group).group;
-  c_->pieceGradient(g, c_->pieceIndex(g, pieceRef(group, piece)), x, grad);
+  c_->pieceGradient(pairs_.at(group).group, sourceIndex(group, piece), x, grad);
 }
 
 void PrismForm::pieceHessian(int group, int piece, const double* x, double* hess) const {
-  const int g = pairs_.at(group).group;
-  c_->pieceHessian(g, c_->pieceIndex(g, pieceRef(group, piece)), x, hess);
+  c_->pieceHessian(pairs_.at(group).group, sourceIndex(group, piece), x, hess);
 }
 
 Interval PrismForm::pieceBound(int group, int piece, const Interval* box) const {
-  const int g = pairs_.at(group).group;
-  return c_->pieceBound(g, c_->pieceIndex(g, pieceRef(group, piece)), box);
+  return c_->pieceBound(pairs_.at(group).group, sourceIndex(group, piece), box);
 }
 
 void PrismForm::pieceGradientBound(int group, int piece, const Interval* box, Interval* grad) const {
-  const int g = pairs_.at(group).group;
-  c_->pieceGradientBound(g, c_->pieceIndex(g, pieceRef(group, piece)), box, grad);
+  c_->pieceGradientBound(pairs_.at(group).group, sourceIndex(group, piece), box, grad);
 }
 
 void PrismForm::pieceHessianBound(int group, int piece, const Interval* box, Interval* hess) const {
-  const int g = pairs_.at(group).group;
-  c_->pieceHessianBound(g, c_->pieceIndex(g, pieceRef(group, piece)), box, hess);
+  c_->pieceHessianBound(pairs_.at(group).group, sourceIndex(group, piece), box, hess);
 }
 
 std::string PrismForm::pieceName(int group, int piece) const {

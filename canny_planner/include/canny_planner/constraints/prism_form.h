@@ -103,6 +103,10 @@ private:
   PrismForm() = default;
   /// Fills pairs_, fromSource_, dropped_ from c; false with the reason when the form does not apply.
   bool analyse(const Constraints& c, std::string& why);
+  /// First piece of a leaf (its pieces are consecutive, one per vertex of the other cap).
+  int pieceOffset(int group, int leaf) const;
+  /// Constraints piece index of a piece here.
+  int sourceIndex(int group, int piece) const;
   /// Constraints piece index of piece k of leaf `leaf` (k-th vertex of the other cap).
   int sourcePiece(int group, int leaf, int k) const;
   int leafSize(int group, int leaf) const;
