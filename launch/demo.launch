@@ -3,11 +3,12 @@
        robot's tf from robot_state_publisher, the joint-state player (holds a
        state, plays planned paths published by the rviz panel on
        /canny_rviz/play) and, with rviz:=true, rviz with the demo view.
-       roslaunch launch/demo.launch [urdf:=FILE] [scene:=FILE] [rviz:=true] -->
+       roslaunch launch/demo.launch [urdf:=FILE] [scene:=FILE] [planner:=P] [rviz:=true] -->
   <arg name="urdf" default="$(find canny_planner)/../config/robots/default_arm.urdf"/>
   <arg name="scene" default="$(find canny_planner)/../config/scenes/default.yaml"/>
   <arg name="joints" default=""/>
   <arg name="world_frame" default=""/>
+  <arg name="planner" default=""/>
   <arg name="rviz" default="false"/>
   <!-- Static identity tf world -> URDF root link from the player (the node publishes it already). -->
   <arg name="world_tf" default="false"/>
@@ -20,6 +21,7 @@
     <arg name="scene" value="$(arg scene)"/>
     <arg name="joints" value="$(arg joints)"/>
     <arg name="world_frame" value="$(arg world_frame)"/>
+    <arg name="planner" value="$(arg planner)"/>
   </include>
 
   <rosparam if="$(eval named_states != '')" command="load" file="$(arg named_states)" ns="canny_rviz/named_states"/>

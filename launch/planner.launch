@@ -1,10 +1,13 @@
 <launch>
   <!-- The planning node for any robot and scene file.
-       roslaunch launch/planner.launch urdf:=FILE scene:=FILE [joints:=a,b,c] [world_frame:=F] -->
+       roslaunch launch/planner.launch urdf:=FILE scene:=FILE [joints:=a,b,c] [world_frame:=F]
+                                       [planner:=cells|roadmap|voronoi] -->
   <arg name="urdf" default="$(find canny_planner)/../config/robots/default_arm.urdf"/>
   <arg name="scene" default="$(find canny_planner)/../config/scenes/default.yaml"/>
   <arg name="joints" default=""/>
   <arg name="world_frame" default=""/>
+  <!-- Overrides default_planner of the params file when set. -->
+  <arg name="planner" default=""/>
   <arg name="params" default="$(find canny_planner)/../config/planner.yaml"/>
   <arg name="cache_dir" default="$(env HOME)/.cache/canny_planner"/>
 
@@ -16,5 +19,6 @@
     <param name="joints" value="$(arg joints)"/>
     <param name="world_frame" value="$(arg world_frame)"/>
     <param name="cache_dir" value="$(arg cache_dir)"/>
+    <param if="$(eval planner != '')" name="default_planner" value="$(arg planner)"/>
   </node>
 </launch>

@@ -193,6 +193,11 @@ void PlannerPanel::tryLoadRobot() {
     return;
   }
   robotTimer_->stop();
+  // Without a saved choice the panel starts on the node's own default planner.
+  std::string defaultPlanner;
+  if (!plannerFromConfig_ && nh_.getParam("/canny_planner/default_planner", defaultPlanner) &&
+      planner_->findText(QString::fromStdString(defaultPlanner)) >= 0)
+    planner_->setCurrentText(QString::fromStdString(defaultPlanner));
   groupJoints_.clear();
   for (const auto& j : joints) groupJoints_.push_back(j.name);
   start_->setJoints(joints);
@@ -374,7 +379,10 @@ void PlannerPanel::onStop() {
 void PlannerPanel::load(const rviz::Config& config) {
   rviz::Panel::load(config);
   QString planner, named, startText, goalText;
-  if (config.mapGetString("Planner", &planner)) planner_->setCurrentText(planner);
+  if (config.mapGetString("Planner", &planner) && planner_->findText(planner) >= 0) {
+    planner_->setCurrentText(planner);
+    plannerFromConfig_ = true;
+  }
   if (config.mapGetString("NamedStates", &named)) named_ = NamedStates::parse(named.toStdString());
   bool current = true;
   if (config.mapGetBool("StartCurrent", &current)) start_->setUseCurrent(current);

@@ -79,6 +79,7 @@ private:
   std::atomic<bool> planning_{false};
   bool building_ = false;
   bool robotLoaded_ = false;
+  bool plannerFromConfig_ = false;  ///< the rviz configuration chose the planner
   std::vector<std::string> groupJoints_;
   trajectory_msgs::JointTrajectory lastTrajectory_;
   NamedStates named_;

@@ -8,6 +8,11 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <link name="body">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.3 0.2 0.1"/></geometry>
+      <material name="orange"><color rgba="0.95 0.55 0.15 1"/></material>
+    </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><box size="0.3 0.2 0.1"/></geometry>

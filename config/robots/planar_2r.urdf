@@ -2,6 +2,11 @@
 <!-- A planar 2R arm: revolute joints about z, box links 0.5 and 0.4 m. -->
 <robot name="planar_2r">
   <link name="base_link">
+    <visual>
+      <origin xyz="0 0 0.035" rpy="0 0 0"/>
+      <geometry><box size="0.12 0.12 0.07"/></geometry>
+      <material name="grey"><color rgba="0.55 0.57 0.6 1"/></material>
+    </visual>
     <collision>
       <origin xyz="0 0 0.035" rpy="0 0 0"/>
       <geometry><box size="0.12 0.12 0.07"/></geometry>
@@ -13,6 +18,11 @@
     <limit lower="-3.0" upper="3.0" effort="50" velocity="1.5"/>
   </joint>
   <link name="link1">
+    <visual>
+      <origin xyz="0.25 0 0.15" rpy="0 0 0"/>
+      <geometry><box size="0.58 0.08 0.1"/></geometry>
+      <material name="orange"><color rgba="0.95 0.55 0.15 1"/></material>
+    </visual>
     <collision>
       <origin xyz="0.25 0 0.15" rpy="0 0 0"/>
       <geometry><box size="0.58 0.08 0.1"/></geometry>
@@ -24,6 +34,11 @@
     <limit lower="-2.9" upper="2.9" effort="30" velocity="1.5"/>
   </joint>
   <link name="link2">
+    <visual>
+      <origin xyz="0.2 0 0.15" rpy="0 0 0"/>
+      <geometry><box size="0.48 0.07 0.08"/></geometry>
+      <material name="steel"><color rgba="0.3 0.5 0.8 1"/></material>
+    </visual>
     <collision>
       <origin xyz="0.2 0 0.15" rpy="0 0 0"/>
       <geometry><box size="0.48 0.07 0.08"/></geometry>

@@ -7,6 +7,11 @@
      cylinders around the DH segments (not the vendor's meshes). -->
 <robot name="ur5_like">
   <link name="base_link">
+    <visual>
+      <origin xyz="0 0 -0.035" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.075" length="0.05"/></geometry>
+      <material name="grey"><color rgba="0.55 0.57 0.6 1"/></material>
+    </visual>
     <collision>
       <origin xyz="0 0 -0.035" rpy="0 0 0"/>
       <geometry><cylinder radius="0.075" length="0.05"/></geometry>
@@ -18,6 +23,11 @@
     <limit lower="-3.0" upper="3.0" effort="150" velocity="3.15"/>
   </joint>
   <link name="shoulder_link">
+    <visual>
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.08"/></geometry>
+      <material name="orange"><color rgba="0.95 0.55 0.15 1"/></material>
+    </visual>
     <collision>
       <origin xyz="0 0 0.05" rpy="0 0 0"/>
       <geometry><cylinder radius="0.06" length="0.08"/></geometry>
@@ -29,6 +39,11 @@
     <limit lower="-3.0" upper="3.0" effort="150" velocity="3.15"/>
   </joint>
   <link name="upper_arm_link">
+    <visual>
+      <origin xyz="-0.2125 0 0.07" rpy="0 0 0"/>
+      <geometry><box size="0.5 0.09 0.08"/></geometry>
+      <material name="steel"><color rgba="0.3 0.5 0.8 1"/></material>
+    </visual>
     <collision>
       <origin xyz="-0.2125 0 0.07" rpy="0 0 0"/>
       <geometry><box size="0.5 0.09 0.08"/></geometry>
@@ -40,6 +55,11 @@
     <limit lower="-3.0" upper="3.0" effort="150" velocity="3.15"/>
   </joint>
   <link name="forearm_link">
+    <visual>
+      <origin xyz="-0.196 0 -0.02" rpy="0 0 0"/>
+      <geometry><box size="0.46 0.07 0.06"/></geometry>
+      <material name="orange"><color rgba="0.95 0.55 0.15 1"/></material>
+    </visual>
     <collision>
       <origin xyz="-0.196 0 -0.02" rpy="0 0 0"/>
       <geometry><box size="0.46 0.07 0.06"/></geometry>
@@ -51,6 +71,11 @@
     <limit lower="-3.0" upper="3.0" effort="28" velocity="3.2"/>
   </joint>
   <link name="wrist_1_link">
+    <visual>
+      <origin xyz="0 0 0.075" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.05"/></geometry>
+      <material name="steel"><color rgba="0.3 0.5 0.8 1"/></material>
+    </visual>
     <collision>
       <origin xyz="0 0 0.075" rpy="0 0 0"/>
       <geometry><cylinder radius="0.04" length="0.05"/></geometry>
@@ -62,6 +87,11 @@
     <limit lower="-3.0" upper="3.0" effort="28" velocity="3.2"/>
   </joint>
   <link name="wrist_2_link">
+    <visual>
+      <origin xyz="0 0 0.06" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.04"/></geometry>
+      <material name="orange"><color rgba="0.95 0.55 0.15 1"/></material>
+    </visual>
     <collision>
       <origin xyz="0 0 0.06" rpy="0 0 0"/>
       <geometry><cylinder radius="0.04" length="0.04"/></geometry>
@@ -73,6 +103,11 @@
     <limit effort="28" velocity="3.2"/>
   </joint>
   <link name="wrist_3_link">
+    <visual>
+      <origin xyz="0 0 0.06" rpy="0 0 0"/>
+      <geometry><box size="0.06 0.04 0.04"/></geometry>
+      <material name="steel"><color rgba="0.3 0.5 0.8 1"/></material>
+    </visual>
     <collision>
       <origin xyz="0 0 0.06" rpy="0 0 0"/>
       <geometry><box size="0.06 0.04 0.04"/></geometry>

@@ -8,7 +8,9 @@ Starts its own Xvfb (a free display, chosen by Xvfb itself through
   the node's group_joints),
 - the node publishes the roadmap markers, and a screenshot of the 3D view
   shows them: enough pixels of the silhouette, slice and linking colours
-  (or, for the certified cell decomposition, of the free-cell colour).
+  (with ~planner:=cells, of the free-cell colour instead),
+- after a plan_path call (start and goal from ~start / ~goal), the planned
+  path's colour appears in the view too.
 Exactly the Xvfb and rviz processes it started are stopped afterwards (by
 pid, also on failure). The last screenshot is kept (path printed); with
 CANNY_RVIZ_SHOT=file.png it is also copied there (docs/images/rviz_demo.png).
@@ -26,14 +28,18 @@ import unittest
 import rosgraph
 import rospy
 import rostest
+from canny_msgs.srv import PlanPath, PlanPathRequest
+from sensor_msgs.msg import JointState
 
 # Marker colours of the contract (0-255), as rviz draws them (markers are unlit).
 ROADMAP_COLOURS = {
     'silhouette': (26, 115, 255),
-    'free_cells': (0, 204, 204),
     'slice': (38, 204, 64),
     'link': (255, 153, 0),
 }
+CELL_COLOURS = {'free_cells': (0, 204, 204)}
+PATH_COLOURS = {'path': (255, 0, 255)}
+MIN_PATH_PIXELS = 60
 TOLERANCE = 14          # per channel
 MIN_PIXELS = 150        # roadmap pixels in the 3D view, all three colours together
 SCREEN = (1400, 900)
@@ -63,12 +69,12 @@ def stop(proc, name):
     rospy.loginfo('probe_rviz: stopped %s (pid %d)', name, proc.pid)
 
 
-def count_colours(png, box):
-    """Pixels of each roadmap colour inside box (x, y, w, h) of the PNG."""
+def count_colours(png, box, colours):
+    """Pixels of each of colours ({name: rgb}) inside box (x, y, w, h) of the PNG."""
     x, y, w, h = box
     raw = subprocess.run(['convert', png, '-crop', '%dx%d+%d+%d' % (w, h, x, y), '+repage',
                           '-depth', '8', 'rgb:-'], check=True, stdout=subprocess.PIPE).stdout
-    counts = {k: 0 for k in ROADMAP_COLOURS}
+    counts = {k: 0 for k in colours}
     # Count distinct pixel values first: the view is mostly background.
     hist = {}
     for i in range(0, len(raw) - 2, 3):
@@ -76,7 +82,7 @@ def count_colours(png, box):
         hist[key] = hist.get(key, 0) + 1
     for key, n in hist.items():
         r, g, b = key[0], key[1], key[2]
-        for name, (cr, cg, cb) in ROADMAP_COLOURS.items():
+        for name, (cr, cg, cb) in colours.items():
             if abs(r - cr) <= TOLERANCE and abs(g - cg) <= TOLERANCE and abs(b - cb) <= TOLERANCE:
                 counts[name] += n
     return counts
@@ -124,8 +130,13 @@ class RvizHeadless(unittest.TestCase):
                 return '/canny_planner' in nodes
         return False
 
+    def screenshot(self, display, colours):
+        subprocess.run(['import', '-display', display, '-window', 'root', self.shot], check=True)
+        return count_colours(self.shot, VIEW, colours)
+
     def test_rviz_shows_roadmap_and_loads_panel(self):
         config = rospy.get_param('~config')
+        colours = CELL_COLOURS if rospy.get_param('~planner', 'roadmap') == 'cells' else ROADMAP_COLOURS
         display = self.start_xvfb()
         env = dict(os.environ, DISPLAY=display)
         log = open(self.log_path, 'w')
@@ -145,18 +156,35 @@ class RvizHeadless(unittest.TestCase):
             published = published or self.roadmap_published_by_node()
             if not published:
                 continue
-            subprocess.run(['import', '-display', display, '-window', 'root', self.shot], check=True)
-            counts = count_colours(self.shot, VIEW)
+            counts = self.screenshot(display, colours)
             if ready and sum(counts.values()) >= MIN_PIXELS:
                 break
         rospy.loginfo('probe_rviz: screenshot %s, roadmap pixels %s', self.shot, counts)
-        if os.environ.get('CANNY_RVIZ_SHOT') and os.path.exists(self.shot):
-            shutil.copyfile(self.shot, os.environ['CANNY_RVIZ_SHOT'])
         self.assertTrue(ready, 'the planner panel never reported ready:\n' + self.rviz_output()[-3000:])
         self.assertTrue(published, '/canny_planner does not publish /canny_planner/roadmap_markers')
         self.assertIsNotNone(counts)
         self.assertGreaterEqual(sum(counts.values()), MIN_PIXELS,
                                 'too few roadmap pixels in the 3D view: %s (screenshot %s)' % (counts, self.shot))
+
+        # A planned path on that roadmap is drawn too (C-space view and workspace trace).
+        start, goal = rospy.get_param('~start', None), rospy.get_param('~goal', None)
+        if start is not None and goal is not None:
+            rospy.wait_for_service('/canny_planner/plan_path', timeout=60)
+            plan = rospy.ServiceProxy('/canny_planner/plan_path', PlanPath)
+            names = rospy.get_param('/canny_planner/group_joints')
+            state = lambda values: JointState(name=list(names), position=[float(v) for v in values])
+            res = plan(PlanPathRequest(start=state(start), goal=state(goal)))
+            self.assertEqual(res.error_code, 1, res.message)
+            path = None
+            for _ in range(20):
+                time.sleep(1.5)
+                path = self.screenshot(display, PATH_COLOURS)
+                if path['path'] >= MIN_PATH_PIXELS:
+                    break
+            rospy.loginfo('probe_rviz: path pixels %s (%s)', path, res.message)
+            self.assertGreaterEqual(path['path'], MIN_PATH_PIXELS, 'planned path not visible: %s' % path)
+        if os.environ.get('CANNY_RVIZ_SHOT') and os.path.exists(self.shot):
+            shutil.copyfile(self.shot, os.environ['CANNY_RVIZ_SHOT'])
 
 
 def on_term(signum, frame):

@@ -145,9 +145,13 @@ MarkerArray roadmapMarkers(const constraints::Constraints& c, const roadmap::Roa
   out.markers.push_back(box);
 
   if (space.numJointValues() <= 3 && space.numJointValues() == space.dimension()) {
-    Marker pts = base(s.cspaceFrame, "cobstacle", Marker::POINTS, 0.55, 0.55, 0.55, 0.35);
-    pts.scale.x = pts.scale.y = 0.012;
-    const int n = std::max(4, s.obstacleSamples);
+    // Three values: the boundary of the sampled C-obstacle (a shell of
+    // points). Two values: the whole C-obstacle region, one square point per
+    // grid cell on a finer grid, as in the thesis' figure 1.1(b).
+    const bool planar = nv < 3;
+    const int n = planar ? std::max(4, s.obstacleSamples2d) : std::max(4, s.obstacleSamples);
+    Marker pts = base(s.cspaceFrame, "cobstacle", Marker::POINTS, 0.55, 0.55, 0.55, planar ? 0.8 : 0.35);
+    pts.scale.x = pts.scale.y = planar ? k * (hi[0] - lo[0]) / n : 0.012;
     const int n3 = nv >= 3 ? n : 1, n2 = nv >= 2 ? n : 1;
     std::vector<char> freeCell(static_cast<size_t>(n) * n2 * n3);
     constraints::EvaluationWorkspace ws;
@@ -168,7 +172,7 @@ MarkerArray roadmapMarkers(const constraints::Constraints& c, const roadmap::Roa
       for (int j = 0; j < n2; ++j)
         for (int i = 0; i < n; ++i) {
           if (cell(i, j, l)) continue;
-          bool boundary = false;
+          bool boundary = planar;
           const int di[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
           for (const auto& d : di) {
             const int a = i + d[0], b = j + d[1], e = l + d[2];
@@ -211,6 +215,50 @@ MarkerArray workspaceMarkers(const constraints::Constraints& c, const roadmap::R
   const std::string link = traceLink(c, s);
   if (c.space().robot().bodyOfLink(link) < 0) return out;
   addEdges(out, g, s.worldFrame, true, 0.006, [&](const Eigen::VectorXd& x) { return linkOrigin(c, link, x); });
+  return out;
+}
+
+MarkerArray sceneMarkers(const geometry::Scene& scene) {
+  MarkerArray out;
+  out.markers.push_back(deleteAll());
+  int id = 0;
+  for (const auto& ob : scene.obstacles) {
+    Marker tri = base(scene.frame, "obstacles", Marker::TRIANGLE_LIST, 0.62, 0.45, 0.32, 0.85);
+    tri.scale.x = tri.scale.y = tri.scale.z = 1.0;
+    tri.id = id;
+    Eigen::Vector3d top(0.0, 0.0, -1e300), centre = Eigen::Vector3d::Zero();
+    int count = 0;
+    auto point = [](const Eigen::Vector3d& v) {
+      geometry_msgs::Point p;
+      p.x = v.x();
+      p.y = v.y();
+      p.z = v.z();
+      return p;
+    };
+    for (const auto& piece : ob.pieces) {
+      for (const auto& f : piece.faces)
+        for (size_t k = 1; k + 1 < f.vertices.size(); ++k) {
+          tri.points.push_back(point(piece.vertices[f.vertices[0]]));
+          tri.points.push_back(point(piece.vertices[f.vertices[k]]));
+          tri.points.push_back(point(piece.vertices[f.vertices[k + 1]]));
+        }
+      for (const auto& v : piece.vertices) {
+        centre += v;
+        top.z() = std::max(top.z(), v.z());
+        ++count;
+      }
+    }
+    if (tri.points.empty()) continue;
+    out.markers.push_back(tri);
+    Marker label = base(scene.frame, "obstacle_labels", Marker::TEXT_VIEW_FACING, 1.0, 1.0, 1.0, 0.9);
+    label.id = id;
+    label.scale.z = 0.06;
+    label.text = ob.id;
+    centre /= count;
+    label.pose.position = point(Eigen::Vector3d(centre.x(), centre.y(), top.z() + 0.06));
+    out.markers.push_back(label);
+    ++id;
+  }
   return out;
 }
 

@@ -57,12 +57,13 @@ struct PlannerNode::Impl {
   sensor_msgs::JointState currentState;
   bool haveCurrentState = false;
   std::string lastMarkersKey;
+  long lastSceneMarkersVersion = -1;
 
   std::unique_ptr<RoadmapManager> roadmaps;
   std::unique_ptr<tf2_ros::Buffer> tfBuffer;
   std::unique_ptr<tf2_ros::TransformListener> tfListener;
   tf2_ros::StaticTransformBroadcaster staticTf;
-  ros::Publisher roadmapPub, workspacePub, pathPub;
+  ros::Publisher roadmapPub, workspacePub, pathPub, scenePub;
   ros::Subscriber objectSub, octomapSub, jointSub;
   ros::ServiceServer planSrv, checkPathSrv, checkStateSrv, getRoadmapSrv, buildSrv;
   std::unique_ptr<actionlib::SimpleActionServer<canny_msgs::BuildRoadmapTaskAction>> buildAction;
@@ -272,11 +273,19 @@ struct PlannerNode::Impl {
   void publishRoadmapMarkers() {
     std::shared_ptr<const constraints::Constraints> p;
     std::string key;
+    geometry::Scene sceneNow;
+    bool sceneChanged = false;
     {
       std::lock_guard<std::mutex> lock(mutex);
       std::string err;
       p = currentProblem(err);
+      if (scene && scene->version() != lastSceneMarkersVersion) {
+        sceneNow = scene->snapshot();
+        lastSceneMarkersVersion = scene->version();
+        sceneChanged = true;
+      }
     }
+    if (sceneChanged) scenePub.publish(sceneMarkers(sceneNow));
     if (!p) return;
     planner::RoadmapServiceOptions o;
     o.planner = defaultPlanner;
@@ -725,6 +734,7 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : impl_(new 
   m.roadmapPub = pnh.advertise<visualization_msgs::MarkerArray>("roadmap_markers", 1, true);
   m.workspacePub = pnh.advertise<visualization_msgs::MarkerArray>("workspace_markers", 1, true);
   m.pathPub = pnh.advertise<visualization_msgs::MarkerArray>("path_markers", 1, true);
+  m.scenePub = pnh.advertise<visualization_msgs::MarkerArray>("scene_markers", 1, true);
   m.objectSub = nh.subscribe("collision_object", 20, &Impl::onObject, impl_.get());
   m.octomapSub = nh.subscribe("octomap", 2, &Impl::onOctomap, impl_.get());
   m.jointSub = nh.subscribe("joint_states", 20, &Impl::onJointState, impl_.get());

@@ -12,6 +12,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "canny_planner/constraints/constraints.h"
+#include "canny_planner/geometry/scene.h"
 #include "canny_planner/planner/cell_decomposition.h"
 #include "canny_planner/roadmap/roadmap_graph.h"
 
@@ -22,7 +23,8 @@ struct MarkerSettings {
   std::string worldFrame = "world";
   double cspaceScale = 0.25;      ///< metres per radian (or metre) in the C-space view
   std::string traceLink;          ///< link whose origin is traced (default: last link)
-  int obstacleSamples = 28;       ///< grid points per axis for the C-obstacle boundary
+  int obstacleSamples = 28;       ///< grid points per axis for the C-obstacle boundary (3 values)
+  int obstacleSamples2d = 120;    ///< grid points per axis for the C-obstacle region (2 values)
 };
 
 visualization_msgs::MarkerArray roadmapMarkers(const constraints::Constraints& problem,
@@ -37,6 +39,10 @@ visualization_msgs::MarkerArray workspaceMarkers(const constraints::Constraints&
 visualization_msgs::MarkerArray cellMarkers(const constraints::Constraints& problem,
                                             const planner::CellDecomposition& cells,
                                             const MarkerSettings& settings);
+/// The scene's obstacles in the scene frame: one translucent TRIANGLE_LIST
+/// per obstacle (ns `obstacles`, id = its index) and its id as a label
+/// (ns `obstacle_labels`). Exactly the convex pieces the planner checks.
+visualization_msgs::MarkerArray sceneMarkers(const geometry::Scene& scene);
 /// Path as joint-value waypoints (group order).
 visualization_msgs::MarkerArray pathMarkers(const constraints::Constraints& problem,
                                             const std::vector<std::vector<double>>& waypoints,
