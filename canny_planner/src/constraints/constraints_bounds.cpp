@@ -371,19 +371,70 @@ int Constraints::pieceIndex(int group, const PrimitiveRef& r) const {
 }
 
 template <class S>
-S Constraints::primitiveAt(int group, const PrimitiveRef& r, const S* x) const {
-  std::vector<HTransform<S>> X;
-  space_->bodyTransformsAt(x, X);
+S Constraints::primitiveAt(int group, const PrimitiveRef& r, const std::vector<HTransform<S>>& X) const {
   HTransform<S> XP, XQ;
   const PairSpec& p = pairs_.at(group);
   pairTransforms(p, robot_, X, XP, XQ);
   return primitiveFraction(r, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
 }
 
+namespace {
+
+/// Body transforms of the last point or box a thread asked about, per scalar
+/// type. The roadmap asks for many pieces (primitives) over the same point or
+/// box in a row; the kinematic chain is then evaluated once. The key is the
+/// exact input (doubles, or interval endpoints), and the configuration space
+/// is held, so a key cannot match a different space at a reused address.
+template <class S>
+struct TransformCache {
+  std::shared_ptr<const cspace::ConfigurationSpace> space;
+  std::vector<double> key;
+  std::vector<HTransform<S>> X;
+};
+
+inline void appendKey(std::vector<double>& key, double v) { key.push_back(v); }
+inline void appendKey(std::vector<double>& key, const Interval& v) {
+  key.push_back(v.lo());
+  key.push_back(v.hi());
+}
+
+/// The transforms at `at` (a point or a box of n coordinates), seeded into
+/// scalar type S by `seed` (variables for derivatives) when not cached.
+template <class S, class T, class Seed>
+const std::vector<HTransform<S>>& transformsAt(const std::shared_ptr<const cspace::ConfigurationSpace>& space,
+                                               const T* at, int n, Seed seed) {
+  thread_local TransformCache<S> cache;
+  thread_local std::vector<double> key;
+  key.clear();
+  for (int i = 0; i < n; ++i) appendKey(key, at[i]);
+  if (cache.space != space || cache.key != key) {
+    std::vector<S> xs(n);
+    seed(at, n, xs.data());
+    space->bodyTransformsAt(xs.data(), cache.X);
+    cache.space = space;
+    cache.key = key;
+  }
+  return cache.X;
+}
+
+template <class T>
+void seedValues(const T* at, int n, T* out) {
+  std::copy(at, at + n, out);
+}
+template <class T>
+void seedGradient(const T* at, int n, algebra::Dual<T, Eigen::Dynamic>* out) {
+  for (int i = 0; i < n; ++i) out[i] = algebra::Dual<T, Eigen::Dynamic>::variable(at[i], i, n);
+}
+template <class T>
+void seedHessian(const T* at, int n, algebra::Dual<algebra::Dual<T, Eigen::Dynamic>, Eigen::Dynamic>* out) {
+  algebra::seedHessianVariables(at, n, out);
+}
+
+} // namespace
+
 void Constraints::candidatePieces(int group, int leaf, const Interval* box, std::vector<int>& out,
                                   bool* degenerate) const {
-  std::vector<HTransform<Interval>> X;
-  space_->bodyTransformsAt(box, X);
+  const auto& X = transformsAt<Interval>(space_, box, dimension(), seedValues<Interval>);
   std::vector<std::pair<PrimitiveRef, Interval>> prims;
   const Interval lb = leafBound(group, leaf, X, &prims);
   out.clear();
@@ -403,44 +454,37 @@ void Constraints::candidatePieces(int group, int leaf, const Interval* box, std:
 }
 
 double Constraints::pieceValue(int group, int piece, const double* x) const {
-  return primitiveAt(group, pieceRef(group, piece), x);
+  return primitiveAt(group, pieceRef(group, piece), transformsAt<double>(space_, x, dimension(), seedValues<double>));
 }
 
 void Constraints::pieceGradient(int group, int piece, const double* x, double* grad) const {
   const int n = dimension();
-  std::vector<D> xd(n);
-  for (int i = 0; i < n; ++i) xd[i] = D::variable(x[i], i, n);
-  const D v = primitiveAt(group, pieceRef(group, piece), xd.data());
+  const D v = primitiveAt(group, pieceRef(group, piece), transformsAt<D>(space_, x, n, seedGradient<double>));
   for (int i = 0; i < n; ++i) grad[i] = v.grad(i);
 }
 
 void Constraints::pieceHessian(int group, int piece, const double* x, double* hess) const {
   const int n = dimension();
-  std::vector<DD> xd(n);
-  algebra::seedHessianVariables(x, n, xd.data());
-  const DD v = primitiveAt(group, pieceRef(group, piece), xd.data());
+  const DD v = primitiveAt(group, pieceRef(group, piece), transformsAt<DD>(space_, x, n, seedHessian<double>));
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) hess[i * n + j] = v.grad(i).grad(j);
 }
 
 Interval Constraints::pieceBound(int group, int piece, const Interval* box) const {
-  return primitiveAt(group, pieceRef(group, piece), box);
+  return primitiveAt(group, pieceRef(group, piece),
+                     transformsAt<Interval>(space_, box, dimension(), seedValues<Interval>));
 }
 
 void Constraints::pieceGradientBound(int group, int piece, const Interval* box, Interval* grad) const {
   const int n = dimension();
-  std::vector<DI> xd(n);
-  for (int i = 0; i < n; ++i) xd[i] = DI::variable(box[i], i, n);
-  const DI v = primitiveAt(group, pieceRef(group, piece), xd.data());
+  const DI v = primitiveAt(group, pieceRef(group, piece), transformsAt<DI>(space_, box, n, seedGradient<Interval>));
   for (int i = 0; i < n; ++i) grad[i] = v.grad(i);
 }
 
 void Constraints::pieceHessianBound(int group, int piece, const Interval* box, Interval* hess) const {
   using DDI = algebra::Dual<DI, Eigen::Dynamic>;
   const int n = dimension();
-  std::vector<DDI> xd(n);
-  algebra::seedHessianVariables(box, n, xd.data());
-  const DDI v = primitiveAt(group, pieceRef(group, piece), xd.data());
+  const DDI v = primitiveAt(group, pieceRef(group, piece), transformsAt<DDI>(space_, box, n, seedHessian<Interval>));
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) hess[i * n + j] = v.grad(i).grad(j);
 }

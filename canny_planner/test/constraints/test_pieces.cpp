@@ -83,6 +83,37 @@ TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
 INSTANTIATE_TEST_SUITE_P(Robots, Pieces, ::testing::Values("planar_2r", "planar_3r", "puma3", "default_arm"),
                          [](const auto& info) { return std::string(info.param); });
 
+// Piece evaluations reuse the body transforms of the last point or box per
+// thread. Calls alternating between two configuration spaces of the same
+// dimension (different kinematics) at the same point and box must each see
+// their own transforms: the critical piece of every leaf equals the leaf's
+// value (computed without the reuse), and piece bounds enclose it.
+TEST(Pieces, InterleavedSpacesKeepTheirOwnTransforms) {
+  auto a = Constraints::build(fixtures::loadSpace("planar_3r"), fixtures::oracleScene("planar_3r", 7));
+  auto b = Constraints::build(fixtures::loadSpace("puma3"), fixtures::oracleScene("puma3", 7));
+  ASSERT_EQ(a->dimension(), b->dimension());
+  const int n = a->dimension();
+  std::mt19937 rng(11);
+  int checked = 0;
+  for (int it = 0; it < 5; ++it) {
+    auto xs = fixtures::randomCoordinates(a->space(), rng);
+    std::vector<Interval> box(n);
+    for (int i = 0; i < n; ++i) box[i] = Interval(xs[i] - 0.01, xs[i] + 0.01);
+    for (int g = 0; g < std::min(a->numGroups(), b->numGroups()); g += 3)
+      for (int l = 0; l < std::min(a->numLeaves(g), b->numLeaves(g)); l += 4)
+        for (const Constraints* c : {a.get(), b.get()}) {
+          const PrimitiveRef r = c->criticalPrimitive(g, l, xs.data());
+          const int crit = c->pieceIndex(g, r);
+          const double v = r.sign * c->value(g, l, xs.data());  // pieces carry +C for -C primitives
+          EXPECT_NEAR(c->pieceValue(g, crit, xs.data()), v, 1e-12 * (1 + std::fabs(v)))
+              << c->space().robot().name() << " group " << g << " leaf " << l;
+          EXPECT_TRUE(c->pieceBound(g, crit, box.data()).contains(v)) << c->space().robot().name();
+          ++checked;
+        }
+  }
+  EXPECT_GT(checked, 50);
+}
+
 // A planar arm among upright boxes: vertical edges give identically-zero type C
 // pieces (reported degenerate); the perturbation removes them.
 TEST(Pieces, PerturbationRemovesIdenticallyZeroPieces) {

@@ -11,6 +11,7 @@
 /// vectors must agree (checked, canny::Error).
 
 #include <cmath>
+#include <new>
 #include <string>
 #include <type_traits>
 
@@ -30,6 +31,68 @@ struct Dual;
 inline constexpr int kMaxDualVariables = 16;
 
 namespace detail {
+
+/// \brief A vector of at most Max elements stored inside the object, of
+/// which only the first size() are constructed: a Dual of a Dual carries 16
+/// inner duals, and constructing and copying all of them on every operation
+/// would dominate the cost when there are two or three variables.
+template <class T, int Max>
+class SmallVec {
+public:
+  SmallVec() = default;
+  SmallVec(const SmallVec& o) { copyFrom(o); }
+  SmallVec& operator=(const SmallVec& o) {
+    if (this != &o) {
+      clear();
+      copyFrom(o);
+    }
+    return *this;
+  }
+  ~SmallVec() { clear(); }
+
+  static SmallVec Constant(int n, const T& value) {
+    SmallVec r;
+    for (int i = 0; i < n; ++i) new (r.ptr() + i) T(value);
+    r.n_ = n;
+    return r;
+  }
+  int size() const { return n_; }
+  T& operator[](int i) { return ptr()[i]; }
+  const T& operator[](int i) const { return ptr()[i]; }
+
+  /// Elementwise f(a[i]) (a non-empty), and f(a[i], b[i]) (equal sizes).
+  template <class F>
+  static SmallVec map(const SmallVec& a, F f) {
+    SmallVec r;
+    for (int i = 0; i < a.n_; ++i) new (r.ptr() + i) T(f(a[i]));
+    r.n_ = a.n_;
+    return r;
+  }
+  template <class F>
+  static SmallVec zip(const SmallVec& a, const SmallVec& b, F f) {
+    SmallVec r;
+    for (int i = 0; i < a.n_; ++i) new (r.ptr() + i) T(f(a[i], b[i]));
+    r.n_ = a.n_;
+    return r;
+  }
+
+private:
+  T* ptr() { return reinterpret_cast<T*>(buf_); }
+  const T* ptr() const { return reinterpret_cast<const T*>(buf_); }
+  void copyFrom(const SmallVec& o) {
+    for (int i = 0; i < o.n_; ++i) new (ptr() + i) T(o[i]);
+    n_ = o.n_;
+  }
+  void clear() {
+    if constexpr (!std::is_trivially_destructible_v<T>)
+      for (int i = 0; i < n_; ++i) ptr()[i].~T();
+    n_ = 0;
+  }
+
+  int n_ = 0;
+  alignas(T) unsigned char buf_[sizeof(T) * Max];
+};
+
 inline double signOf(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
 inline Interval signOf(const Interval& x) { return signEnclosure(x); }
 template <class T, int N>
@@ -42,7 +105,7 @@ Dual<T, N> signOf(const Dual<T, N>& x) {
 template <class T, int N>
 struct Dual {
   using Scalar = T;
-  using Vec = std::conditional_t<N == Eigen::Dynamic, Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMaxDualVariables, 1>,
+  using Vec = std::conditional_t<N == Eigen::Dynamic, detail::SmallVec<T, kMaxDualVariables>,
                                  Eigen::Matrix<T, N, 1>>;
 
   T v;    ///< value
@@ -70,7 +133,7 @@ struct Dual {
   /// Derivative i (zero for an empty dynamic derivative vector).
   T grad(int i) const { return d.size() == 0 ? T(0.0) : d[i]; }
 
-  Dual operator-() const { return Dual(-v, d.size() ? Vec(-d) : d); }
+  Dual operator-() const { return Dual(-v, negated(d)); }
   Dual& operator+=(const Dual& o) { return *this = *this + o; }
   Dual& operator-=(const Dual& o) { return *this = *this - o; }
   Dual& operator*=(const Dual& o) { return *this = *this * o; }
@@ -78,7 +141,7 @@ struct Dual {
 
   friend Dual operator+(const Dual& a, const Dual& b) { return Dual(a.v + b.v, sum(a.d, b.d)); }
   friend Dual operator-(const Dual& a, const Dual& b) {
-    return Dual(a.v - b.v, sum(a.d, b.d.size() ? Vec(-b.d) : b.d));
+    return Dual(a.v - b.v, sum(a.d, negated(b.d)));
   }
   friend Dual operator*(const Dual& a, const Dual& b) {
     return Dual(a.v * b.v, sum(scaled(a.d, b.v), scaled(b.d, a.v)));
@@ -132,9 +195,15 @@ private:
     if constexpr (N == Eigen::Dynamic) return Vec();
     else return Vec::Constant(T(0.0));
   }
+  static Vec negated(const Vec& g) {
+    if (g.size() == 0) return g;
+    if constexpr (N == Eigen::Dynamic) return Vec::map(g, [](const T& x) { return -x; });
+    else return Vec(-g);
+  }
   static Vec scaled(const Vec& g, const T& s) {
     if (g.size() == 0) return g;
-    return Vec(g * s);
+    if constexpr (N == Eigen::Dynamic) return Vec::map(g, [&s](const T& x) { return x * s; });
+    else return Vec(g * s);
   }
   static Vec sum(const Vec& a, const Vec& b) {
     if (a.size() == 0) return b;
@@ -142,7 +211,8 @@ private:
     if (a.size() != b.size())
       throw Error("Dual: derivative sizes differ (" + std::to_string(a.size()) + " vs " +
                   std::to_string(b.size()) + ")");
-    return Vec(a + b);
+    if constexpr (N == Eigen::Dynamic) return Vec::zip(a, b, [](const T& x, const T& y) { return x + y; });
+    else return Vec(a + b);
   }
 };
 

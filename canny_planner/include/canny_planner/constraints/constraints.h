@@ -211,9 +211,9 @@ private:
   algebra::Interval leafBound(int group, int leaf, const std::vector<cspace::HTransform<algebra::Interval>>& X,
                               std::vector<std::pair<PrimitiveRef, algebra::Interval>>* prims) const;
 
-  /// Primitive r of a pair at coordinates x (double, duals or intervals).
+  /// Primitive r of a pair, given the body transforms (double, duals or intervals).
   template <class S>
-  S primitiveAt(int group, const PrimitiveRef& r, const S* x) const;
+  S primitiveAt(int group, const PrimitiveRef& r, const std::vector<cspace::HTransform<S>>& X) const;
 
   std::shared_ptr<const cspace::ConfigurationSpace> space_;
   std::vector<RobotPiece> robot_;
