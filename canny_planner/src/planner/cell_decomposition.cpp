@@ -84,8 +84,12 @@ std::vector<double> CellDecomposition::centre(int leaf) const {
 }
 
 std::shared_ptr<const CellDecomposition> CellDecomposition::build(
-    std::shared_ptr<const constraints::Constraints> problem, const CellOptions& options) {
+    std::shared_ptr<const constraints::Constraints> problem, const CellOptions& options,
+    std::shared_ptr<const constraints::MinMaxSet> set) {
   if (!problem) throw Error("CellDecomposition::build: null problem");
+  if (!set) set = problem;
+  if (set->dimension() != problem->dimension() || set->numEqualities() != problem->numEqualities())
+    throw Error("CellDecomposition::build: the set does not have the problem's coordinates");
   const int d = problem->dimension();
   if (d < 1 || d > 3)
     throw Error("CellDecomposition::build: configuration space of dimension " + std::to_string(d) +
@@ -102,7 +106,7 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::build(
   cd->dim_ = d;
   cd->depth_ = options.maxDepth;
   cd->linkAttempts_ = options.linkAttempts;
-  const constraints::Constraints& P = *cd->problem_;
+  const constraints::MinMaxSet& P = *set;
   const int nChildren = 1 << d;
   const int nEq = P.numEqualities();
 

@@ -1,8 +1,10 @@
 #include "canny_planner/planner/planner.h"
+#include "canny_planner/planner/separating_slice.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "canny_planner/algebra/error.h"
@@ -174,6 +176,27 @@ void summarize(const constraints::Constraints& c, const PlanOptions& o, PlanResu
   r.clearance = std::isfinite(minRho) ? minRho : 0.0;
 }
 
+/// "joint1 = 0.012 rad": the joint of coordinate `axis` at the slice (the
+/// other coordinates taken from x), for messages.
+std::string describeSlice(const constraints::Constraints& c, const SeparatingSlice& cut, std::vector<double> x) {
+  const auto& space = c.space();
+  x[cut.axis] = cut.value;
+  const std::vector<double> q = space.toJointValues(x);
+  std::string name = "coordinate " + std::to_string(cut.axis), unit;
+  double v = cut.value;
+  for (const auto& gj : space.groupJoints())
+    if (gj.numValues == 1 && gj.numCoordinates == 1 && gj.firstCoordinate == cut.axis) {
+      const auto& jm = space.robot().joints()[gj.joint];
+      name = jm.name;
+      v = q.at(gj.firstValue);
+      unit = jm.kind == cspace::JointKind::Prismatic ? " m" : " rad";
+    }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4f", v);
+  return "the slice " + name + " = " + buf + unit + " lies in the configuration obstacle (" + std::to_string(cut.boxes) +
+         " boxes proven blocked) and separates start and goal";
+}
+
 } // namespace
 
 PlanStatus validateState(const constraints::Constraints& c, const std::vector<double>& q,
@@ -305,6 +328,18 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     r.message = "direct segment certified collision-free as executed; " + why;
     summarize(c, opt, r);
     return finish(r);
+  }
+  // A hyperplane of C-obstacle between start and goal proves that none exists.
+  if (!cancelled(opt) && opt.sliceSearch) {
+    SliceSearchOptions so;
+    so.cancel = opt.cancel;
+    const constraints::MinMaxSet& set = structure.set ? *structure.set : static_cast<const constraints::MinMaxSet&>(c);
+    if (auto cut = findSeparatingSlice(set, csv, cgv, so)) {
+      r.status = PlanStatus::NoPathExists;
+      r.certified = true;
+      r.message = "no path exists (certified): " + describeSlice(c, *cut, csv) + "; " + why;
+      return finish(r);
+    }
   }
   r.status = PlanStatus::NotFound;
   r.message = "no path found (not certified): " + why;

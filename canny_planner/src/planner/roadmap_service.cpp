@@ -118,6 +118,7 @@ RoadmapHandle decodeAny(const std::string& text, const std::string& key,
   RoadmapHandle h;
   h.key = key;
   h.fromCache = true;
+  h.set = roadmapSet(problem);
   if (text.rfind(kCellMagic, 0) == 0) {
     const std::string body = verified(text, source);
     std::istringstream in(body);
@@ -128,7 +129,7 @@ RoadmapHandle decodeAny(const std::string& text, const std::string& key,
     rest << in.rdbuf();
     h.cells = CellDecomposition::deserialize(rest.str(), problem);
   } else {
-    h.roadmap = decode(text, key, roadmapSet(problem), opt.build, source);
+    h.roadmap = decode(text, key, h.set, opt.build, source);
   }
   return h;
 }
@@ -157,7 +158,7 @@ std::string RoadmapServiceOptions::defaultCacheDir() {
 std::string roadmapKey(const constraints::Constraints& problem, const RoadmapServiceOptions& opt) {
   std::string k = problem.contentHash() + "-" + opt.planner + "-s" + std::to_string(opt.build.seed);
   // The set a roadmap is built on is part of what it means.
-  if (opt.planner == "roadmap" && constraints::PrismForm::applies(problem)) k += "-prism";
+  if (constraints::PrismForm::applies(problem)) k += "-prism";
   for (char& c : k)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   return k;
@@ -255,13 +256,14 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
     throw Error("unknown planner '" + opt.planner + "' (use 'roadmap' or 'cells')");
   RoadmapHandle h = loadCachedRoadmap(problem, opt);
   if (h) return h;
+  h.set = roadmapSet(problem);
   if (opt.planner == "cells") {
     CellOptions co = opt.cells;
     if (!co.progress) co.progress = opt.build.progress;
     if (!co.cancel) co.cancel = opt.build.cancel;
-    h.cells = CellDecomposition::build(problem, co);
+    h.cells = CellDecomposition::build(problem, co, h.set);
   } else {
-    h.roadmap = roadmap::Roadmap::build(roadmapSet(problem), opt.build);
+    h.roadmap = roadmap::Roadmap::build(h.set, opt.build);
   }
   h.fromCache = false;
   if (!opt.cacheDir.empty() && !h.cancelled()) {

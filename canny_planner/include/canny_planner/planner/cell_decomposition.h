@@ -6,7 +6,8 @@
 /// The coordinate box is bisected adaptively (2^d children per split). Each
 /// box is classified by interval evaluation of rho (5.3): min over the
 /// candidate groups (broad phase) of max over the group's leaves of the
-/// certified enclosures of Constraints::groupBounds(). A box is
+/// certified enclosures of groupBounds() (of the Constraints, or of an
+/// equivalent form passed to build()). A box is
 ///  - free when every group has a leaf whose lower bound is > 0 (so rho > 0
 ///    on the whole closed box),
 ///  - blocked when some group has every leaf's upper bound < 0 (rho < 0 on the
@@ -80,8 +81,12 @@ public:
   ///         options out of range.
   /// Complexity: O(leaves * candidate groups * leaves per group) bound
   /// evaluations, O(leaves * 3^d * maxDepth) for adjacency.
+  /// `set` is the set whose bounds classify the boxes: the problem itself when
+  /// null, or an equivalent form of it (the same free set over the same
+  /// coordinates, e.g. constraints::PrismForm, whose bounds are tighter).
   static std::shared_ptr<const CellDecomposition> build(std::shared_ptr<const constraints::Constraints> problem,
-                                                        const CellOptions& options = {});
+                                                        const CellOptions& options = {},
+                                                        std::shared_ptr<const constraints::MinMaxSet> set = nullptr);
 
   const CellStats& stats() const { return stats_; }
   int maxDepth() const { return depth_; }

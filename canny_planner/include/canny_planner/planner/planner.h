@@ -40,6 +40,10 @@ struct PlanOptions {
   /// (rho = 0); their points are pushed up the gradient of rho to at least
   /// this generalized distance (m) before segments are certified [0, 0.05].
   double boundaryOffset = 2e-3;
+  /// When neither a path nor a certified "none" comes from the structure, look
+  /// for a coordinate slice of C-obstacle between start and goal
+  /// (separating_slice.h) [on/off].
+  bool sliceSearch = true;
   const std::atomic<bool>* cancel = nullptr;
 };
 

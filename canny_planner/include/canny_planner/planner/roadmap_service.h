@@ -42,6 +42,9 @@ struct RoadmapServiceOptions {
 struct RoadmapHandle {
   std::shared_ptr<const roadmap::Roadmap> roadmap;
   std::shared_ptr<const CellDecomposition> cells;
+  /// The set it was built on (roadmapSet() of the problem); planning uses its
+  /// bounds for certificates too. Null in handles made by hand: the problem.
+  std::shared_ptr<const constraints::MinMaxSet> set;
   bool fromCache = false;
   std::string key;          ///< cache key (hash of problem, planner and build seed)
   std::string cacheNote;    ///< why a cached file was not used, if one was rejected
@@ -58,7 +61,7 @@ bool knownPlanner(const std::string& name);
 /// The cache key of a problem for a planner and build options.
 std::string roadmapKey(const constraints::Constraints& problem, const RoadmapServiceOptions& opt);
 
-/// The set the roadmap planner works on: the exact planar (prism) form of the
+/// The set both planners work on: the exact planar (prism) form of the
 /// problem where it applies (constraints::PrismForm), else the problem itself.
 std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const constraints::Constraints> problem);
 

@@ -1,0 +1,87 @@
+#pragma once
+// Shared fixtures of the planner tests: problems from config/, the 2R arm
+// trapped between two boxes, and a brute-force flood fill of a 2-DOF joint grid.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "canny_planner/constraints/constraints.h"
+#include "canny_planner/geometry/scene_loader.h"
+#include "canny_planner/planner/problem.h"
+
+namespace canny::planner::fixtures {
+
+inline const std::string kSrc = CANNY_SOURCE_DIR;
+
+inline std::shared_ptr<const constraints::Constraints> loadProblem(const std::string& robot, const std::string& scene) {
+  return buildProblem(loadProblemFiles(kSrc + "/config/robots/" + robot, kSrc + "/config/scenes/" + scene));
+}
+
+// Two boxes beside the base of the 2R arm, on +x and -x, through its layer
+// (z 0.10-0.20): link1 (x in [-0.04, 0.54] along itself) overlaps the east box
+// at joint1 = 0 whatever joint2 does, and the west one near joint1 = +-pi,
+// beyond the limits +-3.0 -- so joint1 is trapped on one side.
+inline const char* kTrapScene = R"(
+frame: world
+objects:
+  - id: east
+    type: box
+    dimensions: [0.12, 0.14, 0.4]
+    position: [0.33, 0, 0.2]
+  - id: west
+    type: box
+    dimensions: [0.12, 0.14, 0.4]
+    position: [-0.33, 0, 0.2]
+)";
+
+inline std::shared_ptr<const constraints::Constraints> trap2r() {
+  ProblemSpec spec = loadProblemFiles(kSrc + "/config/robots/planar_2r.urdf", "");
+  spec.scene = geometry::loadSceneString(kTrapScene, kSrc + "/config/scenes", "trap");
+  return buildProblem(spec);
+}
+
+/// Brute-force components of a grid of joint values (4-neighbour flood fill
+/// over cells whose centre is free); labels per cell, -1 when not free.
+struct Grid {
+  int n = 0;
+  std::vector<std::vector<double>> joints;  // per cell
+  std::vector<int> label;
+  int components = 0;
+};
+
+inline Grid floodFill(const constraints::Constraints& P, const std::vector<double>& lo, const std::vector<double>& hi, int n) {
+  Grid g;
+  g.n = n;
+  g.joints.resize(n * n);
+  g.label.assign(n * n, -1);
+  std::vector<char> free(n * n, 0);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const std::vector<double> q{lo[0] + (hi[0] - lo[0]) * (i + 0.5) / n, lo[1] + (hi[1] - lo[1]) * (j + 0.5) / n};
+      g.joints[i * n + j] = q;
+      free[i * n + j] = P.evaluate(P.space().toCoordinates(q)).free;
+    }
+  for (int s = 0; s < n * n; ++s) {
+    if (!free[s] || g.label[s] >= 0) continue;
+    std::vector<int> stack{s};
+    g.label[s] = g.components;
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      const int ci = c / n, cj = c % n;
+      const int nb[4][2] = {{ci - 1, cj}, {ci + 1, cj}, {ci, cj - 1}, {ci, cj + 1}};
+      for (auto& q : nb) {
+        if (q[0] < 0 || q[0] >= n || q[1] < 0 || q[1] >= n) continue;
+        const int k = q[0] * n + q[1];
+        if (free[k] && g.label[k] < 0) {
+          g.label[k] = g.components;
+          stack.push_back(k);
+        }
+      }
+    }
+    ++g.components;
+  }
+  return g;
+}
+
+} // namespace canny::planner::fixtures
