@@ -8,4 +8,5 @@ cspace_scale: 0.25              # m per rad in the configuration-space view
 cspace_offset_x: 2.5            # where the canny_cspace frame sits in the world frame
 cspace_offset_y: 0.0
 cspace_offset_z: 0.0
+points_resolution: 0.05         # m, OcTree cell for the `points` PointCloud2 input
 trace_link: ""                  # link whose origin is traced in the workspace (default: last link)

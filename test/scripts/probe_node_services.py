@@ -12,7 +12,9 @@ from canny_msgs.msg import CollisionObject, Octomap
 from canny_msgs.srv import (BuildRoadmap, CheckPath, CheckState, GetRoadmap, PlanPath,
                             PlanPathRequest)
 from geometry_msgs.msg import Pose
-from sensor_msgs.msg import JointState
+from sensor_msgs import point_cloud2
+from sensor_msgs.msg import JointState, PointCloud2, PointField
+from std_msgs.msg import Header
 from shape_msgs.msg import SolidPrimitive
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
@@ -62,8 +64,10 @@ class NodeServices(unittest.TestCase):
         cls.build = rospy.ServiceProxy(NODE + '/build_roadmap', BuildRoadmap)
         cls.objects = rospy.Publisher('/collision_object', CollisionObject, queue_size=10)
         cls.octomaps = rospy.Publisher('/octomap', Octomap, queue_size=2)
+        cls.points = rospy.Publisher('/points', PointCloud2, queue_size=2)
         deadline = time.time() + 10
-        while cls.objects.get_num_connections() == 0 and time.time() < deadline:
+        while (cls.objects.get_num_connections() == 0 or cls.points.get_num_connections() == 0) \
+                and time.time() < deadline:
             time.sleep(0.1)
 
     def wait_free(self, q, expected, timeout=10.0):
@@ -149,6 +153,24 @@ class NodeServices(unittest.TestCase):
         self.octomaps.publish(empty)
         self.assertTrue(self.wait_free(FREE, True).free, 'an empty OctoMap did not clear it')
 
+    def test_e2_point_cloud_blocks(self):
+        # A cloud of returns around (0, 0.6, 0.15), on the arm pointing along +y,
+        # in a frame the node knows; NaN returns (organized clouds) are skipped.
+        header = Header(frame_id='world', stamp=rospy.Time.now())
+        pts = [(0.02 * i - 0.05, 0.55 + 0.02 * j, 0.1 + 0.02 * k)
+               for i in range(6) for j in range(6) for k in range(6)]
+        pts.append((float('nan'), 0.0, 0.0))
+        self.points.publish(point_cloud2.create_cloud_xyz32(header, pts))
+        self.assertFalse(self.wait_free(FREE, False).free, 'the point cloud did not block the arm')
+        # A cloud without a z field is rejected and the scene stays as it was.
+        xy = [PointField('x', 0, PointField.FLOAT32, 1), PointField('y', 4, PointField.FLOAT32, 1)]
+        self.points.publish(point_cloud2.create_cloud(header, xy, [(0.0, 0.6)]))
+        time.sleep(1.5)
+        self.assertFalse(self.check_state(state=js(FREE)).free)
+        # An empty cloud clears it.
+        self.points.publish(point_cloud2.create_cloud_xyz32(header, []))
+        self.assertTrue(self.wait_free(FREE, True).free, 'an empty point cloud did not clear it')
+
     def test_f_plan_requests(self):
         req = PlanPathRequest(start=js(HIT), goal=js(FREE), planner='cells', allowed_planning_time=5)
         res = self.plan(req)
@@ -161,9 +183,10 @@ class NodeServices(unittest.TestCase):
         res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='bogus'))
         self.assertNotEqual(res.error_code, res.SUCCESS)
         self.assertIn('bogus', res.message)
-        # Timed out: a forced rebuild cannot finish within a millisecond.
-        self.build(planner='cells', wait=False, force=True)
-        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='cells',
+        # Timed out: a forced rebuild of the silhouette roadmap (tens of seconds
+        # on this scene) cannot finish within a millisecond.
+        self.build(planner='roadmap', wait=False, force=True)
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='roadmap',
                                         allowed_planning_time=0.001))
         self.assertEqual(res.error_code, res.TIMED_OUT, res.message)
         # Other services keep answering during the build.
@@ -196,6 +219,18 @@ class NodeServices(unittest.TestCase):
         self.assertEqual(st.state, 'ready')
         self.assertGreater(st.stats.free_cells, 0)
         self.assertTrue(st.stats.certified)
+        # Infeasible: at joint1 = 0 link1 overlaps the block whatever joint2 does,
+        # and joint1 cannot wrap (limits +-3.0), so the arm cannot get from +y
+        # to -y. A certified NO_PATH_EXISTS that names the separating slice.
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js([-math.pi / 2, 0.0]), planner='cells',
+                                        allowed_planning_time=60))
+        self.assertEqual(res.error_code, res.NO_PATH_EXISTS, res.message)
+        self.assertTrue(res.certified, res.message)
+        self.assertIn('joint1', res.message)
+        self.assertEqual(len(res.trajectory.points), 0)
+        # The node still answers the next request.
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='cells', allowed_planning_time=60))
+        self.assertEqual(res.error_code, res.SUCCESS, res.message)
 
     def test_g_markers(self):
         self.build(planner='cells', wait=True, force=False)

@@ -194,7 +194,7 @@ std::string describeSlice(const constraints::Constraints& c, const SeparatingSli
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.4f", v);
   return "the slice " + name + " = " + buf + unit + " lies in the configuration obstacle (" + std::to_string(cut.boxes) +
-         " boxes proven blocked) and separates start and goal";
+         (cut.boxes == 1 ? " box" : " boxes") + " proven blocked) and separates start and goal";
 }
 
 } // namespace
@@ -337,7 +337,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     if (auto cut = findSeparatingSlice(set, csv, cgv, so)) {
       r.status = PlanStatus::NoPathExists;
       r.certified = true;
-      r.message = "no path exists (certified): " + describeSlice(c, *cut, csv) + "; " + why;
+      r.message = "no path exists (certified by a separating slice): " + describeSlice(c, *cut, csv);
       return finish(r);
     }
   }

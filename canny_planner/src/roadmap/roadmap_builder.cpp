@@ -110,7 +110,11 @@ struct Localized {
   /// were seen in: outside those boxes some piece of the combination cannot
   /// vanish, cannot be its leaf's value, or its leaf cannot be its group's
   /// maximum, so no point of that stratum lies there.
-  std::map<std::vector<LeafId>, std::vector<Box>> combos;
+  std::map<std::vector<LeafId>, std::vector<int>> combos;  ///< indices into boxes
+  std::vector<Box> boxes;                                   ///< the boundary boxes
+  long bytes = 0;                                           ///< estimated memory of boxes and combos
+  long maxBytes = 0;                                        ///< budget on bytes
+  bool truncated = false;                                   ///< the budget stopped the recursion
   int freeBoxes = 0, blockedBoxes = 0, boundaryBoxes = 0;
   int crowded = 0;  ///< boxes with more possibly decisive pieces than combinations kept
   bool degenerate = false;  ///< some leaf has a piece that is identically zero on a box
@@ -122,6 +126,10 @@ constexpr size_t kMaxDecisive = 16;
 
 void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int maxDepth, Localized& out) {
   if (out.cancel && out.cancel->load()) return;
+  if (out.bytes >= out.maxBytes) {  // memory budget spent: what is left is not searched
+    out.truncated = true;
+    return;
+  }
   const int m = set.dimension();
   std::vector<int> groups;
   set.candidateGroups(X.data(), groups);
@@ -176,12 +184,19 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
     ++out.crowded;
   }
   const int n = static_cast<int>(decisive.size());
+  const int index = static_cast<int>(out.boxes.size());
+  out.boxes.push_back(X);
+  out.bytes += static_cast<long>(sizeof(Box) + X.size() * sizeof(Interval) + 16);  // vector + heap block
   for (int mask = 1; mask < (1 << n); ++mask) {
     if (__builtin_popcount(static_cast<unsigned>(mask)) > m) continue;
     std::vector<LeafId> c;
     for (int i = 0; i < n; ++i)
       if (mask & (1 << i)) c.push_back(decisive[i]);
-    out.combos[c].push_back(X);
+    auto [it, inserted] = out.combos.try_emplace(std::move(c));
+    if (inserted)  // map node, key and index vector headers
+      out.bytes += static_cast<long>(64 + it->first.size() * sizeof(LeafId) + 2 * sizeof(std::vector<int>));
+    it->second.push_back(index);
+    out.bytes += static_cast<long>(sizeof(int));
   }
 }
 
@@ -322,6 +337,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   progress(0.0, "localize");
   Localized loc;
   loc.cancel = opt.cancel;
+  loc.maxBytes = opt.maxLocalizeBytes;
   localize(set, box, 0, opt.localizeDepth, loc);
   if (cancelled(opt)) {
     res.stats.cancelled = true;
@@ -336,6 +352,9 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   if (loc.degenerate)
     note(res.stats, "a leaf has a piece that vanishes identically on a box (a contact holding on an open set, "
                     "e.g. parallel edges sliding along each other): no curve follows it");
+  if (loc.truncated)
+    note(res.stats, "localization stopped at its memory budget of " + std::to_string(opt.maxLocalizeBytes >> 20) +
+                        " MiB: part of the space was not searched for strata");
   if (loc.crowded > 0)
     note(res.stats, std::to_string(loc.crowded) + " localization box(es) with more than " + std::to_string(kMaxDecisive) + " possibly decisive pieces "
                     "at the depth limit (strata of the pieces left out not searched)");
@@ -357,9 +376,10 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     // Only where localization saw this combination can its stratum (hence
     // the event) lie: solve in each of those boxes (closed, so a root on a
     // shared face is found from both sides and kept once).
-    const std::vector<Box>& where = loc.combos.at(spec.leaves);
+    const std::vector<int>& where = loc.combos.at(spec.leaves);
     KrawczykResult kr;
-    for (const Box& w : where) {
+    for (int wi : where) {
+      const Box& w = loc.boxes[wi];
       if (cancelled(opt)) {
         res.stats.cancelled = true;
         return res;

@@ -58,13 +58,14 @@ struct PlannerNode::Impl {
   bool haveCurrentState = false;
   std::string lastMarkersKey;
   long lastSceneMarkersVersion = -1;
+  double pointsResolution = 0.05;  ///< m, OcTree cell of the `points` cloud
 
   std::unique_ptr<RoadmapManager> roadmaps;
   std::unique_ptr<tf2_ros::Buffer> tfBuffer;
   std::unique_ptr<tf2_ros::TransformListener> tfListener;
   tf2_ros::StaticTransformBroadcaster staticTf;
   ros::Publisher roadmapPub, workspacePub, pathPub, scenePub;
-  ros::Subscriber objectSub, octomapSub, jointSub;
+  ros::Subscriber objectSub, octomapSub, pointsSub, jointSub;
   ros::ServiceServer planSrv, checkPathSrv, checkStateSrv, getRoadmapSrv, buildSrv;
   std::unique_ptr<actionlib::SimpleActionServer<canny_msgs::BuildRoadmapTaskAction>> buildAction;
   diagnostic_updater::Updater diagnostics;
@@ -190,6 +191,20 @@ struct PlannerNode::Impl {
     }
     if (!ok) {
       ROS_WARN_STREAM("canny_planner: octomap rejected: " << err);
+      return;
+    }
+    startBuild(defaultPlanner, false);
+  }
+
+  void onPoints(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    std::string err;
+    bool ok;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ok = scene->apply(*msg, pointsResolution, err);
+    }
+    if (!ok) {
+      ROS_WARN_STREAM_THROTTLE(5.0, "canny_planner: point cloud rejected: " << err);
       return;
     }
     startBuild(defaultPlanner, false);
@@ -737,6 +752,8 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : impl_(new 
   m.scenePub = pnh.advertise<visualization_msgs::MarkerArray>("scene_markers", 1, true);
   m.objectSub = nh.subscribe("collision_object", 20, &Impl::onObject, impl_.get());
   m.octomapSub = nh.subscribe("octomap", 2, &Impl::onOctomap, impl_.get());
+  pnh.param("points_resolution", m.pointsResolution, 0.05);
+  m.pointsSub = nh.subscribe("points", 1, &Impl::onPoints, impl_.get());
   m.jointSub = nh.subscribe("joint_states", 20, &Impl::onJointState, impl_.get());
   m.planSrv = pnh.advertiseService("plan_path", &Impl::onPlan, impl_.get());
   m.checkPathSrv = pnh.advertiseService("check_path", &Impl::onCheckPath, impl_.get());

@@ -1,6 +1,8 @@
 #include "canny_planner/ros/scene_manager.h"
 
 #include <array>
+#include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include <octomap/OcTree.h>
@@ -189,6 +191,93 @@ bool SceneManager::apply(const canny_msgs::Octomap& msg, std::string& error) {
     }
   } catch (const std::exception& e) {
     error = "octomap '" + name + "': " + e.what();
+    return false;
+  }
+  ++version_;
+  return true;
+}
+
+namespace {
+bool sameVertices(const std::vector<geometry::Polyhedron>& a, const std::vector<geometry::Polyhedron>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i].vertices != b[i].vertices) return false;
+  return true;
+}
+} // namespace
+
+bool SceneManager::apply(const sensor_msgs::PointCloud2& msg, double resolution, std::string& error,
+                         const std::string& name, long maxPoints) {
+  const std::string what = "point cloud '" + name + "'";
+  if (!(resolution > 0.0) || !std::isfinite(resolution)) {
+    error = what + ": resolution must be positive";
+    return false;
+  }
+  const long count = static_cast<long>(msg.width) * static_cast<long>(msg.height);
+  if (count > maxPoints) {
+    error = what + ": " + std::to_string(count) + " points, at most " + std::to_string(maxPoints) + " accepted";
+    return false;
+  }
+  if (static_cast<size_t>(msg.row_step) * msg.height > msg.data.size() ||
+      static_cast<size_t>(msg.point_step) * msg.width > msg.row_step) {
+    error = what + ": data shorter than height x row_step, or point_step x width beyond row_step";
+    return false;
+  }
+  if (msg.is_bigendian) {
+    error = what + ": big-endian data is not supported";
+    return false;
+  }
+  std::array<size_t, 3> offset{};
+  const char* names[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    bool found = false;
+    for (const auto& f : msg.fields)
+      if (f.name == names[k]) {
+        found = true;
+        offset[k] = f.offset;
+        if (f.datatype != sensor_msgs::PointField::FLOAT32 || f.offset + 4 > msg.point_step) {
+          error = what + ": field '" + names[k] + "' must be FLOAT32 inside the point";
+          return false;
+        }
+      }
+    if (!found) {
+      error = what + ": no field '" + names[k] + "'";
+      return false;
+    }
+  }
+  Eigen::Isometry3d X_WF;
+  if (!resolver_(msg.header.frame_id, msg.header.stamp, X_WF, error)) {
+    error = what + ": " + error;
+    return false;
+  }
+  try {
+    octomap::OcTree tree(resolution);
+    long used = 0;
+    for (size_t r = 0; r < msg.height; ++r)
+      for (size_t c = 0; c < msg.width; ++c) {
+        const size_t at = r * msg.row_step + c * msg.point_step;
+        float v[3];
+        for (int k = 0; k < 3; ++k) std::memcpy(&v[k], &msg.data[at + offset[k]], sizeof(float));
+        if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) continue;  // no return here
+        const Eigen::Vector3d p = X_WF * Eigen::Vector3d(v[0], v[1], v[2]);
+        tree.updateNode(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())),
+                        true);
+        ++used;
+      }
+    geometry::Obstacle o;
+    o.id = name;
+    if (used > 0) o.pieces = geometry::octreeBoxes(tree, Eigen::Isometry3d::Identity(), name);
+    // A sensor repeats itself: the same occupied cells are no change (no rebuild).
+    const auto old = octomaps_.find(name);
+    const bool same = old == octomaps_.end() ? o.pieces.empty() : sameVertices(old->second.pieces, o.pieces);
+    if (same) return true;
+    if (o.pieces.empty()) {
+      octomaps_.erase(name);
+    } else {
+      octomaps_[name] = std::move(o);
+    }
+  } catch (const std::exception& e) {
+    error = what + ": " + e.what();
     return false;
   }
   ++version_;

@@ -27,6 +27,12 @@ struct BuildOptions {
   double sliceOffset = 1e-3;    ///< slices at v +- delta, delta <= this * box scale [1e-6, 1e-2]
   int localizeDepth = 4;        ///< bisections per coordinate when localizing [1, 8]
   int threads = 2;              ///< slice builds in parallel at the top level [1, 2]
+  /// Localization keeps its boundary boxes and, per box, every combination
+  /// of the box's possibly decisive pieces. Beyond this estimate of their
+  /// memory the recursion stops and the build is not certified (a noted
+  /// undecided decision). Per level of the recursion, so a build holds at most
+  /// a few times this [1 MiB, 16 GiB].
+  long maxLocalizeBytes = 512L << 20;
   TraceOptions trace;
   /// Event solver; boxes where a piecewise smooth leaf may have a kink (no
   /// Jacobian enclosure) stop splitting at 1e-4 x box scale (undecided).

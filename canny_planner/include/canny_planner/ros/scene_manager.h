@@ -10,6 +10,7 @@
 
 #include <canny_msgs/CollisionObject.h>
 #include <canny_msgs/Octomap.h>
+#include <sensor_msgs/PointCloud2.h>
 
 #include <Eigen/Geometry>
 
@@ -31,6 +32,14 @@ public:
   bool apply(const canny_msgs::CollisionObject& msg, std::string& error);
   /// Inserts or replaces an OctoMap obstacle. Returns false with a reason.
   bool apply(const canny_msgs::Octomap& msg, std::string& error);
+  /// Replaces the point-cloud obstacle `name` by the cloud's points: each
+  /// finite point marks its cell of an OcTree of the given resolution
+  /// occupied (no free-space carving: every return is an obstacle), and the
+  /// occupied cells become boxes as for an OctoMap. An empty cloud removes
+  /// the obstacle. Returns false (scene unchanged) with a reason naming the
+  /// cloud, frame or field at fault; more than maxPoints points are refused.
+  bool apply(const sensor_msgs::PointCloud2& msg, double resolution, std::string& error,
+             const std::string& name = "points", long maxPoints = 2000000);
 
   /// The current scene (base + objects + octomaps).
   geometry::Scene snapshot() const;
