@@ -142,6 +142,21 @@ TEST(RoadmapTorus, FourCriticalPointsOfHeight) {
   EXPECT_EQ(morse, 4);
 }
 
+// Localization's memory budget: a build that runs out of it stops searching
+// for strata there and says so (not certified, with the reason), instead of
+// growing without bound; with the default budget the same set certifies.
+TEST(RoadmapQuery, LocalizationMemoryBudgetIsReportedNotExceeded) {
+  TestSet t = squareWithDiscs({Eigen::Vector3d(0.5, 0.5, 0.2)}, 1);
+  BuildOptions tight;
+  tight.maxLocalizeBytes = 2048;
+  auto small = Roadmap::build(t.set, tight);
+  EXPECT_FALSE(small->certified());
+  bool named = false;
+  for (const auto& n : small->stats().notes) named = named || n.find("memory budget") != std::string::npos;
+  EXPECT_TRUE(named);
+  EXPECT_TRUE(Roadmap::build(t.set)->certified());
+}
+
 TEST(RoadmapGraph, SerializationRoundTripAndChecksum) {
   auto rm = Roadmap::build(squareWithDiscs({Eigen::Vector3d(0.5, 0.5, 0.2)}, 1).set);
   std::string text = rm->graph().serialize();

@@ -31,7 +31,7 @@ struct BuildOptions {
   /// of the box's possibly decisive pieces. Beyond this estimate of their
   /// memory the recursion stops and the build is not certified (a noted
   /// undecided decision). Per level of the recursion, so a build holds at most
-  /// a few times this [1 MiB, 16 GiB].
+  /// a few times this [1 KiB, 16 GiB].
   long maxLocalizeBytes = 512L << 20;
   TraceOptions trace;
   /// Event solver; boxes where a piecewise smooth leaf may have a kink (no
