@@ -608,9 +608,16 @@ int main(int argc, char** argv) {
       return Json::object().add("ours", o.first).add("ours_planner", o.second).add("ompl_best", p.first)
           .add("ompl_best_planner", p.second).add("ratio", o.first / p.first);
     };
+    // Infeasible queries answered with a certified NO_PATH_EXISTS (OMPL has no such answer).
+    auto noPath = [&](const Row& r) {
+      if (nInf == 0) return static_cast<double>(NAN);
+      int k = 0;
+      for (size_t i = 0; i < qs.size(); ++i) k += !qs[i].feasible && r.answers[i].kind == "no_path_exists";
+      return static_cast<double>(k) / nInf;
+    };
     Json sum = Json::object();
     sum.add("scene", s.name).add("query_time_median", ratio(medianTime, true)).add("success", ratio(success, false))
-        .add("clearance_median", ratio(clearance, false));
+        .add("clearance_median", ratio(clearance, false)).add("infeasible_certified", ratio(noPath, false));
     summary.push(sum);
     Json sj = Json::object();
     sj.add("scene", s.name).add("robot", s.robot).add("scene_file", "config/scenes/bench/" + s.sceneFile)

@@ -12,15 +12,23 @@ def planners_tables(r):
         r.get('command'), r.get('seed'), r.get('ompl_version'), r.get('cpus'),
         fmt(r.get('total_seconds'), '%.0f'), ' (quick subset)' if r.get('quick') else ''), '']
     out += ['### Summary: ours / OMPL\'s best', '',
-            '| scene | median query time (s) | success within budget | median clearance (m) |', '|---|---|---|---|']
+            '| scene | median query time (s) | success within budget | median clearance (m) | '
+            'infeasible queries answered NO_PATH_EXISTS (certified) |', '|---|---|---|---|---|']
     def ratio(x):
         if x.get('ours') is None:
             return 'ours: none / %s (%s)' % (fmt(x.get('ompl_best')), x.get('ompl_best_planner') or '–')
         return '%s (%s) / %s (%s) = **%s**' % (fmt(x['ours']), x['ours_planner'], fmt(x.get('ompl_best')),
                                                x.get('ompl_best_planner') or '–', fmt(x.get('ratio')))
+    def certified(x):
+        if x is None or x.get('ours') is None and x.get('ompl_best') is None:
+            return 'no infeasible queries'
+        if x.get('ours') is None:
+            return 'ours: none'
+        # OMPL cannot prove infeasibility: its best is 0 and the ratio undefined.
+        return '%s (%s) / %s' % (fmt(x['ours']), x['ours_planner'], fmt(x.get('ompl_best')))
     for s in r.get('summary', []):
-        out.append('| %s | %s | %s | %s |' % (s['scene'], ratio(s['query_time_median']), ratio(s['success']),
-                                             ratio(s['clearance_median'])))
+        out.append('| %s | %s | %s | %s | %s |' % (s['scene'], ratio(s['query_time_median']), ratio(s['success']),
+                                                  ratio(s['clearance_median']), certified(s.get('infeasible_certified'))))
     out.append('')
     for sc in r.get('scenes', []):
         out += ['### %s' % sc['scene'], '',
