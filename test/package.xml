@@ -15,6 +15,7 @@
   <test_depend>canny_msgs</test_depend>
   <test_depend>sensor_msgs</test_depend>
   <test_depend>std_msgs</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>trajectory_msgs</test_depend>
   <test_depend>visualization_msgs</test_depend>
 </package>

@@ -11,11 +11,12 @@ import rostest
 from canny_msgs.msg import CollisionObject, Octomap
 from canny_msgs.srv import (BuildRoadmap, CheckPath, CheckState, GetRoadmap, PlanPath,
                             PlanPathRequest)
-from geometry_msgs.msg import Pose
+from geometry_msgs.msg import Point, Pose
+from rosgraph_msgs.msg import Log
 from sensor_msgs import point_cloud2
 from sensor_msgs.msg import JointState, PointCloud2, PointField
 from std_msgs.msg import Header
-from shape_msgs.msg import SolidPrimitive
+from shape_msgs.msg import Mesh, MeshTriangle, SolidPrimitive
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -132,6 +133,36 @@ class NodeServices(unittest.TestCase):
         time.sleep(1.5)
         self.assertTrue(self.check_state(state=js(FREE)).free)
 
+    def test_d2_huge_mesh_is_refused(self):
+        # 250,000 triangles (beyond the node's 200,000): refused with a reason,
+        # the scene stays as it was and the node keeps answering.
+        o = CollisionObject()
+        o.header.frame_id = 'world'
+        o.id = 'huge_mesh'
+        o.operation = CollisionObject.ADD
+        o.pose.orientation.w = 1.0
+        n = 250000
+        verts = [Point(0.0, 0.6, 0.1), Point(0.1, 0.6, 0.1), Point(0.0, 0.7, 0.1), Point(0.0, 0.6, 0.2)]
+        tri = [MeshTriangle(vertex_indices=[0, 1, 2]), MeshTriangle(vertex_indices=[0, 3, 1]),
+               MeshTriangle(vertex_indices=[0, 2, 3]), MeshTriangle(vertex_indices=[1, 3, 2])]
+        o.meshes = [Mesh(vertices=verts, triangles=tri * (n // 4))]
+        p = Pose()
+        p.orientation.w = 1.0
+        o.mesh_poses = [p]
+        logs = []
+        sub = rospy.Subscriber('/rosout', Log, lambda m: logs.append(m.msg))
+        time.sleep(1.0)
+        self.objects.publish(o)
+        deadline = time.time() + 20
+        while not any('huge_mesh' in m and 'at most 200000 triangles' in m for m in logs) and time.time() < deadline:
+            time.sleep(0.2)
+        sub.unregister()
+        self.assertTrue(any('huge_mesh' in m and 'at most 200000 triangles' in m for m in logs),
+                        'no rejection naming the mesh and the limit in the log')
+        self.assertTrue(self.check_state(state=js(FREE)).free, 'the huge mesh was not refused')
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='cells', allowed_planning_time=60))
+        self.assertEqual(res.error_code, res.SUCCESS, res.message)
+
     def test_e_octomap_blocks(self):
         path = os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'scenes',
                             'mesh_and_octree.bt')
@@ -148,10 +179,13 @@ class NodeServices(unittest.TestCase):
         m.object_id = 'probe_octree'
         self.octomaps.publish(m)
         self.assertFalse(self.wait_free(FREE, False).free, 'the OctoMap did not block the arm')
+        rep = self.check_path(trajectory=traj([FREE, FREE2]))
+        self.assertTrue(rep.colliding, 'the OctoMap did not block the path that was free before')
         empty = Octomap(header=m.header, origin=m.origin, binary=True, id='OcTree', resolution=0.05,
                         data=[], object_id='probe_octree')
         self.octomaps.publish(empty)
         self.assertTrue(self.wait_free(FREE, True).free, 'an empty OctoMap did not clear it')
+        self.assertFalse(self.check_path(trajectory=traj([FREE, FREE2])).colliding)
 
     def test_e2_point_cloud_blocks(self):
         # A cloud of returns around (0, 0.6, 0.15), on the arm pointing along +y,
@@ -247,6 +281,32 @@ class NodeServices(unittest.TestCase):
         self.assertIn('bounds', namespaces)
         self.assertIn('cobstacle', namespaces)
         self.assertIn('free_cells', namespaces)
+
+
+    def test_h_cache_rebuilds_only_when_the_scene_changes(self):
+        first = self.build(planner='cells', wait=True, force=False)
+        self.assertEqual(first.error_code, first.SUCCESS, first.message)
+        again = self.build(planner='cells', wait=True, force=False)
+        self.assertEqual(again.stats.key, first.stats.key)
+        self.assertEqual(again.stats.build_time, first.stats.build_time, 'rebuilt without a scene change')
+        # A new object (far from the arm) is a new scene: a new key and a build.
+        self.objects.publish(box_object('far_box', (5.0, 5.0, 0.15)))
+        deadline = time.time() + 10
+        changed = self.build(planner='cells', wait=True, force=False)
+        while changed.stats.key == first.stats.key and time.time() < deadline:
+            time.sleep(0.2)
+            changed = self.build(planner='cells', wait=True, force=False)
+        self.assertNotEqual(changed.stats.key, first.stats.key)
+        # Back to the first scene: the first roadmap again, not a new build.
+        self.objects.publish(box_object('far_box', (0, 0, 0), op=CollisionObject.REMOVE))
+        deadline = time.time() + 10
+        back = self.build(planner='cells', wait=True, force=False)
+        while back.stats.key != first.stats.key and time.time() < deadline:
+            time.sleep(0.2)
+            back = self.build(planner='cells', wait=True, force=False)
+        self.assertEqual(back.stats.key, first.stats.key)
+        self.assertTrue(back.stats.loaded_from_cache or back.stats.build_time == first.stats.build_time,
+                        'the first scene was built again: %s' % back.stats.message)
 
 
 if __name__ == '__main__':

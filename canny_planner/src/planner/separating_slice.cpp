@@ -1,6 +1,7 @@
 #include "canny_planner/planner/separating_slice.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -40,8 +41,26 @@ BoxClass classify(const constraints::MinMaxSet& set, const std::vector<Interval>
 
 } // namespace
 
+namespace {
+using Clock = std::chrono::steady_clock;
+bool outOfTime(const SliceSearchOptions& opt, Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count() > opt.maxSeconds;
+}
+bool stopped(const SliceSearchOptions& opt, long budget, Clock::time_point t0) {
+  return budget <= 0 || (opt.cancel && opt.cancel->load()) || outOfTime(opt, t0);
+}
+bool sliceBlockedSince(const constraints::MinMaxSet& set, int axis, double c, const SliceSearchOptions& opt,
+                       long& budget, long* boxes, Clock::time_point t0);
+} // namespace
+
 bool sliceBlocked(const constraints::MinMaxSet& set, int axis, double c, const SliceSearchOptions& opt,
                   long& budget, long* boxes) {
+  return sliceBlockedSince(set, axis, c, opt, budget, boxes, Clock::now());
+}
+
+namespace {
+bool sliceBlockedSince(const constraints::MinMaxSet& set, int axis, double c, const SliceSearchOptions& opt,
+                       long& budget, long* boxes, Clock::time_point t0) {
   const int d = set.dimension();
   if (axis < 0 || axis >= d) throw Error("sliceBlocked: axis " + std::to_string(axis) + " outside 0.." + std::to_string(d - 1));
   const std::vector<Interval>& full = set.box();
@@ -58,7 +77,7 @@ bool sliceBlocked(const constraints::MinMaxSet& set, int axis, double c, const S
   std::vector<double> centre(d);
   long proven = 0;
   while (!stack.empty()) {
-    if (budget <= 0 || (opt.cancel && opt.cancel->load())) return false;
+    if (stopped(opt, budget, t0)) return false;
     --budget;
     Item it = std::move(stack.back());
     stack.pop_back();
@@ -90,6 +109,7 @@ bool sliceBlocked(const constraints::MinMaxSet& set, int axis, double c, const S
   if (boxes) *boxes = proven;
   return true;
 }
+} // namespace
 
 std::optional<SeparatingSlice> findSeparatingSlice(const constraints::MinMaxSet& set, const std::vector<double>& start,
                                                    const std::vector<double>& goal, const SliceSearchOptions& opt) {
@@ -97,8 +117,10 @@ std::optional<SeparatingSlice> findSeparatingSlice(const constraints::MinMaxSet&
   if (static_cast<int>(start.size()) != d || static_cast<int>(goal.size()) != d)
     throw Error("findSeparatingSlice: start and goal need " + std::to_string(d) + " coordinates");
   if (opt.levels < 1 || opt.levels > 12) throw Error("findSeparatingSlice: levels outside [1, 12]");
+  if (!(opt.maxSeconds > 0.0)) throw Error("findSeparatingSlice: maxSeconds must be positive");
   if (set.numEqualities() > 0) return std::nullopt;
   long budget = opt.maxBoxes;
+  const Clock::time_point t0 = Clock::now();
   for (int level = 0; level < opt.levels; ++level)
     for (int axis = 0; axis < d; ++axis) {
       const double a = std::min(start[axis], goal[axis]), b = std::max(start[axis], goal[axis]);
@@ -109,8 +131,8 @@ std::optional<SeparatingSlice> findSeparatingSlice(const constraints::MinMaxSet&
         const double c = a + (b - a) * static_cast<double>(2 * k + 1) / static_cast<double>(2 * n);
         if (!(c > a && c < b)) continue;
         long boxes = 0;
-        if (sliceBlocked(set, axis, c, opt, budget, &boxes)) return SeparatingSlice{axis, c, boxes};
-        if (budget <= 0 || (opt.cancel && opt.cancel->load())) return std::nullopt;
+        if (sliceBlockedSince(set, axis, c, opt, budget, &boxes, t0)) return SeparatingSlice{axis, c, boxes};
+        if (stopped(opt, budget, t0)) return std::nullopt;
       }
     }
   return std::nullopt;

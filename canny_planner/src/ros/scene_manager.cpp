@@ -62,6 +62,12 @@ bool SceneManager::buildPieces(const Msg& msg, std::vector<geometry::Polyhedron>
     for (size_t i = 0; i < msg.meshes.size(); ++i) {
       const auto& m = msg.meshes[i];
       const std::string what = "object '" + msg.id + "' mesh " + std::to_string(i);
+      if (m.triangles.size() > kMaxMeshTriangles || m.vertices.size() > 3 * kMaxMeshTriangles) {
+        error = what + ": " + std::to_string(m.triangles.size()) + " triangles and " +
+                std::to_string(m.vertices.size()) + " vertices; at most " + std::to_string(kMaxMeshTriangles) +
+                " triangles are accepted (simplify the mesh, or send its convex pieces)";
+        return false;
+      }
       Eigen::Isometry3d X;
       if (!toIsometry(msg.mesh_poses[i], X, error)) {
         error = what + ": " + error;

@@ -8,6 +8,7 @@
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/collision/path_checker.h"
 #include "canny_planner/geometry/scene_loader.h"
+#include "canny_planner/constraints/prism_form.h"
 #include "canny_planner/planner/cell_decomposition.h"
 #include "canny_planner/planner/problem.h"
 #include "planner_fixtures.h"
@@ -31,10 +32,11 @@ void expectCertifiedPath(const collision::PathChecker& checker, const CellQueryR
 
 /// Compares open components with the flood fill and runs queries between
 /// grid cells of the same and of different components.
-void checkAgainstFloodFill(std::shared_ptr<const constraints::Constraints> P, int expectAtLeast, int depth) {
+void checkAgainstFloodFill(std::shared_ptr<const constraints::Constraints> P, int expectAtLeast, int depth,
+                           std::shared_ptr<const constraints::MinMaxSet> set = nullptr) {
   CellOptions opt;
   opt.maxDepth = depth;
-  const auto cd = CellDecomposition::build(P, opt);
+  const auto cd = CellDecomposition::build(P, opt, set);
   const CellStats& st = cd->stats();
   // Joint limits of the 2R arm (planar_2r.urdf).
   const Grid g = floodFill(*P, {-3.0, -2.9}, {3.0, 2.9}, 150);
@@ -72,14 +74,30 @@ TEST(CellDecomposition, Planar2rDemoMatchesFloodFill) {
   checkAgainstFloodFill(loadProblem("planar_2r.urdf", "planar_2r_demo.yaml"), 1, 6);
 }
 
+// The same decomposition classified on the exact prism form (what the cells
+// planner uses for planar robots among upright prisms): its tighter bounds
+// prove the trapped joint's two components at depth 8, which the wedge form
+// cannot (below).
+TEST(CellDecomposition, Planar2rOnThePrismFormMatchesFloodFill) {
+  auto demo = loadProblem("planar_2r.urdf", "planar_2r_demo.yaml");
+  checkAgainstFloodFill(demo, 1, 6, constraints::PrismForm::build(demo));
+  auto trap = trap2r();
+  checkAgainstFloodFill(trap, 2, 8, constraints::PrismForm::build(trap));
+}
+
 // DISABLED: the wedge enclosures over u = tan(theta/2) boxes are too loose to
-// prove blocked cells at depths that build in test time (none at depth 6);
-// re-enable at depth 8+ once groupBounds is tighter or faster.
+// prove blocked cells at depths that build in test time (none at depth 6).
+// The planner classifies this scene on the prism form, where it passes at
+// depth 8 (Planar2rOnThePrismFormMatchesFloodFill); this stays the target for
+// the wedge form, the route of spatial robots.
 TEST(CellDecomposition, DISABLED_Planar2rTrappedJointHasTwoComponents) {
   checkAgainstFloodFill(trap2r(), 2, 8);
 }
 
-// DISABLED: depth 6 on the 3-DOF arm is beyond test time with the present bounds.
+// DISABLED: depth 6 on the 3-DOF arm is beyond test time with the present bounds,
+// and the walls' C-obstacle band (about 0.15 in u1) is thinner than a cell. The
+// planner proves this scene's "no path" with a separating slice instead
+// (SeparatingSlice.DefaultArmDemoQueriesThroughThePlanner, test_separating_slice.cpp).
 TEST(CellDecomposition, DISABLED_DefaultArmTwoRoomsProvenNoPath) {
   const auto P = loadProblem("default_arm.urdf", "two_rooms.yaml");
   CellOptions opt;

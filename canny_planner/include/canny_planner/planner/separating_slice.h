@@ -31,7 +31,11 @@ namespace canny::planner {
 struct SliceSearchOptions {
   int levels = 6;          ///< dyadic levels of candidate values per coordinate (2^levels - 1 values) [1, 12]
   int maxDepth = 12;       ///< bisections of one slice box at most [0, 30]
-  long maxBoxes = 100000;  ///< box classifications over the whole search [1, 1e8]
+  long maxBoxes = 20000;   ///< box classifications over the whole search [1, 1e8]
+  /// Wall-clock cap of the whole search (s): spent, the search stops without
+  /// a certificate. Only whether one is found can depend on it, never its
+  /// truth [0.001, 3600].
+  double maxSeconds = 0.5;
   const std::atomic<bool>* cancel = nullptr;
 };
 

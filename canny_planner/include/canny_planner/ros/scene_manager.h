@@ -22,6 +22,10 @@ namespace canny::ros_glue {
 using FrameResolver = std::function<bool(const std::string& frame, const ros::Time& stamp,
                                          Eigen::Isometry3d& X_WF, std::string& error)>;
 
+/// Largest mesh (triangles) a collision object may carry: a bigger one would
+/// hold the scene for seconds while its pieces are built. Refused with a reason.
+inline constexpr size_t kMaxMeshTriangles = 200000;
+
 class SceneManager {
 public:
   /// \param[in] base the scene loaded from the scene file (its frame is the world frame).
