@@ -333,6 +333,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   if (!cancelled(opt) && opt.sliceSearch) {
     SliceSearchOptions so;
     so.cancel = opt.cancel;
+    so.maxSeconds = opt.sliceSearchSeconds;
     const constraints::MinMaxSet& set = structure.set ? *structure.set : static_cast<const constraints::MinMaxSet&>(c);
     if (auto cut = findSeparatingSlice(set, csv, cgv, so)) {
       r.status = PlanStatus::NoPathExists;

@@ -61,7 +61,9 @@ TEST(SeparatingSlice, Trapped2rOnlyBetweenFloodFillComponents) {
     while (!freeCell(a)) a = C(rng);
     while (!freeCell(b)) b = C(rng);
     const auto xa = P->space().toCoordinates(q[a]), xb = P->space().toCoordinates(q[b]);
-    const auto cut = findSeparatingSlice(*set, xa, xb);
+    SliceSearchOptions generous;  // the outcome must not depend on the machine's speed
+    generous.maxSeconds = 60;
+    const auto cut = findSeparatingSlice(*set, xa, xb, generous);
     if (label[a] == label[b]) {
       EXPECT_FALSE(cut.has_value()) << "slice certified between points of one component";
       ++together;
@@ -91,7 +93,9 @@ TEST(SeparatingSlice, DefaultArmDemoQueriesThroughThePlanner) {
   const RoadmapHandle h = obtainRoadmap(P, o);
   ASSERT_TRUE(h.set);
   collision::PathChecker checker(P);
-  const PlanResult none = plan(*P, h, checker, {1.2, 0.3, -0.4}, {-1.57, 0.0, 0.0});
+  PlanOptions po;
+  po.sliceSearchSeconds = 60;  // the outcome must not depend on the machine's speed
+  const PlanResult none = plan(*P, h, checker, {1.2, 0.3, -0.4}, {-1.57, 0.0, 0.0}, po);
   EXPECT_EQ(none.status, PlanStatus::NoPathExists) << none.message;
   EXPECT_TRUE(none.certified);
   EXPECT_NE(none.message.find("joint1"), std::string::npos) << none.message;

@@ -44,6 +44,10 @@ struct PlanOptions {
   /// for a coordinate slice of C-obstacle between start and goal
   /// (separating_slice.h) [on/off].
   bool sliceSearch = true;
+  /// Its wall-clock cap (s): cheap on the prism form, where a blocking slice
+  /// is usually proven by a handful of boxes; the wedge form's bounds make
+  /// each box costly, so the cap keeps failing queries fast [0.001, 3600].
+  double sliceSearchSeconds = 0.1;
   const std::atomic<bool>* cancel = nullptr;
 };
 

@@ -35,7 +35,7 @@ struct SliceSearchOptions {
   /// Wall-clock cap of the whole search (s): spent, the search stops without
   /// a certificate. Only whether one is found can depend on it, never its
   /// truth [0.001, 3600].
-  double maxSeconds = 0.5;
+  double maxSeconds = 0.1;
   const std::atomic<bool>* cancel = nullptr;
 };
 
