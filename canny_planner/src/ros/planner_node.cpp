@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <actionlib/server/simple_action_server.h>
@@ -58,6 +59,9 @@ struct PlannerNode::Impl {
   bool haveCurrentState = false;
   std::string lastMarkersKey;
   long lastSceneMarkersVersion = -1;
+  std::mutex keyMutex;  ///< guards keyProblem and keys
+  std::shared_ptr<const constraints::Constraints> keyProblem;
+  std::map<std::string, std::string> keys;  ///< planner -> cache key of keyProblem
   double pointsResolution = 0.05;  ///< m, OcTree cell of the `points` cloud
 
   std::unique_ptr<RoadmapManager> roadmaps;
@@ -302,9 +306,7 @@ struct PlannerNode::Impl {
     }
     if (sceneChanged) scenePub.publish(sceneMarkers(sceneNow));
     if (!p) return;
-    planner::RoadmapServiceOptions o;
-    o.planner = defaultPlanner;
-    key = planner::roadmapKey(*p, o);
+    key = keyOf(p, defaultPlanner);
     BuildStatus st = roadmaps->status(key);
     if (st.state != BuildState::Ready || key == lastMarkersKey) return;
     lastMarkersKey = key;
@@ -552,12 +554,28 @@ struct PlannerNode::Impl {
   }
 
   std::string keyFor(const std::string& plannerName, std::string& err) {
-    std::lock_guard<std::mutex> lock(mutex);
-    auto p = currentProblem(err);
-    if (!p) return "";
+    std::shared_ptr<const constraints::Constraints> p;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      p = currentProblem(err);
+    }
+    return p ? keyOf(p, plannerName) : "";
+  }
+
+  /// The cache key of a problem for a planner, computed once per problem (the
+  /// key decides the prism form, an analysis of every pair): the marker and
+  /// diagnostics timers ask for it every second.
+  std::string keyOf(const std::shared_ptr<const constraints::Constraints>& p, const std::string& plannerName) {
+    std::lock_guard<std::mutex> lock(keyMutex);
+    if (p != keyProblem) {
+      keyProblem = p;
+      keys.clear();
+    }
+    auto it = keys.find(plannerName);
+    if (it != keys.end()) return it->second;
     planner::RoadmapServiceOptions o;
     o.planner = plannerName;
-    return planner::roadmapKey(*p, o);
+    return keys[plannerName] = planner::roadmapKey(*p, o);
   }
 
   bool onGetRoadmap(canny_msgs::GetRoadmap::Request& req, canny_msgs::GetRoadmap::Response& res) {

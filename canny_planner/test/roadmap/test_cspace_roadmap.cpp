@@ -83,6 +83,14 @@ int floodFill(const constraints::Constraints& c, int N, std::vector<int>* labelO
   return comps;
 }
 
+/// Build options of these tests: one thread (reproducible timing), the given localization depth.
+roadmap::BuildOptions oneThread(int localizeDepth) {
+  roadmap::BuildOptions opt;
+  opt.threads = 1;
+  opt.localizeDepth = localizeDepth;
+  return opt;
+}
+
 Eigen::VectorXd coords(const constraints::Constraints& c, std::vector<double> joints) {
   std::vector<double> u = c.space().toCoordinates(joints);
   return Eigen::Map<Eigen::VectorXd>(u.data(), static_cast<int>(u.size()));
@@ -135,9 +143,7 @@ TEST(CspaceRoadmap, DISABLED_Planar2RWallSplitsFreeSpace) {
   ASSERT_EQ(c->dimension(), 2);
   const int grid = floodFill(*c, 160);
   EXPECT_EQ(grid, 2);
-  roadmap::BuildOptions opt;
-  opt.threads = 1;
-  opt.localizeDepth = 8;
+  roadmap::BuildOptions opt = oneThread(8);
   auto rm = roadmap::Roadmap::build(c, opt);
   EXPECT_EQ(rm->numComponents(), grid);
   Eigen::VectorXd a = coords(*c, {1.5, 0.3}), b = coords(*c, {-1.5, -0.3});
@@ -160,9 +166,7 @@ TEST(CspaceRoadmap, DISABLED_Planar2RPillarOneComponent) {
   auto c = problem("planar_2r", pillarScene(), perturbed(1e-2));
   const int grid = floodFill(*c, 160);
   EXPECT_EQ(grid, 1);
-  roadmap::BuildOptions opt;
-  opt.threads = 1;
-  opt.localizeDepth = 8;
+  roadmap::BuildOptions opt = oneThread(8);
   auto rm = roadmap::Roadmap::build(c, opt);
   EXPECT_EQ(rm->numComponents(), grid);
   roadmap::QueryResult q = rm->query(coords(*c, {-0.5, 0.0}), coords(*c, {1.2, 0.0}));
@@ -174,9 +178,7 @@ TEST(CspaceRoadmap, DISABLED_Planar2RPillarOneComponent) {
 TEST(CspaceRoadmap, CancelStopsABusyBuild) {
   auto c = problem("planar_2r", pillarScene(), perturbed(1e-2));
   std::atomic<bool> stop{false};
-  roadmap::BuildOptions opt;
-  opt.threads = 1;
-  opt.localizeDepth = 5;
+  roadmap::BuildOptions opt = oneThread(5);
   opt.cancel = &stop;
   std::atomic<bool> inEvents{false};
   opt.progress = [&](double, const std::string& stage) {
@@ -202,9 +204,7 @@ TEST(CspaceRoadmap, PrismFormPillarOneComponentCertified) {
   ASSERT_TRUE(pf) << why;
   const int grid = floodFill(*c, 160);
   EXPECT_EQ(grid, 1);
-  roadmap::BuildOptions opt;
-  opt.threads = 1;
-  opt.localizeDepth = 8;
+  roadmap::BuildOptions opt = oneThread(8);
   auto rm = roadmap::Roadmap::build(pf, opt);
   EXPECT_TRUE(rm->certified()) << (rm->stats().notes.empty() ? "" : rm->stats().notes[0]);
   EXPECT_EQ(rm->numComponents(), grid);
