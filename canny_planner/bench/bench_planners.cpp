@@ -16,7 +16,7 @@
 // Interpolation::JointLinear (for OMPL: the collisions its discrete checking
 // missed).
 //
-// Usage: bench_planners [--quick] [--seed N] [--queries N] [--scenes a,b,...]
+// Usage: bench_planners [--quick] [--seed N] [--queries N] [--scenes a,b,...] [--verbose]
 // Prints one JSON object to stdout (progress on stderr).
 #include <atomic>
 #include <chrono>
@@ -74,6 +74,7 @@ struct Settings {
   double replaySeconds = 120, quickReplaySeconds = 20;  ///< replay time per planner and scene
   int quickReplayCap = 4;
   std::set<std::string> only;       ///< --scenes
+  bool verbose = false;             ///< --verbose: each of our answers on stderr
 };
 
 struct Query {
@@ -208,7 +209,7 @@ Row runOmpl(const std::string& name, std::shared_ptr<const constraints::Constrai
 
 Row runOurs(const std::string& name, std::shared_ptr<const constraints::Constraints> con,
             const collision::PathChecker& checker, const std::vector<Query>& qs, double buildBudget,
-            double queryCap, double rowSeconds, const std::function<void()>& built) {
+            double queryCap, double rowSeconds, bool verbose, const std::function<void()>& built) {
   Row row;
   row.planner = "canny_" + name;
   row.family = "ours";
@@ -277,6 +278,10 @@ Row runOurs(const std::string& name, std::shared_ptr<const constraints::Constrai
     }
     a.seconds = secondsSince(q0);
     spent += a.seconds;
+    if (verbose)
+      std::fprintf(stderr, "  %s query %zu: %.4f s, %d pieces, %d checks, %s: %s\n", row.planner.c_str(),
+                   row.answers.size(), a.seconds, r.roadmapSegments, r.certifiedChecks, planner::toString(r.status),
+                   r.message.c_str());
     if (a.kind.empty()) {
       switch (r.status) {
         case planner::PlanStatus::Success: a.kind = "path"; break;
@@ -517,9 +522,10 @@ int main(int argc, char** argv) {
     if (a == "--quick") st.quick = true;
     else if (a == "--seed") st.seed = std::stoul(next());
     else if (a == "--queries") st.queries = st.quickQueries = std::stoi(next());
+    else if (a == "--verbose") st.verbose = true;
     else if (a == "--scenes") for (auto& n : planner::splitNames(next())) st.only.insert(n);
     else {
-      std::cerr << "usage: bench_planners [--quick] [--seed N] [--queries N] [--scenes a,b,...]\n";
+      std::cerr << "usage: bench_planners [--quick] [--seed N] [--queries N] [--scenes a,b,...] [--verbose]\n";
       return 2;
     }
   }
@@ -562,7 +568,7 @@ int main(int argc, char** argv) {
       const double cap = budget * st.oursQueryCapFactor;
       rows.push_back(runIsolated("canny_" + p, "ours", qs.size(), bb + st.buildGrace, bb + st.buildGrace + rowS + cap,
                                  [&](const std::function<void()>& built) {
-                                   return runOurs(p, con, checker, qs, bb, cap, rowS, built);
+                                   return runOurs(p, con, checker, qs, bb, cap, rowS, st.verbose, built);
                                  }));
     }
     std::vector<int> verifiedBy(qs.size(), 0);

@@ -66,55 +66,6 @@ double Interval::mig() const {
   return std::min(std::fabs(lo_), std::fabs(hi_));
 }
 
-Interval operator*(const Interval& a, const Interval& b) {
-  if (a.isEmpty() || b.isEmpty()) return Interval::empty();
-  using detail::mulDown;
-  using detail::mulUp;
-  const double al = a.lo_, ah = a.hi_, bl = b.lo_, bh = b.hi_;
-  // By signs: two directed products except when both straddle zero.
-  if (al >= 0.0) {
-    if (bl >= 0.0) return Interval::fromBoundsUnchecked(mulDown(al, bl), mulUp(ah, bh));
-    if (bh <= 0.0) return Interval::fromBoundsUnchecked(mulDown(ah, bl), mulUp(al, bh));
-    return Interval::fromBoundsUnchecked(mulDown(ah, bl), mulUp(ah, bh));
-  }
-  if (ah <= 0.0) {
-    if (bl >= 0.0) return Interval::fromBoundsUnchecked(mulDown(al, bh), mulUp(ah, bl));
-    if (bh <= 0.0) return Interval::fromBoundsUnchecked(mulDown(ah, bh), mulUp(al, bl));
-    return Interval::fromBoundsUnchecked(mulDown(al, bh), mulUp(al, bl));
-  }
-  if (bl >= 0.0) return Interval::fromBoundsUnchecked(mulDown(al, bh), mulUp(ah, bh));
-  if (bh <= 0.0) return Interval::fromBoundsUnchecked(mulDown(ah, bl), mulUp(al, bl));
-  return Interval::fromBoundsUnchecked(std::min(mulDown(al, bh), mulDown(ah, bl)),
-                                       std::max(mulUp(al, bl), mulUp(ah, bh)));
-}
-
-Interval operator/(const Interval& a, const Interval& b) {
-  if (a.isEmpty() || b.isEmpty()) return Interval::empty();
-  using detail::divDown;
-  using detail::divUp;
-  if (b.containsZero()) {
-    if (b.lo_ == 0.0 && b.hi_ == 0.0) return Interval::entire();
-    if (a.containsZero()) {
-      // 0/y = 0 for every nonzero y in b.
-      if (a.lo_ == 0.0 && a.hi_ == 0.0) return Interval(0.0);
-      return Interval::entire();
-    }
-    if (b.lo_ < 0.0 && b.hi_ > 0.0) return Interval::entire();
-    if (b.lo_ == 0.0) {  // b = [0, h], h > 0: 1/b = [1/h, +inf]
-      if (a.lo_ > 0.0) return Interval::fromBoundsUnchecked(divDown(a.lo_, b.hi_), kInf);
-      return Interval::fromBoundsUnchecked(-kInf, divUp(a.hi_, b.hi_));
-    }
-    // b = [l, 0], l < 0: 1/b = [-inf, 1/l]
-    if (a.lo_ > 0.0) return Interval::fromBoundsUnchecked(-kInf, divUp(a.lo_, b.lo_));
-    return Interval::fromBoundsUnchecked(divDown(a.hi_, b.lo_), kInf);
-  }
-  double lo = std::min(std::min(divDown(a.lo_, b.lo_), divDown(a.lo_, b.hi_)),
-                       std::min(divDown(a.hi_, b.lo_), divDown(a.hi_, b.hi_)));
-  double hi = std::max(std::max(divUp(a.lo_, b.lo_), divUp(a.lo_, b.hi_)),
-                       std::max(divUp(a.hi_, b.lo_), divUp(a.hi_, b.hi_)));
-  return Interval::fromBoundsUnchecked(lo, hi);
-}
-
 Interval sqr(const Interval& x) {
   if (x.isEmpty()) return x;
   double m = x.mig();

@@ -226,11 +226,18 @@ void Constraints::groupBounds(int group, const Interval* box, Interval* out) con
       Nt[f] = dot(N[f], Xf.t);
     }
     const Interval den = Xf.w * Xf.w * Xv.w;
+    // The vertex-independent products once per face (the same operations, so
+    // the same enclosures).
+    std::vector<Interval> off(nf), tw(nf);
+    for (size_t f = 0; f < nf; ++f) {
+      off[f] = den * Fp.faces[f].offset;
+      tw[f] = Xv.w * Nt[f];
+    }
     std::vector<Interval> tab(Vp.vertices.size() * nf);
     for (size_t v = 0; v < Vp.vertices.size(); ++v) {
       const V3 Xp = Xv.apply(Vp.vertices[v]);
       for (size_t f = 0; f < nf; ++f) {
-        const Interval num = Xf.w * dot(N[f], Xp) - den * Fp.faces[f].offset - Xv.w * Nt[f];
+        const Interval num = Xf.w * dot(N[f], Xp) - off[f] - tw[f];
         tab[v * nf + f] = num / den;
       }
     }
@@ -250,11 +257,54 @@ void Constraints::groupBounds(int group, const Interval* box, Interval* out) con
   }
   const Interval w2 = XP.w * XQ.w;
   const Interval cden = w2 * w2;
+  // Type C: (w_P q_Q - w_Q q_P) . (d_P x d_Q) / cden. The scaled points once
+  // per edge, and the cross products once per pair of edge directions: a box
+  // has 3 directions among its 12 edges, and an opposite direction negates
+  // every term exactly (directed rounding is symmetric under negation), so
+  // the enclosures are bit for bit those of primitiveFraction().
+  std::vector<V3> sQ(EQ), sP(EP);
+  for (size_t b = 0; b < EQ; ++b) sQ[b] = scale(qQ[b], XP.w);
+  for (size_t a = 0; a < EP; ++a) sP[a] = scale(qP[a], XQ.w);
+  int repP[64], repQ[64];
+  double sgnP[64], sgnQ[64];
+  const bool dedupe = EP <= 64 && EQ <= 64;
+  auto classify = [](const geometry::Polyhedron& X, int* rep, double* sgn) {
+    for (size_t e = 0; e < X.edges.size(); ++e) {
+      rep[e] = static_cast<int>(e);
+      sgn[e] = 1.0;
+      for (size_t r = 0; r < e; ++r) {
+        if (rep[r] != static_cast<int>(r)) continue;
+        const Eigen::Vector3d& d = X.edges[e].direction;
+        const Eigen::Vector3d& q = X.edges[r].direction;
+        if (d == q || d == -q) {
+          rep[e] = static_cast<int>(r);
+          sgn[e] = d == q ? 1.0 : -1.0;
+          break;
+        }
+      }
+    }
+  };
+  if (dedupe) {
+    classify(P, repP, sgnP);
+    classify(Q, repQ, sgnQ);
+  }
+  std::vector<V3> crossTab(dedupe ? EP * EQ : 0);
+  std::vector<char> haveCross(crossTab.size(), 0);
   std::vector<Interval> cv(EP * EQ);
   for (size_t a = 0; a < EP; ++a)
     for (size_t b = 0; b < EQ; ++b) {
-      const V3 diff = scale(qQ[b], XP.w) - scale(qP[a], XQ.w);
-      cv[a * EQ + b] = dot(diff, cross(dP[a], dQ[b])) / cden;
+      const V3 diff = sQ[b] - sP[a];
+      if (!dedupe) {
+        cv[a * EQ + b] = dot(diff, cross(dP[a], dQ[b])) / cden;
+        continue;
+      }
+      const size_t k = static_cast<size_t>(repP[a]) * EQ + static_cast<size_t>(repQ[b]);
+      if (!haveCross[k]) {
+        crossTab[k] = cross(dP[repP[a]], dQ[repQ[b]]);
+        haveCross[k] = 1;
+      }
+      const Interval c = dot(diff, crossTab[k]) / cden;
+      cv[a * EQ + b] = sgnP[a] * sgnQ[b] > 0.0 ? c : -c;
     }
   const size_t FP = P.faces.size(), FQ = Q.faces.size();
   for (size_t leaf = 0; leaf < EP + EQ; ++leaf) {

@@ -286,6 +286,30 @@ std::vector<Eigen::Isometry3d> ConfigurationSpace::bodyPoses(const std::vector<d
   return out;
 }
 
+void ConfigurationSpace::tightRotations(const algebra::Interval* coords,
+                                        std::vector<JointInput<algebra::Interval>>& in) const {
+  using algebra::Interval;
+  bool any = false;
+  for (size_t j = 0; j < in.size(); ++j) {
+    const int g = groupOfJoint_[j];
+    if (g < 0 || group_[g].chart != Chart::TanHalf) continue;
+    const Interval& u = coords[group_[g].firstCoordinate];
+    if (!u.isFinite()) continue;  // keep the rational form (it handles unbounded u)
+    // atan is monotone and within 1 ulp on glibc: widen each end by 2 ulps.
+    double lo = std::atan(u.lo()), hi = std::atan(u.hi());
+    for (int k = 0; k < 2; ++k) {
+      lo = algebra::detail::nextDown(lo);
+      hi = algebra::detail::nextUp(hi);
+    }
+    const Interval theta = Interval(lo, hi) * 2.0 + group_[g].center;
+    in[j].c = algebra::cos(theta);
+    in[j].s = algebra::sin(theta);
+    in[j].w = Interval(1.0);
+    any = true;
+  }
+  if (any) applyMimics(in);
+}
+
 template void ConfigurationSpace::bodyTransformsAt<double>(const double*,
                                                            std::vector<HTransform<double>>&) const;
 template void ConfigurationSpace::bodyTransformsAt<algebra::Interval>(

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "canny_planner/algebra/error.h"
+#include "cell_refinement.h"
 
 namespace canny::planner {
 
@@ -45,12 +46,6 @@ std::string hex64(std::uint64_t v) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
   return buf;
-}
-
-double dist2(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
-  return s;
 }
 
 bool accepted(const collision::SegmentReport& r) { return !r.colliding && r.certified; }
@@ -103,12 +98,12 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::build(
   const auto t0 = std::chrono::steady_clock::now();
   std::shared_ptr<CellDecomposition> cd(new CellDecomposition());
   cd->problem_ = std::move(problem);
+  cd->set_ = set;
   cd->dim_ = d;
   cd->depth_ = options.maxDepth;
   cd->linkAttempts_ = options.linkAttempts;
   const constraints::MinMaxSet& P = *set;
   const int nChildren = 1 << d;
-  const int nEq = P.numEqualities();
 
   // Frontier of one level: node index, lower fine corner, groups still undecided.
   struct Pending {
@@ -132,8 +127,9 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::build(
   long leafCount = 1;
   long processed = 0;
   bool cancelled = false;
-  std::vector<Interval> box(d), leafBounds;
-  std::vector<int> cand, kept;
+  std::vector<Interval> box(d);
+  std::vector<int> kept;
+  detail::BoxScratch scratch;
   for (int level = 0; level <= options.maxDepth && !frontier.empty(); ++level) {
     if (options.progress)
       options.progress(static_cast<double>(level) / (options.maxDepth + 1),
@@ -148,35 +144,10 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::build(
       if (cancelled) continue;  // stays undecided
       for (int i = 0; i < d; ++i)
         box[i] = Interval(cd->coord(i, pn.lo[i]), cd->coord(i, pn.lo[i] + size));
-      bool blocked = false;
-      for (int k = 0; k < nEq && !blocked; ++k)
-        if (!P.equalityBound(k, box.data()).containsZero()) blocked = true;
-      // Groups the broad phase still considers here, among the parent's.
-      cand.clear();
-      if (!blocked && level > 0 && pn.groupsEnd > pn.groupsBegin) {
-        P.candidateGroups(box.data(), cand);
-        std::sort(cand.begin(), cand.end());
-      }
-      kept.clear();
-      for (int gi = pn.groupsBegin; gi < pn.groupsEnd && !blocked; ++gi) {
-        const int g = pool[gi];
-        if (level > 0 && !std::binary_search(cand.begin(), cand.end(), g)) continue;
-        leafBounds.resize(P.numLeaves(g));
-        P.groupBounds(g, box.data(), leafBounds.data());
-        double maxLo = -HUGE_VAL, maxHi = -HUGE_VAL;
-        for (const Interval& b : leafBounds) {
-          maxLo = std::max(maxLo, b.lo());
-          maxHi = std::max(maxHi, b.hi());
-        }
-        if (maxHi < 0.0) blocked = true;        // this pair collides everywhere in the box
-        else if (!(maxLo > 0.0)) kept.push_back(g);  // undecided pair
-      }
-      if (blocked) {
-        nodeKind[pn.node] = Blocked;
-        continue;
-      }
-      if (kept.empty()) {
-        nodeKind[pn.node] = Free;
+      const Kind kind = detail::classifyBox(P, box.data(), pool.data() + pn.groupsBegin,
+                                            pn.groupsEnd - pn.groupsBegin, level > 0, kept, scratch);
+      if (kind != Undecided) {
+        nodeKind[pn.node] = kind;
         continue;
       }
       if (level == options.maxDepth || leafCount + nChildren - 1 > options.maxCells) continue;  // undecided
@@ -261,7 +232,6 @@ void CellDecomposition::finish() {
   // smaller's range, so the probe at the smaller's lower corner lies in it; where
   // they touch, the probe one unit beyond the smaller's face does.
   UnionFind freeUf(nl), openUf(nl);
-  std::vector<std::pair<int, int>> faceEdges;
   int nDirs = 1;
   for (int i = 0; i < dim_; ++i) nDirs *= 3;
   for (int a = 0; a < nl; ++a) {
@@ -283,10 +253,7 @@ void CellDecomposition::finish() {
       const Leaf& B = leaves_[b];
       if (B.size < A.size || B.kind == Blocked) continue;
       openUf.unite(a, b);
-      if (nonzero == 1 && A.kind == Free && B.kind == Free) {
-        freeUf.unite(a, b);
-        faceEdges.emplace_back(a, b);
-      }
+      if (nonzero == 1 && A.kind == Free && B.kind == Free) freeUf.unite(a, b);
     }
   }
   freeComp_.assign(nl, -1);
@@ -305,20 +272,6 @@ void CellDecomposition::finish() {
   }
   stats_.freeComponents = nf;
   stats_.openComponents = no;
-  // CSR of face adjacency (both directions, duplicates removed).
-  std::vector<std::pair<int, int>> both;
-  both.reserve(faceEdges.size() * 2);
-  for (auto [a, b] : faceEdges) {
-    both.emplace_back(a, b);
-    both.emplace_back(b, a);
-  }
-  std::sort(both.begin(), both.end());
-  both.erase(std::unique(both.begin(), both.end()), both.end());
-  adjStart_.assign(nl + 1, 0);
-  for (auto& e : both) ++adjStart_[e.first + 1];
-  for (int i = 0; i < nl; ++i) adjStart_[i + 1] += adjStart_[i];
-  adj_.resize(both.size());
-  for (size_t i = 0; i < both.size(); ++i) adj_[i] = both[i].second;
 }
 
 int CellDecomposition::locate(const std::vector<double>& x) const {
@@ -337,20 +290,9 @@ int CellDecomposition::locate(const std::vector<double>& x) const {
   return locateFine(p);
 }
 
-std::vector<double> CellDecomposition::faceCentre(int a, int b) const {
-  const Leaf& A = leaves_[a];
-  const Leaf& B = leaves_[b];
-  std::vector<double> c(dim_);
-  for (int i = 0; i < dim_; ++i) {
-    const int lo = std::max(A.lo[i], B.lo[i]);
-    const int hi = std::min(A.lo[i] + A.size, B.lo[i] + B.size);
-    c[i] = lo == hi ? coord(i, lo) : 0.5 * (coord(i, lo) + coord(i, hi));
-  }
-  return c;
-}
-
 CellQueryResult CellDecomposition::query(const std::vector<double>& start, const std::vector<double>& goal,
-                                         const collision::PathChecker& checker) const {
+                                         const collision::PathChecker& checker,
+                                         const CellQueryOptions& options, CellQueryWorkspace* workspace) const {
   CellQueryResult r;
   for (const auto* v : {&start, &goal}) {
     const char* what = v == &start ? "start" : "goal";
@@ -403,108 +345,22 @@ CellQueryResult CellDecomposition::query(const std::vector<double>& start, const
       return r;
     }
   }
-  // Links: (free component, free leaf) reached from a point, certified.
-  std::vector<int> freeLeaves;
-  auto links = [&](const std::vector<double>& x, int leaf, const std::vector<std::pair<int, int>>* wanted) {
-    std::vector<std::pair<int, int>> out;
-    if (leaves_[leaf].kind == Free) {
-      out.emplace_back(freeComp_[leaf], leaf);
-      return out;
-    }
-    if (freeLeaves.empty())
-      for (int i = 0; i < static_cast<int>(leaves_.size()); ++i)
-        if (leaves_[i].kind == Free) freeLeaves.push_back(i);
-    std::vector<std::pair<double, int>> byDist;
-    byDist.reserve(freeLeaves.size());
-    for (int f : freeLeaves) byDist.emplace_back(dist2(x, centre(f)), f);
-    std::sort(byDist.begin(), byDist.end());
-    int attempts = 0;
-    for (const auto& df : byDist) {
-      const int f = df.second;
-      if (attempts >= linkAttempts_) break;
-      bool known = false;
-      for (auto& o : out) known = known || o.first == freeComp_[f];
-      if (known) continue;
-      ++attempts;
-      if (!accepted(checker.checkCoordinates(x, centre(f)))) continue;
-      out.emplace_back(freeComp_[f], f);
-      bool done = false;
-      if (wanted)
-        for (auto& w : *wanted) done = done || w.first == freeComp_[f];
-      if (done) break;
-    }
-    return out;
-  };
-  // The side in a free cell first: the other side may stop at its component.
-  std::vector<std::pair<int, int>> ls1, lg1;
-  if (startFree || !goalFree) {
-    ls1 = links(start, ls, nullptr);
-    lg1 = links(goal, lg, &ls1);
-  } else {
-    lg1 = links(goal, lg, nullptr);
-    ls1 = links(start, ls, &lg1);
+  if (!workspace) return detail::CellRefiner(*this, options).search(start, goal, checker);
+  std::lock_guard<std::mutex> lock(workspace->mutex_);
+  if (!workspace->refiner_ || workspace->owner_ != this || workspace->refiner_->cells() > workspace->maxCells_ ||
+      !workspace->refiner_->sameOptions(options)) {
+    workspace->refiner_ = std::make_unique<detail::CellRefiner>(*this, options);
+    workspace->owner_ = this;
   }
-  if (ls1.empty() || lg1.empty()) {
-    r.reason = std::string(ls1.empty() ? "start" : "goal") + " lies in an undecided cell and no certified link to a " +
-               "free cell was found in " + std::to_string(linkAttempts_) + " attempts";
-    return r;
-  }
-  int sLeaf = -1, gLeaf = -1;
-  for (auto& a : ls1)
-    for (auto& b : lg1)
-      if (sLeaf < 0 && a.first == b.first) {
-        sLeaf = a.second;
-        gLeaf = b.second;
-      }
-  if (sLeaf < 0) {
-    r.reason = "start and goal are connected only through undecided cells (different free components; "
-               "refine with a larger maxDepth)";
-    return r;
-  }
-  // Dijkstra over face-adjacent free cells, distance between centres.
-  const int nl = static_cast<int>(leaves_.size());
-  std::vector<double> dist(nl, HUGE_VAL);
-  std::vector<int> prev(nl, -1);
-  using QE = std::pair<double, int>;
-  std::priority_queue<QE, std::vector<QE>, std::greater<QE>> pq;
-  dist[sLeaf] = 0.0;
-  pq.emplace(0.0, sLeaf);
-  while (!pq.empty()) {
-    const auto [dd, a] = pq.top();
-    pq.pop();
-    if (dd > dist[a]) continue;
-    if (a == gLeaf) break;
-    const std::vector<double> ca = centre(a);
-    for (int k = adjStart_[a]; k < adjStart_[a + 1]; ++k) {
-      const int b = adj_[k];
-      const double nd = dd + std::sqrt(dist2(ca, centre(b)));
-      if (nd < dist[b]) {
-        dist[b] = nd;
-        prev[b] = a;
-        pq.emplace(nd, b);
-      }
-    }
-  }
-  if (!(dist[gLeaf] < HUGE_VAL)) {  // same component implies reachable; keep the guard honest
-    r.reason = "free-cell search did not reach the goal cell";
-    return r;
-  }
-  std::vector<int> cells;
-  for (int a = gLeaf; a >= 0; a = prev[a]) cells.push_back(a);
-  std::reverse(cells.begin(), cells.end());
-  auto push = [&](const std::vector<double>& x) {
-    if (r.path.empty() || r.path.back() != x) r.path.push_back(x);
-  };
-  push(start);
-  push(centre(cells.front()));
-  for (size_t i = 1; i < cells.size(); ++i) {
-    push(faceCentre(cells[i - 1], cells[i]));
-    push(centre(cells[i]));
-  }
-  push(goal);
-  r.status = CellQueryStatus::PathFound;
-  r.reason = "path through " + std::to_string(cells.size()) + " certified free cells";
-  return r;
+  return workspace->refiner_->search(start, goal, checker, options);
+}
+
+CellQueryWorkspace::CellQueryWorkspace(long maxCells) : maxCells_(maxCells) {}
+CellQueryWorkspace::~CellQueryWorkspace() = default;
+
+long CellQueryWorkspace::cells() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return refiner_ ? refiner_->cells() : 0;
 }
 
 std::string CellDecomposition::serialize() const {
@@ -526,8 +382,11 @@ std::string CellDecomposition::serialize() const {
 }
 
 std::shared_ptr<const CellDecomposition> CellDecomposition::deserialize(
-    const std::string& text, std::shared_ptr<const constraints::Constraints> problem) {
+    const std::string& text, std::shared_ptr<const constraints::Constraints> problem,
+    std::shared_ptr<const constraints::MinMaxSet> set) {
   if (!problem) throw Error("CellDecomposition::deserialize: null problem");
+  if (set && (set->dimension() != problem->dimension() || set->numEqualities() != problem->numEqualities()))
+    throw Error("CellDecomposition::deserialize: the set does not have the problem's coordinates");
   const size_t pos = text.rfind("checksum ");
   if (pos == std::string::npos || (pos > 0 && text[pos - 1] != '\n'))
     throw Error("CellDecomposition::deserialize: no checksum line");
@@ -559,6 +418,7 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::deserialize(
   while (is >> chunk) codes += chunk;
   if (codes.size() != nNodes || nNodes == 0) throw Error("CellDecomposition::deserialize: node count mismatch");
   cd->problem_ = std::move(problem);
+  cd->set_ = std::move(set);
   cd->stats_.cancelled = cancelled != 0;
   const int nChildren = 1 << cd->dim_;
   cd->nodes_.resize(nNodes);

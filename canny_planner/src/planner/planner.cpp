@@ -122,6 +122,37 @@ public:
     return append(ca, mid, depth + 1, out) && append(mid, cb, depth + 1, out);
   }
 
+  /// \brief Executed waypoints after path.front() covering the whole path:
+  /// from each reached point, the farthest later point whose joint-linear
+  /// segment is certified (tried at halving distances: O(log n) checks per
+  /// jump, so paths of many short pieces, such as chains of small cells, stay
+  /// cheap), else the next piece through append().
+  bool cover(const std::vector<Eigen::VectorXd>& path, std::vector<Joints>& out) {
+    const size_t n = path.size();
+    size_t i = 0;
+    while (i + 1 < n) {
+      if (cancelled(opt_)) return false;
+      const Joints qi = space_.toJointValues(toStd(path[i]));
+      size_t reached = 0;
+      for (size_t j = n - 1; j > i + 1; j = i + (j - i) / 2) {
+        if (cancelled(opt_)) return false;
+        const Joints qj = space_.toJointValues(toStd(path[j]));
+        if (certified(qi, qj)) {
+          out.push_back(qj);
+          reached = j;
+          break;
+        }
+      }
+      if (reached) {
+        i = reached;
+        continue;
+      }
+      if (!append(path[i], path[i + 1], 0, out)) return false;
+      ++i;
+    }
+    return true;
+  }
+
   /// Greedy shortcuts: from each kept waypoint, jump to the farthest later one
   /// whose joint-linear segment is certified free.
   std::vector<Joints> shorten(const std::vector<Joints>& w) {
@@ -255,7 +286,9 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   std::string method, why;
   if (structure.cells) {
     method = "certified cell decomposition";
-    CellQueryResult cq = structure.cells->query(csv, cgv, checker);
+    CellQueryOptions qo = opt.cellQuery;
+    qo.cancel = opt.cancel;
+    CellQueryResult cq = structure.cells->query(csv, cgv, checker, qo, structure.cellWorkspace.get());
     if (cq.status == CellQueryStatus::ProvenNoPath) {
       provenNone = true;
       why = cq.reason.empty() ? "blocked cells separate start and goal" : cq.reason;
@@ -294,8 +327,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     r.roadmapSegments = static_cast<int>(coordPath.size()) - 1;
     coordPath = exec.offBoundary(coordPath);
     std::vector<Joints> w{start};
-    bool ok = true;
-    for (size_t i = 0; ok && i + 1 < coordPath.size(); ++i) ok = exec.append(coordPath[i], coordPath[i + 1], 0, w);
+    bool ok = exec.cover(coordPath, w);
     if (ok) {
       // toJointValues round trip: end exactly at the requested goal.
       w.back() = goal;

@@ -127,7 +127,8 @@ RoadmapHandle decodeAny(const std::string& text, const std::string& key,
     checkKey(in, key, source);
     std::stringstream rest;
     rest << in.rdbuf();
-    h.cells = CellDecomposition::deserialize(rest.str(), problem);
+    h.cells = CellDecomposition::deserialize(rest.str(), problem, h.set);
+    h.cellWorkspace = std::make_shared<CellQueryWorkspace>();
   } else {
     h.roadmap = decode(text, key, h.set, opt.build, source);
   }
@@ -262,6 +263,7 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
     if (!co.progress) co.progress = opt.build.progress;
     if (!co.cancel) co.cancel = opt.build.cancel;
     h.cells = CellDecomposition::build(problem, co, h.set);
+    h.cellWorkspace = std::make_shared<CellQueryWorkspace>();
   } else {
     h.roadmap = roadmap::Roadmap::build(h.set, opt.build);
   }

@@ -108,6 +108,49 @@ TEST_P(RobotTable, HomogeneousChainMatchesNormalizedChain) {
   }
 }
 
+TEST_P(RobotTable, BoxTransformsEncloseEveryConfigurationOfTheBox) {
+  // Over a coordinate box the interval chain (tan-half joints as cos/sin of
+  // their angle ranges) encloses the chain at sampled configurations inside.
+  ConfigurationSpace cs = load(GetParam().name);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (int it = 0; it < 30; ++it) {
+    auto x = cs.toCoordinates(randomJointValues(cs, rng));
+    std::vector<algebra::Interval> box(x.size());
+    for (size_t i = 0; i < x.size(); ++i) {
+      const double w = 0.001 + 0.2 * U(rng);
+      box[i] = algebra::Interval(x[i] - w, x[i] + w);
+    }
+    std::vector<HTransform<algebra::Interval>> Xi;
+    cs.bodyTransformsAt(box.data(), Xi);
+    for (int s = 0; s < 20; ++s) {
+      std::vector<double> y(x.size());
+      for (size_t i = 0; i < y.size(); ++i) y[i] = box[i].lo() + box[i].width() * U(rng);
+      std::vector<HTransform<double>> Xd;
+      cs.bodyTransformsAt(y.data(), Xd);  // normalized (w = 1)
+      for (size_t b = 0; b < Xd.size(); ++b) {
+        for (int k = 0; k < 9; ++k) EXPECT_TRUE((Xi[b].m[k] / Xi[b].w).contains(Xd[b].m[k])) << "body " << b;
+        for (int k = 0; k < 3; ++k) EXPECT_TRUE((Xi[b].t[k] / Xi[b].w).contains(Xd[b].t[k])) << "body " << b;
+      }
+    }
+  }
+}
+
+TEST(ConfigurationSpace, BoxTransformsStayTightAtLargeTanHalfValues) {
+  // Puma joint 1 near 160 deg (u about 5.4), a u interval 0.05 wide: the
+  // rotation entries are enclosed to the width of the angle range (about
+  // 3 mrad), not to the few per cent of the rational form's numerator and
+  // denominator enclosed apart.
+  ConfigurationSpace cs = load("puma3");
+  const double u = std::tan(0.5 * 2.7), h = 0.025;
+  std::vector<algebra::Interval> box{algebra::Interval(u - h, u + h), algebra::Interval(0.1, 0.1001),
+                                     algebra::Interval(0.2, 0.2001)};
+  std::vector<HTransform<algebra::Interval>> Xi;
+  cs.bodyTransformsAt(box.data(), Xi);
+  const double angleWidth = 2 * (std::atan(u + h) - std::atan(u - h));
+  for (int k = 0; k < 9; ++k) EXPECT_LT((Xi[1].m[k] / Xi[1].w).width(), 1.5 * angleWidth + 1e-9) << k;
+}
+
 INSTANTIATE_TEST_SUITE_P(Robots, RobotTable,
                          ::testing::Values(RobotCase{"default_arm", 3, 3, 0}, RobotCase{"planar_2r", 2, 2, 0},
                                            RobotCase{"planar_3r", 3, 3, 0}, RobotCase{"ur5_like", 7, 6, 1},

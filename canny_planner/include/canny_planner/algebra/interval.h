@@ -23,6 +23,7 @@
 /// implicitly from double, so inside namespace canny::algebra an unqualified
 /// pow(double, int) would otherwise resolve to the Interval overload).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -86,20 +87,16 @@ inline double addUp(double a, double b) {
 /// valid when neither splitting overflows nor the product underflows; returns
 /// false when those preconditions fail (callers then widen unconditionally).
 inline bool productError(double a, double b, double p, double& err) {
-  constexpr double kSplitLimit = 6.7e299;   // |x| * 2^27 must not overflow
+  // fma(a, b, -p) is the exact rounding error of p = fl(a * b) (one rounding
+  // of an exactly representable value) unless p overflowed or the error falls
+  // below the normal range; callers widen by one ulp in those cases.
   constexpr double kUnderflowLimit = 2.5e-291;  // 2^-966: error term still exact
-  double ap = std::fabs(a), bp = std::fabs(b), pp = std::fabs(p);
-  if (!(ap < kSplitLimit && bp < kSplitLimit && pp < kSplitLimit) || pp < kUnderflowLimit)
-    return false;
-  constexpr double kSplitter = 134217729.0;  // 2^27 + 1
-  double ca = kSplitter * a, ah = ca - (ca - a), al = a - ah;
-  double cb = kSplitter * b, bh = cb - (cb - b), bl = b - bh;
-  err = (((ah * bh - p) + ah * bl) + al * bh) + al * bl;
+  const double pp = std::fabs(p);
+  if (!(pp <= std::numeric_limits<double>::max()) || pp < kUnderflowLimit) return false;
+  err = std::fma(a, b, -p);
   return true;
 }
 
-/// Products of bounds: 0 * inf counts as 0 (the bound of an interval
-/// product with an exact zero factor is exactly zero).
 inline double mulDown(double a, double b) {
   if (a == 0.0 || b == 0.0) return 0.0;
   double p = a * b, err;
@@ -238,6 +235,60 @@ private:
   double lo_;
   double hi_;
 };
+
+// Inline: the hot operations of every certified bound.
+inline Interval operator*(const Interval& a, const Interval& b) {
+  if (a.isEmpty() || b.isEmpty()) return Interval::empty();
+  // Exact unit factors are common (normalized transforms have w = 1).
+  if (b.lo_ == 1.0 && b.hi_ == 1.0) return a;
+  if (a.lo_ == 1.0 && a.hi_ == 1.0) return b;
+  using detail::mulDown;
+  using detail::mulUp;
+  const double al = a.lo_, ah = a.hi_, bl = b.lo_, bh = b.hi_;
+  // By signs: two directed products except when both straddle zero.
+  if (al >= 0.0) {
+    if (bl >= 0.0) return Interval::fromBoundsUnchecked(mulDown(al, bl), mulUp(ah, bh));
+    if (bh <= 0.0) return Interval::fromBoundsUnchecked(mulDown(ah, bl), mulUp(al, bh));
+    return Interval::fromBoundsUnchecked(mulDown(ah, bl), mulUp(ah, bh));
+  }
+  if (ah <= 0.0) {
+    if (bl >= 0.0) return Interval::fromBoundsUnchecked(mulDown(al, bh), mulUp(ah, bl));
+    if (bh <= 0.0) return Interval::fromBoundsUnchecked(mulDown(ah, bh), mulUp(al, bl));
+    return Interval::fromBoundsUnchecked(mulDown(al, bh), mulUp(al, bl));
+  }
+  if (bl >= 0.0) return Interval::fromBoundsUnchecked(mulDown(al, bh), mulUp(ah, bh));
+  if (bh <= 0.0) return Interval::fromBoundsUnchecked(mulDown(ah, bl), mulUp(al, bl));
+  return Interval::fromBoundsUnchecked(std::min(mulDown(al, bh), mulDown(ah, bl)),
+                                       std::max(mulUp(al, bl), mulUp(ah, bh)));
+}
+
+inline Interval operator/(const Interval& a, const Interval& b) {
+  if (a.isEmpty() || b.isEmpty()) return Interval::empty();
+  if (b.lo_ == 1.0 && b.hi_ == 1.0) return a;
+  using detail::divDown;
+  using detail::divUp;
+  if (b.containsZero()) {
+    if (b.lo_ == 0.0 && b.hi_ == 0.0) return Interval::entire();
+    if (a.containsZero()) {
+      // 0/y = 0 for every nonzero y in b.
+      if (a.lo_ == 0.0 && a.hi_ == 0.0) return Interval(0.0);
+      return Interval::entire();
+    }
+    if (b.lo_ < 0.0 && b.hi_ > 0.0) return Interval::entire();
+    if (b.lo_ == 0.0) {  // b = [0, h], h > 0: 1/b = [1/h, +inf]
+      if (a.lo_ > 0.0) return Interval::fromBoundsUnchecked(divDown(a.lo_, b.hi_), std::numeric_limits<double>::infinity());
+      return Interval::fromBoundsUnchecked(-std::numeric_limits<double>::infinity(), divUp(a.hi_, b.hi_));
+    }
+    // b = [l, 0], l < 0: 1/b = [-inf, 1/l]
+    if (a.lo_ > 0.0) return Interval::fromBoundsUnchecked(-std::numeric_limits<double>::infinity(), divUp(a.lo_, b.lo_));
+    return Interval::fromBoundsUnchecked(divDown(a.hi_, b.lo_), std::numeric_limits<double>::infinity());
+  }
+  double lo = std::min(std::min(divDown(a.lo_, b.lo_), divDown(a.lo_, b.hi_)),
+                       std::min(divDown(a.hi_, b.lo_), divDown(a.hi_, b.hi_)));
+  double hi = std::max(std::max(divUp(a.lo_, b.lo_), divUp(a.lo_, b.hi_)),
+                       std::max(divUp(a.hi_, b.lo_), divUp(a.hi_, b.hi_)));
+  return Interval::fromBoundsUnchecked(lo, hi);
+}
 
 Interval sqr(const Interval& x);
 /// sqrt of the non-negative part; throws canny::Error if x is certainly negative.

@@ -75,6 +75,12 @@ void ConfigurationSpace::jointInputs(const S* q, std::vector<JointInput<S>>& in)
         break;
     }
   }
+  applyMimics(in);
+}
+
+template <class S>
+void ConfigurationSpace::applyMimics(std::vector<JointInput<S>>& in) const {
+  const auto& joints = robot_->joints();
   for (size_t j = 0; j < joints.size(); ++j) {
     const JointModel& jm = joints[j];
     if (jm.mimicOf.empty()) continue;
@@ -143,6 +149,7 @@ void ConfigurationSpace::bodyTransformsAt(const S* coords, std::vector<HTransfor
       x.w = 1.0;
     }
   } else {
+    if constexpr (std::is_same_v<S, algebra::Interval>) tightRotations(coords, in);
     bodyTransforms(in, X);
   }
 }

@@ -130,9 +130,19 @@ public:
   template <class S>
   void bodyTransforms(const std::vector<JointInput<S>>& inputs,
                       std::vector<HTransform<S>>& X_WB) const;
-  /// Both steps; for S = double the transforms are normalized (w = 1).
+  /// Both steps; for S = double the transforms are normalized (w = 1). For
+  /// S = Interval each tan-half joint enters as the enclosures of cos and sin
+  /// of its angle range, w = 1 (see tightRotations()).
   template <class S>
   void bodyTransformsAt(const S* coords, std::vector<HTransform<S>>& X_WB) const;
+  /// Replaces the triples (1 - u^2, 2u, 1 + u^2) of tan-half joints (and of
+  /// their mimics) by (cos theta, sin theta, 1) over the angle range
+  /// theta = center + 2 atan(u), u in coords: the same rotations, but the
+  /// numerators and denominators of the rational form vary together over u,
+  /// which interval arithmetic cannot see, so their ratio is enclosed loosely
+  /// where u is large (several centimetres of link position at u ~ 5 with a
+  /// 2 % wide u interval).
+  void tightRotations(const algebra::Interval* coords, std::vector<JointInput<algebra::Interval>>& inputs) const;
 
   /// Body poses as isometries (double), for tests and FCL.
   std::vector<Eigen::Isometry3d> bodyPoses(const std::vector<double>& coords) const;
@@ -140,6 +150,9 @@ public:
   std::string contentHash() const { return hash_; }
 
 private:
+  /// Mimic joints from their leaders' inputs (multiplier +-1, offset).
+  template <class S>
+  void applyMimics(std::vector<JointInput<S>>& in) const;
   std::shared_ptr<const RobotModel> robot_;
   GroupSpec spec_;
   std::vector<GroupJoint> group_;

@@ -16,18 +16,25 @@
 /// Groups proven free over a box are dropped for its children, so the work
 /// shrinks towards the C-obstacle boundary.
 ///
-/// Queries. A path runs through face-adjacent free cells: start, cell centre,
-/// shared-face centre, next centre, ..., goal. Consecutive points lie in one
-/// closed convex free cell, so every segment is certified free in the
-/// algebraic coordinates. A query point in an undecided cell is linked to a
+/// Queries refine the decomposition where the query needs it (hierarchical
+/// search in the manner of Zhu and Latombe's channel refinement), without
+/// changing the built cells: an A* search looks for a channel of touching
+/// cells, free or undecided, from the cell of the start to that of the goal;
+/// the undecided cells of the channel are bisected and their children
+/// classified, and the search repeats, until the channel is all free, no
+/// channel exists, or the query's budget is spent (CellQueryOptions). The
+/// path runs start, a point of the intersection of the first two cells, of
+/// the next two, ..., goal: consecutive points lie in one closed convex free
+/// cell, so every segment is certified free in the algebraic coordinates. A
+/// query point in an undecided cell at the finest resolution is linked to a
 /// nearby free cell centre by an exact segment check
 /// (collision::PathChecker::checkCoordinates, accepted only when
 /// !colliding && certified).
 /// "No path" is proven when start and goal lie in different connected
-/// components of the union of the non-blocked closed cells, where two cells
-/// are adjacent when they intersect at all (faces, edges, corners): every
-/// free configuration lies in that union, so a path would stay inside one
-/// component.
+/// components of the union of the non-blocked closed cells (built or refined),
+/// where two cells are adjacent when they intersect at all (faces, edges,
+/// corners): every free configuration lies in that union, so a path would
+/// stay inside one component.
 ///
 /// This is NOT the silhouette roadmap of §4.5: it is complete only up to
 /// the resolution of the decomposition (an answer can be "not found" when
@@ -40,6 +47,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -48,12 +56,24 @@
 
 namespace canny::planner {
 
+namespace detail {
+class CellRefiner;
+} // namespace detail
+
 /// Tunable parameters with their ranges.
 struct CellOptions {
   int maxDepth = 7;            ///< bisections of every axis at most [1, 12]
   long maxCells = 4000000;     ///< leaf budget; beyond it cells stay undecided [1e3, 1e8]
   int linkAttempts = 24;       ///< exact segment checks to link a query point in an undecided cell [0, 1000]
   std::function<void(double, const std::string&)> progress;  ///< fraction, stage
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+/// Query-time refinement (see the file comment) [ranges].
+struct CellQueryOptions {
+  int refineLevels = 8;         ///< bisections below the built depth, at most [0, 12]
+  long maxRefineCells = 20000;  ///< boxes classified per query at most [0, 1e7]
+  double maxSeconds = 0.5;      ///< wall-clock cap of the refinement (s) [0, 3600]
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -72,6 +92,30 @@ struct CellQueryResult {
   CellQueryStatus status = CellQueryStatus::NotFound;
   std::string reason;
   std::vector<std::vector<double>> path;   ///< algebraic coordinates, start to goal
+};
+
+class CellDecomposition;
+
+/// \brief The refinement of one decomposition kept from query to query, so
+/// that later queries start from the cells earlier ones refined (the
+/// decomposition itself stays immutable). Queries through one workspace are
+/// serialized by its mutex; at most maxCells refined cells are kept (beyond
+/// them the refinement starts over).
+class CellQueryWorkspace {
+public:
+  explicit CellQueryWorkspace(long maxCells = 2000000);
+  ~CellQueryWorkspace();
+  CellQueryWorkspace(const CellQueryWorkspace&) = delete;
+  CellQueryWorkspace& operator=(const CellQueryWorkspace&) = delete;
+  /// Refined cells held now (0 before the first query).
+  long cells() const;
+
+private:
+  friend class CellDecomposition;
+  mutable std::mutex mutex_;
+  long maxCells_;
+  const CellDecomposition* owner_ = nullptr;
+  std::unique_ptr<detail::CellRefiner> refiner_;
 };
 
 class CellDecomposition {
@@ -93,14 +137,19 @@ public:
 
   /// \brief start/goal in algebraic coordinates (problem->space().toCoordinates(jointValues)).
   /// \throws canny::Error for a wrong size or a non-finite entry.
+  /// `workspace`: refinement kept from earlier queries of this decomposition
+  /// (null: this query refines on its own and forgets).
   CellQueryResult query(const std::vector<double>& start, const std::vector<double>& goal,
-                        const collision::PathChecker& checker) const;
+                        const collision::PathChecker& checker, const CellQueryOptions& options = {},
+                        CellQueryWorkspace* workspace = nullptr) const;
 
   /// Text with a trailing checksum line; deserialize() throws canny::Error on a bad checksum or
   /// a problem hash mismatch (Constraints::contentHash()).
   std::string serialize() const;
+  /// `set` as in build() (the set the file was built on; null: the problem).
   static std::shared_ptr<const CellDecomposition> deserialize(const std::string& text,
-      std::shared_ptr<const constraints::Constraints> problem);
+      std::shared_ptr<const constraints::Constraints> problem,
+      std::shared_ptr<const constraints::MinMaxSet> set = nullptr);
 
   /// Leaves for plotting: lower and upper corners and kind (0 free, 1 blocked, 2 undecided).
   void forEachCell(const std::function<void(const std::vector<double>&, const std::vector<double>&, int)>& f) const;
@@ -109,6 +158,7 @@ public:
   enum Kind : std::uint8_t { Free = 0, Blocked = 1, Undecided = 2 };
 
 private:
+  friend class detail::CellRefiner;
   struct Node {
     int firstChild = -1;  ///< first of 2^d consecutive children, -1 for a leaf
     int leaf = -1;        ///< index into leaves_ for a leaf
@@ -128,9 +178,9 @@ private:
   int locateFine(const int* p) const;
   /// A leaf whose closed box contains x, or -1 outside the box.
   int locate(const std::vector<double>& x) const;
-  std::vector<double> faceCentre(int a, int b) const;
 
   std::shared_ptr<const constraints::Constraints> problem_;
+  std::shared_ptr<const constraints::MinMaxSet> set_;  ///< classifies boxes (build's `set`)
   int dim_ = 0;
   int depth_ = 0;
   int linkAttempts_ = 24;
@@ -138,7 +188,6 @@ private:
   std::vector<Leaf> leaves_;
   std::vector<int> freeComp_;    ///< per leaf: free component, -1 unless free
   std::vector<int> openComp_;    ///< per leaf: open component, -1 for blocked
-  std::vector<int> adjStart_, adj_;  ///< face adjacency of free leaves (CSR)
   CellStats stats_;
 };
 

@@ -48,6 +48,9 @@ struct PlanOptions {
   /// is usually proven by a handful of boxes; the wedge form's bounds make
   /// each box costly, so the cap keeps failing queries fast [0.001, 3600].
   double sliceSearchSeconds = 0.1;
+  /// Query-time refinement of a cell decomposition (its cancel flag is this
+  /// struct's `cancel`).
+  CellQueryOptions cellQuery;
   const std::atomic<bool>* cancel = nullptr;
 };
 

@@ -45,6 +45,8 @@ struct RoadmapHandle {
   /// The set it was built on (roadmapSet() of the problem); planning uses its
   /// bounds for certificates too. Null in handles made by hand: the problem.
   std::shared_ptr<const constraints::MinMaxSet> set;
+  /// With `cells`: the refinement its queries share (CellQueryWorkspace).
+  std::shared_ptr<CellQueryWorkspace> cellWorkspace;
   bool fromCache = false;
   std::string key;          ///< cache key (hash of problem, planner and build seed)
   std::string cacheNote;    ///< why a cached file was not used, if one was rejected

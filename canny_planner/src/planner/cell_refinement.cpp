@@ -1,0 +1,417 @@
+#include "cell_refinement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <string>
+
+namespace canny::planner::detail {
+
+using algebra::Interval;
+using Kind = CellDecomposition::Kind;
+
+namespace {
+
+namespace magic {
+/// Units of 2^-kMaxDepth must fit an int with room for lo + size.
+constexpr int kMaxDepth = 20;
+/// Entering an undecided cell costs this many times its length, plus one for
+/// every level it lies below the built depth, so channels prefer cells
+/// already proven free and stay off the thin undecided band along the
+/// C-obstacle boundary, which refinement narrows but never clears.
+constexpr double kUndecidedCost = 2.0;
+/// Search steps between looks at the clock and the cancel flag.
+constexpr int kClockStride = 128;
+/// Free cells gathered around a point before the nearest are tried as links.
+constexpr int kLinkCandidates = 96;
+constexpr int kLinkVisits = 4000;
+} // namespace magic
+
+double distance(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(s);
+}
+
+} // namespace
+
+Kind classifyBox(const constraints::MinMaxSet& P, const Interval* box, const int* groups, int n, bool filter,
+                 std::vector<int>& kept, BoxScratch& scratch) {
+  kept.clear();
+  for (int k = 0; k < P.numEqualities(); ++k)
+    if (!P.equalityBound(k, box).containsZero()) return CellDecomposition::Blocked;
+  std::vector<int>& cand = scratch.candidates;
+  cand.clear();
+  if (filter && n > 0) {
+    P.candidateGroups(box, cand);
+    std::sort(cand.begin(), cand.end());
+  }
+  for (int gi = 0; gi < n; ++gi) {
+    const int g = groups[gi];
+    if (filter && !std::binary_search(cand.begin(), cand.end(), g)) continue;
+    scratch.bounds.resize(P.numLeaves(g));
+    P.groupBounds(g, box, scratch.bounds.data());
+    double maxLo = -HUGE_VAL, maxHi = -HUGE_VAL;
+    for (const Interval& b : scratch.bounds) {
+      maxLo = std::max(maxLo, b.lo());
+      maxHi = std::max(maxHi, b.hi());
+    }
+    if (maxHi < 0.0) return CellDecomposition::Blocked;  // this pair collides everywhere in the box
+    if (!(maxLo > 0.0)) kept.push_back(g);               // undecided pair
+  }
+  return kept.empty() ? CellDecomposition::Free : CellDecomposition::Undecided;
+}
+
+CellRefiner::CellRefiner(const CellDecomposition& cd, const CellQueryOptions& options)
+    : cd_(cd), set_(cd.set_ ? *cd.set_ : *cd.problem_), opt_(options), dim_(cd.dim_) {
+  shift_ = std::clamp(options.refineLevels, 0, magic::kMaxDepth - cd.depth_);
+  depth_ = cd.depth_ + shift_;
+  Cell root;
+  root.size = 1 << depth_;
+  root.built = 0;
+  if (cd.nodes_[0].firstChild < 0) root.kind = cd.leaves_[cd.nodes_[0].leaf].kind;
+  cells_.push_back(root);
+}
+
+bool CellRefiner::isLeaf(int c) const {
+  const Cell& x = cells_[c];
+  return x.firstChild < 0 && !(x.built >= 0 && cd_.nodes_[x.built].firstChild >= 0);
+}
+
+bool CellRefiner::splittable(int c) const { return cells_[c].kind == CellDecomposition::Undecided && cells_[c].size > 1; }
+
+CellRefiner::Cell CellRefiner::child(const Cell& parent, int k) const {
+  // Child k has the upper half along axis i when bit i of k is set (the build's order).
+  Cell ch;
+  const int half = parent.size / 2;
+  for (int i = 0; i < dim_; ++i) ch.lo[i] = parent.lo[i] + ((k >> i) & 1 ? half : 0);
+  ch.size = half;
+  return ch;
+}
+
+void CellRefiner::materialize(int c) {
+  const Cell parent = cells_[c];
+  const int first = static_cast<int>(cells_.size());
+  for (int k = 0; k < (1 << dim_); ++k) {
+    Cell ch = child(parent, k);
+    ch.built = cd_.nodes_[parent.built].firstChild + k;
+    if (cd_.nodes_[ch.built].firstChild < 0) ch.kind = cd_.leaves_[cd_.nodes_[ch.built].leaf].kind;
+    cells_.push_back(ch);
+  }
+  cells_[c].firstChild = first;
+}
+
+double CellRefiner::coord(int axis, long k) const {
+  const Interval& b = cd_.problem_->box()[axis];
+  if (k <= 0) return b.lo();
+  if (k >= (1L << depth_)) return b.hi();
+  // The arithmetic of CellDecomposition::coord: a built face k lies at k << shift_ here, bit for bit.
+  return std::min(b.lo() + (b.hi() - b.lo()) * std::ldexp(static_cast<double>(k), -depth_), b.hi());
+}
+
+std::vector<Interval> CellRefiner::box(int c) const {
+  std::vector<Interval> b(dim_);
+  for (int i = 0; i < dim_; ++i)
+    b[i] = Interval(coord(i, cells_[c].lo[i]), coord(i, cells_[c].lo[i] + cells_[c].size));
+  return b;
+}
+
+std::vector<double> CellRefiner::centre(int c) const {
+  std::vector<double> x(dim_);
+  for (int i = 0; i < dim_; ++i)
+    x[i] = 0.5 * (coord(i, cells_[c].lo[i]) + coord(i, cells_[c].lo[i] + cells_[c].size));
+  return x;
+}
+
+std::vector<double> CellRefiner::meeting(int a, int b) const {
+  const Cell &A = cells_[a], &B = cells_[b];
+  std::vector<double> x(dim_);
+  for (int i = 0; i < dim_; ++i) {
+    const int lo = std::max(A.lo[i], B.lo[i]);
+    const int hi = std::min(A.lo[i] + A.size, B.lo[i] + B.size);
+    x[i] = lo == hi ? coord(i, lo) : 0.5 * (coord(i, lo) + coord(i, hi));
+  }
+  return x;
+}
+
+bool CellRefiner::overBudget() const {
+  if (classified_ > opt_.maxRefineCells) return true;
+  if (opt_.cancel && opt_.cancel->load()) return true;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() > opt_.maxSeconds;
+}
+
+bool CellRefiner::split(int c) {
+  if (overBudget()) return false;
+  std::vector<int> kept;
+  if (!cells_[c].groupsKnown) {
+    // A built leaf: its undecided groups were not kept, so classify it once more.
+    const std::vector<Interval> b = box(c);
+    std::vector<int> all;
+    set_.candidateGroups(b.data(), all);
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    const Kind k = classifyBox(set_, b.data(), all.data(), static_cast<int>(all.size()), false, kept, scratch_);
+    ++classified_;
+    cells_[c].groupsBegin = static_cast<int>(pool_.size());
+    pool_.insert(pool_.end(), kept.begin(), kept.end());
+    cells_[c].groupsEnd = static_cast<int>(pool_.size());
+    cells_[c].groupsKnown = true;
+    if (k != CellDecomposition::Undecided) {  // a leaf the build left unclassified (cancelled)
+      cells_[c].kind = k;
+      return true;
+    }
+  }
+  const Cell parent = cells_[c];
+  const std::vector<int> groups(pool_.begin() + parent.groupsBegin, pool_.begin() + parent.groupsEnd);
+  const int first = static_cast<int>(cells_.size());
+  for (int k = 0; k < (1 << dim_); ++k) {
+    cells_.push_back(child(parent, k));
+    const int id = static_cast<int>(cells_.size()) - 1;
+    const std::vector<Interval> b = box(id);
+    const Kind kind = classifyBox(set_, b.data(), groups.data(), static_cast<int>(groups.size()), true, kept, scratch_);
+    ++classified_;
+    cells_[id].kind = kind;
+    cells_[id].groupsBegin = static_cast<int>(pool_.size());
+    pool_.insert(pool_.end(), kept.begin(), kept.end());
+    cells_[id].groupsEnd = static_cast<int>(pool_.size());
+    cells_[id].groupsKnown = true;
+  }
+  cells_[c].firstChild = first;
+  return true;
+}
+
+int CellRefiner::leafAt(const std::vector<double>& x) {
+  const long n = 1L << depth_;
+  int p[3] = {0, 0, 0};
+  for (int i = 0; i < dim_; ++i) {
+    const Interval& b = cd_.problem_->box()[i];
+    long k = static_cast<long>(std::floor((x[i] - b.lo()) / (b.hi() - b.lo()) * static_cast<double>(n)));
+    k = std::clamp(k, 0L, n - 1);
+    while (k > 0 && coord(i, k) > x[i]) --k;
+    while (k < n - 1 && coord(i, k + 1) < x[i]) ++k;
+    p[i] = static_cast<int>(k);
+  }
+  int c = 0;
+  while (!isLeaf(c)) {
+    if (cells_[c].firstChild < 0) materialize(c);
+    const Cell& x0 = cells_[c];
+    int k = 0;
+    for (int i = 0; i < dim_; ++i)
+      if (p[i] - x0.lo[i] >= x0.size / 2) k |= 1 << i;
+    c = x0.firstChild + k;
+  }
+  return c;
+}
+
+void CellRefiner::touching(int c, std::vector<int>& out) {
+  out.clear();
+  int lo[3], hi[3];
+  for (int i = 0; i < dim_; ++i) {
+    lo[i] = cells_[c].lo[i];
+    hi[i] = lo[i] + cells_[c].size;
+  }
+  std::vector<int> stack{0};
+  while (!stack.empty()) {
+    const int n = stack.back();
+    stack.pop_back();
+    bool meets = true;
+    for (int i = 0; i < dim_ && meets; ++i)
+      meets = cells_[n].lo[i] <= hi[i] && lo[i] <= cells_[n].lo[i] + cells_[n].size;
+    if (!meets) continue;
+    if (isLeaf(n)) {
+      if (n != c && cells_[n].kind != CellDecomposition::Blocked) out.push_back(n);
+      continue;
+    }
+    if (cells_[n].firstChild < 0) materialize(n);
+    for (int k = 0; k < (1 << dim_); ++k) stack.push_back(cells_[n].firstChild + k);
+  }
+}
+
+std::vector<int> CellRefiner::channel(int s, int g, const std::vector<double>& goal) {
+  std::vector<double> cost;
+  std::vector<int> prev;
+  std::vector<char> closed;
+  auto grow = [&] {
+    if (cost.size() < cells_.size()) {
+      cost.resize(cells_.size(), HUGE_VAL);
+      prev.resize(cells_.size(), -1);
+      closed.resize(cells_.size(), 0);
+    }
+  };
+  grow();
+  using QE = std::pair<double, int>;
+  std::priority_queue<QE, std::vector<QE>, std::greater<QE>> open;
+  cost[s] = 0.0;
+  open.emplace(distance(centre(s), goal), s);
+  std::vector<int> next;
+  int steps = 0;
+  while (!open.empty()) {
+    const int a = open.top().second;
+    open.pop();
+    if (closed[a]) continue;
+    closed[a] = 1;
+    if (a == g) break;
+    const std::vector<double> ca = centre(a);
+    if (++steps % magic::kClockStride == 0 && overBudget()) return {};
+    touching(a, next);
+    grow();
+    for (int b : next) {
+      const bool undecided = cells_[b].kind == CellDecomposition::Undecided;
+      if (closed[b] || (undecided && !splittable(b))) continue;
+      const std::vector<double> cb = centre(b);
+      const double nc = cost[a] + distance(ca, cb) * (undecided ? undecidedCost(b) : 1.0);
+      if (nc < cost[b]) {
+        cost[b] = nc;
+        prev[b] = a;
+        open.emplace(nc + distance(cb, goal), b);
+      }
+    }
+  }
+  if (!(cost[g] < HUGE_VAL)) return {};
+  std::vector<int> path;
+  for (int a = g; a >= 0; a = prev[a]) path.push_back(a);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+double CellRefiner::undecidedCost(int c) const {
+  int level = depth_;
+  for (int size = cells_[c].size; size > 1; size >>= 1) --level;
+  return magic::kUndecidedCost + std::max(0, level - cd_.depth_);
+}
+
+bool CellRefiner::connected(int s, int g) {
+  std::vector<char> seen(cells_.size(), 0);
+  std::vector<int> todo{s}, next;
+  seen[s] = 1;
+  while (!todo.empty()) {
+    const int a = todo.back();
+    todo.pop_back();
+    if (a == g) return true;
+    touching(a, next);
+    if (seen.size() < cells_.size()) seen.resize(cells_.size(), 0);
+    for (int b : next)
+      if (!seen[b]) {
+        seen[b] = 1;
+        todo.push_back(b);
+      }
+  }
+  return false;
+}
+
+int CellRefiner::link(const std::vector<double>& x, int c, const collision::PathChecker& checker) {
+  // Free cells around c, nearest first, each tried with one exact segment check.
+  std::vector<std::pair<double, int>> found;
+  std::vector<char> seen(cells_.size(), 0);
+  std::vector<int> todo{c}, next;
+  seen[c] = 1;
+  for (size_t head = 0; head < todo.size() && static_cast<int>(head) < magic::kLinkVisits &&
+                        static_cast<int>(found.size()) < magic::kLinkCandidates; ++head) {
+    touching(todo[head], next);
+    if (seen.size() < cells_.size()) seen.resize(cells_.size(), 0);
+    for (int b : next) {
+      if (seen[b]) continue;
+      seen[b] = 1;
+      todo.push_back(b);
+      if (cells_[b].kind == CellDecomposition::Free) found.emplace_back(distance(x, centre(b)), b);
+    }
+  }
+  std::sort(found.begin(), found.end());
+  int attempts = 0;
+  for (const auto& f : found) {
+    if (attempts++ >= cd_.linkAttempts_) break;
+    const collision::SegmentReport r = checker.checkCoordinates(x, centre(f.second));
+    if (!r.colliding && r.certified) return f.second;
+  }
+  return -1;
+}
+
+bool CellRefiner::sameOptions(const CellQueryOptions& options) const {
+  return std::clamp(options.refineLevels, 0, magic::kMaxDepth - cd_.depth_) == shift_;
+}
+
+CellQueryResult CellRefiner::search(const std::vector<double>& start, const std::vector<double>& goal,
+                                    const collision::PathChecker& checker, const CellQueryOptions* options) {
+  if (options) opt_ = *options;
+  t0_ = std::chrono::steady_clock::now();
+  classified_ = 0;
+  CellQueryResult r;
+  auto spent = [&] {
+    r.reason = "refinement budget spent (" + std::to_string(classified_) + " boxes classified, " +
+               std::to_string(cells_.size()) + " cells) before a free channel was found";
+    return r;
+  };
+  // The cell of a query point, refined until free or at the finest resolution.
+  auto settle = [&](const std::vector<double>& x) {
+    int c = leafAt(x);
+    while (splittable(c) && split(c)) c = leafAt(x);
+    return c;
+  };
+  int sFree = -1, gFree = -1;
+  for (int round = 0;; ++round) {
+    const int s = settle(start), g = settle(goal);
+    if (cells_[s].kind == CellDecomposition::Blocked || cells_[g].kind == CellDecomposition::Blocked) {
+      r.reason = "a query point lies in a cell proven blocked (inconsistent with its evaluation)";
+      return r;
+    }
+    if (overBudget()) return spent();
+    // Points whose cells stay undecided at the finest resolution are linked by an exact segment.
+    // (Free cells are never split, so a link found in one round holds in the next.)
+    const bool linkedS = cells_[s].kind != CellDecomposition::Free;
+    const bool linkedG = cells_[g].kind != CellDecomposition::Free;
+    if (!linkedS) sFree = s;
+    else if (sFree < 0) sFree = link(start, s, checker);
+    if (!linkedG) gFree = g;
+    else if (gFree < 0) gFree = link(goal, g, checker);
+    if (sFree < 0 || gFree < 0) {
+      if (!connected(s, g)) {
+        r.status = CellQueryStatus::ProvenNoPath;
+        r.reason = "start and goal lie in different components of the non-blocked cells (refined to 2^-" +
+                   std::to_string(depth_) + " of the box)";
+        return r;
+      }
+      r.reason = std::string(sFree < 0 ? "start" : "goal") + " lies in a cell undecided at the finest resolution (2^-" +
+                 std::to_string(depth_) + ") and no certified link to a free cell was found in " +
+                 std::to_string(cd_.linkAttempts_) + " attempts";
+      return r;
+    }
+    const std::vector<int> ch = channel(sFree, gFree, goal);
+    if (ch.empty()) {
+      if (overBudget()) return spent();
+      if (!connected(s, g)) {
+        r.status = CellQueryStatus::ProvenNoPath;
+        r.reason = "start and goal lie in different components of the non-blocked cells (refined to 2^-" +
+                   std::to_string(depth_) + " of the box, " + std::to_string(classified_) + " boxes classified)";
+        return r;
+      }
+      r.reason = "start and goal are connected only through cells undecided at the finest resolution (2^-" +
+                 std::to_string(depth_) + " of the box)";
+      return r;
+    }
+    // The largest undecided cells of the channel are split (coarse doubt first).
+    std::vector<int> undecided;
+    int largest = 0;
+    for (int c : ch)
+      if (cells_[c].kind != CellDecomposition::Free) largest = std::max(largest, cells_[c].size);
+    for (int c : ch)
+      if (cells_[c].kind != CellDecomposition::Free && cells_[c].size == largest) undecided.push_back(c);
+    if (undecided.empty()) {
+      auto push = [&](const std::vector<double>& x) {
+        if (r.path.empty() || r.path.back() != x) r.path.push_back(x);
+      };
+      push(start);
+      if (linkedS) push(centre(ch.front()));
+      for (size_t i = 1; i < ch.size(); ++i) push(meeting(ch[i - 1], ch[i]));
+      if (linkedG) push(centre(ch.back()));
+      push(goal);
+      r.status = CellQueryStatus::PathFound;
+      r.reason = "path through " + std::to_string(ch.size()) + " certified free cells (" +
+                 std::to_string(classified_) + " boxes refined for this query)";
+      return r;
+    }
+    for (int c : undecided)
+      if (!split(c)) return spent();
+  }
+}
+
+} // namespace canny::planner::detail

@@ -1,0 +1,101 @@
+#pragma once
+/// \file
+/// \brief Private to the planner layer: the box classification shared by the
+/// cell decomposition's build and its query-time refinement, and the
+/// refinement search itself (cell_decomposition.h, "Queries").
+
+#include <chrono>
+#include <vector>
+
+#include "canny_planner/planner/cell_decomposition.h"
+
+namespace canny::planner::detail {
+
+/// Scratch space of classifyBox() (reused across calls).
+struct BoxScratch {
+  std::vector<int> candidates;
+  std::vector<algebra::Interval> bounds;
+};
+
+/// \brief Kind of the closed box for P: Blocked when an equality enclosure
+/// excludes 0 or some group has every leaf < 0, Free when every group has a
+/// leaf > 0, else Undecided. Only groups[0, n) are examined; with `filter`
+/// those the broad phase rules out over the box are skipped (proven free).
+/// `kept` receives the groups still undecided.
+CellDecomposition::Kind classifyBox(const constraints::MinMaxSet& P, const algebra::Interval* box,
+                                    const int* groups, int n, bool filter, std::vector<int>& kept,
+                                    BoxScratch& scratch);
+
+/// \brief One query's refinement of a built decomposition: a lazily
+/// materialized copy of the built tree whose undecided leaves may be bisected
+/// refineLevels more times. Lives for one query; the decomposition is not
+/// changed.
+class CellRefiner {
+public:
+  CellRefiner(const CellDecomposition& cd, const CellQueryOptions& options);
+
+  /// Start and goal are free points of the box (checked by the caller). The
+  /// budget of `options` (default: the constructor's) counts from this call;
+  /// cells refined by earlier calls are kept.
+  CellQueryResult search(const std::vector<double>& start, const std::vector<double>& goal,
+                         const collision::PathChecker& checker, const CellQueryOptions* options = nullptr);
+  CellQueryResult search(const std::vector<double>& start, const std::vector<double>& goal,
+                         const collision::PathChecker& checker, const CellQueryOptions& options) {
+    return search(start, goal, checker, &options);
+  }
+  long cells() const { return static_cast<long>(cells_.size()); }
+  /// Whether a refiner made with `options` would refine to the same depth.
+  bool sameOptions(const CellQueryOptions& options) const;
+
+private:
+  struct Cell {
+    int lo[3] = {0, 0, 0};  ///< lower corner in units of 2^-depth_ of the box
+    int size = 0;           ///< edge length in the same units
+    int built = -1;         ///< the built node it mirrors, -1 when made by refinement
+    int firstChild = -1;    ///< first of 2^d materialized children
+    CellDecomposition::Kind kind = CellDecomposition::Undecided;
+    int groupsBegin = 0, groupsEnd = 0;  ///< undecided groups (into pool_)
+    bool groupsKnown = false;
+  };
+
+  bool isLeaf(int c) const;
+  /// Corner and size of child k of parent (no kind, no groups).
+  Cell child(const Cell& parent, int k) const;
+  /// Children of a cell that mirrors a built internal node.
+  void materialize(int c);
+  /// Bisects an undecided leaf and classifies the children; false when the
+  /// budget is spent.
+  bool split(int c);
+  bool splittable(int c) const;
+  int leafAt(const std::vector<double>& x);
+  /// Non-blocked leaves whose closed boxes meet that of c (c excluded).
+  void touching(int c, std::vector<int>& out);
+  double coord(int axis, long k) const;
+  std::vector<algebra::Interval> box(int c) const;
+  std::vector<double> centre(int c) const;
+  /// A point of the intersection of two touching cells.
+  std::vector<double> meeting(int a, int b) const;
+  /// A* over free and splittable cells; the channel from s to g, or empty.
+  std::vector<int> channel(int s, int g, const std::vector<double>& goal);
+  /// Whether g is reachable from s through non-blocked cells.
+  bool connected(int s, int g);
+  /// A free cell near the point of cell c reached by a certified segment, or -1.
+  int link(const std::vector<double>& x, int c, const collision::PathChecker& checker);
+  bool overBudget() const;
+  /// Cost per unit length of crossing an undecided cell (deeper costs more).
+  double undecidedCost(int c) const;
+
+  const CellDecomposition& cd_;
+  const constraints::MinMaxSet& set_;
+  CellQueryOptions opt_;
+  int dim_;
+  int depth_;   ///< built depth + refineLevels
+  int shift_;   ///< refineLevels: built units to refined units
+  std::vector<Cell> cells_;
+  std::vector<int> pool_;
+  BoxScratch scratch_;
+  long classified_ = 0;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+} // namespace canny::planner::detail

@@ -1,0 +1,143 @@
+// Query-time refinement of a cell decomposition (cell_refinement.cpp),
+// against the brute-force flood fill of the 2R joint grid.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "canny_planner/collision/path_checker.h"
+#include "canny_planner/constraints/prism_form.h"
+#include "canny_planner/planner/cell_decomposition.h"
+#include "planner_fixtures.h"
+
+namespace canny::planner {
+namespace {
+
+using namespace fixtures;
+
+struct Tally {
+  int found = 0, none = 0, undecided = 0;
+};
+
+/// Random pairs of free grid cells queried on a coarse decomposition; every
+/// answer is checked against the flood fill's components.
+Tally queryPairs(const CellDecomposition& cd, const constraints::Constraints& P, const Grid& g,
+                 const CellQueryOptions& qo, int pairs) {
+  collision::PathChecker checker(std::shared_ptr<const constraints::Constraints>(&P, [](const auto*) {}));
+  std::vector<int> freeCells;
+  for (int c = 0; c < g.n * g.n; ++c)
+    if (g.label[c] >= 0) freeCells.push_back(c);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<size_t> pick(0, freeCells.size() - 1);
+  Tally t;
+  for (int k = 0; k < pairs; ++k) {
+    const int a = freeCells[pick(rng)], b = freeCells[pick(rng)];
+    const auto s = P.space().toCoordinates(g.joints[a]);
+    const auto e = P.space().toCoordinates(g.joints[b]);
+    const bool same = g.label[a] == g.label[b];
+    SCOPED_TRACE("pair " + std::to_string(k) + (same ? " (one component)" : " (two components)"));
+    const CellQueryResult r = cd.query(s, e, checker, qo);
+    if (r.status == CellQueryStatus::PathFound) {
+      ++t.found;
+      EXPECT_TRUE(same) << "a path between flood-fill components: " << r.reason;
+      EXPECT_GE(r.path.size(), 2u);
+      EXPECT_EQ(r.path.front(), s);
+      EXPECT_EQ(r.path.back(), e);
+      for (const auto& rep : checker.checkCoordinatePolyline(r.path))
+        EXPECT_TRUE(!rep.colliding && rep.certified) << r.reason;
+    } else if (r.status == CellQueryStatus::ProvenNoPath) {
+      ++t.none;
+      EXPECT_FALSE(same) << "no path claimed inside one flood-fill component: " << r.reason;
+    } else {
+      ++t.undecided;
+    }
+  }
+  return t;
+}
+
+/// Two free configurations on the trapped side (joint1 > 0) whose direct
+/// segment collides, so that a query has to search.
+bool blockedDirectPair(const constraints::Constraints& P, const collision::PathChecker& checker,
+                       std::vector<double>& s, std::vector<double>& e) {
+  for (double a = 0.4; a < 2.9; a += 0.1)
+    for (double b = -2.8; b < 2.9; b += 0.4) {
+      const auto x = P.space().toCoordinates({a, b}), y = P.space().toCoordinates({2.8 - a / 2, -b});
+      if (!P.evaluate(x).free || !P.evaluate(y).free || !checker.checkCoordinates(x, y).colliding) continue;
+      s = x;
+      e = y;
+      return true;
+    }
+  return false;
+}
+
+/// The trapped 2R arm's cells at a coarse depth, on the prism form the planner uses.
+std::shared_ptr<const CellDecomposition> coarseTrap(std::shared_ptr<const constraints::Constraints> P, int depth) {
+  CellOptions opt;
+  opt.maxDepth = depth;
+  return CellDecomposition::build(P, opt, constraints::PrismForm::build(P));
+}
+
+// The trapped 2R arm (two components) on a decomposition of depth 4, where
+// nearly every cell is undecided: refinement answers most queries, each one
+// in agreement with the flood fill, where the built cells alone leave about
+// half undecided (they find only the direct segments).
+TEST(CellRefinement, CoarseTrapDecompositionAnswersLikeTheFloodFill) {
+  const auto P = trap2r();
+  const auto cd = coarseTrap(P, 4);
+  const Grid g = floodFill(*P, {-3.0, -2.9}, {3.0, 2.9}, 60);
+  ASSERT_EQ(g.components, 2);
+  CellQueryOptions none;
+  none.refineLevels = 0;
+  CellQueryOptions refined;
+  refined.maxSeconds = 30.0;  // the outcome must not depend on the machine's speed
+  const Tally t0 = queryPairs(*cd, *P, g, none, 40);
+  const Tally t1 = queryPairs(*cd, *P, g, refined, 40);
+  EXPECT_LT(t1.undecided, t0.undecided) << "unrefined: " << t0.found << " paths, " << t0.none << " no-path";
+  EXPECT_GT(t1.none, 0);
+  EXPECT_GE(t1.found + t1.none, 36) << "undecided " << t1.undecided;
+}
+
+// A budget of a few boxes stops the refinement with a reason, never a guess.
+TEST(CellRefinement, SpentBudgetIsReportedNotGuessed) {
+  const auto P = trap2r();
+  const auto cd = coarseTrap(P, 4);
+  collision::PathChecker checker(P);
+  CellQueryOptions tiny;
+  tiny.maxRefineCells = 3;
+  std::vector<double> s, e;
+  ASSERT_TRUE(blockedDirectPair(*P, checker, s, e));
+  const CellQueryResult r = cd->query(s, e, checker, tiny);
+  EXPECT_EQ(r.status, CellQueryStatus::NotFound) << r.reason;
+  EXPECT_NE(r.reason.find("budget"), std::string::npos) << r.reason;
+  CellQueryOptions enough;
+  enough.maxSeconds = 30.0;
+  const CellQueryResult r2 = cd->query(s, e, checker, enough);
+  EXPECT_EQ(r2.status, CellQueryStatus::PathFound) << r2.reason;
+}
+
+// A workspace keeps the refinement: the same query again classifies fewer
+// boxes and gives the same answer.
+TEST(CellRefinement, WorkspaceKeepsTheRefinementForLaterQueries) {
+  const auto P = trap2r();
+  const auto cd = coarseTrap(P, 4);
+  collision::PathChecker checker(P);
+  std::vector<double> s, e;
+  ASSERT_TRUE(blockedDirectPair(*P, checker, s, e));
+  CellQueryOptions qo;
+  qo.maxSeconds = 30.0;
+  CellQueryWorkspace ws;
+  EXPECT_EQ(ws.cells(), 0);
+  const CellQueryResult r1 = cd->query(s, e, checker, qo, &ws);
+  const long kept = ws.cells();
+  const CellQueryResult r2 = cd->query(s, e, checker, qo, &ws);
+  ASSERT_EQ(r1.status, CellQueryStatus::PathFound) << r1.reason;
+  EXPECT_EQ(r2.status, r1.status);
+  EXPECT_EQ(r2.path, r1.path);
+  EXPECT_GT(kept, 1);
+  EXPECT_EQ(ws.cells(), kept) << "the second query refined again";
+  EXPECT_NE(r2.reason.find("(0 boxes refined"), std::string::npos) << r2.reason;
+}
+
+} // namespace
+} // namespace canny::planner
