@@ -295,15 +295,25 @@ void ConfigurationSpace::tightRotations(const algebra::Interval* coords,
     if (g < 0 || group_[g].chart != Chart::TanHalf) continue;
     const Interval& u = coords[group_[g].firstCoordinate];
     if (!u.isFinite()) continue;  // keep the rational form (it handles unbounded u)
-    // atan is monotone and within 1 ulp on glibc: widen each end by 2 ulps.
+    // atan is monotone and within 1 ulp on glibc: widen each end by 2 ulps. theta - m = 2 atan(u).
     double lo = std::atan(u.lo()), hi = std::atan(u.hi());
     for (int k = 0; k < 2; ++k) {
       lo = algebra::detail::nextDown(lo);
       hi = algebra::detail::nextUp(hi);
     }
-    const Interval theta = Interval(lo, hi) * 2.0 + group_[g].center;
-    in[j].c = algebra::cos(theta);
-    in[j].s = algebra::sin(theta);
+    const Interval theta = Interval(lo, hi) * 2.0;
+    const Interval c0 = algebra::cos(theta), s0 = algebra::sin(theta);
+    const double m = group_[g].center;
+    if (m == 0.0) {
+      in[j].c = c0;
+      in[j].s = s0;
+    } else {
+      // The chart's offset as jointInputs() applies it (the rounded cos m, sin m), so the
+      // enclosure is of the very model the double and exact paths evaluate.
+      const double cm = std::cos(m), sm = std::sin(m);
+      in[j].c = c0 * cm - s0 * sm;
+      in[j].s = c0 * sm + s0 * cm;
+    }
     in[j].w = Interval(1.0);
     any = true;
   }

@@ -61,6 +61,11 @@ const char* toString(CellQueryStatus s) {
   return "?";
 }
 
+CellDecomposition::CellDecomposition() {
+  static std::atomic<std::uint64_t> next{1};
+  id_ = next++;
+}
+
 double CellDecomposition::coord(int axis, long k) const {
   const Interval& b = problem_->box()[axis];
   const long n = 1L << depth_;
@@ -347,10 +352,10 @@ CellQueryResult CellDecomposition::query(const std::vector<double>& start, const
   }
   if (!workspace) return detail::CellRefiner(*this, options).search(start, goal, checker);
   std::lock_guard<std::mutex> lock(workspace->mutex_);
-  if (!workspace->refiner_ || workspace->owner_ != this || workspace->refiner_->cells() > workspace->maxCells_ ||
+  if (!workspace->refiner_ || workspace->owner_ != id_ || workspace->refiner_->cells() > workspace->maxCells_ ||
       !workspace->refiner_->sameOptions(options)) {
     workspace->refiner_ = std::make_unique<detail::CellRefiner>(*this, options);
-    workspace->owner_ = this;
+    workspace->owner_ = id_;
   }
   return workspace->refiner_->search(start, goal, checker, options);
 }

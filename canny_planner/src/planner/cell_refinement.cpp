@@ -281,13 +281,16 @@ double CellRefiner::undecidedCost(int c) const {
 }
 
 bool CellRefiner::connected(int s, int g) {
+  // A proof: not cut by the budget, only by the cancel flag (then "connected", proving nothing).
   std::vector<char> seen(cells_.size(), 0);
   std::vector<int> todo{s}, next;
   seen[s] = 1;
+  int steps = 0;
   while (!todo.empty()) {
     const int a = todo.back();
     todo.pop_back();
     if (a == g) return true;
+    if (++steps % magic::kClockStride == 0 && opt_.cancel && opt_.cancel->load()) return true;
     touching(a, next);
     if (seen.size() < cells_.size()) seen.resize(cells_.size(), 0);
     for (int b : next)

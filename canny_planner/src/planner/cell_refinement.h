@@ -77,7 +77,8 @@ private:
   std::vector<double> meeting(int a, int b) const;
   /// A* over free and splittable cells; the channel from s to g, or empty.
   std::vector<int> channel(int s, int g, const std::vector<double>& goal);
-  /// Whether g is reachable from s through non-blocked cells.
+  /// Whether g is reachable from s through non-blocked cells (true when
+  /// cancelled: only a false is a proof).
   bool connected(int s, int g);
   /// A free cell near the point of cell c reached by a certified segment, or -1.
   int link(const std::vector<double>& x, int c, const collision::PathChecker& checker);

@@ -114,7 +114,7 @@ private:
   friend class CellDecomposition;
   mutable std::mutex mutex_;
   long maxCells_;
-  const CellDecomposition* owner_ = nullptr;
+  std::uint64_t owner_ = 0;  ///< CellDecomposition::id_ of the refinement held
   std::unique_ptr<detail::CellRefiner> refiner_;
 };
 
@@ -169,7 +169,7 @@ private:
     Kind kind = Undecided;
   };
 
-  CellDecomposition() = default;
+  CellDecomposition();
   /// Leaves, adjacency and components from nodes_ (after build or deserialize).
   void finish();
   double coord(int axis, long k) const;
@@ -181,6 +181,7 @@ private:
 
   std::shared_ptr<const constraints::Constraints> problem_;
   std::shared_ptr<const constraints::MinMaxSet> set_;  ///< classifies boxes (build's `set`)
+  std::uint64_t id_;  ///< unique in the process (a workspace's owner, never an address)
   int dim_ = 0;
   int depth_ = 0;
   int linkAttempts_ = 24;
