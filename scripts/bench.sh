@@ -70,12 +70,17 @@ def flat(prefix, v, rows):
     else:
         rows.append((prefix, v))
 sys.path.insert(0, os.path.join(os.environ['CANNY_SOURCE_DIR'], 'canny_planner', 'bench'))
-from render_planners import planners_tables
+from render_planners import planners_tables, path_check_table, growth_table
 for n in names:
+    lines += ['## %s' % n, '']
+    if n == 'bench_path_check' and isinstance(results[n], dict) and 'results' in results[n]:
+        lines += path_check_table(results[n])
+    if n == 'bench_roadmap' and isinstance(results[n], dict) and 'growth' in results[n]:
+        lines += growth_table(results[n]['growth'])
     if n == 'bench_planners' and isinstance(results[n], dict) and 'scenes' in results[n]:
-        lines += ['## %s' % n, ''] + planners_tables(results[n])
+        lines += planners_tables(results[n])
         continue
-    lines += ['## %s' % n, '', '| metric | value |', '|---|---|']
+    lines += ['| metric | value |', '|---|---|']
     rows = []
     flat('', results[n], rows)
     for k, v in rows:

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "bench_scenes.h"
+#include "bench_source_dir.h"
 #include "bench_util.h"
 #include "canny_planner/collision/path_checker.h"
 #include "canny_planner/planner/planner.h"
@@ -530,8 +531,7 @@ int main(int argc, char** argv) {
     }
   }
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const char* src = std::getenv("CANNY_SOURCE_DIR");
-  const std::string root = src ? src : std::string(__FILE__) + "/../../..";
+  const std::string root = CANNY_SOURCE_DIR;
   const auto tStart = std::chrono::steady_clock::now();
   char date[32];
   const std::time_t now = std::time(nullptr);

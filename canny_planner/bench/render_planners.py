@@ -59,3 +59,34 @@ def planners_tables(r):
         out.append('- %s: %s' % (k, v))
     out.append('')
     return out
+
+
+def path_check_table(r):
+    """Summary of bench_path_check: time per segment and misses, ours vs FCL (same segments)."""
+    out = ['### Summary: exact path checking vs FCL, same robot, scene and segments', '',
+           '%s obstacles; FCL discrete checking at %s states per segment (MoveIt\'s default resolution). '
+           'Ratios are ours / FCL (mean time per segment; below 1 we are faster).' % (
+               r.get('obstacles'), r.get('fcl_discrete_states')), '',
+           '| robot | DOF | segments | ours (µs) | FCL discrete (µs) | ours / discrete | FCL CCD (µs) | '
+           'ours / CCD | misses: ours / discrete / CCD |', '|---|---|---|---|---|---|---|---|---|']
+    for x in r.get('results', []):
+        o, d, c = x['ours_algebraic_decide'], x['fcl_discrete_201'], x['fcl_ccd_conservative_advancement']
+        out.append('| %s (%s) | %s | %s | %s | %s | **%s** | %s | **%s** | %s / %s / %s |' % (
+            x.get('robot'), x.get('segments'), x.get('dof'), x.get('count'), fmt(o['mean_us']), fmt(d['mean_us']),
+            fmt(x.get('ratio_ours_decide_over_fcl_discrete')), fmt(c['mean_us']),
+            fmt(x.get('ratio_ours_decide_over_fcl_ccd')), o['misses'], d['misses'], c['misses']))
+    out.append('')
+    return out
+
+
+def growth_table(g):
+    """Build time against the obstacle count, with the fitted exponent."""
+    out = ['### Build time growth with the obstacle count', '', g.get('note', ''), '',
+           '| obstacles | ' + ' | '.join(str(k) for k in g['obstacles']) + ' | exponent |',
+           '|---|' + '---|' * (len(g['obstacles']) + 1)]
+    for key, label in (('roadmap_discs', 'silhouette roadmap, square minus discs (s)'),
+                       ('cells_planar_2r_ring', 'cells, 2R arm among boxes (s)')):
+        out.append('| %s | %s | **%s** |' % (label, ' | '.join(fmt(x['build_s']) for x in g[key]),
+                                             fmt(g.get('exponent_' + key), '%.2f')))
+    out.append('')
+    return out
