@@ -255,12 +255,13 @@ class NodeServices(unittest.TestCase):
         self.assertTrue(st.stats.certified)
         # Infeasible: at joint1 = 0 link1 overlaps the block whatever joint2 does,
         # and joint1 cannot wrap (limits +-3.0), so the arm cannot get from +y
-        # to -y. A certified NO_PATH_EXISTS that names the separating slice.
+        # to -y. A certified NO_PATH_EXISTS that names its certificate: the
+        # refined cells that separate start and goal, or the separating slice.
         res = self.plan(PlanPathRequest(start=js(FREE), goal=js([-math.pi / 2, 0.0]), planner='cells',
                                         allowed_planning_time=60))
         self.assertEqual(res.error_code, res.NO_PATH_EXISTS, res.message)
         self.assertTrue(res.certified, res.message)
-        self.assertIn('joint1', res.message)
+        self.assertTrue('non-blocked cells' in res.message or 'joint1' in res.message, res.message)
         self.assertEqual(len(res.trajectory.points), 0)
         # The node still answers the next request.
         res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='cells', allowed_planning_time=60))
