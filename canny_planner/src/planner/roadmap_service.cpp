@@ -21,6 +21,12 @@ namespace {
 constexpr const char* kMagic = "canny_roadmap 1";
 constexpr const char* kCellMagic = "canny_cells 1";
 
+namespace magic {
+/// Joins every cache key; raise it when the same problem builds a different
+/// structure (2: interval chains with cos/sin enclosures of tan-half joints).
+constexpr int kBuildVersion = 2;
+} // namespace magic
+
 std::string hex(std::uint64_t v) {
   char buf[20];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
@@ -160,6 +166,11 @@ std::string roadmapKey(const constraints::Constraints& problem, const RoadmapSer
   std::string k = problem.contentHash() + "-" + opt.planner + "-s" + std::to_string(opt.build.seed);
   // The set a roadmap is built on is part of what it means.
   if (constraints::PrismForm::applies(problem)) k += "-prism";
+  // So are the cell budget and the version of the classification: a file from
+  // an older build stays sound but may decide far fewer cells, and is rebuilt.
+  if (opt.planner == "cells")
+    k += "-d" + std::to_string(opt.cells.maxDepth) + "c" + std::to_string(opt.cells.maxCells);
+  k += "-v" + std::to_string(magic::kBuildVersion);
   for (char& c : k)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   return k;
