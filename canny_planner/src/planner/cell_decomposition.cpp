@@ -67,13 +67,7 @@ CellDecomposition::CellDecomposition() {
 }
 
 double CellDecomposition::coord(int axis, long k) const {
-  const Interval& b = problem_->box()[axis];
-  const long n = 1L << depth_;
-  if (k <= 0) return b.lo();
-  if (k >= n) return b.hi();
-  // Monotone in k (each operation is), so neighbouring cells share the same double face.
-  const double x = b.lo() + (b.hi() - b.lo()) * std::ldexp(static_cast<double>(k), -depth_);
-  return std::min(x, b.hi());
+  return detail::gridCoord(problem_->box()[axis], depth_, k);
 }
 
 std::vector<double> CellDecomposition::centre(int leaf) const {
@@ -280,17 +274,11 @@ void CellDecomposition::finish() {
 }
 
 int CellDecomposition::locate(const std::vector<double>& x) const {
-  const int n = 1 << depth_;
   int p[3] = {0, 0, 0};
   for (int i = 0; i < dim_; ++i) {
     const Interval& b = problem_->box()[i];
     if (!(x[i] >= b.lo() && x[i] <= b.hi())) return -1;
-    long k = static_cast<long>(std::floor((x[i] - b.lo()) / (b.hi() - b.lo()) * n));
-    k = std::clamp(k, 0L, static_cast<long>(n - 1));
-    // Correct the rounding so that coord(k) <= x <= coord(k + 1) holds exactly.
-    while (k > 0 && coord(i, k) > x[i]) --k;
-    while (k < n - 1 && coord(i, k + 1) < x[i]) ++k;
-    p[i] = static_cast<int>(k);
+    p[i] = detail::gridIndex(b, depth_, x[i]);
   }
   return locateFine(p);
 }

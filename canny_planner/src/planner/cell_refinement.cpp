@@ -35,6 +35,22 @@ double distance(const std::vector<double>& a, const std::vector<double>& b) {
 
 } // namespace
 
+double gridCoord(const Interval& b, int depth, long k) {
+  if (k <= 0) return b.lo();
+  if (k >= (1L << depth)) return b.hi();
+  return std::min(b.lo() + (b.hi() - b.lo()) * std::ldexp(static_cast<double>(k), -depth), b.hi());
+}
+
+int gridIndex(const Interval& b, int depth, double x) {
+  const long n = 1L << depth;
+  long k = static_cast<long>(std::floor((x - b.lo()) / (b.hi() - b.lo()) * static_cast<double>(n)));
+  k = std::clamp(k, 0L, n - 1);
+  // Correct the rounding so that gridCoord(k) <= x <= gridCoord(k + 1) holds exactly.
+  while (k > 0 && gridCoord(b, depth, k) > x) --k;
+  while (k < n - 1 && gridCoord(b, depth, k + 1) < x) ++k;
+  return static_cast<int>(k);
+}
+
 Kind classifyBox(const constraints::MinMaxSet& P, const Interval* box, const int* groups, int n, bool filter,
                  std::vector<int>& kept, BoxScratch& scratch) {
   kept.clear();
@@ -101,13 +117,7 @@ void CellRefiner::materialize(int c) {
   cells_[c].firstChild = first;
 }
 
-double CellRefiner::coord(int axis, long k) const {
-  const Interval& b = cd_.problem_->box()[axis];
-  if (k <= 0) return b.lo();
-  if (k >= (1L << depth_)) return b.hi();
-  // The arithmetic of CellDecomposition::coord: a built face k lies at k << shift_ here, bit for bit.
-  return std::min(b.lo() + (b.hi() - b.lo()) * std::ldexp(static_cast<double>(k), -depth_), b.hi());
-}
+double CellRefiner::coord(int axis, long k) const { return gridCoord(cd_.problem_->box()[axis], depth_, k); }
 
 std::vector<Interval> CellRefiner::box(int c) const {
   std::vector<Interval> b(dim_);
@@ -181,16 +191,8 @@ bool CellRefiner::split(int c) {
 }
 
 int CellRefiner::leafAt(const std::vector<double>& x) {
-  const long n = 1L << depth_;
   int p[3] = {0, 0, 0};
-  for (int i = 0; i < dim_; ++i) {
-    const Interval& b = cd_.problem_->box()[i];
-    long k = static_cast<long>(std::floor((x[i] - b.lo()) / (b.hi() - b.lo()) * static_cast<double>(n)));
-    k = std::clamp(k, 0L, n - 1);
-    while (k > 0 && coord(i, k) > x[i]) --k;
-    while (k < n - 1 && coord(i, k + 1) < x[i]) ++k;
-    p[i] = static_cast<int>(k);
-  }
+  for (int i = 0; i < dim_; ++i) p[i] = gridIndex(cd_.problem_->box()[i], depth_, x[i]);
   int c = 0;
   while (!isLeaf(c)) {
     if (cells_[c].firstChild < 0) materialize(c);

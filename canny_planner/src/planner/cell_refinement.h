@@ -11,6 +11,13 @@
 
 namespace canny::planner::detail {
 
+/// Coordinate of grid face k (units of 2^-depth of the interval b): one
+/// monotone formula, so a face k at depth d lies at k << s at depth d + s
+/// bit for bit, and neighbouring cells share their faces exactly.
+double gridCoord(const algebra::Interval& b, int depth, long k);
+/// Grid cell k (0 <= k < 2^depth) with gridCoord(k) <= x <= gridCoord(k + 1).
+int gridIndex(const algebra::Interval& b, int depth, double x);
+
 /// Scratch space of classifyBox() (reused across calls).
 struct BoxScratch {
   std::vector<int> candidates;
