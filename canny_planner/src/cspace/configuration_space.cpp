@@ -1,5 +1,8 @@
 #include "canny_planner/cspace/configuration_space.h"
 
+#include <tuple>
+#include "canny_planner/algebra/dual.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -286,6 +289,29 @@ std::vector<Eigen::Isometry3d> ConfigurationSpace::bodyPoses(const std::vector<d
   return out;
 }
 
+namespace {
+
+/// Enclosures of cos and sin of center + 2 atan(u) over the interval u
+/// (finite), with the chart's offset applied through the rounded cos m and
+/// sin m that jointInputs() uses, so the enclosure is of the very model the
+/// double and exact paths evaluate.
+std::pair<algebra::Interval, algebra::Interval> angleCosSin(const algebra::Interval& u, double m) {
+  using algebra::Interval;
+  // atan is monotone and within 1 ulp on glibc: widen each end by 2 ulps. theta - m = 2 atan(u).
+  double lo = std::atan(u.lo()), hi = std::atan(u.hi());
+  for (int k = 0; k < 2; ++k) {
+    lo = algebra::detail::nextDown(lo);
+    hi = algebra::detail::nextUp(hi);
+  }
+  const Interval theta = Interval(lo, hi) * 2.0;
+  const Interval c0 = algebra::cos(theta), s0 = algebra::sin(theta);
+  if (m == 0.0) return {c0, s0};
+  const double cm = std::cos(m), sm = std::sin(m);
+  return {c0 * cm - s0 * sm, c0 * sm + s0 * cm};
+}
+
+}  // namespace
+
 void ConfigurationSpace::tightRotations(const algebra::Interval* coords,
                                         std::vector<JointInput<algebra::Interval>>& in) const {
   using algebra::Interval;
@@ -295,26 +321,26 @@ void ConfigurationSpace::tightRotations(const algebra::Interval* coords,
     if (g < 0 || group_[g].chart != Chart::TanHalf) continue;
     const Interval& u = coords[group_[g].firstCoordinate];
     if (!u.isFinite()) continue;  // keep the rational form (it handles unbounded u)
-    // atan is monotone and within 1 ulp on glibc: widen each end by 2 ulps. theta - m = 2 atan(u).
-    double lo = std::atan(u.lo()), hi = std::atan(u.hi());
-    for (int k = 0; k < 2; ++k) {
-      lo = algebra::detail::nextDown(lo);
-      hi = algebra::detail::nextUp(hi);
-    }
-    const Interval theta = Interval(lo, hi) * 2.0;
-    const Interval c0 = algebra::cos(theta), s0 = algebra::sin(theta);
-    const double m = group_[g].center;
-    if (m == 0.0) {
-      in[j].c = c0;
-      in[j].s = s0;
-    } else {
-      // The chart's offset as jointInputs() applies it (the rounded cos m, sin m), so the
-      // enclosure is of the very model the double and exact paths evaluate.
-      const double cm = std::cos(m), sm = std::sin(m);
-      in[j].c = c0 * cm - s0 * sm;
-      in[j].s = c0 * sm + s0 * cm;
-    }
+    std::tie(in[j].c, in[j].s) = angleCosSin(u, group_[g].center);
     in[j].w = Interval(1.0);
+    any = true;
+  }
+  if (any) applyMimics(in);
+}
+
+void ConfigurationSpace::tightRotations(const DualInterval* coords, std::vector<JointInput<DualInterval>>& in) const {
+  using algebra::Interval;
+  bool any = false;
+  for (size_t j = 0; j < in.size(); ++j) {
+    const int g = groupOfJoint_[j];
+    if (g < 0 || group_[g].chart != Chart::TanHalf) continue;
+    const DualInterval& u = coords[group_[g].firstCoordinate];
+    if (!u.v.isFinite()) continue;
+    const auto [c, s] = angleCosSin(u.v, group_[g].center);
+    const Interval k = Interval(2.0) / (Interval(1.0) + algebra::sqr(u.v));  // d theta / du
+    in[j].c = DualInterval(c, (u * DualInterval(-(s * k))).d);
+    in[j].s = DualInterval(s, (u * DualInterval(c * k)).d);
+    in[j].w = DualInterval(Interval(1.0));
     any = true;
   }
   if (any) applyMimics(in);

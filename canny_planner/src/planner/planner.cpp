@@ -283,6 +283,9 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   // Ask the structure: a coordinate path, a certified "none", or a reason.
   std::vector<Eigen::VectorXd> coordPath;
   bool provenNone = false;
+  // Voronoi paths are followed chord by chord and not shortened: shortcuts
+  // would trade the clearance they were chosen for.
+  bool followDiagram = false;
   std::string method, why;
   if (structure.cells) {
     method = "certified cell decomposition";
@@ -296,6 +299,20 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       for (const auto& p : cq.path) coordPath.push_back(toEigen(p));
     } else {
       why = cq.reason;
+    }
+  } else if (structure.voronoi) {
+    method = "simplified Voronoi diagram";
+    // Links onto the diagram are taken only when certified free as executed.
+    ExecutedPath probe(c, checker, opt, r);
+    auto linkTest = [&](const std::vector<double>& a, const std::vector<double>& b) {
+      return probe.certified(space.toJointValues(a), space.toJointValues(b));
+    };
+    const voronoi::VoronoiQueryResult vq = structure.voronoi->query(csv, cgv, linkTest);
+    if (vq.status == voronoi::VoronoiQueryStatus::PathFound) {
+      for (const auto& p : vq.path) coordPath.push_back(toEigen(p));
+      followDiagram = true;
+    } else {
+      why = vq.reason;
     }
   } else {
     method = "silhouette roadmap";
@@ -325,16 +342,21 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   ExecutedPath exec(c, checker, opt, r);
   if (coordPath.size() >= 2) {
     r.roadmapSegments = static_cast<int>(coordPath.size()) - 1;
-    coordPath = exec.offBoundary(coordPath);
     std::vector<Joints> w{start};
-    bool ok = exec.cover(coordPath, w);
+    bool ok = true;
+    if (followDiagram) {
+      for (size_t i = 0; ok && i + 1 < coordPath.size(); ++i) ok = exec.append(coordPath[i], coordPath[i + 1], 0, w);
+    } else {
+      coordPath = exec.offBoundary(coordPath);
+      ok = exec.cover(coordPath, w);
+    }
     if (ok) {
       // toJointValues round trip: end exactly at the requested goal.
       w.back() = goal;
       if (w.size() >= 2 && !exec.certified(w[w.size() - 2], goal)) ok = false;
     }
     if (ok) {
-      r.waypoints = opt.shorten ? exec.shorten(w) : w;
+      r.waypoints = opt.shorten && !followDiagram ? exec.shorten(w) : w;
       r.status = PlanStatus::Success;
       r.certified = true;
       r.message = "path found by the " + method +

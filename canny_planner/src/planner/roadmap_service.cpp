@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <signal.h>
@@ -181,20 +182,23 @@ std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const c
   return problem;
 }
 
-bool knownPlanner(const std::string& name) { return name == "roadmap" || name == "cells"; }
+bool knownPlanner(const std::string& name) { return name == "roadmap" || name == "cells" || name == "voronoi"; }
 
 bool RoadmapHandle::certified() const {
   if (roadmap) return roadmap->certified();
+  if (voronoi) return !voronoi->stats().cancelled && !voronoi->stats().budgetSpent;
   return cells && !cells->stats().cancelled;
 }
 
 bool RoadmapHandle::cancelled() const {
   if (roadmap) return roadmap->stats().cancelled;
+  if (voronoi) return voronoi->stats().cancelled;
   return cells && cells->stats().cancelled;
 }
 
 double RoadmapHandle::buildSeconds() const {
   if (roadmap) return roadmap->buildSeconds();
+  if (voronoi) return voronoi->stats().seconds;
   return cells ? cells->stats().seconds : 0.0;
 }
 
@@ -222,6 +226,7 @@ void removeOrphanedTemporaries(const std::string& path) {
 
 void saveRoadmapFile(const RoadmapHandle& h, const std::string& path) {
   if (!h) throw Error("saveRoadmapFile: nothing to save");
+  if (h.voronoi) throw Error("saveRoadmapFile: Voronoi diagrams are rebuilt, not saved");
   removeOrphanedTemporaries(path);
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
@@ -250,7 +255,7 @@ RoadmapHandle loadCachedRoadmap(std::shared_ptr<const constraints::Constraints> 
                                 const RoadmapServiceOptions& opt) {
   RoadmapHandle h;
   h.key = roadmapKey(*problem, opt);
-  if (opt.cacheDir.empty()) return h;
+  if (opt.cacheDir.empty() || opt.planner == "voronoi") return h;
   const std::string path = cachePath(opt, h.key);
   const std::string text = readAll(path);
   if (text.empty()) return h;
@@ -265,7 +270,27 @@ RoadmapHandle loadCachedRoadmap(std::shared_ptr<const constraints::Constraints> 
 RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> problem,
                             const RoadmapServiceOptions& opt) {
   if (!knownPlanner(opt.planner))
-    throw Error("unknown planner '" + opt.planner + "' (use 'roadmap' or 'cells')");
+    throw Error("unknown planner '" + opt.planner + "' (use 'roadmap', 'cells' or 'voronoi')");
+  if (opt.planner == "voronoi") {
+    RoadmapHandle h;
+    h.key = roadmapKey(*problem, opt);
+    h.set = roadmapSet(problem);
+    voronoi::VoronoiOptions vo = opt.voronoi;
+    if (!vo.cancel) vo.cancel = opt.build.cancel;
+    if (!vo.measure) {
+      // Resolution in joint values: a tan-half coordinate u spans 2 atan(u)
+      // radians, so boxes near u = 0 are split as finely as those near the
+      // joint limits (where u changes fast).
+      std::vector<bool> tanHalf(problem->dimension(), false);
+      for (const auto& gj : problem->space().groupJoints())
+        if (gj.chart == cspace::Chart::TanHalf) tanHalf[gj.firstCoordinate] = true;
+      vo.measure = [tanHalf](int axis, double lo, double hi) {
+        return tanHalf[axis] ? 2.0 * (std::atan(hi) - std::atan(lo)) : hi - lo;
+      };
+    }
+    h.voronoi = voronoi::VoronoiDiagram::build(h.set, vo);
+    return h;
+  }
   RoadmapHandle h = loadCachedRoadmap(problem, opt);
   if (h) return h;
   h.set = roadmapSet(problem);

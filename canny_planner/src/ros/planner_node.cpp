@@ -272,6 +272,17 @@ struct PlannerNode::Impl {
       s.undecided = cs.undecidedCells;
       return;
     }
+    if (st.handle.voronoi) {
+      const auto& vs = st.handle.voronoi->stats();
+      s.dimension = 2;
+      s.nodes = vs.nodes;
+      s.edges = vs.edges;
+      s.components = vs.components;
+      s.build_time = vs.seconds;
+      s.certified = st.handle.certified();
+      s.undecided = vs.junctions + vs.undecided;
+      return;
+    }
     if (!st.handle.roadmap) return;
     const auto& rm = *st.handle.roadmap;
     s.dimension = rm.rotatedSet().dimension();
@@ -316,6 +327,8 @@ struct PlannerNode::Impl {
         workspacePub.publish(workspaceMarkers(*p, st.handle.roadmap->graph(), markers));
       } else if (st.handle.cells) {
         roadmapPub.publish(cellMarkers(*p, *st.handle.cells, markers));
+      } else if (st.handle.voronoi) {
+        roadmapPub.publish(voronoiMarkers(*p, *st.handle.voronoi, markers));
       }
     } catch (const std::exception& e) {
       ROS_WARN_STREAM("canny_planner: markers not published: " << e.what());

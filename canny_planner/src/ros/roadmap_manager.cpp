@@ -87,7 +87,7 @@ void RoadmapManager::run(std::shared_ptr<Job> job, std::shared_ptr<const constra
       planner::RoadmapServiceOptions buildOpt = opt;
       buildOpt.cacheDir.clear();
       h = planner::obtainRoadmap(problem, buildOpt);
-      if (!h.cancelled() && !opt.cacheDir.empty()) {
+      if (!h.cancelled() && !opt.cacheDir.empty() && !h.voronoi) {  // diagrams are rebuilt
         try {
           std::error_code ec;
           std::filesystem::create_directories(opt.cacheDir, ec);

@@ -176,7 +176,9 @@ TEST_P(Properties, GradientsMatchFiniteDifferencesAndBoundsEnclose) {
       EXPECT_TRUE(b.contains(v)) << name << " leaf value " << v << " outside [" << b.lo() << ", " << b.hi() << "]";
       std::vector<double> gy(n);
       con->gradient(g, l, y.data(), gy.data());
-      for (int i = 0; i < n; ++i) EXPECT_TRUE(gb[i].contains(gy[i])) << name << " gradient " << i;
+      // Slack of 1e-12: the double gradient rounds (about 1e-17 where a
+      // derivative is exactly zero and enclosed as [0, 0]).
+      for (int i = 0; i < n; ++i) EXPECT_TRUE(gb[i].lo() - 1e-12 <= gy[i] && gy[i] <= gb[i].hi() + 1e-12) << name << " gradient " << i;
       if (!isCandidate) EXPECT_GT(con->groupValue(g, y.data()), 0) << name << " broad phase dropped a touching group";
     }
   }

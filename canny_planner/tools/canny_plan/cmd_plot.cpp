@@ -2,7 +2,9 @@
 // figure 1.1(b): C-obstacle cells (configurations in collision, decided by the
 // constraints layer at each cell centre), optionally the roadmap (silhouette
 // curves blue, slice roadmaps green, linking curves orange, critical points
-// red) and a planned path (magenta, start a filled black disc, goal a black
+// red) or, with --planner voronoi, the simplified Voronoi diagram (convex part
+// blue, concave part green, chords through unresolved boxes grey), and a
+// planned path (magenta, start a filled black disc, goal a black
 // ring), written as an RGB PNG (zlib). x = first joint, y = second joint, each
 // over its limits (continuous joints over [-pi, pi]); tick marks every radian
 // or 0.1 m, grey lines at 0. Prints one JSON object describing the picture.
@@ -40,6 +42,7 @@ constexpr Rgb kSlice{38, 204, 64};        // 0.15 0.80 0.25
 constexpr Rgb kLink{255, 153, 0};         // 1.00 0.60 0.00
 constexpr Rgb kCritical{255, 26, 26};     // 1.00 0.10 0.10
 constexpr Rgb kPath{255, 0, 255};
+constexpr Rgb kJunction{150, 150, 150};
 } // namespace colour
 
 class Image {
@@ -268,6 +271,19 @@ int runPlot(const Args& args, std::ostream& out) {
         img.disc(f.px(q[0]), f.py(q[1]), 3.5, colour::kCritical);
       }
     }
+    if (args.has("roadmap") && h.voronoi) {
+      // The simplified Voronoi diagram: concave part green, convex part
+      // blue, chords through unresolved boxes grey (straight in the
+      // coordinates, drawn through 8 points each).
+      for (const auto& e : h.voronoi->edges()) {
+        const auto& a = h.voronoi->nodes()[e.a].x;
+        const auto& b = h.voronoi->nodes()[e.b].x;
+        std::vector<std::vector<double>> q;
+        for (int k = 0; k <= 8; ++k)
+          q.push_back(space.toJointValues({a[0] + (b[0] - a[0]) * k / 8.0, a[1] + (b[1] - a[1]) * k / 8.0}));
+        drawPolyline(img, f, q, 2.0, e.c1.group < 0 ? colour::kJunction : e.convex ? colour::kSilhouette : colour::kSlice);
+      }
+    }
     if (start) {
       planner::PlanResult r;
       std::string why;
@@ -302,7 +318,7 @@ int runPlot(const Args& args, std::ostream& out) {
 const bool reg = registerCommand(
     "plot",
     {"plot --urdf R.urdf --scene S.yaml --out FILE.png [--roadmap] [--start a,b --goal c,d] [--cells N] [--size PX] "
-     "[--joints a,b] [--cache-dir D | --no-cache] [--seed N]",
+     "[--joints a,b] [--planner cells|roadmap|voronoi] [--cache-dir D | --no-cache] [--seed N]",
      {"roadmap", "no-cache"},
      runPlot});
 

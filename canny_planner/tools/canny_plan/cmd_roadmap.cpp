@@ -1,6 +1,7 @@
-// canny_plan roadmap: build the roadmap (--planner roadmap, the default) or the
-// certified cell decomposition (--planner cells) of a robot among a scene and
-// print its statistics; --out writes it (text, checksummed).
+// canny_plan roadmap: build the roadmap (--planner roadmap, the default), the
+// certified cell decomposition (--planner cells) or the simplified Voronoi
+// diagram (--planner voronoi, 2-D spaces) of a robot among a scene and print
+// its statistics; --out writes it (text, checksummed; not the diagram).
 #include <fstream>
 #include <sstream>
 
@@ -22,6 +23,15 @@ std::string roadmapStatsJson(const planner::RoadmapHandle& h) {
       << ", \"free_components\": " << st.freeComponents << ", \"build_s\": " << jsonNumber(st.seconds)
       << ", \"certified\": " << (h.certified() ? "true" : "false")
       << ", \"from_cache\": " << (h.fromCache ? "true" : "false") << ", \"key\": " << jsonString(h.key) << "}";
+    return o.str();
+  }
+  if (h.voronoi) {
+    const auto& st = h.voronoi->stats();
+    o << "{\"planner\": \"voronoi\", \"nodes\": " << st.nodes << ", \"edges\": " << st.edges
+      << ", \"components\": " << st.components << ", \"boxes\": " << st.boxes << ", \"arcs\": " << st.resolvedArcs
+      << ", \"junctions\": " << st.junctions << ", \"undecided\": " << st.undecided
+      << ", \"build_s\": " << jsonNumber(st.seconds) << ", \"certified\": " << (h.certified() ? "true" : "false")
+      << ", \"from_cache\": false, \"key\": " << jsonString(h.key) << "}";
     return o.str();
   }
   const auto& rm = *h.roadmap;
@@ -63,7 +73,7 @@ int runRoadmap(const Args& args, std::ostream& out) {
 
 const bool reg = registerCommand(
     "roadmap",
-    {"roadmap --urdf R.urdf [--scene S.yaml] [--planner roadmap|cells] [--out FILE] [--cache-dir D | --no-cache] [--seed N]",
+    {"roadmap --urdf R.urdf [--scene S.yaml] [--planner roadmap|cells|voronoi] [--out FILE] [--cache-dir D | --no-cache] [--seed N]",
      {"no-cache"},
      runRoadmap});
 

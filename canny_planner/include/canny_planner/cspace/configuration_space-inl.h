@@ -149,7 +149,7 @@ void ConfigurationSpace::bodyTransformsAt(const S* coords, std::vector<HTransfor
       x.w = 1.0;
     }
   } else {
-    if constexpr (std::is_same_v<S, algebra::Interval>) tightRotations(coords, in);
+    if constexpr (std::is_same_v<S, algebra::Interval> || std::is_same_v<S, DualInterval>) tightRotations(coords, in);
     bodyTransforms(in, X);
   }
 }

@@ -48,6 +48,11 @@
 #include "canny_planner/cspace/homogeneous_transform.h"
 #include "canny_planner/cspace/robot_model.h"
 
+namespace canny::algebra {
+template <class T, int N>
+struct Dual;
+}  // namespace canny::algebra
+
 namespace canny::cspace {
 
 enum class CoordinateKind {
@@ -143,6 +148,12 @@ public:
   /// where u is large (several centimetres of link position at u ~ 5 with a
   /// 2 % wide u interval).
   void tightRotations(const algebra::Interval* coords, std::vector<JointInput<algebra::Interval>>& inputs) const;
+  /// The same for gradient enclosures (dual intervals): the rotation's
+  /// derivative d(cos, sin)/du = (-sin, cos) 2 / (1 + u^2) from the same
+  /// angle enclosures, where differentiating the rational triple would
+  /// enclose it tens of times too wide at large u.
+  using DualInterval = algebra::Dual<algebra::Interval, Eigen::Dynamic>;
+  void tightRotations(const DualInterval* coords, std::vector<JointInput<DualInterval>>& inputs) const;
 
   /// Body poses as isometries (double), for tests and FCL.
   std::vector<Eigen::Isometry3d> bodyPoses(const std::vector<double>& coords) const;

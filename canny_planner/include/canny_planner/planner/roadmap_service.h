@@ -12,6 +12,7 @@
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/planner/cell_decomposition.h"
 #include "canny_planner/roadmap/roadmap.h"
+#include "canny_planner/voronoi/simplified_voronoi.h"
 
 namespace canny::planner {
 
@@ -21,12 +22,15 @@ struct RoadmapServiceOptions {
   std::string cacheDir = defaultCacheDir();
   /// "roadmap": the silhouette roadmap (ch. 4); "cells": the certified cell
   /// decomposition (the localization step of the roadmap construction, a
-  /// complete-within-its-resolution method of its own). Joins the key.
+  /// complete-within-its-resolution method of its own); "voronoi": the
+  /// simplified Voronoi diagram (ch. 5, two-dimensional spaces), for paths of
+  /// maximum clearance. Joins the key.
   std::string planner = "roadmap";
   roadmap::BuildOptions build;
   /// Cell decomposition defaults for services: a bounded build (about 1 ms per
   /// cell on robot spaces), cells beyond the budget stay undecided.
   CellOptions cells = defaultCellOptions();
+  voronoi::VoronoiOptions voronoi;
 
   static CellOptions defaultCellOptions() {
     CellOptions c;
@@ -38,10 +42,12 @@ struct RoadmapServiceOptions {
   static std::string defaultCacheDir();
 };
 
-/// \brief What a planner name builds: exactly one of the two is set.
+/// \brief What a planner name builds: exactly one of the three is set.
 struct RoadmapHandle {
   std::shared_ptr<const roadmap::Roadmap> roadmap;
   std::shared_ptr<const CellDecomposition> cells;
+  /// Built, never cached: the diagram of a 2-D space takes about a second.
+  std::shared_ptr<const voronoi::VoronoiDiagram> voronoi;
   /// The set it was built on (roadmapSet() of the problem); planning uses its
   /// bounds for certificates too. Null in handles made by hand: the problem.
   std::shared_ptr<const constraints::MinMaxSet> set;
@@ -51,13 +57,13 @@ struct RoadmapHandle {
   std::string key;          ///< cache key (hash of problem, planner and build seed)
   std::string cacheNote;    ///< why a cached file was not used, if one was rejected
 
-  explicit operator bool() const { return roadmap || cells; }
+  explicit operator bool() const { return roadmap || cells || voronoi; }
   bool certified() const;
   bool cancelled() const;
   double buildSeconds() const;
 };
 
-/// Planner names accepted by obtainRoadmap(): "roadmap", "cells".
+/// Planner names accepted by obtainRoadmap(): "roadmap", "cells", "voronoi".
 bool knownPlanner(const std::string& name);
 
 /// The cache key of a problem for a planner and build options.

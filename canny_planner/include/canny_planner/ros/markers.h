@@ -15,6 +15,7 @@
 #include "canny_planner/geometry/scene.h"
 #include "canny_planner/planner/cell_decomposition.h"
 #include "canny_planner/roadmap/roadmap_graph.h"
+#include "canny_planner/voronoi/simplified_voronoi.h"
 
 namespace canny::ros_glue {
 
@@ -39,6 +40,11 @@ visualization_msgs::MarkerArray workspaceMarkers(const constraints::Constraints&
 visualization_msgs::MarkerArray cellMarkers(const constraints::Constraints& problem,
                                             const planner::CellDecomposition& cells,
                                             const MarkerSettings& settings);
+/// The simplified Voronoi diagram in the configuration-space frame: its
+/// concave part (ties between obstacles) green, convex part (spikes from
+/// vertices of one C-obstacle) blue, chords through unresolved boxes grey.
+visualization_msgs::MarkerArray voronoiMarkers(const constraints::Constraints& problem,
+                                               const voronoi::VoronoiDiagram& diagram, const MarkerSettings& settings);
 /// The scene's obstacles in the scene frame: one translucent TRIANGLE_LIST
 /// per obstacle (ns `obstacles`, id = its index) and its id as a label
 /// (ns `obstacle_labels`). Exactly the convex pieces the planner checks.

@@ -1,0 +1,153 @@
+// The Voronoi planner on 2-DOF spaces (a translating triangle among polygons,
+// the 2R arm trapped between two boxes): its diagram joins start and goal
+// exactly when the brute-force flood fill of the joint grid does, and every
+// returned path is certified as executed.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <random>
+
+#include "canny_planner/collision/path_checker.h"
+#include "canny_planner/planner/planner.h"
+#include "canny_planner/planner/roadmap_service.h"
+#include "planner_fixtures.h"
+
+namespace canny::planner {
+namespace {
+
+using fixtures::Grid;
+
+RoadmapHandle voronoiOf(std::shared_ptr<const constraints::Constraints> P) {
+  RoadmapServiceOptions opt;
+  opt.cacheDir.clear();
+  opt.planner = "voronoi";
+  return obtainRoadmap(P, opt);
+}
+
+/// Random pairs of free grid cells; each plan is checked against the flood fill.
+void expectFloodFillAgreement(std::shared_ptr<const constraints::Constraints> P, const Grid& g, int pairs,
+                              int* connected, int* apart) {
+  const RoadmapHandle h = voronoiOf(P);
+  ASSERT_TRUE(h.voronoi);
+  collision::PathChecker checker(P);
+  std::vector<int> freeCells;
+  for (size_t k = 0; k < g.label.size(); ++k)
+    if (g.label[k] >= 0) freeCells.push_back(static_cast<int>(k));
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<size_t> pick(0, freeCells.size() - 1);
+  PlanOptions po;
+  po.sliceSearch = false;  // the diagram's own answer
+  for (int t = 0; t < pairs; ++t) {
+    const int a = freeCells[pick(rng)], b = freeCells[pick(rng)];
+    const auto& qa = g.joints[a];
+    const auto& qb = g.joints[b];
+    std::string why;
+    if (validateState(*P, qa, "start", why) != PlanStatus::Success ||
+        validateState(*P, qb, "goal", why) != PlanStatus::Success)
+      continue;
+    const PlanResult r = plan(*P, h, checker, qa, qb, po);
+    const bool same = g.label[a] == g.label[b];
+    if (same) {
+      ++*connected;
+      EXPECT_EQ(r.status, PlanStatus::Success) << "cells " << a << " -> " << b << ": " << r.message;
+      if (r.status == PlanStatus::Success) {
+        EXPECT_TRUE(r.certified);
+        for (size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
+          const auto rep = checker.checkJointValues(r.waypoints[i], r.waypoints[i + 1],
+                                                    collision::Interpolation::JointLinear);
+          EXPECT_FALSE(rep.colliding);
+        }
+      }
+    } else {
+      ++*apart;
+      EXPECT_NE(r.status, PlanStatus::Success) << "a path between flood-fill components: " << r.message;
+    }
+  }
+}
+
+TEST(VoronoiPlanner, TrapComponentsAgreeWithTheFloodFill) {
+  auto P = fixtures::trap2r();
+  const Grid g = fixtures::floodFill(*P, {-3.0, -2.9}, {3.0, 2.9}, 60);
+  ASSERT_GE(g.components, 2);
+  int connected = 0, apart = 0;
+  expectFloodFillAgreement(P, g, 60, &connected, &apart);
+  EXPECT_GT(connected, 10);
+  EXPECT_GT(apart, 10);
+}
+
+TEST(VoronoiPlanner, TranslatingTriangleAgreesWithTheFloodFill) {
+  auto P = fixtures::loadProblem("planar_slider.urdf", "polygons.yaml");
+  const Grid g = fixtures::floodFill(*P, {-2.0, -2.0}, {2.0, 2.0}, 80);
+  int connected = 0, apart = 0;
+  expectFloodFillAgreement(P, g, 80, &connected, &apart);
+  EXPECT_GT(connected, 40);
+}
+
+// The acceptance comparison of thesis ch. 5: on the same queries the
+// Voronoi paths keep at least the clearance of the silhouette roadmap's
+// (whose curves follow the obstacle boundaries). Clearance is the diagram's
+// generalized distance (the workspace walls included, as the thesis
+// assumes), taken densely along each returned path.
+TEST(VoronoiPlanner, ClearanceAtLeastTheSilhouetteRoadmapsOnTheSameQueries) {
+  // Two of the polygons of config/scenes/polygons.yaml, moved (the silhouette
+  // roadmap of all five takes minutes to build).
+  ProblemSpec spec = loadProblemFiles(fixtures::kSrc + "/config/robots/planar_slider.urdf", "");
+  spec.scene = geometry::loadSceneString(R"(
+frame: world
+objects:
+  - id: crate
+    type: box
+    dimensions: [0.6, 0.4, 0.3]
+    position: [-0.6, 0.5, 0.15]
+    orientation: [0, 0, 0.1736, 0.9848]
+  - id: slab
+    type: box
+    dimensions: [0.3, 0.9, 0.3]
+    position: [0.7, -0.4, 0.15]
+    orientation: [0, 0, 0.1305, 0.9914]
+)", fixtures::kSrc + "/config/scenes", "two_polygons");
+  auto P = buildProblem(spec);
+  const RoadmapHandle vor = voronoiOf(P);
+  RoadmapServiceOptions ro;
+  ro.cacheDir.clear();
+  ro.planner = "roadmap";
+  const RoadmapHandle rm = obtainRoadmap(P, ro);
+  ASSERT_TRUE(vor.voronoi);
+  ASSERT_TRUE(rm.roadmap);
+  collision::PathChecker checker(P);
+  auto clearance = [&](const PlanResult& r) {
+    double m = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i + 1 < r.waypoints.size(); ++i)
+      for (int k = 0; k <= 50; ++k) {
+        const double t = k / 50.0;
+        const double x[2] = {r.waypoints[i][0] + t * (r.waypoints[i + 1][0] - r.waypoints[i][0]),
+                             r.waypoints[i][1] + t * (r.waypoints[i + 1][1] - r.waypoints[i][1])};
+        m = std::min(m, vor.voronoi->rho(x));
+      }
+    return m;
+  };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1.9, 1.9);
+  int compared = 0, strictlyMore = 0;
+  for (int t = 0; t < 60 && compared < 25; ++t) {
+    const std::vector<double> a{U(rng), U(rng)}, b{U(rng), U(rng)};
+    std::string why;
+    if (validateState(*P, a, "start", why) != PlanStatus::Success ||
+        validateState(*P, b, "goal", why) != PlanStatus::Success)
+      continue;
+    const PlanResult rv = plan(*P, vor, checker, a, b);
+    const PlanResult rr = plan(*P, rm, checker, a, b);
+    if (rv.status != PlanStatus::Success || rr.status != PlanStatus::Success) continue;
+    ++compared;
+    const double cv = clearance(rv), cr = clearance(rr);
+    EXPECT_GE(cv, cr - 1e-9) << "query " << t << ": Voronoi " << cv << " < roadmap " << cr;
+    strictlyMore += cv > cr + 1e-3;
+  }
+  EXPECT_GE(compared, 15);
+  // Often both are limited by the start or goal themselves; where they are
+  // not, the diagram's path is clearer (11 of 25 queries when measured).
+  EXPECT_GE(strictlyMore, compared / 4);
+}
+
+}  // namespace
+}  // namespace canny::planner

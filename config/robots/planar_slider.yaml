@@ -1,0 +1,2 @@
+name: slider
+group: [x, y]
