@@ -235,8 +235,7 @@ struct PlannerNode::Impl {
   // ------------------------------------------------------------ roadmaps
   bool plannerSupported(const std::string& p, std::string& error) const {
     if (planner::knownPlanner(p)) return true;
-    error = p == "voronoi" ? "planner 'voronoi' (simplified Voronoi diagram) is not available in this build"
-                           : "unknown planner '" + p + "' (use 'roadmap', 'cells' or 'voronoi')";
+    error = "unknown planner '" + p + "' (use 'roadmap', 'cells' or 'voronoi')";
     return false;
   }
 

@@ -77,3 +77,25 @@ TEST(CliCheck, BadInputIsAnErrorNamingTheElement) {
   r = run("check --urdf " + kRobots + "default_arm.urdf --joint-values=0,0,0");
   EXPECT_EQ(r.status, 2); // --scene missing
 }
+
+TEST(CliVoronoi, PlanPlotAndRefusal) {
+  const std::string robot = "--urdf " + kRobots + "planar_slider.urdf --scene " + std::string(CANNY_SOURCE_DIR) +
+                            "/config/scenes/polygons.yaml --no-cache --planner voronoi";
+  const CliRun p = run("plan " + robot + " --start -1.7,-1.5 --goal 1.6,1.6");
+  EXPECT_EQ(p.status, 0) << p.out;
+  EXPECT_NE(p.out.find("\"status\": \"success\""), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("simplified Voronoi diagram"), std::string::npos) << p.out;
+  // The figure pair: the diagram and the Euclidean Voronoi diagram of the same C-obstacles.
+  const std::string png = testing::TempDir() + "voronoi_cli.png", epng = testing::TempDir() + "voronoi_cli_e.png";
+  const CliRun f = run("plot " + robot + " --roadmap --out " + png + " --euclidean " + epng);
+  EXPECT_EQ(f.status, 0) << f.out;
+  const size_t at = f.out.find("\"edges\": ");
+  ASSERT_NE(at, std::string::npos) << f.out;
+  EXPECT_GT(std::stoi(f.out.substr(at + 9)), 20) << f.out;
+  std::remove(png.c_str());
+  std::remove(epng.c_str());
+  // A 3-DOF arm: a clear error, not a crash.
+  const CliRun r = run("roadmap --urdf " + kRobots + "default_arm.urdf --no-cache --planner voronoi");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("two-dimensional"), std::string::npos) << r.out;
+}

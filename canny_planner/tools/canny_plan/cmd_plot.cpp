@@ -7,8 +7,15 @@
 // planned path (magenta, start a filled black disc, goal a black
 // ring), written as an RGB PNG (zlib). x = first joint, y = second joint, each
 // over its limits (continuous joints over [-pi, pi]); tick marks every radian
-// or 0.1 m, grey lines at 0. Prints one JSON object describing the picture.
+// or 0.1 m, grey lines at 0. --euclidean FILE.png (a translating robot) also
+// draws the Euclidean Voronoi diagram of the same C-obstacles (boost::polygon),
+// as the thesis' figure 5.2 beside 5.1. Prints one JSON object describing the
+// picture.
 #include <zlib.h>
+
+#include <boost/polygon/point_data.hpp>
+#include <boost/polygon/segment_data.hpp>
+#include <boost/polygon/voronoi.hpp>
 
 #include <algorithm>
 #include <array>
@@ -20,6 +27,7 @@
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/collision/path_checker.h"
 #include "canny_planner/planner/planner.h"
+#include "canny_planner/constraints/prism_form.h"
 #include "canny_planner/planner/roadmap_service.h"
 #include "cli.h"
 
@@ -179,9 +187,119 @@ void drawAxes(Image& img, const Frame& f) {
 
 const char* statusName(planner::PlanStatus s) { return planner::toString(s); }
 
+using Polygon = std::vector<std::array<double, 2>>;
+
+/// The C-obstacle of each group of a translating robot's planar form: every
+/// leaf is then linear (one separating axis), and the group's C-obstacle is
+/// the box cut by the half-planes {leaf <= 0}.
+std::vector<Polygon> translationCObstacles(const constraints::MinMaxSet& set) {
+  const auto& b = set.box();
+  std::vector<Polygon> out;
+  for (int g = 0; g < set.numGroups(); ++g) {
+    Polygon poly{{b[0].lo(), b[1].lo()}, {b[0].hi(), b[1].lo()}, {b[0].hi(), b[1].hi()}, {b[0].lo(), b[1].hi()}};
+    for (int l = 0; l < set.numLeaves(g) && !poly.empty(); ++l) {
+      const double o[2] = {0.0, 0.0};
+      double n[2];
+      set.gradient(g, l, o, n);
+      const double c = set.value(g, l, o);
+      auto side = [&](const std::array<double, 2>& p) { return c + n[0] * p[0] + n[1] * p[1]; };
+      Polygon cut;  // Sutherland-Hodgman against side(p) <= 0
+      for (size_t i = 0; i < poly.size(); ++i) {
+        const auto& p = poly[i];
+        const auto& q = poly[(i + 1) % poly.size()];
+        const double sp = side(p), sq = side(q);
+        if (sp <= 0) cut.push_back(p);
+        if ((sp < 0) != (sq < 0) && sp != sq) {
+          const double t = sp / (sp - sq);
+          cut.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+        }
+      }
+      poly = cut;
+    }
+    if (poly.size() >= 3) out.push_back(poly);
+  }
+  return out;
+}
+
+bool inside(const Polygon& poly, const std::array<double, 2>& p) {
+  bool in = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const auto& a = poly[i];
+    const auto& c = poly[j];
+    if ((a[1] > p[1]) != (c[1] > p[1]) && p[0] < (c[0] - a[0]) * (p[1] - a[1]) / (c[1] - a[1]) + a[0]) in = !in;
+  }
+  return in;
+}
+
+/// The Euclidean Voronoi diagram (boost::polygon, segment sites on a 1e-5 grid)
+/// of the C-obstacles' edges and the box's sides: its edges in free space, as
+/// polylines (parabolic arcs between a vertex and an edge drawn through 24 points).
+std::vector<std::vector<std::vector<double>>> euclideanVoronoi(const std::vector<Polygon>& obstacles,
+                                                               const std::vector<algebra::Interval>& box) {
+  namespace bp = boost::polygon;
+  const double scale = 1e5;
+  auto toInt = [&](double v) { return static_cast<int>(std::lround(v * scale)); };
+  std::vector<bp::segment_data<int>> segs;
+  auto add = [&](const std::array<double, 2>& a, const std::array<double, 2>& c) {
+    segs.emplace_back(bp::point_data<int>(toInt(a[0]), toInt(a[1])), bp::point_data<int>(toInt(c[0]), toInt(c[1])));
+  };
+  const Polygon frame{{box[0].lo(), box[1].lo()}, {box[0].hi(), box[1].lo()}, {box[0].hi(), box[1].hi()},
+                      {box[0].lo(), box[1].hi()}};
+  for (size_t i = 0; i < 4; ++i) add(frame[i], frame[(i + 1) % 4]);
+  for (const auto& poly : obstacles)
+    for (size_t i = 0; i < poly.size(); ++i) add(poly[i], poly[(i + 1) % poly.size()]);
+  bp::voronoi_diagram<double> vd;
+  bp::construct_voronoi(segs.begin(), segs.end(), &vd);
+  auto point = [&](const bp::voronoi_cell<double>& c) {
+    const auto& s = segs[c.source_index()];
+    const auto& p = c.source_category() == bp::SOURCE_CATEGORY_SEGMENT_START_POINT ? bp::low(s) : bp::high(s);
+    return std::array<double, 2>{bp::x(p) / scale, bp::y(p) / scale};
+  };
+  auto freeHere = [&](const std::array<double, 2>& p) {
+    if (p[0] <= box[0].lo() || p[0] >= box[0].hi() || p[1] <= box[1].lo() || p[1] >= box[1].hi()) return false;
+    for (const auto& poly : obstacles)
+      if (inside(poly, p)) return false;
+    return true;
+  };
+  std::vector<std::vector<std::vector<double>>> out;
+  for (const auto& e : vd.edges()) {
+    if (!e.is_primary() || !e.is_finite() || &e > e.twin()) continue;  // each edge once
+    const std::array<double, 2> v0{e.vertex0()->x() / scale, e.vertex0()->y() / scale};
+    const std::array<double, 2> v1{e.vertex1()->x() / scale, e.vertex1()->y() / scale};
+    if (!freeHere({0.5 * (v0[0] + v1[0]), 0.5 * (v0[1] + v1[1])})) continue;
+    std::vector<std::vector<double>> line;
+    if (!e.is_curved()) {
+      line = {{v0[0], v0[1]}, {v1[0], v1[1]}};
+    } else {
+      // Points equidistant from the vertex P and the line of segment S, by
+      // the coordinate s along S: height h = ((s - sP)^2 + hP^2) / (2 hP).
+      const auto* pc = e.cell()->contains_point() ? e.cell() : e.twin()->cell();
+      const auto* sc = e.cell()->contains_point() ? e.twin()->cell() : e.cell();
+      const std::array<double, 2> P = point(*pc);
+      const auto& S = segs[sc->source_index()];
+      const double ax = bp::x(bp::low(S)) / scale, ay = bp::y(bp::low(S)) / scale;
+      double dx = bp::x(bp::high(S)) / scale - ax, dy = bp::y(bp::high(S)) / scale - ay;
+      const double len = std::hypot(dx, dy);
+      dx /= len;
+      dy /= len;
+      double nx = -dy, ny = dx;
+      double hP = (P[0] - ax) * nx + (P[1] - ay) * ny;
+      if (hP < 0) nx = -nx, ny = -ny, hP = -hP;
+      const double sP = (P[0] - ax) * dx + (P[1] - ay) * dy;
+      const double s0 = (v0[0] - ax) * dx + (v0[1] - ay) * dy, s1 = (v1[0] - ax) * dx + (v1[1] - ay) * dy;
+      for (int k = 0; k <= 24; ++k) {
+        const double sk = s0 + (s1 - s0) * k / 24.0, h = ((sk - sP) * (sk - sP) + hP * hP) / (2.0 * hP);
+        line.push_back({ax + sk * dx + h * nx, ay + sk * dy + h * ny});
+      }
+    }
+    out.push_back(line);
+  }
+  return out;
+}
+
 int runPlot(const Args& args, std::ostream& out) {
   args.allowOnly({"urdf", "scene", "joints", "group", "bounds", "out", "roadmap", "start", "goal", "cells", "size",
-                  "cache-dir", "no-cache", "seed", "planner"});
+                  "cache-dir", "no-cache", "seed", "planner", "euclidean"});
   const std::string file = args.required("out");
   const int cells = static_cast<int>(args.number("cells", 200));
   const int size = static_cast<int>(args.number("size", 600));
@@ -233,6 +351,7 @@ int runPlot(const Args& args, std::ostream& out) {
     }
   }
   drawAxes(img, f);
+  const Image plain = img;  // for the Euclidean comparison
 
   std::string roadmapJson = "null", pathJson = "null";
   if (args.has("roadmap") || start) {
@@ -307,7 +426,21 @@ int runPlot(const Args& args, std::ostream& out) {
     }
   }
   img.writePng(file);
-  out << "{\"out\": " << jsonString(file) << ", \"width\": " << img.width() << ", \"height\": " << img.height()
+  std::string euclideanJson = "null";
+  if (auto efile = args.optional("euclidean")) {
+    // The Euclidean Voronoi diagram of the same C-obstacles (thesis figure 5.2).
+    if (f.ax[0].angular || f.ax[1].angular)
+      throw Error("plot --euclidean: the C-obstacles are polygons only for a translating robot (two prismatic joints)");
+    auto set = planner::roadmapSet(con);
+    if (!dynamic_cast<const constraints::PrismForm*>(set.get()))
+      throw Error("plot --euclidean: the robot and scene are not in the planar prism form");
+    Image e = plain;
+    const auto edges = euclideanVoronoi(translationCObstacles(*set), set->box());
+    for (const auto& line : edges) drawPolyline(e, f, line, 2.0, colour::kCritical);
+    e.writePng(*efile);
+    euclideanJson = "{\"out\": " + jsonString(*efile) + ", \"edges\": " + std::to_string(edges.size()) + "}";
+  }
+  out << "{\"euclidean\": " << euclideanJson << ", \"out\": " << jsonString(file) << ", \"width\": " << img.width() << ", \"height\": " << img.height()
       << ", \"cells\": " << cells << ", \"blocked_fraction\": "
       << jsonNumber(static_cast<double>(blocked) / (static_cast<double>(cells) * cells)) << ", \"x\": " << axisJson(f.ax[0])
       << ", \"y\": " << axisJson(f.ax[1]) << ", \"roadmap\": " << roadmapJson << ", \"path\": " << pathJson << "}"
@@ -318,7 +451,7 @@ int runPlot(const Args& args, std::ostream& out) {
 const bool reg = registerCommand(
     "plot",
     {"plot --urdf R.urdf --scene S.yaml --out FILE.png [--roadmap] [--start a,b --goal c,d] [--cells N] [--size PX] "
-     "[--joints a,b] [--planner cells|roadmap|voronoi] [--cache-dir D | --no-cache] [--seed N]",
+     "[--joints a,b] [--planner cells|roadmap|voronoi] [--euclidean FILE.png] [--cache-dir D | --no-cache] [--seed N]",
      {"roadmap", "no-cache"},
      runPlot});
 
