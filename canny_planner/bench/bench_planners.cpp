@@ -7,9 +7,10 @@
 // (ompl_peer.h: FCL validity on Constraints' pieces, DiscreteMotionValidator
 // at the default resolution, first solution then simplifySolution within the
 // per-query budget; PRM-type planners keep their roadmap across queries).
-// Ours: planner::plan() on the cell decomposition ("cells") and on the
-// silhouette roadmap ("roadmap"), each built once (preprocessing, under a
-// build budget) and then queried.
+// Ours: planner::plan() on the cell decomposition ("cells"), on the
+// silhouette roadmap ("roadmap") and, on two-dimensional spaces, on the
+// simplified Voronoi diagram ("voronoi", under the roadmap's build budget),
+// each built once (preprocessing, under a build budget) and then queried.
 // Every returned path is measured the same way: length (joint space),
 // clearance (FCL distance to obstacles at samples of the executed motion),
 // and a replay of its segments through collision::PathChecker with
@@ -560,7 +561,9 @@ int main(int argc, char** argv) {
       rows.push_back(runIsolated("ompl_" + p, "ompl", qs.size(), st.buildGrace, qs.size() * budget * st.omplHardFactor + st.buildGrace,
                                  [&](const std::function<void()>& built) { return runOmpl(p, con, qs, budget, built); }));
     }
-    for (const std::string p : {"cells", "roadmap"}) {
+    std::vector<std::string> ours{"cells", "roadmap"};
+    if (con->dimension() == 2 && con->numEqualities() == 0) ours.push_back("voronoi");  // ch. 5: 2-D spaces
+    for (const std::string& p : ours) {
       std::cerr << "  ours " << p << "\n";
       const double bb = p == std::string("cells") ? (st.quick ? st.quickCellsBuildBudget : st.cellsBuildBudget)
                                                   : (st.quick ? st.quickRoadmapBuildBudget : st.roadmapBuildBudget);

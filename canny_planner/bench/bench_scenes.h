@@ -132,6 +132,8 @@ inline std::vector<SceneDef> benchScenes() {
                        "2R arm, posts at +-90 deg split joint1 into three components", 0.5, true);
     s->splits = {{0, {-halfPi, halfPi}, 0.1}};
   }
+  add("slider_polygons", "planar_slider", "../polygons.yaml",
+      "translating triangle among five boxes, connected (the thesis' figure 5.1 setting)", 0.5, true);
   add("planar_3r_open", "planar_3r", "planar_3r_open.yaml", "3R arm, three obstacles, connected", 0.5, false);
   {
     SceneDef* s = add("planar_3r_narrow", "planar_3r", "planar_3r_narrow.yaml",

@@ -186,7 +186,8 @@ bool knownPlanner(const std::string& name) { return name == "roadmap" || name ==
 
 bool RoadmapHandle::certified() const {
   if (roadmap) return roadmap->certified();
-  if (voronoi) return !voronoi->stats().cancelled && !voronoi->stats().budgetSpent;
+  // Its arcs are certified, but it never certifies "no path" (docs/voronoi.md).
+  if (voronoi) return false;
   return cells && !cells->stats().cancelled;
 }
 

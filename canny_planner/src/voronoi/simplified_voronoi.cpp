@@ -1,6 +1,7 @@
 #include "canny_planner/voronoi/simplified_voronoi.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -26,10 +27,12 @@ double gridLine(const Interval& range, long k, long n) {
 /// Sign of an enclosure: +1, -1, or 0 when it contains zero (undecided).
 int sign(const Interval& v) { return v.lo() > 0.0 ? 1 : (v.hi() < 0.0 ? -1 : 0); }
 
+constexpr int kMinResolveDepth = 4;
+
 struct GroupCandidates {
   int group = -1;
   std::vector<int> leaves;                ///< leaves that may be the group's maximum
-  std::vector<std::vector<int>> pieces;   ///< per such leaf: pieces that may equal it
+  std::vector<std::vector<PieceId>> pieces;  ///< per such leaf: pieces that may equal it (representatives)
 };
 
 }  // namespace
@@ -62,38 +65,57 @@ private:
     long from, to;   ///< span along the other coordinate (grid indices)
   };
 
-  /// Pieces of one group that are the same function (a translating box's
-  /// two vertices on a line parallel to an obstacle face give identical
-  /// vertex-face constraints): they are one constraint of the diagram, not
-  /// a two-dimensional tie. Found by equal values and gradients at three
-  /// fixed points of the box; a coincidence there that is not an identity
-  /// would only drop arcs of V, never put the graph in collision.
+  /// Pieces that are the same function, in one group or in two (a
+  /// translating box's two vertices on a line parallel to an obstacle face;
+  /// the coplanar top faces of two aligned obstacles): one constraint of the
+  /// diagram, not a two-dimensional tie. Found by equal values and gradients
+  /// at three fixed points of the box (sorted by the first value, so only
+  /// near-equal neighbours are compared); a coincidence there that is not an
+  /// identity would only drop arcs of V, never put the graph in collision.
   void findDuplicates() {
     const double at[3][2] = {{0.3141, 0.7271}, {0.8618, 0.2236}, {0.5772, 0.4142}};
+    std::vector<PieceId> all;
+    std::vector<std::array<double, 9>> f;
     rep_.resize(numSetGroups_);
     for (int g = 0; g < numSetGroups_; ++g) {
       const int np = set_.numPieces(g);
-      std::vector<double> f(np * 9);
-      for (int k = 0; k < 3; ++k) {
-        const double x[2] = {box_[0].lo() + at[k][0] * (box_[0].hi() - box_[0].lo()),
-                             box_[1].lo() + at[k][1] * (box_[1].hi() - box_[1].lo())};
-        for (int p = 0; p < np; ++p) {
-          f[p * 9 + 3 * k] = set_.pieceValue(g, p, x);
-          set_.pieceGradient(g, p, x, &f[p * 9 + 3 * k + 1]);
-        }
-      }
       rep_[g].resize(np);
       for (int p = 0; p < np; ++p) {
-        rep_[g][p] = p;
-        for (int q = 0; q < p && rep_[g][p] == p; ++q) {
-          if (rep_[g][q] != q) continue;
-          bool same = true;
-          for (int k = 0; k < 9 && same; ++k)
-            same = std::abs(f[p * 9 + k] - f[q * 9 + k]) <= 1e-12 * (1.0 + std::abs(f[q * 9 + k]));
-          if (same) rep_[g][p] = q;
+        rep_[g][p] = {g, p};
+        std::array<double, 9> v{};
+        for (int k = 0; k < 3; ++k) {
+          const double x[2] = {box_[0].lo() + at[k][0] * (box_[0].hi() - box_[0].lo()),
+                               box_[1].lo() + at[k][1] * (box_[1].hi() - box_[1].lo())};
+          v[3 * k] = set_.pieceValue(g, p, x);
+          set_.pieceGradient(g, p, x, &v[3 * k + 1]);
         }
+        all.push_back({g, p});
+        f.push_back(v);
       }
     }
+    std::vector<size_t> order(all.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](size_t x, size_t y) { return f[x][0] < f[y][0]; });
+    auto close = [](double x, double y) { return std::abs(x - y) <= 1e-12 * (1.0 + std::abs(y)); };
+    // Classes of equal pieces (union-find, the smallest index as the root).
+    std::vector<size_t> parent(all.size());
+    for (size_t k = 0; k < parent.size(); ++k) parent[k] = k;
+    auto find = [&](size_t x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (size_t i = 0; i < order.size(); ++i) {
+      const size_t p = order[i];
+      for (size_t j = i; j-- > 0 && close(f[order[j]][0], f[p][0]);) {
+        const size_t q = order[j];
+        bool same = true;
+        for (int k = 1; k < 9 && same; ++k) same = close(f[p][k], f[q][k]);
+        if (!same) continue;
+        const size_t rp = find(p), rq = find(q);
+        parent[std::max(rp, rq)] = std::min(rp, rq);
+      }
+    }
+    for (size_t k = 0; k < all.size(); ++k) rep_[all[k].group][all[k].piece] = all[find(k)];
   }
 
   std::vector<Interval> cellBox(long i, long j, int depth) const {
@@ -157,14 +179,15 @@ private:
       for (size_t j = 0; j < leaves[k].size(); ++j) {
         if (leaves[k][j].hi() < gmax[k].lo()) continue;  // never the group's maximum
         gc.leaves.push_back(static_cast<int>(j));
-        std::vector<int> ps;
+        std::vector<PieceId> ps;
         if (gc.group < numSetGroups_) {
-          set_.candidatePieces(gc.group, static_cast<int>(j), b, ps);
-          for (int& p : ps) p = rep_[gc.group][p];
+          std::vector<int> idx;
+          set_.candidatePieces(gc.group, static_cast<int>(j), b, idx);
+          for (int p : idx) ps.push_back(rep_[gc.group][p]);
           std::sort(ps.begin(), ps.end());
           ps.erase(std::unique(ps.begin(), ps.end()), ps.end());
         } else {
-          ps = {0};
+          ps = {PieceId{gc.group, 0}};
         }
         gc.pieces.push_back(ps);
       }
@@ -178,7 +201,7 @@ private:
   static bool decidedPair(const std::vector<GroupCandidates>& gc, PieceId& a, PieceId& b, bool& convex) {
     // Leaves with the same candidate pieces have the same value in b (two
     // faces with one separating axis): one leaf for this purpose.
-    std::vector<std::vector<std::vector<int>>> sets(gc.size());
+    std::vector<std::vector<std::vector<PieceId>>> sets(gc.size());
     for (size_t k = 0; k < gc.size(); ++k) {
       sets[k] = gc[k].pieces;
       std::sort(sets[k].begin(), sets[k].end());
@@ -187,23 +210,23 @@ private:
     if (gc.size() == 2) {
       for (const auto& ls : sets)
         if (ls.size() != 1 || ls[0].size() != 1) return false;
-      a = {gc[0].group, sets[0][0][0]};
-      b = {gc[1].group, sets[1][0][0]};
+      a = sets[0][0][0];
+      b = sets[1][0][0];
       convex = false;
-      return true;
+      return !(a == b);
     }
     if (gc.size() != 1) return false;
     const auto& ls = sets[0];
     if (ls.size() == 1 && ls[0].size() == 2) {
       // Two pieces of one leaf tie under the leaf's own min/max node.
-      a = {gc[0].group, ls[0][0]};
-      b = {gc[0].group, ls[0][1]};
+      a = ls[0][0];
+      b = ls[0][1];
       convex = false;
       return true;
     }
-    if (ls.size() == 2 && ls[0].size() == 1 && ls[1].size() == 1 && ls[0][0] != ls[1][0]) {
-      a = {gc[0].group, ls[0][0]};
-      b = {gc[0].group, ls[1][0]};
+    if (ls.size() == 2 && ls[0].size() == 1 && ls[1].size() == 1 && !(ls[0][0] == ls[1][0])) {
+      a = ls[0][0];
+      b = ls[1][0];
       convex = true;
       return true;
     }
@@ -213,8 +236,7 @@ private:
   static std::vector<PieceId> distinctPieces(const std::vector<GroupCandidates>& gc) {
     std::set<PieceId> all;
     for (const auto& g : gc)
-      for (const auto& ps : g.pieces)
-        for (int p : ps) all.insert({g.group, p});
+      for (const auto& ps : g.pieces) all.insert(ps.begin(), ps.end());
     return {all.begin(), all.end()};
   }
 
@@ -455,7 +477,9 @@ private:
       ++stats_.emptyBoxes;  // inside the obstacle, or no two constraints that may be critical tie here
       return;
     }
-    if (live.size() == 1 && rho.lo() > 0.0) {
+    // Arcs become chords: resolved only in boxes of at most 1/16 of the box
+    // (a curved bisector's chord then stays near it).
+    if (live.size() == 1 && rho.lo() > 0.0 && depth >= kMinResolveDepth) {
       const int r = resolveBox(live[0].first, live[0].second, box.data(), i, j, depth, groups, rho.lo());
       if (r >= 0) return;
     }
@@ -554,7 +578,7 @@ private:
   std::vector<Junction> junctions_;
   double finest_[2] = {0.0, 0.0};
   std::set<std::pair<int, int>> edgeSet_;
-  std::vector<std::vector<int>> rep_;  ///< per group and piece: the piece it duplicates (itself if none)
+  std::vector<std::vector<PieceId>> rep_;  ///< per group and piece: the first piece equal to it (itself if none)
 };
 
 // ------------------------------------------------------------------ diagram

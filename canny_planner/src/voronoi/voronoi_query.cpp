@@ -23,7 +23,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double dist(const double* a, const double* b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
 
-/// Ray p + t d against the chord [a, b]: t > 0 and the hit, or false.
+/// Ray p + t d against the chord [a, b]: t >= 0 and the hit, or false.
 bool rayHit(const double* p, const double* d, const double* a, const double* b, double& t, double* hit) {
   const double ex = b[0] - a[0], ey = b[1] - a[1];
   const double den = d[0] * (-ey) - d[1] * (-ex);
@@ -31,7 +31,7 @@ bool rayHit(const double* p, const double* d, const double* a, const double* b, 
   const double rx = a[0] - p[0], ry = a[1] - p[1];
   t = (rx * (-ey) - ry * (-ex)) / den;
   const double s = (d[0] * ry - d[1] * rx) / den;
-  if (!(t > 0.0) || s < 0.0 || s > 1.0) return false;
+  if (!(t >= 0.0) || s < 0.0 || s > 1.0) return false;  // t = 0: the point is on the chord
   hit[0] = a[0] + s * ex;
   hit[1] = a[1] + s * ey;
   return true;
@@ -44,10 +44,13 @@ struct Arc {
 
 }  // namespace
 
-bool VoronoiDiagram::link(const std::vector<double>& p, const SegmentTest& test, Link& out) const {
-  if (nodes_.empty()) return false;
+std::vector<VoronoiDiagram::Link> VoronoiDiagram::links(const std::vector<double>& p, const SegmentTest& test,
+                                                        size_t wanted) const {
+  std::vector<Link> out;
+  if (nodes_.empty()) return out;
   // The push of (5.8): along the gradient of a critical constraint, which
-  // grows until another constraint becomes critical, i.e. until V.
+  // grows until another constraint becomes critical, i.e. until V. Every
+  // chord the ray meets is a candidate, nearest first.
   std::vector<std::tuple<double, double, double, int>> hits;  // t, hit, edge
   const int ng = set_->numGroups();
   for (const PieceId& c : criticalPieces(p.data(), 1e-12)) {
@@ -61,58 +64,89 @@ bool VoronoiDiagram::link(const std::vector<double>& p, const SegmentTest& test,
     const double norm = std::hypot(g[0], g[1]);
     if (!(norm > 0.0)) continue;
     const double d[2] = {g[0] / norm, g[1] / norm};
-    double best = kInf, bh[2] = {0.0, 0.0};
-    int be = -1;
     for (size_t e = 0; e < edges_.size(); ++e) {
       double t, h[2];
-      if (rayHit(p.data(), d, nodes_[edges_[e].a].x, nodes_[edges_[e].b].x, t, h) && t < best) {
-        best = t;
-        bh[0] = h[0];
-        bh[1] = h[1];
-        be = static_cast<int>(e);
-      }
+      if (rayHit(p.data(), d, nodes_[edges_[e].a].x, nodes_[edges_[e].b].x, t, h))
+        hits.emplace_back(t, h[0], h[1], static_cast<int>(e));
     }
-    if (be >= 0) hits.emplace_back(best, bh[0], bh[1], be);
   }
   std::sort(hits.begin(), hits.end());
+  std::vector<char> seen(stats_.components, 0);
+  auto take = [&](const Link& l, int comp) {
+    if (seen[comp]) return;  // one link per component: the nearest
+    seen[comp] = 1;
+    out.push_back(l);
+  };
   for (const auto& [t, hx, hy, e] : hits) {
-    if (test(p, {hx, hy})) {
-      out.h[0] = hx;
-      out.h[1] = hy;
-      out.edge = e;
-      return true;
-    }
+    if (out.size() >= wanted) break;
+    const int comp = component_[edges_[e].a];
+    if (seen[comp] || !test(p, {hx, hy})) continue;
+    Link l;
+    l.h[0] = hx;
+    l.h[1] = hy;
+    l.edge = e;
+    take(l, comp);
   }
-  // Otherwise the nearest nodes the test accepts a straight link to.
+  // Then the nearest nodes with edges the test accepts a straight link to.
+  std::vector<int> degree(nodes_.size(), 0);
+  for (const auto& e : edges_) ++degree[e.a], ++degree[e.b];
   std::vector<std::pair<double, int>> near;
-  for (size_t v = 0; v < nodes_.size(); ++v) near.emplace_back(dist(p.data(), nodes_[v].x), static_cast<int>(v));
+  for (size_t v = 0; v < nodes_.size(); ++v)
+    if (degree[v] > 0) near.emplace_back(dist(p.data(), nodes_[v].x), static_cast<int>(v));
   const size_t k = std::min<size_t>(near.size(), 16);
   std::partial_sort(near.begin(), near.begin() + k, near.end());
-  for (size_t i = 0; i < k; ++i) {
+  for (size_t i = 0; i < k && out.size() < wanted; ++i) {
     const auto& nd = nodes_[near[i].second];
-    if (test(p, {nd.x[0], nd.x[1]})) {
-      out.h[0] = nd.x[0];
-      out.h[1] = nd.x[1];
-      out.node = near[i].second;
-      return true;
-    }
+    const int comp = component_[near[i].second];
+    if (seen[comp] || !test(p, {nd.x[0], nd.x[1]})) continue;
+    Link l;
+    l.h[0] = nd.x[0];
+    l.h[1] = nd.x[1];
+    l.node = near[i].second;
+    take(l, comp);
   }
-  return false;
+  return out;
 }
 
 VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const std::vector<double>& goal,
                                          const SegmentTest& linkTest) const {
   if (start.size() != 2 || goal.size() != 2) throw Error("VoronoiDiagram::query: start and goal need 2 coordinates");
   VoronoiQueryResult r;
-  Link ls, lg;
-  if (!link(start, linkTest, ls)) {
+  // Links into up to four components each; the first pair in one component wins.
+  const std::vector<Link> fromStart = links(start, linkTest, 4);
+  if (fromStart.empty()) {
     r.reason = "the start could not be retracted onto the Voronoi diagram";
     return r;
   }
-  if (!link(goal, linkTest, lg)) {
+  const std::vector<Link> fromGoal = links(goal, linkTest, 4);
+  if (fromGoal.empty()) {
     r.reason = "the goal could not be retracted onto the Voronoi diagram";
     return r;
   }
+  auto componentOf = [&](const Link& l) { return component_[l.edge >= 0 ? edges_[l.edge].a : l.node]; };
+  const Link* ps = nullptr;
+  const Link* pg = nullptr;
+  for (const Link& a : fromStart) {
+    for (const Link& b : fromGoal)
+      if (componentOf(a) == componentOf(b)) {
+        ps = &a;
+        pg = &b;
+        break;
+      }
+    if (ps) break;
+  }
+  if (!ps) {
+    r.status = VoronoiQueryStatus::NotConnected;
+    r.reason = "start and goal retract onto different components of the Voronoi diagram (" +
+               std::to_string(stats_.components) + " components, " + std::to_string(stats_.junctions) +
+               " junction and " + std::to_string(stats_.undecided) + " dropped boxes)";
+    return r;
+  }
+  const Link ls = *ps, lg = *pg;
+  auto chordClearance = [&](const double* a, const double* b) {
+    const double m[2] = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])};
+    return std::min({rho(a), rho(b), rho(m)});
+  };
   // The graph with the two links as nodes S = n, G = n + 1.
   const int n = static_cast<int>(nodes_.size()), S = n, G = n + 1;
   std::vector<std::vector<Arc>> adj(n + 2);
@@ -126,13 +160,15 @@ VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const
       arc(v, l.node, 0.0, kInf);
       return;
     }
+    // The two parts of the chord the link splits, each with its own clearance
+    // (the part towards a spike's end can be far less clear than the other).
     const auto& e = edges_[l.edge];
-    arc(v, e.a, dist(l.h, nodes_[e.a].x), e.clearance);
-    arc(v, e.b, dist(l.h, nodes_[e.b].x), e.clearance);
+    arc(v, e.a, dist(l.h, nodes_[e.a].x), chordClearance(l.h, nodes_[e.a].x));
+    arc(v, e.b, dist(l.h, nodes_[e.b].x), chordClearance(l.h, nodes_[e.b].x));
   };
   attach(S, ls);
   attach(G, lg);
-  if (ls.edge >= 0 && ls.edge == lg.edge) arc(S, G, dist(ls.h, lg.h), edges_[ls.edge].clearance);
+  if (ls.edge >= 0 && ls.edge == lg.edge) arc(S, G, dist(ls.h, lg.h), chordClearance(ls.h, lg.h));
   // Largest bottleneck from S (maximin Dijkstra).
   std::vector<double> neck(n + 2, -kInf);
   neck[S] = kInf;
@@ -158,7 +194,8 @@ VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const
   }
   r.bottleneck = neck[G];
   // Shortest path among the arcs that keep that bottleneck.
-  const double keep = neck[G] - 1e-12 * std::max(1.0, std::abs(neck[G]));
+  const double keep = std::isfinite(neck[G]) ? neck[G] - 1e-12 * std::max(1.0, std::abs(neck[G]))
+                                             : -std::numeric_limits<double>::infinity();
   std::vector<double> len(n + 2, kInf);
   std::vector<int> prev(n + 2, -1);
   len[S] = 0.0;

@@ -176,9 +176,11 @@ TEST_P(Properties, GradientsMatchFiniteDifferencesAndBoundsEnclose) {
       EXPECT_TRUE(b.contains(v)) << name << " leaf value " << v << " outside [" << b.lo() << ", " << b.hi() << "]";
       std::vector<double> gy(n);
       con->gradient(g, l, y.data(), gy.data());
-      // Slack of 1e-12: the double gradient rounds (about 1e-17 where a
-      // derivative is exactly zero and enclosed as [0, 0]).
-      for (int i = 0; i < n; ++i) EXPECT_TRUE(gb[i].lo() - 1e-12 <= gy[i] && gy[i] <= gb[i].hi() + 1e-12) << name << " gradient " << i;
+      // The double gradient is the oracle and it rounds: where the exact
+      // derivative is 0 (an end of the enclosure), it gives about 2e-17.
+      for (int i = 0; i < n; ++i)
+        EXPECT_TRUE(gb[i].lo() - 1e-12 <= gy[i] && gy[i] <= gb[i].hi() + 1e-12)
+            << name << " gradient " << i << ": " << gy[i] << " outside [" << gb[i].lo() << ", " << gb[i].hi() << "]";
       if (!isCandidate) EXPECT_GT(con->groupValue(g, y.data()), 0) << name << " broad phase dropped a touching group";
     }
   }

@@ -67,9 +67,10 @@ TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
       con->pieceGradient(g, p, y.data(), gy.data());
       con->pieceHessian(g, p, y.data(), hy.data());
       for (int i = 0; i < n; ++i) {
-        // Slack of 1e-12: the double gradient rounds (about 1e-17 where a
-        // derivative is exactly zero and enclosed as [0, 0]).
-        EXPECT_TRUE(gb[i].lo() - 1e-12 <= gy[i] && gy[i] <= gb[i].hi() + 1e-12) << name << " gradient " << i;
+        // The double gradient is the oracle and it rounds: where the exact
+        // derivative is 0 (an end of the enclosure), it gives about 2e-17.
+        EXPECT_TRUE(gb[i].lo() - 1e-12 <= gy[i] && gy[i] <= gb[i].hi() + 1e-12)
+            << name << " gradient " << i << ": " << gy[i] << " outside [" << gb[i].lo() << ", " << gb[i].hi() << "]";
         auto yp = y, ym = y;
         const double h = 1e-6;
         yp[i] += h;

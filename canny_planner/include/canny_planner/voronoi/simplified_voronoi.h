@@ -140,16 +140,20 @@ public:
   std::string pieceName(const PieceId& id) const;
 
   /// \brief Retracts start and goal onto V (pushed along the gradient of
-  /// their critical constraint, (5.8), to the first chord of the graph; the
-  /// link segment must pass `linkTest`) and searches the graph for the path
-  /// of largest bottleneck clearance, shortest among those.
+  /// their critical constraint, (5.8), to the chords of the graph the ray
+  /// meets, nearest first, else to the nearest nodes; each link segment must
+  /// pass `linkTest`; the first pair of links in one component is used) and
+  /// searches the graph for the path of largest bottleneck clearance,
+  /// shortest among those.
   VoronoiQueryResult query(const std::vector<double>& start, const std::vector<double>& goal,
                            const SegmentTest& linkTest) const;
 
 private:
   VoronoiDiagram() = default;
   struct Link;
-  bool link(const std::vector<double>& p, const SegmentTest& test, Link& out) const;
+  /// Retractions of p onto V that pass `test`, at most one per component
+  /// and `wanted` in all, nearest first.
+  std::vector<Link> links(const std::vector<double>& p, const SegmentTest& test, size_t wanted) const;
 
   std::shared_ptr<const constraints::MinMaxSet> set_;
   VoronoiOptions options_;
