@@ -286,6 +286,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   // Voronoi paths are followed chord by chord and not shortened: shortcuts
   // would trade the clearance they were chosen for.
   bool followDiagram = false;
+  bool cellsUnfinished = false;  // the refinement stopped on its budget
   std::string method, why;
   if (structure.cells) {
     method = "certified cell decomposition";
@@ -299,6 +300,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       for (const auto& p : cq.path) coordPath.push_back(toEigen(p));
     } else {
       why = cq.reason;
+      cellsUnfinished = true;
     }
   } else if (structure.voronoi) {
     method = "simplified Voronoi diagram";
@@ -340,30 +342,32 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     return finish(r);
   }
   ExecutedPath exec(c, checker, opt, r);
-  if (coordPath.size() >= 2) {
-    r.roadmapSegments = static_cast<int>(coordPath.size()) - 1;
+  // A coordinate path of the structure as certified executed waypoints (r filled on success).
+  auto certifyPath = [&](std::vector<Eigen::VectorXd> path) {
+    r.roadmapSegments = static_cast<int>(path.size()) - 1;
     std::vector<Joints> w{start};
     bool ok = true;
     if (followDiagram) {
-      for (size_t i = 0; ok && i + 1 < coordPath.size(); ++i) ok = exec.append(coordPath[i], coordPath[i + 1], 0, w);
+      for (size_t i = 0; ok && i + 1 < path.size(); ++i) ok = exec.append(path[i], path[i + 1], 0, w);
     } else {
-      coordPath = exec.offBoundary(coordPath);
-      ok = exec.cover(coordPath, w);
+      path = exec.offBoundary(path);
+      ok = exec.cover(path, w);
     }
     if (ok) {
       // toJointValues round trip: end exactly at the requested goal.
       w.back() = goal;
       if (w.size() >= 2 && !exec.certified(w[w.size() - 2], goal)) ok = false;
     }
-    if (ok) {
-      r.waypoints = opt.shorten && !followDiagram ? exec.shorten(w) : w;
-      r.status = PlanStatus::Success;
-      r.certified = true;
-      r.message = "path found by the " + method +
-                  "; every segment certified collision-free as executed (joint-linear)";
-      summarize(c, opt, r);
-      return finish(r);
-    }
+    if (!ok) return false;
+    r.waypoints = opt.shorten && !followDiagram ? exec.shorten(w) : w;
+    r.status = PlanStatus::Success;
+    r.certified = true;
+    r.message = "path found by the " + method + "; every segment certified collision-free as executed (joint-linear)";
+    summarize(c, opt, r);
+    return true;
+  };
+  if (coordPath.size() >= 2) {
+    if (certifyPath(coordPath)) return finish(r);
     if (cancelled(opt)) {
       r.status = PlanStatus::Cancelled;
       r.message = "cancelled";
@@ -395,6 +399,31 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       r.message = "no path exists (certified by a separating slice): " + describeSlice(c, *cut, csv);
       return finish(r);
     }
+  }
+  // The refinement goes on with the rest of the request's time (it resumes
+  // where the first query stopped: the workspace keeps the refined cells).
+  if (cellsUnfinished && opt.cellQueryExtraSeconds > 0.0 && !cancelled(opt)) {
+    CellQueryOptions qo = opt.cellQuery;
+    qo.cancel = opt.cancel;
+    qo.maxSeconds = opt.cellQueryExtraSeconds;
+    // The box cap grows with the time, from the default cap per default budget.
+    const CellQueryOptions defaults;
+    const double perSecond = std::max(qo.maxRefineCells, defaults.maxRefineCells) / defaults.maxSeconds;
+    qo.maxRefineCells = static_cast<long>(std::min(1e7, perSecond * qo.maxSeconds));
+    const CellQueryResult cq = structure.cells->query(csv, cgv, checker, qo, structure.cellWorkspace.get());
+    if (cq.status == CellQueryStatus::ProvenNoPath) {
+      r.status = PlanStatus::NoPathExists;
+      r.certified = true;
+      r.message = "no path exists (certified by the " + method + "): " + cq.reason;
+      return finish(r);
+    }
+    if (cq.status == CellQueryStatus::PathFound) {
+      std::vector<Eigen::VectorXd> path;
+      for (const auto& p : cq.path) path.push_back(toEigen(p));
+      if (certifyPath(path)) return finish(r);
+    }
+    why += "; refined further for " + std::to_string(opt.cellQueryExtraSeconds).substr(0, 5) + " s: " +
+           (cq.reason.empty() ? "no certified path" : cq.reason);
   }
   r.status = PlanStatus::NotFound;
   r.message = "no path found (not certified): " + why;

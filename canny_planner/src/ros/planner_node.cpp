@@ -414,7 +414,11 @@ struct PlannerNode::Impl {
       return;
     }
     res.roadmap_source = st.handle.fromCache ? "cache" : "built";
-    planner::PlanResult r = planner::plan(*p, st.handle, *chk, qs, qg);
+    // The request's time: the first refinement (0.5 s) and the separating
+    // slice (0.1 s) as usual, then most of what is left for more refinement.
+    planner::PlanOptions po;
+    po.cellQueryExtraSeconds = std::max(0.0, 0.8 * (budget - since(t0)) - po.cellQuery.maxSeconds - po.sliceSearchSeconds);
+    planner::PlanResult r = planner::plan(*p, st.handle, *chk, qs, qg, po);
     res.message = r.message;
     res.certified = r.certified;
     switch (r.status) {

@@ -9,6 +9,7 @@
 #include "canny_planner/collision/path_checker.h"
 #include "canny_planner/constraints/prism_form.h"
 #include "canny_planner/planner/cell_decomposition.h"
+#include "canny_planner/planner/planner.h"
 #include "planner_fixtures.h"
 
 namespace canny::planner {
@@ -137,6 +138,30 @@ TEST(CellRefinement, WorkspaceKeepsTheRefinementForLaterQueries) {
   EXPECT_GT(kept, 1);
   EXPECT_EQ(ws.cells(), kept) << "the second query refined again";
   EXPECT_NE(r2.reason.find("(0 boxes refined"), std::string::npos) << r2.reason;
+}
+
+// Through plan(): a refinement stopped by its budget answers "not found"; the
+// time a service passes on (cellQueryExtraSeconds) lets it resume and finish.
+TEST(CellRefinement, PlanResumesTheRefinementWithTheRequestsTime) {
+  const auto P = trap2r();
+  RoadmapHandle h;
+  h.cells = coarseTrap(P, 4);
+  h.set = constraints::PrismForm::build(P);
+  h.cellWorkspace = std::make_shared<CellQueryWorkspace>();
+  collision::PathChecker checker(P);
+  std::vector<double> s, e;
+  ASSERT_TRUE(blockedDirectPair(*P, checker, s, e));
+  const auto qs = P->space().toJointValues(s), qe = P->space().toJointValues(e);
+  PlanOptions po;
+  po.cellQuery.maxRefineCells = 3;
+  po.sliceSearch = false;
+  const PlanResult r1 = plan(*P, h, checker, qs, qe, po);
+  EXPECT_EQ(r1.status, PlanStatus::NotFound) << r1.message;
+  EXPECT_NE(r1.message.find("budget"), std::string::npos) << r1.message;
+  po.cellQueryExtraSeconds = 30.0;
+  const PlanResult r2 = plan(*P, h, checker, qs, qe, po);
+  EXPECT_EQ(r2.status, PlanStatus::Success) << r2.message;
+  EXPECT_TRUE(r2.certified);
 }
 
 } // namespace

@@ -51,6 +51,11 @@ struct PlanOptions {
   /// Query-time refinement of a cell decomposition (its cancel flag is this
   /// struct's `cancel`).
   CellQueryOptions cellQuery;
+  /// When that refinement stops on its budget and no separating slice is
+  /// found, the refinement resumes for this long (s; 0 = not), its box cap
+  /// scaled with the time. Services give it most of a request's remaining
+  /// allowed time, so cheap certificates come first [0, 3600].
+  double cellQueryExtraSeconds = 0.0;
   const std::atomic<bool>* cancel = nullptr;
 };
 
