@@ -8,7 +8,7 @@
   <link name="body">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="meshes/triangle_prism.obj"/></geometry>
+      <geometry><mesh filename="package://canny_planner/../config/robots/meshes/triangle_prism.obj"/></geometry>
     </collision>
   </link>
   <joint name="x" type="prismatic">

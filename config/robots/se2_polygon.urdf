@@ -10,7 +10,7 @@
   <link name="body">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="meshes/pentagon_prism.obj"/></geometry>
+      <geometry><mesh filename="package://canny_planner/../config/robots/meshes/pentagon_prism.obj"/></geometry>
     </collision>
   </link>
 </robot>
