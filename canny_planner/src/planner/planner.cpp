@@ -280,6 +280,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   const std::vector<double> csv = space.toCoordinates(start), cgv = space.toCoordinates(goal);
   const Eigen::VectorXd cs = toEigen(csv), cg = toEigen(cgv);
 
+  ExecutedPath exec(c, checker, opt, r);
   // Ask the structure: a coordinate path, a certified "none", or a reason.
   std::vector<Eigen::VectorXd> coordPath;
   bool provenNone = false;
@@ -305,9 +306,8 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   } else if (structure.voronoi) {
     method = "simplified Voronoi diagram";
     // Links onto the diagram are taken only when certified free as executed.
-    ExecutedPath probe(c, checker, opt, r);
     auto linkTest = [&](const std::vector<double>& a, const std::vector<double>& b) {
-      return probe.certified(space.toJointValues(a), space.toJointValues(b));
+      return exec.certified(space.toJointValues(a), space.toJointValues(b));
     };
     const voronoi::VoronoiQueryResult vq = structure.voronoi->query(csv, cgv, linkTest);
     if (vq.status == voronoi::VoronoiQueryStatus::PathFound) {
@@ -341,7 +341,6 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     r.message = "no path exists (certified by the " + method + "): " + why;
     return finish(r);
   }
-  ExecutedPath exec(c, checker, opt, r);
   // A coordinate path of the structure as certified executed waypoints (r filled on success).
   auto certifyPath = [&](std::vector<Eigen::VectorXd> path) {
     r.roadmapSegments = static_cast<int>(path.size()) - 1;

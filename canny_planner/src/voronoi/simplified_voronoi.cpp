@@ -598,12 +598,12 @@ std::shared_ptr<const VoronoiDiagram> VoronoiDiagram::build(std::shared_ptr<cons
   d->set_ = std::move(set);
   d->options_ = options;
   VoronoiBuilder(*d, *d->set_, d->options_, d->nodes_, d->edges_, d->stats_).run();
-  // Components (breadth-first over the edges).
+  // Adjacency (kept for queries) and components (breadth-first).
   const int n = static_cast<int>(d->nodes_.size());
-  std::vector<std::vector<int>> adj(n);
-  for (const auto& e : d->edges_) {
-    adj[e.a].push_back(e.b);
-    adj[e.b].push_back(e.a);
+  d->incident_.assign(n, {});
+  for (size_t k = 0; k < d->edges_.size(); ++k) {
+    d->incident_[d->edges_[k].a].push_back(static_cast<int>(k));
+    d->incident_[d->edges_[k].b].push_back(static_cast<int>(k));
   }
   d->component_.assign(n, -1);
   int comps = 0;
@@ -614,8 +614,8 @@ std::shared_ptr<const VoronoiDiagram> VoronoiDiagram::build(std::shared_ptr<cons
     while (!stack.empty()) {
       const int v = stack.back();
       stack.pop_back();
-      for (int w : adj[v])
-        if (d->component_[w] < 0) {
+      for (int k : d->incident_[v])
+        if (const int w = d->edges_[k].a == v ? d->edges_[k].b : d->edges_[k].a; d->component_[w] < 0) {
           d->component_[w] = comps;
           stack.push_back(w);
         }

@@ -88,11 +88,9 @@ std::vector<VoronoiDiagram::Link> VoronoiDiagram::links(const std::vector<double
     take(l, comp);
   }
   // Then the nearest nodes with edges the test accepts a straight link to.
-  std::vector<int> degree(nodes_.size(), 0);
-  for (const auto& e : edges_) ++degree[e.a], ++degree[e.b];
   std::vector<std::pair<double, int>> near;
   for (size_t v = 0; v < nodes_.size(); ++v)
-    if (degree[v] > 0) near.emplace_back(dist(p.data(), nodes_[v].x), static_cast<int>(v));
+    if (!incident_[v].empty()) near.emplace_back(dist(p.data(), nodes_[v].x), static_cast<int>(v));
   const size_t k = std::min<size_t>(near.size(), 16);
   std::partial_sort(near.begin(), near.begin() + k, near.end());
   for (size_t i = 0; i < k && out.size() < wanted; ++i) {
@@ -147,14 +145,24 @@ VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const
     const double m[2] = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])};
     return std::min({rho(a), rho(b), rho(m)});
   };
-  // The graph with the two links as nodes S = n, G = n + 1.
+  // The graph (its adjacency from the build) with the two links as nodes
+  // S = n, G = n + 1 and their few arcs beside it.
   const int n = static_cast<int>(nodes_.size()), S = n, G = n + 1;
-  std::vector<std::vector<Arc>> adj(n + 2);
+  std::vector<std::pair<int, Arc>> extra;  // (from, arc)
   auto arc = [&](int a, int b, double len, double clr) {
-    adj[a].push_back({b, len, clr});
-    adj[b].push_back({a, len, clr});
+    extra.push_back({a, {b, len, clr}});
+    extra.push_back({b, {a, len, clr}});
   };
-  for (const auto& e : edges_) arc(e.a, e.b, dist(nodes_[e.a].x, nodes_[e.b].x), e.clearance);
+  auto forArcs = [&](int v, auto&& f) {
+    if (v < n)
+      for (int k : incident_[v]) {
+        const auto& e = edges_[k];
+        const int w = e.a == v ? e.b : e.a;
+        f(Arc{w, dist(nodes_[v].x, nodes_[w].x), e.clearance});
+      }
+    for (const auto& [from, a] : extra)
+      if (from == v) f(a);
+  };
   auto attach = [&](int v, const Link& l) {
     if (l.node >= 0) {
       arc(v, l.node, 0.0, kInf);
@@ -178,13 +186,13 @@ VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const
     const auto [b, v] = pq.top();
     pq.pop();
     if (b < neck[v]) continue;
-    for (const Arc& a : adj[v]) {
+    forArcs(v, [&](const Arc& a) {
       const double nb = std::min(b, a.clearance);
       if (nb > neck[a.to]) {
         neck[a.to] = nb;
         pq.push({nb, a.to});
       }
-    }
+    });
   }
   if (neck[G] == -kInf) {
     r.status = VoronoiQueryStatus::NotConnected;
@@ -206,14 +214,13 @@ VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const
     q.pop();
     if (d > len[v]) continue;
     if (v == G) break;
-    for (const Arc& a : adj[v]) {
-      if (a.clearance < keep) continue;
-      if (d + a.length < len[a.to]) {
+    forArcs(v, [&](const Arc& a) {
+      if (a.clearance >= keep && d + a.length < len[a.to]) {
         len[a.to] = d + a.length;
         prev[a.to] = v;
         q.push({len[a.to], a.to});
       }
-    }
+    });
   }
   std::vector<std::vector<double>> mid;
   for (int v = prev[G]; v >= 0 && v != S; v = prev[v]) {

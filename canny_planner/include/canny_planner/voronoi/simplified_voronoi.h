@@ -160,6 +160,7 @@ private:
   std::vector<VoronoiNode> nodes_;
   std::vector<VoronoiEdge> edges_;
   std::vector<int> component_;
+  std::vector<std::vector<int>> incident_;  ///< per node: its edges
   VoronoiStats stats_;
 };
 
