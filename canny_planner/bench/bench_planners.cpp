@@ -6,7 +6,9 @@
 // the scene's design. Peers: OMPL RRTConnect, PRM, LazyPRMstar, BITstar
 // (ompl_peer.h: FCL validity on Constraints' pieces, DiscreteMotionValidator
 // at the default resolution, first solution then simplifySolution within the
-// per-query budget; PRM-type planners keep their roadmap across queries).
+// per-query budget; PRM-type planners keep their roadmap across queries), and
+// on two-dimensional spaces PRM with the maximize-minimum-clearance objective
+// (the whole budget per query, not simplified) as the Voronoi planner's peer.
 // Ours: planner::plan() on the cell decomposition ("cells"), on the
 // silhouette roadmap ("roadmap") and, on two-dimensional spaces, on the
 // simplified Voronoi diagram ("voronoi", under the roadmap's build budget),
@@ -556,13 +558,16 @@ int main(int argc, char** argv) {
     collision::PathChecker checker(con);
     FclWorld world(con);
     std::vector<Row> rows;
-    for (const std::string& p : omplPlannerNames()) {
+    const bool twoD = con->dimension() == 2 && con->numEqualities() == 0;  // where the Voronoi planner runs
+    std::vector<std::string> peers = omplPlannerNames();
+    if (twoD) peers.push_back(omplClearancePlannerName());
+    for (const std::string& p : peers) {
       std::cerr << "  ompl " << p << "\n";
       rows.push_back(runIsolated("ompl_" + p, "ompl", qs.size(), st.buildGrace, qs.size() * budget * st.omplHardFactor + st.buildGrace,
                                  [&](const std::function<void()>& built) { return runOmpl(p, con, qs, budget, built); }));
     }
     std::vector<std::string> ours{"cells", "roadmap"};
-    if (con->dimension() == 2 && con->numEqualities() == 0) ours.push_back("voronoi");  // ch. 5: 2-D spaces
+    if (twoD) ours.push_back("voronoi");  // ch. 5: 2-D spaces
     for (const std::string& p : ours) {
       std::cerr << "  ours " << p << "\n";
       const double bb = p == std::string("cells") ? (st.quick ? st.quickCellsBuildBudget : st.cellsBuildBudget)
@@ -651,7 +656,10 @@ int main(int argc, char** argv) {
                        "same self pairs); DiscreteMotionValidator at the default resolution; objective path length with "
                        "cost threshold infinity (stop at the first solution); simplifySolution within the rest of the "
                        "budget; PRM and LazyPRMstar keep their roadmap between queries (clearQuery), RRTConnect and "
-                       "BITstar clear per query; query time = solve + simplification")
+                       "BITstar clear per query; query time = solve + simplification; on 2-D spaces also "
+                       "PRMclearance: PRM with MaximizeMinClearanceObjective (FCL distance as the checker's clearance), "
+                       "never satisfied, so it grows its roadmap for the whole budget and returns the graph path of "
+                       "largest bottleneck clearance, not simplified")
           .add("isolation", "every planner row (planner x scene) runs in a child process; it is killed when its "
                             "preprocessing takes longer than its build budget + build_grace_s, or in all longer than "
                             "(OMPL) omplHardFactor budgets per query + grace, (ours) build budget + grace + row time + "

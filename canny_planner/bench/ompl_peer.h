@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <ompl/base/objectives/MaximizeMinClearanceObjective.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
@@ -37,9 +38,21 @@ inline const std::vector<std::string>& omplPlannerNames() {
   return n;
 }
 
+/// The clearance peer of the Voronoi planner (thesis ch. 5): OMPL's PRM
+/// with its maximize-minimum-clearance objective (FCL distance as the state
+/// validity checker's clearance). It grows its roadmap for the whole
+/// per-query budget, returns the graph path of largest bottleneck clearance
+/// and is not simplified (shortcuts trade clearance for length).
+inline const std::string& omplClearancePlannerName() {
+  static const std::string n = "PRMclearance";
+  return n;
+}
+
 /// PRM-type planners keep their roadmap between queries (clearQuery); the
 /// tree planners start afresh (clear) for every query.
-inline bool omplMultiQuery(const std::string& name) { return name == "PRM" || name == "LazyPRMstar"; }
+inline bool omplMultiQuery(const std::string& name) {
+  return name == "PRM" || name == "LazyPRMstar" || name == omplClearancePlannerName();
+}
 
 struct OmplQuery {
   bool solved = false;           ///< exact solution within the budget
@@ -83,22 +96,27 @@ public:
       space = compound;
     }
     ss_ = std::make_unique<og::SimpleSetup>(space);
-    ss_->setStateValidityChecker([this](const ob::State* s) {
-      ++checks_;
-      return world_.valid(toJointValues(s));
-    });
     auto si = ss_->getSpaceInformation();
-    // Stop at the first exact solution: with a cost threshold of infinity
-    // every solution satisfies the objective (OMPL's default threshold 0
-    // would let the optimizing planners spend their whole budget).
-    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
-    objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
-    ss_->setOptimizationObjective(objective);
+    ss_->setStateValidityChecker(std::make_shared<Validity>(si, this));
+    if (name_ == omplClearancePlannerName()) {
+      // Never satisfied before the budget ends: the roadmap keeps growing and
+      // the answer is its best bottleneck path.
+      auto objective = std::make_shared<ob::MaximizeMinClearanceObjective>(si);
+      objective->setCostThreshold(objective->identityCost());
+      ss_->setOptimizationObjective(objective);
+    } else {
+      // Stop at the first exact solution: with a cost threshold of infinity
+      // every solution satisfies the objective (OMPL's default threshold 0
+      // would let the optimizing planners spend their whole budget).
+      auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+      objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+      ss_->setOptimizationObjective(objective);
+    }
     if (name_ == "RRTConnect") ss_->setPlanner(std::make_shared<og::RRTConnect>(si));
-    else if (name_ == "PRM") ss_->setPlanner(std::make_shared<og::PRM>(si));
+    else if (name_ == "PRM" || name_ == omplClearancePlannerName()) ss_->setPlanner(std::make_shared<og::PRM>(si));
     else if (name_ == "LazyPRMstar") ss_->setPlanner(std::make_shared<og::LazyPRMstar>(si));
     else if (name_ == "BITstar") ss_->setPlanner(std::make_shared<og::BITstar>(si));
-    else throw std::invalid_argument("unknown OMPL planner '" + name_ + "' (expected RRTConnect, PRM, LazyPRMstar, BITstar)");
+    else throw std::invalid_argument("unknown OMPL planner '" + name_ + "' (expected RRTConnect, PRM, LazyPRMstar, BITstar, " + omplClearancePlannerName() + ")");
     ss_->setup();
   }
 
@@ -119,10 +137,15 @@ public:
     ss_->getProblemDefinition()->clearSolutionPaths();
     const long checks0 = checks_;
     const auto t0 = std::chrono::steady_clock::now();
-    const ob::PlannerStatus st = ss_->solve(ob::timedPlannerTerminationCondition(budget));
+    // The clearance peer runs to its deadline; 5 % of the budget is left for
+    // OMPL to stop and return, so its answers count as within the budget.
+    const double solveFor = name_ == omplClearancePlannerName() ? 0.95 * budget : budget;
+    const ob::PlannerStatus st = ss_->solve(ob::timedPlannerTerminationCondition(solveFor));
     out.status = st.asString();
     out.solved = st == ob::PlannerStatus::EXACT_SOLUTION;
-    if (out.solved) {
+    if (out.solved && name_ == omplClearancePlannerName()) {
+      for (const ob::State* st2 : ss_->getSolutionPath().getStates()) out.path.push_back(toJointValues(st2));
+    } else if (out.solved) {
       const double left = budget - secondsSince(t0);
       const auto t1 = std::chrono::steady_clock::now();
       ss_->simplifySolution(ob::timedPlannerTerminationCondition(std::max(left, 0.0)));
@@ -138,6 +161,23 @@ public:
 
 private:
   enum class Kind { Real, SE3, Compound };
+
+  /// FCL validity, and FCL distance to the obstacles as the clearance the
+  /// maximize-minimum-clearance objective reads.
+  class Validity : public ob::StateValidityChecker {
+  public:
+    Validity(const ob::SpaceInformationPtr& si, OmplPeer* peer) : ob::StateValidityChecker(si), peer_(peer) {
+      specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
+    }
+    bool isValid(const ob::State* s) const override {
+      ++peer_->checks_;
+      return peer_->world_.valid(peer_->toJointValues(s));
+    }
+    double clearance(const ob::State* s) const override { return peer_->world_.clearance(peer_->toJointValues(s)); }
+
+  private:
+    OmplPeer* peer_;
+  };
 
   /// Real values (all but quaternions) and the rotations of a state.
   void parts(const ob::State* s, const double** real, std::vector<const ob::SO3StateSpace::StateType*>& rot) const {
