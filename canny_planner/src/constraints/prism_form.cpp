@@ -75,6 +75,18 @@ bool prismFeatures(const geometry::Polyhedron& S, std::vector<int>& vertical, st
   return true;
 }
 
+/// Largest certified difference (m) between two pieces that are merged.
+constexpr double kMergeTolerance = 1e-12;
+
+/// Only prismatic joints between the root and body b: its orientation is constant.
+bool translationOnly(const cspace::RobotModel& robot, int b) {
+  for (; b >= 0; b = robot.bodies()[b].parent) {
+    const int j = robot.bodies()[b].joint;
+    if (j >= 0 && robot.joints()[j].kind != cspace::JointKind::Prismatic) return false;
+  }
+  return true;
+}
+
 /// Every movable body keeps its z axis along the root's: rotations about z and
 /// horizontal translations only (exact structural test on the tree).
 bool planarMotion(const cspace::RobotModel& robot, std::string& why) {
@@ -113,7 +125,55 @@ std::shared_ptr<const PrismForm> PrismForm::build(std::shared_ptr<const Constrai
     return nullptr;
   }
   p->c_ = std::move(c);
+  p->mergeAffineDuplicates();
   return p;
+}
+
+void PrismForm::mergeAffineDuplicates() {
+  const cspace::RobotModel& robot = c_->space().robot();
+  const std::vector<Interval>& box = c_->box();
+  const int n = dimension();
+  std::vector<Interval> centre(n);
+  std::vector<double> radius(n);
+  for (int i = 0; i < n; ++i) {
+    centre[i] = Interval(box[i].mid());
+    radius[i] = std::max(box[i].hi() - box[i].mid(), box[i].mid() - box[i].lo());
+  }
+  alias_.assign(pairs_.size(), {});
+  merged_ = 0;
+  lift_ = 0.0;
+  for (size_t g = 0; g < pairs_.size(); ++g) {
+    const int np = numPieces(static_cast<int>(g));
+    std::vector<int>& rep = alias_[g];
+    rep.resize(np);
+    for (int k = 0; k < np; ++k) rep[k] = k;
+    const PairSpec& spec = c_->pairs()[pairs_[g].group];
+    const bool affine = translationOnly(robot, c_->robotPieces()[spec.robotPiece].body) &&
+                        (!spec.self || translationOnly(robot, c_->robotPieces()[spec.other].body));
+    if (!affine) continue;
+    // Affine pieces: value at the centre and the (constant) gradient.
+    std::vector<Interval> v(np), grad(static_cast<size_t>(np) * n);
+    for (int k = 0; k < np; ++k) {
+      const int src = c_->pieceIndex(pairs_[g].group, pieceRef(static_cast<int>(g), k));
+      v[k] = c_->pieceBound(pairs_[g].group, src, centre.data());
+      c_->pieceGradientBound(pairs_[g].group, src, centre.data(), &grad[static_cast<size_t>(k) * n]);
+    }
+    // Certified bound on |piece k - piece l| over the box.
+    auto apart = [&](int k, int l) {
+      Interval d = algebra::abs(v[k] - v[l]);
+      for (int i = 0; i < n; ++i)
+        d = d + algebra::abs(grad[static_cast<size_t>(k) * n + i] - grad[static_cast<size_t>(l) * n + i]) * Interval(radius[i]);
+      return d.hi();
+    };
+    for (int k = 0; k < np; ++k)
+      for (int l = 0; l < k && rep[k] == k; ++l)
+        if (rep[l] == l && apart(k, l) <= kMergeTolerance) rep[k] = l;
+    for (int k = 0; k < np; ++k)
+      if (rep[k] != k) {
+        ++merged_;
+        lift_ = std::max(lift_, apart(k, rep[k]));
+      }
+  }
 }
 
 bool PrismForm::applies(const Constraints& c, std::string* why) {
@@ -223,7 +283,7 @@ int PrismForm::pieceOffset(int group, int leaf) const {
 }
 
 int PrismForm::sourceIndex(int group, int piece) const {
-  return c_->pieceIndex(pairs_.at(group).group, pieceRef(group, piece));
+  return c_->pieceIndex(pairs_.at(group).group, pieceRef(group, alias_.at(group).at(piece)));
 }
 
 int PrismForm::sourcePiece(int group, int leaf, int k) const { return sourceIndex(group, pieceOffset(group, leaf) + k); }
@@ -245,7 +305,7 @@ double PrismForm::value(int group, int leaf, const double* x) const {
   double v = std::numeric_limits<double>::infinity();
   for (int k = 0; k < leafSize(group, leaf); ++k)
     v = std::min(v, c_->pieceValue(pairs_[group].group, sourcePiece(group, leaf, k), x));
-  return v;
+  return lifted(v);
 }
 
 void PrismForm::gradient(int group, int leaf, const double* x, double* grad) const {
@@ -261,7 +321,7 @@ Interval PrismForm::leafEnclosure(int group, int leaf, const Interval* box, std:
   pieces.resize(n);
   Interval m;
   for (int k = 0; k < n; ++k) {
-    pieces[k] = c_->pieceBound(pairs_[group].group, sourcePiece(group, leaf, k), box);
+    pieces[k] = lifted(c_->pieceBound(pairs_[group].group, sourcePiece(group, leaf, k), box));
     m = k == 0 ? pieces[k] : algebra::min(m, pieces[k]);
   }
   return m;
@@ -292,7 +352,8 @@ void PrismForm::candidatePieces(int group, int leaf, const Interval* box, std::v
       if (degenerate) *degenerate = true;
       continue;
     }
-    out.push_back(base + k);
+    const int r = alias_[group][base + k];  // merged pieces are named by their representative
+    if (std::find(out.begin(), out.end(), r) == out.end()) out.push_back(r);
   }
 }
 
@@ -324,7 +385,7 @@ void PrismForm::hessianBound(int group, int leaf, const Interval* box, Interval*
 }
 
 double PrismForm::pieceValue(int group, int piece, const double* x) const {
-  return c_->pieceValue(pairs_.at(group).group, sourceIndex(group, piece), x);
+  return lifted(c_->pieceValue(pairs_.at(group).group, sourceIndex(group, piece), x));
 }
 
 void PrismForm::pieceGradient(int group, int piece, const double* x, double* grad) const {
@@ -336,7 +397,7 @@ void PrismForm::pieceHessian(int group, int piece, const double* x, double* hess
 }
 
 Interval PrismForm::pieceBound(int group, int piece, const Interval* box) const {
-  return c_->pieceBound(pairs_.at(group).group, sourceIndex(group, piece), box);
+  return lifted(c_->pieceBound(pairs_.at(group).group, sourceIndex(group, piece), box));
 }
 
 void PrismForm::pieceGradientBound(int group, int piece, const Interval* box, Interval* grad) const {
@@ -348,7 +409,7 @@ void PrismForm::pieceHessianBound(int group, int piece, const Interval* box, Int
 }
 
 std::string PrismForm::pieceName(int group, int piece) const {
-  return c_->primitiveName(pairs_.at(group).group, pieceRef(group, piece));
+  return c_->primitiveName(pairs_.at(group).group, pieceRef(group, alias_.at(group).at(piece)));
 }
 
 void PrismForm::candidateGroups(const Interval* box, std::vector<int>& out) const {

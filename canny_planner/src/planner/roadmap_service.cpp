@@ -24,8 +24,9 @@ constexpr const char* kCellMagic = "canny_cells 1";
 
 namespace magic {
 /// Joins every cache key; raise it when the same problem builds a different
-/// structure (2: interval chains with cos/sin enclosures of tan-half joints).
-constexpr int kBuildVersion = 2;
+/// structure (2: interval chains with cos/sin enclosures of tan-half joints;
+/// 3: merged affine duplicate pieces of the planar form).
+constexpr int kBuildVersion = 3;
 } // namespace magic
 
 std::string hex(std::uint64_t v) {

@@ -123,6 +123,46 @@ TEST_P(PrismFormRobots, PiecesEncloseTheLeaves) {
 
 INSTANTIATE_TEST_SUITE_P(Planar, PrismFormRobots, ::testing::Values("planar_2r", "planar_3r", "default_arm"));
 
+// A translating robot with an edge parallel to an obstacle's: pieces that
+// are the same affine function are merged, and every piece value is at least
+// the exact primitive it stands for (so the set contains the exact one) and
+// within lift() of it.
+TEST(PrismForm, MergedDuplicatesLiftTheSetOverTheExactOne) {
+  auto cs = fixtures::loadSpace("planar_slider");
+  geometry::Scene scene;
+  geometry::Obstacle ob;
+  ob.id = "post";
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.1, 0.0, 0.15);
+  ob.pieces.push_back(geometry::transformed(geometry::makeBox(Eigen::Vector3d(0.3, 0.3, 0.3), "post"), X));
+  scene.obstacles.push_back(ob);
+  auto con = Constraints::build(cs, scene);
+  auto pf = PrismForm::build(con);
+  ASSERT_TRUE(pf);
+  // The triangle's edge at x = -0.1 against the post's faces of normal +-x:
+  // two box vertices against the triangle's face, two triangle vertices
+  // against the box's face, one function.
+  EXPECT_GE(pf->numMergedPieces(), 3);
+  EXPECT_LE(pf->lift(), 1e-12);
+  std::mt19937 rng(9);
+  for (int it = 0; it < 500; ++it) {
+    auto x = fixtures::randomCoordinates(*cs, rng);
+    for (int g = 0; g < pf->numGroups(); ++g)
+      for (int p = 0; p < pf->numPieces(g); ++p) {
+        const int src = con->pieceIndex(pf->sourceGroup(g), pf->pieceRef(g, p));
+        const double exact = con->pieceValue(pf->sourceGroup(g), src, x.data());
+        const double here = pf->pieceValue(g, p, x.data());
+        ASSERT_GE(here, exact - 1e-15) << pf->pieceName(g, p);
+        ASSERT_LE(here - exact, pf->lift() + 1e-15) << pf->pieceName(g, p);
+      }
+  }
+  // The same robot among boxes at generic yaw has no duplicates.
+  auto generic = PrismForm::build(Constraints::build(cs, uprightScene(3)));
+  ASSERT_TRUE(generic);
+  EXPECT_EQ(generic->numMergedPieces(), 0);
+  EXPECT_EQ(generic->lift(), 0.0);
+}
+
 // Where the reduction does not hold the form is refused, naming the reason.
 TEST(PrismForm, RefusedForSpatialArmsAndNonPrismPieces) {
   std::string why;

@@ -84,4 +84,12 @@ inline Grid floodFill(const constraints::Constraints& P, const std::vector<doubl
   return g;
 }
 
+/// Indices of the grid's free cells.
+inline std::vector<int> freeCells(const Grid& g) {
+  std::vector<int> out;
+  for (size_t k = 0; k < g.label.size(); ++k)
+    if (g.label[k] >= 0) out.push_back(static_cast<int>(k));
+  return out;
+}
+
 } // namespace canny::planner::fixtures

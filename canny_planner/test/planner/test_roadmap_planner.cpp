@@ -13,6 +13,7 @@
 #include "canny_planner/planner/planner.h"
 #include "canny_planner/planner/problem.h"
 #include "canny_planner/planner/roadmap_service.h"
+#include "planner_fixtures.h"
 
 namespace canny::planner {
 namespace {
@@ -37,17 +38,25 @@ std::vector<std::vector<double>> freeStates(const constraints::Constraints& P, i
   return out;
 }
 
+/// The silhouette roadmap of P, built without the cache, expected certified.
+RoadmapHandle certifiedRoadmap(std::shared_ptr<const constraints::Constraints> P) {
+  RoadmapServiceOptions opt;
+  opt.cacheDir.clear();
+  opt.planner = "roadmap";
+  RoadmapHandle h = obtainRoadmap(P, opt);
+  if (h.roadmap) {
+    EXPECT_TRUE(h.roadmap->certified()) << (h.roadmap->stats().notes.empty() ? "" : h.roadmap->stats().notes[0]);
+  }
+  return h;
+}
+
 }  // namespace
 
 TEST(RoadmapPlanner, Planar2RPillarPathsAreCertifiedAndRecheck) {
   auto P = pillar2r();
   ASSERT_TRUE(constraints::PrismForm::applies(*P));
-  RoadmapServiceOptions opt;
-  opt.cacheDir.clear();
-  opt.planner = "roadmap";
-  const RoadmapHandle h = obtainRoadmap(P, opt);
+  const RoadmapHandle h = certifiedRoadmap(P);
   ASSERT_TRUE(h.roadmap);
-  EXPECT_TRUE(h.roadmap->certified()) << (h.roadmap->stats().notes.empty() ? "" : h.roadmap->stats().notes[0]);
   EXPECT_EQ(h.roadmap->numComponents(), 1);
 
   collision::PathChecker checker(P);
@@ -82,6 +91,77 @@ TEST(RoadmapPlanner, Planar2RPillarPathsAreCertifiedAndRecheck) {
   // The roadmap answers most queries (a path along the pillar's boundary that
   // cannot be pushed 2 mm inside within the bisection budget is "not found").
   EXPECT_GE(found, 5);
+}
+
+// The translating triangle among five rotated boxes (config/scenes/polygons.yaml):
+// its vertical edge is parallel to the sides of the axis-aligned post, so
+// pieces of that pair are the same affine function and are merged by the
+// planar form. The roadmap is then certified, has the flood fill's
+// components, and joins every pair of free grid cells by a certified path.
+TEST(RoadmapPlanner, TranslatingTriangleAmongPolygonsMatchesTheFloodFill) {
+  auto P = fixtures::loadProblem("planar_slider.urdf", "polygons.yaml");
+  auto form = constraints::PrismForm::build(P);
+  ASSERT_TRUE(form);
+  EXPECT_GE(form->numMergedPieces(), 3);
+  EXPECT_LE(form->lift(), 1e-12);
+  const RoadmapHandle h = certifiedRoadmap(P);
+  ASSERT_TRUE(h.roadmap);
+  const fixtures::Grid g = fixtures::floodFill(*P, {-2.0, -2.0}, {2.0, 2.0}, 80);
+  EXPECT_EQ(h.roadmap->numComponents(), g.components);
+  collision::PathChecker checker(P);
+  const std::vector<int> freeCells = fixtures::freeCells(g);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<size_t> pick(0, freeCells.size() - 1);
+  PlanOptions po;
+  po.sliceSearch = false;  // the roadmap's own answer
+  for (int t = 0; t < 20; ++t) {
+    const auto& a = g.joints[freeCells[pick(rng)]];
+    const auto& b = g.joints[freeCells[pick(rng)]];
+    const PlanResult r = plan(*P, h, checker, a, b, po);
+    ASSERT_EQ(r.status, PlanStatus::Success) << r.message;
+    EXPECT_TRUE(r.certified);
+    for (size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
+      const auto rep = checker.checkJointValues(r.waypoints[i], r.waypoints[i + 1], collision::Interpolation::JointLinear);
+      EXPECT_TRUE(!rep.colliding && rep.certified) << "query " << t << " segment " << i;
+    }
+  }
+}
+
+// An axis-aligned wall across the plane (its end faces parallel to the
+// triangle's vertical edge, so pieces are merged there too): two components,
+// and a certified "no path" from one side to the other.
+TEST(RoadmapPlanner, TranslatingTriangleBehindAWallHasACertifiedNoPath) {
+  ProblemSpec spec = loadProblemFiles(kSrc + "/config/robots/planar_slider.urdf", "");
+  spec.scene = geometry::loadSceneString(R"(
+frame: world
+objects:
+  - id: wall
+    type: box
+    dimensions: [4.6, 0.1, 0.3]
+    position: [0, 0.2, 0.15]
+  - id: post
+    type: box
+    dimensions: [0.3, 0.3, 0.3]
+    position: [0.8, -0.9, 0.15]
+)", kSrc + "/config/scenes", "wall");
+  auto P = buildProblem(spec);
+  auto form = constraints::PrismForm::build(P);
+  ASSERT_TRUE(form);
+  EXPECT_GE(form->numMergedPieces(), 1);
+  const RoadmapHandle h = certifiedRoadmap(P);
+  ASSERT_TRUE(h.roadmap);
+  const fixtures::Grid g = fixtures::floodFill(*P, {-2.0, -2.0}, {2.0, 2.0}, 60);
+  EXPECT_EQ(g.components, 2);
+  EXPECT_EQ(h.roadmap->numComponents(), 2);
+  collision::PathChecker checker(P);
+  PlanOptions po;
+  po.sliceSearch = false;
+  const PlanResult across = plan(*P, h, checker, {0.0, -1.0}, {-0.5, 1.2}, po);
+  EXPECT_EQ(across.status, PlanStatus::NoPathExists) << across.message;
+  EXPECT_TRUE(across.certified);
+  const PlanResult around = plan(*P, h, checker, {1.5, -1.5}, {-1.5, -0.5}, po);
+  EXPECT_EQ(around.status, PlanStatus::Success) << around.message;
+  EXPECT_TRUE(around.certified);
 }
 
 }  // namespace canny::planner

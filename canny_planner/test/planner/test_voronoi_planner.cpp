@@ -30,9 +30,7 @@ void expectFloodFillAgreement(std::shared_ptr<const constraints::Constraints> P,
   const RoadmapHandle h = voronoiOf(P);
   ASSERT_TRUE(h.voronoi);
   collision::PathChecker checker(P);
-  std::vector<int> freeCells;
-  for (size_t k = 0; k < g.label.size(); ++k)
-    if (g.label[k] >= 0) freeCells.push_back(static_cast<int>(k));
+  const std::vector<int> freeCells = fixtures::freeCells(g);
   std::mt19937 rng(7);
   std::uniform_int_distribution<size_t> pick(0, freeCells.size() - 1);
   PlanOptions po;
@@ -89,24 +87,8 @@ TEST(VoronoiPlanner, TranslatingTriangleAgreesWithTheFloodFill) {
 // generalized distance (the workspace walls included, as the thesis
 // assumes), taken densely along each returned path.
 TEST(VoronoiPlanner, ClearanceAtLeastTheSilhouetteRoadmapsOnTheSameQueries) {
-  // Two of the polygons of config/scenes/polygons.yaml, moved (the silhouette
-  // roadmap of all five takes minutes to build).
-  ProblemSpec spec = loadProblemFiles(fixtures::kSrc + "/config/robots/planar_slider.urdf", "");
-  spec.scene = geometry::loadSceneString(R"(
-frame: world
-objects:
-  - id: crate
-    type: box
-    dimensions: [0.6, 0.4, 0.3]
-    position: [-0.6, 0.5, 0.15]
-    orientation: [0, 0, 0.1736, 0.9848]
-  - id: slab
-    type: box
-    dimensions: [0.3, 0.9, 0.3]
-    position: [0.7, -0.4, 0.15]
-    orientation: [0, 0, 0.1305, 0.9914]
-)", fixtures::kSrc + "/config/scenes", "two_polygons");
-  auto P = buildProblem(spec);
+  // The translating triangle among the five polygons of config/scenes/polygons.yaml.
+  auto P = fixtures::loadProblem("planar_slider.urdf", "polygons.yaml");
   const RoadmapHandle vor = voronoiOf(P);
   RoadmapServiceOptions ro;
   ro.cacheDir.clear();
@@ -144,8 +126,10 @@ objects:
     strictlyMore += cv > cr + 1e-3;
   }
   EXPECT_GE(compared, 15);
+  RecordProperty("compared", compared);
+  RecordProperty("strictly_more", strictlyMore);
   // Often both are limited by the start or goal themselves; where they are
-  // not, the diagram's path is clearer (11 of 25 queries when measured).
+  // not, the diagram's path is clearer (14 of 25 queries when measured).
   EXPECT_GE(strictlyMore, compared / 4);
 }
 

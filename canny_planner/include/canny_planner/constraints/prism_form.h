@@ -24,6 +24,19 @@
 /// parallel prisms) and no pair of primitives equal up to the height of the
 /// vertex, so the roadmap needs no perturbation on these spaces.
 ///
+/// Parallel edges are the exception: where the two bodies of a pair keep their
+/// relative orientation (only prismatic joints move them, as for a translating
+/// robot) every piece is affine in the coordinates, and an edge of one polygon
+/// parallel to an edge of the other gives up to four pieces that are the same
+/// function (the two vertices of one edge against the other's face, and the
+/// reverse). Their vertex systems would vanish along a whole line. Such pieces
+/// are merged into one when their difference is at most 1e-12 over the whole
+/// box, certified (value difference at the box centre plus the gradient
+/// difference times the box radius, in interval arithmetic). Every piece is
+/// then lifted by the largest such bound (lift()), so the set here contains
+/// the exact one: a "no path" proven here holds for the exact set, and paths
+/// are certified on the exact set by their callers.
+///
 /// The reduction is decided exactly from the kinematic tree and the piece
 /// geometry (structural zeros, exact equality of cap coordinates; face
 /// normals, rounded from the vertices, within 1e-12 of horizontal); heights
@@ -54,6 +67,13 @@ public:
   int numDroppedPairs() const { return dropped_; }
   /// The primitive of a piece (a type A or B primitive of the Constraints pair).
   PrimitiveRef pieceRef(int group, int piece) const;
+  /// The piece that stands for `piece` (itself unless it was merged into another).
+  int representative(int group, int piece) const { return alias_.at(group).at(piece); }
+  /// Pieces merged into another one (all groups).
+  int numMergedPieces() const { return merged_; }
+  /// What every piece value is raised by (0 without merges): a certified bound
+  /// on the difference between a merged piece and its representative.
+  double lift() const { return lift_; }
 
   int dimension() const override { return c_->dimension(); }
   const std::vector<algebra::Interval>& box() const override { return c_->box(); }
@@ -103,6 +123,11 @@ private:
   PrismForm() = default;
   /// Fills pairs_, fromSource_, dropped_ from c; false with the reason when the form does not apply.
   bool analyse(const Constraints& c, std::string& why);
+  /// Fills alias_, merged_ and lift_ (pieces of pairs in constant relative orientation).
+  void mergeAffineDuplicates();
+  /// A piece value or enclosure with the lift added.
+  double lifted(double v) const { return lift_ > 0.0 ? v + lift_ : v; }
+  algebra::Interval lifted(const algebra::Interval& v) const { return lift_ > 0.0 ? v + algebra::Interval(lift_) : v; }
   /// First piece of a leaf (its pieces are consecutive, one per vertex of the other cap).
   int pieceOffset(int group, int leaf) const;
   /// Constraints piece index of a piece here.
@@ -120,6 +145,9 @@ private:
   std::vector<Pair> pairs_;
   std::vector<int> fromSource_; ///< Constraints group -> group here, -1 if dropped
   int dropped_ = 0;
+  std::vector<std::vector<int>> alias_;  ///< per group and piece: its representative
+  int merged_ = 0;
+  double lift_ = 0.0;
 };
 
 } // namespace canny::constraints
