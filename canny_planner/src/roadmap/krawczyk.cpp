@@ -29,6 +29,11 @@ enum class Step { Excluded, Proven, Shrunk, Split, NoJacobian };
 Step krawczykStep(const SquareSystem& sys, Box& X, CertifiedRoot* root) {
   const int n = sys.n;
   Box F(n), J(n * n);
+  if (sys.values) {  // exclusion by F alone first
+    sys.values(X.data(), F.data());
+    for (int i = 0; i < n; ++i)
+      if (!F[i].containsZero()) return Step::Excluded;
+  }
   bool jac = sys.box(X.data(), F.data(), J.data());
   for (int i = 0; i < n; ++i)
     if (!F[i].containsZero()) return Step::Excluded;
@@ -49,9 +54,14 @@ Step krawczykStep(const SquareSystem& sys, Box& X, CertifiedRoot* root) {
   if (!lu.isInvertible() || !std::isfinite(Jc.norm())) return Step::Split;
   Eigen::MatrixXd Y = lu.inverse();
   if (!std::isfinite(Y.norm())) return Step::Split;
-  Box cb(n), Fcb(n), Jdummy(n * n);
+  Box cb(n), Fcb(n);
   for (int i = 0; i < n; ++i) cb[i] = Interval(c[i]);
-  sys.box(cb.data(), Fcb.data(), Jdummy.data());
+  if (sys.values) {
+    sys.values(cb.data(), Fcb.data());
+  } else {
+    Box Jdummy(n * n);
+    sys.box(cb.data(), Fcb.data(), Jdummy.data());
+  }
   Box K(n);
   bool inside = true;
   bool disjoint = false;

@@ -137,7 +137,31 @@ SquareSystem AtomEvaluator::system(const std::vector<Atom>& atoms) const {
     for (int i = 0; i < n_; ++i) ok = box(atoms[i], X, F[i], J + i * n_) && ok;
     return ok;
   };
+  s.values = [this, atoms](const Interval* X, Interval* F) {
+    for (int i = 0; i < n_; ++i) F[i] = boxValue(atoms[i], X);
+  };
   return s;
+}
+
+Interval AtomEvaluator::boxValue(const Atom& t, const Interval* X) const {
+  const int n = n_;
+  std::vector<Interval> g(n), gb(n);
+  switch (t.kind) {
+    case Atom::Value: return set_.pieceBound(t.a.group, t.a.leaf, X);
+    case Atom::Partial:
+      set_.pieceGradientBound(t.a.group, t.a.leaf, X, g.data());
+      return g[t.j];
+    case Atom::Cross:
+      set_.pieceGradientBound(t.a.group, t.a.leaf, X, g.data());
+      set_.pieceGradientBound(t.b.group, t.b.leaf, X, gb.data());
+      return g[1] * gb[2] - g[2] * gb[1];
+    case Atom::SecondPartial: {
+      std::vector<Interval> H(n * n);
+      set_.pieceHessianBound(t.a.group, t.a.leaf, X, H.data());
+      return H[t.j * n + t.j];
+    }
+  }
+  return Interval::entire();
 }
 
 void AtomEvaluator::curve(const CurveSpec& c, const double* x, Eigen::VectorXd& F, Eigen::MatrixXd& J) const {

@@ -121,7 +121,8 @@ TEST(RoadmapQuery, TwoBallsNoPathBetweenBalls) {
   auto rm = Roadmap::build(t.set);
   QueryResult r = rm->query(Eigen::Vector3d(-1.0, 0.1, 0.0), Eigen::Vector3d(1.0, 0.0, 0.1));
   EXPECT_NE(r.status, QueryStatus::PathFound);
-  if (rm->certified()) EXPECT_EQ(r.status, QueryStatus::ProvenNoPath);
+  EXPECT_TRUE(rm->certified()) << (rm->stats().notes.empty() ? "" : rm->stats().notes[0]);
+  EXPECT_EQ(r.status, QueryStatus::ProvenNoPath);
   QueryResult s = rm->query(Eigen::Vector3d(-1.0, 0.1, 0.0), Eigen::Vector3d(-1.2, -0.2, 0.3));
   EXPECT_EQ(s.status, QueryStatus::PathFound) << s.reason;
 }

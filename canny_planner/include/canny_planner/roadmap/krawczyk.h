@@ -21,6 +21,9 @@ struct SquareSystem {
   /// Enclosures of F and of its Jacobian over a box; returns false when no
   /// Jacobian enclosure exists (then only exclusion is possible).
   std::function<bool(const algebra::Interval* X, algebra::Interval* F, algebra::Interval* J)> box;
+  /// Enclosures of F alone over a box (optional): a cheaper first test, since
+  /// most boxes are excluded by F before a Jacobian enclosure is needed.
+  std::function<void(const algebra::Interval* X, algebra::Interval* F)> values;
 };
 
 struct KrawczykOptions {

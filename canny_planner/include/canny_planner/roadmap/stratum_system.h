@@ -56,6 +56,8 @@ public:
   void point(const Atom& t, const double* x, double& v, double* grad) const;
   /// Returns false when no gradient enclosure is available.
   bool box(const Atom& t, const algebra::Interval* X, algebra::Interval& v, algebra::Interval* grad) const;
+  /// The value enclosure alone (one derivative order less than box()).
+  algebra::Interval boxValue(const Atom& t, const algebra::Interval* X) const;
   /// A square system of atoms (atoms.size() == dimension()).
   SquareSystem system(const std::vector<Atom>& atoms) const;
   /// Value and Jacobian of a curve's equations at a point.
