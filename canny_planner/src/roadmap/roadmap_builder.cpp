@@ -46,9 +46,11 @@ void note(BuildStats& st, const std::string& s) {
   if (st.notes.size() < 50) st.notes.push_back(s);
 }
 
-/// A decision left open that cannot change the components: recorded, not counted.
+/// A decision left open that cannot change the components: recorded, not
+/// counted, and only among the first 20 notes (the rest stay for the reasons
+/// a build is not certified).
 void remark(BuildStats& st, const std::string& s) {
-  if (st.notes.size() < 50) st.notes.push_back("(kept, does not affect certification) " + s);
+  if (st.notes.size() < 20) st.notes.push_back("(kept, does not affect certification) " + s);
 }
 
 // ------------------------------------------------------------ dim 1
@@ -514,11 +516,18 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
             note(res.stats, "critical point of pi1 on " + key + " found by tracing (uniqueness not certified)");
           }
           std::vector<Eigen::VectorXd> pl(tr.polyline.begin() + cuts[k], tr.polyline.begin() + cuts[k + 1] + 1);
+          // Classified at a point of the curve: an inner vertex of the
+          // polyline (a corrected point), or the chord's midpoint corrected
+          // onto the curve (the chord itself may run where the stratum does not).
           Eigen::VectorXd mid = pl[pl.size() / 2];
-          if (pl.size() <= 2) mid = 0.5 * (pl.front() + pl.back());
+          bool onCurve = true;
+          if (pl.size() <= 2) {
+            mid = 0.5 * (pl.front() + pl.back());
+            onCurve = correctAtFixedX1(ev, curve, mid);
+          }
           Box mb(m);
           for (int i = 0; i < m; ++i) mb[i] = Interval(mid[i]);
-          Certainty mc = stratumMembership(set, curve.leaves, mb.data());
+          Certainty mc = onCurve ? stratumMembership(set, curve.leaves, mb.data()) : Certainty::Undecided;
           if (mc == Certainty::Proven) {
             res.graph.addEdge({prevNode, endNode, pl, EdgeKind::Silhouette, key});
             ++res.stats.silhouetteCurves;
