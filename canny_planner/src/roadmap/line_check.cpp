@@ -9,22 +9,28 @@ using algebra::Interval;
 
 namespace {
 
-// Sign of a leaf on a parameter piece: +1 / -1 proven, 0 a root enclosure
-// (proven simple root inside), 2 undecided.
+// Sign of a group (the max of its leaves) on a parameter piece: +1 / -1
+// proven, 0 a root enclosure (proven simple root of `leaf` inside), 2
+// undecided (`leaf`: the leaf that may vanish there, if one is known).
 struct Piece {
   double lo, hi;
   int sign;
+  LeafId leaf;
 };
 
-class LeafOnLine {
+/// One group along the segment. Where its bounds leave one leaf as the only
+/// possible maximum, that leaf's roots are isolated (interval Newton on
+/// monotone pieces, else bisection); elsewhere the group is bisected. Leaves
+/// that are never the maximum cost nothing.
+class GroupOnLine {
 public:
-  LeafOnLine(const constraints::MinMaxSet& set, LeafId id, const Eigen::VectorXd& p0, const Eigen::VectorXd& d,
-             const LineOptions& opt)
-      : set_(set), id_(id), p0_(p0), d_(d), opt_(opt), n_(set.dimension()) {}
+  GroupOnLine(const constraints::MinMaxSet& set, int group, const Eigen::VectorXd& p0, const Eigen::VectorXd& d,
+              const LineOptions& opt)
+      : set_(set), g_(group), p0_(p0), d_(d), opt_(opt), n_(set.dimension()), bs_(set.numLeaves(group)) {}
 
   std::vector<Piece> analyze() {
     pieces_.clear();
-    run(Interval(0.0, 1.0), 0);
+    run(Interval(0.0, 1.0), 0, -1);
     return pieces_;
   }
 
@@ -34,73 +40,117 @@ private:
     for (int i = 0; i < n_; ++i) X[i] = Interval(p0_[i]) + T * Interval(d_[i]);
     return X;
   }
-  Interval f(const Interval& T) {
+  /// Group bounds over T into bs_; returns their max.
+  Interval groupMax(const Interval& T) {
     ++evaluations_;
-    return set_.bound(id_.group, id_.leaf, boxOf(T).data()); }
-  Interval df(const Interval& T) const {
+    set_.groupBounds(g_, boxOf(T).data(), bs_.data());
+    Interval mx = bs_[0];
+    for (size_t j = 1; j < bs_.size(); ++j) mx = algebra::max(mx, bs_[j]);
+    return mx;
+  }
+  /// A leaf that is the maximum everywhere on T (by bs_), or -1: one leaf
+  /// above all others, or leaves that may be the maximum all being one and the
+  /// same piece there (merged duplicates, docs/roadmap.md).
+  int dominant(const Interval& T) const {
+    int best = 0;
+    for (size_t j = 1; j < bs_.size(); ++j)
+      if (bs_[j].lo() > bs_[best].lo()) best = static_cast<int>(j);
+    bool alone = true;
+    for (size_t j = 0; j < bs_.size() && alone; ++j)
+      alone = static_cast<int>(j) == best || bs_[j].hi() < bs_[best].lo();
+    if (alone) return best;
+    const std::vector<Interval> X = boxOf(T);
+    std::vector<int> cand;
+    int piece = -1;
+    for (size_t j = 0; j < bs_.size(); ++j) {
+      if (bs_[j].hi() < bs_[best].lo()) continue;
+      set_.candidatePieces(g_, static_cast<int>(j), X.data(), cand);
+      if (cand.size() != 1 || (piece >= 0 && cand[0] != piece)) return -1;
+      piece = cand[0];
+    }
+    return best;
+  }
+  /// A leaf that may be the maximum and vanish on the last groupMax() box,
+  /// to name an undecided piece by (-1 if none).
+  int zeroCandidate() const {
+    double top = bs_[0].lo();
+    for (const auto& b : bs_) top = std::max(top, b.lo());
+    for (size_t j = 0; j < bs_.size(); ++j)
+      if (bs_[j].containsZero() && bs_[j].hi() >= top) return static_cast<int>(j);
+    return -1;
+  }
+  Interval f(int leaf, const Interval& T) {
+    ++evaluations_;
+    return set_.bound(g_, leaf, boxOf(T).data());
+  }
+  Interval df(int leaf, const Interval& T) const {
     std::vector<Interval> X = boxOf(T), g(n_);
-    set_.gradientBound(id_.group, id_.leaf, X.data(), g.data());
+    set_.gradientBound(g_, leaf, X.data(), g.data());
     Interval s(0.0);
     for (int i = 0; i < n_; ++i) s = s + g[i] * Interval(d_[i]);
     return s;
   }
-  void push(double lo, double hi, int sign) {
+  void push(double lo, double hi, int sign, int leaf) {
     if (hi < lo) return;
+    const LeafId id = leaf >= 0 ? LeafId{g_, leaf} : LeafId{};
     if (!pieces_.empty() && pieces_.back().sign == sign && sign != 0 && pieces_.back().hi == lo) {
       pieces_.back().hi = hi;
+      if (!pieces_.back().leaf.valid()) pieces_.back().leaf = id;
       return;
     }
-    pieces_.push_back({lo, hi, sign});
+    pieces_.push_back({lo, hi, sign, id});
   }
-  void run(const Interval& T, int depth) {
-    if (T.hi() <= T.lo() && depth > 0) {
-      Interval F = f(T);
-      push(T.lo(), T.hi(), F.certainlyPositive() ? 1 : (F.certainlyNegative() ? -1 : 2));
-      return;
-    }
-    Interval F = f(T);
-    if (F.certainlyPositive()) return push(T.lo(), T.hi(), 1);
-    if (F.certainlyNegative()) return push(T.lo(), T.hi(), -1);
-    if (static_cast<int>(pieces_.size()) > opt_.maxPiecesPerLeaf || depth > 200 ||
+  /// leaf >= 0: that leaf is known to be the group's maximum on T.
+  void run(const Interval& T, int depth, int leaf) {
+    Interval F = leaf >= 0 ? f(leaf, T) : groupMax(T);
+    if (F.certainlyPositive()) return push(T.lo(), T.hi(), 1, leaf);
+    if (F.certainlyNegative()) return push(T.lo(), T.hi(), -1, leaf);
+    if (leaf < 0) leaf = dominant(T);
+    const int name = leaf >= 0 ? leaf : zeroCandidate();  // here bs_ is T's (groupMax above)
+    if (T.hi() <= T.lo() || static_cast<int>(pieces_.size()) > opt_.maxPiecesPerLeaf || depth > 200 ||
         evaluations_ > 40 * opt_.maxPiecesPerLeaf)
-      return push(T.lo(), T.hi(), 2);
-    Interval D = df(T);
-    if (!D.containsZero() && D.isFinite()) {
-      // Monotone: interval Newton isolates the unique root, if any.
-      Interval R = T;
-      bool proven = false;
-      for (int it = 0; it < 60; ++it) {
-        double m = R.mid();
-        Interval N = Interval(m) - f(Interval(m)) / D;
-        Interval Rn = algebra::intersect(R, N);
-        if (Rn.isEmpty()) {  // no root in T: constant sign, resolve by bisection
-          R = Interval::empty();
-          break;
+      return push(T.lo(), T.hi(), 2, name);
+    if (leaf >= 0) {
+      Interval D = df(leaf, T);
+      if (!D.containsZero() && D.isFinite()) {
+        // Monotone: interval Newton isolates the unique root, if any.
+        Interval R = T;
+        bool proven = false;
+        for (int it = 0; it < 60; ++it) {
+          double m = R.mid();
+          Interval N = Interval(m) - f(leaf, Interval(m)) / D;
+          Interval Rn = algebra::intersect(R, N);
+          if (Rn.isEmpty()) {  // no root in T: constant sign, resolve by bisection
+            R = Interval::empty();
+            break;
+          }
+          if (R.interiorContains(N)) proven = true;
+          bool progress = Rn.width() < 0.5 * R.width();
+          R = Rn;
+          if (R.width() <= opt_.minWidth * 0.5 || !progress) break;
         }
-        if (R.interiorContains(N)) proven = true;
-        bool progress = Rn.width() < 0.5 * R.width();
-        R = Rn;
-        if (R.width() <= opt_.minWidth * 0.5 || !progress) break;
-      }
-      if (!R.isEmpty() && proven && R.width() <= opt_.minWidth) {
-        if (R.lo() > T.lo()) run(Interval(T.lo(), R.lo()), depth + 1);
-        push(R.lo(), R.hi(), 0);
-        if (R.hi() < T.hi()) run(Interval(R.hi(), T.hi()), depth + 1);
-        return;
+        if (!R.isEmpty() && proven && R.width() <= opt_.minWidth) {
+          if (R.lo() > T.lo()) run(Interval(T.lo(), R.lo()), depth + 1, leaf);
+          push(R.lo(), R.hi(), 0, leaf);
+          if (R.hi() < T.hi()) run(Interval(R.hi(), T.hi()), depth + 1, leaf);
+          return;
+        }
       }
     }
-    if (T.width() < opt_.minWidth) return push(T.lo(), T.hi(), 2);
+    if (T.width() < opt_.minWidth) return push(T.lo(), T.hi(), 2, name);
     double c = T.mid();
-    run(Interval(T.lo(), c), depth + 1);
-    run(Interval(c, T.hi()), depth + 1);
+    // A dominant leaf stays dominant on the halves (enclosures only shrink).
+    run(Interval(T.lo(), c), depth + 1, leaf);
+    run(Interval(c, T.hi()), depth + 1, leaf);
   }
 
   const constraints::MinMaxSet& set_;
-  LeafId id_;
+  int g_;
   const Eigen::VectorXd& p0_;
   Eigen::VectorXd d_;
   const LineOptions& opt_;
   int n_;
+  std::vector<Interval> bs_;
   std::vector<Piece> pieces_;
   long evaluations_ = 0;  // budget: a leaf vanishing along the whole segment ends undecided
 };
@@ -140,42 +190,32 @@ LineResult analyzeLine(const constraints::MinMaxSet& set, const Eigen::VectorXd&
   std::vector<int> groups;
   set.candidateGroups(hullBox.data(), groups);
 
-  std::vector<LeafId> ids;
   std::vector<std::vector<Piece>> pieces;
   std::vector<double> cuts{0.0, 1.0};
-  for (int g : groups)
-    for (int j = 0; j < set.numLeaves(g); ++j) {
-      LeafOnLine lol(set, {g, j}, p0, d, opt);
-      pieces.push_back(lol.analyze());
-      ids.push_back({g, j});
-      for (const auto& p : pieces.back()) {
-        cuts.push_back(p.lo);
-        cuts.push_back(p.hi);
-      }
+  for (int g : groups) {
+    GroupOnLine gol(set, g, p0, d, opt);
+    pieces.push_back(gol.analyze());
+    for (const auto& p : pieces.back()) {
+      cuts.push_back(p.lo);
+      cuts.push_back(p.hi);
     }
+  }
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
 
-  // Group index of each leaf entry.
-  std::vector<size_t> cursor(ids.size(), 0);
+  std::vector<size_t> cursor(pieces.size(), 0);
   struct Elem {
     double lo, hi;
     int state;  // +1 free, -1 blocked, 2 unknown
   };
   std::vector<Elem> elems;
+  // rho = min over groups of each group's sign.
   auto evalRange = [&](double lo, double hi) {
     int rho = 1;
-    size_t k = 0;
-    while (k < ids.size()) {
-      int g = ids[k].group;
-      int mx = -1;
-      for (; k < ids.size() && ids[k].group == g; ++k) {
-        int s = signAt(pieces[k], lo, hi, cursor[k]);
-        if (s == 1) mx = 1;
-        else if (s == 2 && mx == -1) mx = 2;
-      }
-      if (mx == -1) rho = -1;
-      else if (mx == 2 && rho == 1) rho = 2;
+    for (size_t k = 0; k < pieces.size(); ++k) {
+      const int s = signAt(pieces[k], lo, hi, cursor[k]);
+      if (s == -1) rho = -1;
+      else if (s == 2 && rho == 1) rho = 2;
     }
     return rho;
   };
@@ -184,9 +224,9 @@ LineResult analyzeLine(const constraints::MinMaxSet& set, const Eigen::VectorXd&
 
   // Which leaf has a root piece touching parameter t (for naming run ends).
   auto rootLeafAt = [&](double t) {
-    for (size_t k = 0; k < ids.size(); ++k)
-      for (const auto& p : pieces[k])
-        if ((p.sign == 0 || p.sign == 2) && p.lo <= t && t <= p.hi) return ids[k];
+    for (const auto& ps : pieces)
+      for (const auto& p : ps)
+        if ((p.sign == 0 || p.sign == 2) && p.lo <= t && t <= p.hi && p.leaf.valid()) return p.leaf;
     return LeafId{};
   };
 

@@ -179,6 +179,49 @@ TEST(LineCheck, SegmentThroughDiscIsRefutedAndBesideItProven) {
   EXPECT_NEAR(r.free[1].t0, 0.7, 1e-12);
 }
 
+// A group of three leaves along y = 0.5: two discs (free inside them) and a
+// leaf that has roots but is never the group's maximum there. The free runs
+// are the discs' chords, named by the discs' leaves; two identical leaves
+// (no single dominant one) still give proven-free runs named by one of them.
+TEST(LineCheck, GroupRunsAreNamedByTheLeafThatIsTheMaximum) {
+  Polynomial A = ballInside(Eigen::Vector2d(0.3, 0.5), 0.15), B = ballInside(Eigen::Vector2d(0.7, 0.5), 0.1);
+  Polynomial C = ballInside(Eigen::Vector2d(0.3, 0.5), 0.01);  // roots at x = 0.29, 0.31, inside A's chord
+  auto set = std::make_shared<PolynomialSet>("three_leaves", std::vector<Interval>{Interval(0, 1), Interval(0, 1)},
+                                             std::vector<std::vector<Polynomial>>{{A, B, C}});
+  LineResult r = analyzeLine(*set, Eigen::Vector2d(0.0, 0.5), Eigen::Vector2d(1.0, 0.5));
+  ASSERT_EQ(r.free.size(), 2u);
+  EXPECT_NEAR(r.free[0].t0, 0.15, 1e-12);
+  EXPECT_NEAR(r.free[0].t1, 0.45, 1e-12);
+  EXPECT_NEAR(r.free[1].t0, 0.6, 1e-12);
+  EXPECT_NEAR(r.free[1].t1, 0.8, 1e-12);
+  EXPECT_EQ(r.free[0].leaf0, (LeafId{0, 0}));
+  EXPECT_EQ(r.free[0].leaf1, (LeafId{0, 0}));
+  EXPECT_EQ(r.free[1].leaf0, (LeafId{0, 1}));
+  EXPECT_EQ(r.free[1].leaf1, (LeafId{0, 1}));
+  // Dense oracle: every sampled point of a free run is in S, and every point
+  // outside the runs (away from their ends) is not.
+  for (int k = 0; k <= 10000; ++k) {
+    const double t = k / 10000.0, x[2] = {t, 0.5};
+    const double v = std::max({set->value(0, 0, x), set->value(0, 1, x), set->value(0, 2, x)});
+    bool inRun = false, nearEnd = false;
+    for (const auto& f : r.free) {
+      inRun = inRun || (t >= f.t0 && t <= f.t1);
+      nearEnd = nearEnd || std::abs(t - f.t0) < 1e-9 || std::abs(t - f.t1) < 1e-9;
+    }
+    if (!nearEnd) {
+      EXPECT_EQ(inRun, v > 0) << "t = " << t;
+    }
+  }
+  auto twins = std::make_shared<PolynomialSet>("twins", std::vector<Interval>{Interval(0, 1), Interval(0, 1)},
+                                               std::vector<std::vector<Polynomial>>{{A, A}});
+  LineResult w = analyzeLine(*twins, Eigen::Vector2d(0.0, 0.5), Eigen::Vector2d(1.0, 0.5));
+  ASSERT_EQ(w.free.size(), 1u);
+  EXPECT_NEAR(w.free[0].t0, 0.15, 1e-12);
+  EXPECT_NEAR(w.free[0].t1, 0.45, 1e-12);
+  EXPECT_EQ(w.free[0].leaf0.group, 0);
+  EXPECT_EQ(w.free[0].leaf1.group, 0);
+}
+
 TEST(Krawczyk, CertifiesCircleLineIntersections) {
   SquareSystem s;
   s.n = 2;
