@@ -124,9 +124,10 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
       res.reason = "start and goal lie in different roadmap components; every decision certified";
     } else {
       res.status = QueryStatus::NotFound;
+      std::string why = qs.firstUndecided();
+      if (why.empty()) why = stats_.firstUndecided();
       res.reason = "different roadmap components, but the roadmap is not certified: " +
-                   (qs.notes.empty() ? (stats_.notes.empty() ? std::string("undecided decisions") : stats_.notes[0])
-                                     : qs.notes[0]);
+                   (why.empty() ? std::string("undecided decisions") : why);
     }
     return res;
   }

@@ -31,6 +31,13 @@ void BuildStats::merge(const BuildStats& o) {
     if (notes.size() < 50) notes.push_back(n);
 }
 
+std::string BuildStats::firstUndecided() const {
+  const std::string prefix = kRemarkPrefix;
+  for (const auto& n : notes)
+    if (n.compare(0, prefix.size(), prefix) != 0) return n;
+  return "";
+}
+
 namespace {
 
 double boxScale(const Box& b) {
@@ -50,7 +57,7 @@ void note(BuildStats& st, const std::string& s) {
 /// counted, and only among the first 20 notes (the rest stay for the reasons
 /// a build is not certified).
 void remark(BuildStats& st, const std::string& s) {
-  if (st.notes.size() < 20) st.notes.push_back("(kept, does not affect certification) " + s);
+  if (st.notes.size() < 20) st.notes.push_back(BuildStats::kRemarkPrefix + s);
 }
 
 // ------------------------------------------------------------ dim 1

@@ -296,7 +296,7 @@ struct PlannerNode::Impl {
     s.loaded_from_cache = st.handle.fromCache;
     s.certified = rm.certified();
     s.undecided = rm.stats().undecided;
-    if (!rm.stats().notes.empty()) s.message += "; " + rm.stats().notes.front();
+    if (const std::string why = rm.stats().firstUndecided(); !why.empty()) s.message += "; " + why;
   }
 
   void publishRoadmapMarkers() {

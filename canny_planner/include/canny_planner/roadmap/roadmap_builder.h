@@ -51,8 +51,12 @@ struct BuildStats {
   int undecided = 0;          ///< decisions not certified
   int freeBoxes = 0, blockedBoxes = 0, boundaryBoxes = 0;
   bool cancelled = false;
-  std::vector<std::string> notes;  ///< why something is undecided
+  std::vector<std::string> notes;  ///< why something is undecided (and remarks, kRemarkPrefix)
   void merge(const BuildStats& o);
+  /// The first note of a decision that keeps the build from being certified ("" if none).
+  std::string firstUndecided() const;
+  /// Notes of decisions left open that cannot change the components start with this.
+  static constexpr const char* kRemarkPrefix = "(kept, does not affect certification) ";
 };
 
 struct LevelResult {
