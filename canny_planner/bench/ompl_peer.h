@@ -8,6 +8,7 @@
 
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -169,11 +170,17 @@ private:
     Validity(const ob::SpaceInformationPtr& si, OmplPeer* peer) : ob::StateValidityChecker(si), peer_(peer) {
       specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
     }
+    // PRM checks for solutions (path costs, hence clearances) on a second
+    // thread while it grows its roadmap: one FclWorld serves both, in turn.
     bool isValid(const ob::State* s) const override {
+      std::lock_guard<std::mutex> lock(peer_->worldMutex_);
       ++peer_->checks_;
       return peer_->world_.valid(peer_->toJointValues(s));
     }
-    double clearance(const ob::State* s) const override { return peer_->world_.clearance(peer_->toJointValues(s)); }
+    double clearance(const ob::State* s) const override {
+      std::lock_guard<std::mutex> lock(peer_->worldMutex_);
+      return peer_->world_.clearance(peer_->toJointValues(s));
+    }
 
   private:
     OmplPeer* peer_;
@@ -232,6 +239,7 @@ private:
 
   std::vector<ValueRange> ranges_;
   FclWorld world_;
+  std::mutex worldMutex_;  ///< FclWorld is not thread-safe (ompl_peer's checker may be called from two threads)
   std::string name_;
   std::unique_ptr<og::SimpleSetup> ss_;
   Kind kind_ = Kind::Real;

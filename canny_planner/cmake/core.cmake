@@ -56,6 +56,10 @@ endfunction()
 canny_add_layer(algebra     DEPS Eigen3::Eigen canny_arb)
 canny_add_layer(geometry    DEPS canny_algebra assimp::assimp yaml-cpp ${OCTOMAP_LIBRARIES}
                             INCS ${OCTOMAP_INCLUDE_DIRS})
+# CGAL's exact kernel (convex decomposition of meshes) changes the FPU rounding
+# mode itself; GCC must not fold floating-point operations across those changes.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/convex_decomposition.cpp
+                            PROPERTIES COMPILE_OPTIONS -frounding-math)
 canny_add_layer(cspace      DEPS canny_geometry ${urdfdom_LIBRARIES}
                             INCS ${urdfdom_INCLUDE_DIRS} ${urdfdom_headers_INCLUDE_DIRS})
 canny_add_layer(constraints DEPS canny_cspace ${CANNY_FCL})

@@ -11,7 +11,7 @@
 #include "canny_planner/constraints/disjunctive_form.h"
 #include "canny_planner/constraints/primitive_forms.h"
 #include "canny_planner/cspace/content_hash.h"
-#include "canny_planner/geometry/convex_hull.h"
+#include "canny_planner/geometry/convex_decomposition.h"
 #include "canny_planner/geometry/polyhedron_ops.h"
 
 namespace canny::constraints {
@@ -20,10 +20,11 @@ namespace {
 using algebra::Interval;
 using cspace::HTransform;
 
-geometry::Polyhedron convexVersion(const geometry::Polyhedron& p) {
-  if (p.convex) return p;
-  geometry::Polyhedron h = geometry::convexHull(p.vertices, p.name + "/hull", true);
-  return h;
+/// The convex pieces of a collision piece: itself when convex, else its exact
+/// convex decomposition (a hull would fill its cavities; it is taken only
+/// where the URDF or scene asks for one, at load time).
+std::vector<geometry::Polyhedron> convexParts(const geometry::Polyhedron& p) {
+  return geometry::convexDecomposition(p);
 }
 
 void toRt(const HTransform<double>& X, Eigen::Matrix3d& R, Eigen::Vector3d& t) {
@@ -55,16 +56,18 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
       const geometry::Polyhedron& src = bodies[b].pieces[k];
       if (src.vertices.size() < 4 || src.faces.size() < 4)
         throw canny::Error("link '" + bodies[b].pieceLinks[k] + "': degenerate collision piece '" + src.name + "'");
-      RobotPiece rp;
-      rp.body = static_cast<int>(b);
-      rp.link = bodies[b].pieceLinks[k];
-      rp.source = src;
-      rp.shape = convexVersion(src);
-      if (options.perturbation > 0.0) rp.shape = geometry::insetTurned(rp.shape, options.perturbation, axis(rng));
-      const geometry::BoundingSphere s = geometry::boundingSphere(rp.shape);
-      rp.center = s.center;
-      rp.radius = s.radius;
-      c->robot_.push_back(std::move(rp));
+      for (geometry::Polyhedron& part : convexParts(src)) {
+        RobotPiece rp;
+        rp.body = static_cast<int>(b);
+        rp.link = bodies[b].pieceLinks[k];
+        rp.source = src;
+        rp.shape = std::move(part);
+        if (options.perturbation > 0.0) rp.shape = geometry::insetTurned(rp.shape, options.perturbation, axis(rng));
+        const geometry::BoundingSphere s = geometry::boundingSphere(rp.shape);
+        rp.center = s.center;
+        rp.radius = s.radius;
+        c->robot_.push_back(std::move(rp));
+      }
     }
   }
 
@@ -85,15 +88,18 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
         throw canny::Error("obstacle '" + ob.id + "': degenerate piece '" + piece.name + "'");
       for (const auto& v : piece.vertices)
         if (!v.allFinite()) throw canny::Error("obstacle '" + ob.id + "': non-finite vertex in '" + piece.name + "'");
-      ObstaclePiece op;
-      op.obstacle = ob.id;
-      op.source = geometry::transformed(piece, X_RS);
-      op.shape = convexVersion(op.source);
-      if (options.perturbation > 0.0) op.shape = geometry::insetTurned(op.shape, options.perturbation, axis(rng));
-      const geometry::Aabb a = geometry::boundingBox(op.shape);
-      op.box = {a.min, a.max};
-      boxes.push_back(op.box);
-      c->obstacles_.push_back(std::move(op));
+      const geometry::Polyhedron placed = geometry::transformed(piece, X_RS);
+      for (geometry::Polyhedron& part : convexParts(placed)) {
+        ObstaclePiece op;
+        op.obstacle = ob.id;
+        op.source = placed;
+        op.shape = std::move(part);
+        if (options.perturbation > 0.0) op.shape = geometry::insetTurned(op.shape, options.perturbation, axis(rng));
+        const geometry::Aabb a = geometry::boundingBox(op.shape);
+        op.box = {a.min, a.max};
+        boxes.push_back(op.box);
+        c->obstacles_.push_back(std::move(op));
+      }
     }
   }
   c->tree_ = AabbTree(boxes);

@@ -137,7 +137,8 @@ void PrismForm::mergeAffineDuplicates() {
   std::vector<double> radius(n);
   for (int i = 0; i < n; ++i) {
     centre[i] = Interval(box[i].mid());
-    radius[i] = std::max(box[i].hi() - box[i].mid(), box[i].mid() - box[i].lo());
+    radius[i] = std::max((Interval(box[i].hi()) - Interval(box[i].mid())).hi(),
+                         (Interval(box[i].mid()) - Interval(box[i].lo())).hi());  // rounded up
   }
   alias_.assign(pairs_.size(), {});
   merged_ = 0;

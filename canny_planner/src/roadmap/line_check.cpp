@@ -64,8 +64,9 @@ private:
     int piece = -1;
     for (size_t j = 0; j < bs_.size(); ++j) {
       if (bs_[j].hi() < bs_[best].lo()) continue;
-      set_.candidatePieces(g_, static_cast<int>(j), X.data(), cand);
-      if (cand.size() != 1 || (piece >= 0 && cand[0] != piece)) return -1;
+      bool degenerate = false;  // a piece vanishing identically could be the leaf's value too
+      set_.candidatePieces(g_, static_cast<int>(j), X.data(), cand, &degenerate);
+      if (degenerate || cand.size() != 1 || (piece >= 0 && cand[0] != piece)) return -1;
       piece = cand[0];
     }
     return best;
@@ -93,9 +94,11 @@ private:
   void push(double lo, double hi, int sign, int leaf) {
     if (hi < lo) return;
     const LeafId id = leaf >= 0 ? LeafId{g_, leaf} : LeafId{};
-    if (!pieces_.empty() && pieces_.back().sign == sign && sign != 0 && pieces_.back().hi == lo) {
+    // Adjacent pieces of one sign join (undecided ones only when they name the
+    // same leaf, so each end of a run keeps the leaf that vanishes there).
+    if (!pieces_.empty() && pieces_.back().sign == sign && sign != 0 && pieces_.back().hi == lo &&
+        (sign != 2 || pieces_.back().leaf == id)) {
       pieces_.back().hi = hi;
-      if (!pieces_.back().leaf.valid()) pieces_.back().leaf = id;
       return;
     }
     pieces_.push_back({lo, hi, sign, id});

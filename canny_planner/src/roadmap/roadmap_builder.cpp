@@ -27,8 +27,11 @@ void BuildStats::merge(const BuildStats& o) {
   blockedBoxes += o.blockedBoxes;
   boundaryBoxes += o.boundaryBoxes;
   cancelled = cancelled || o.cancelled;
-  for (const auto& n : o.notes)
-    if (notes.size() < 50) notes.push_back(n);
+  const std::string prefix = kRemarkPrefix;
+  for (const auto& n : o.notes) {
+    const bool isRemark = n.compare(0, prefix.size(), prefix) == 0;
+    if (notes.size() < (isRemark ? 20u : 50u)) notes.push_back(n);
+  }
 }
 
 std::string BuildStats::firstUndecided() const {
@@ -530,7 +533,9 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
           bool onCurve = true;
           if (pl.size() <= 2) {
             mid = 0.5 * (pl.front() + pl.back());
-            onCurve = correctAtFixedX1(ev, curve, mid);
+            const Eigen::VectorXd guess = mid;
+            // Newton must stay near the chord (not jump to another branch at this x1).
+            onCurve = correctAtFixedX1(ev, curve, mid) && (mid - guess).norm() <= 0.1 * (pl.back() - pl.front()).norm();
           }
           Box mb(m);
           for (int i = 0; i < m; ++i) mb[i] = Interval(mid[i]);

@@ -126,13 +126,16 @@ INSTANTIATE_TEST_SUITE_P(Planar, PrismFormRobots, ::testing::Values("planar_2r",
 // A translating robot with an edge parallel to an obstacle's: pieces that
 // are the same affine function are merged, and every piece value is at least
 // the exact primitive it stands for (so the set contains the exact one) and
-// within lift() of it.
+// within lift() of it. The post is turned by 1e-13 rad, so the merged pieces
+// differ by a few 1e-14 m: without the lift the representative would lie
+// below some of the pieces it stands for.
 TEST(PrismForm, MergedDuplicatesLiftTheSetOverTheExactOne) {
   auto cs = fixtures::loadSpace("planar_slider");
   geometry::Scene scene;
   geometry::Obstacle ob;
   ob.id = "post";
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(1e-13, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   X.translation() = Eigen::Vector3d(0.1, 0.0, 0.15);
   ob.pieces.push_back(geometry::transformed(geometry::makeBox(Eigen::Vector3d(0.3, 0.3, 0.3), "post"), X));
   scene.obstacles.push_back(ob);
@@ -143,19 +146,33 @@ TEST(PrismForm, MergedDuplicatesLiftTheSetOverTheExactOne) {
   // two box vertices against the triangle's face, two triangle vertices
   // against the box's face, one function.
   EXPECT_GE(pf->numMergedPieces(), 3);
+  EXPECT_GT(pf->lift(), 1e-15);
   EXPECT_LE(pf->lift(), 1e-12);
   std::mt19937 rng(9);
+  std::uniform_real_distribution<double> W(0.001, 0.2);
+  double below = 0.0;  // how far a representative alone falls below a piece it stands for
   for (int it = 0; it < 500; ++it) {
     auto x = fixtures::randomCoordinates(*cs, rng);
-    for (int g = 0; g < pf->numGroups(); ++g)
+    std::vector<Interval> box(x.size());
+    for (size_t i = 0; i < x.size(); ++i) box[i] = Interval(x[i] - W(rng), x[i] + W(rng));
+    for (int g = 0; g < pf->numGroups(); ++g) {
       for (int p = 0; p < pf->numPieces(g); ++p) {
         const int src = con->pieceIndex(pf->sourceGroup(g), pf->pieceRef(g, p));
         const double exact = con->pieceValue(pf->sourceGroup(g), src, x.data());
         const double here = pf->pieceValue(g, p, x.data());
-        ASSERT_GE(here, exact - 1e-15) << pf->pieceName(g, p);
-        ASSERT_LE(here - exact, pf->lift() + 1e-15) << pf->pieceName(g, p);
+        ASSERT_GE(here, exact - 4e-16) << pf->pieceName(g, p);
+        ASSERT_LE(here - exact, 2 * pf->lift() + 4e-16) << pf->pieceName(g, p);
+        EXPECT_GE(pf->pieceBound(g, p, box.data()).hi(), exact) << pf->pieceName(g, p);
+        below = std::max(below, exact - (here - pf->lift()));
       }
+      for (int l = 0; l < pf->numLeaves(g); ++l) {
+        std::vector<int> cand;
+        pf->candidatePieces(g, l, box.data(), cand);
+        for (int p : cand) EXPECT_EQ(pf->representative(g, p), p);  // merged pieces are named by their representative
+      }
+    }
   }
+  EXPECT_GT(below, 1e-15);  // the lift is needed
   // The same robot among boxes at generic yaw has no duplicates.
   auto generic = PrismForm::build(Constraints::build(cs, uprightScene(3)));
   ASSERT_TRUE(generic);

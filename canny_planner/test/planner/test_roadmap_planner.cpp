@@ -45,7 +45,7 @@ RoadmapHandle certifiedRoadmap(std::shared_ptr<const constraints::Constraints> P
   opt.planner = "roadmap";
   RoadmapHandle h = obtainRoadmap(P, opt);
   if (h.roadmap) {
-    EXPECT_TRUE(h.roadmap->certified()) << (h.roadmap->stats().notes.empty() ? "" : h.roadmap->stats().notes[0]);
+    EXPECT_TRUE(h.roadmap->certified()) << h.roadmap->stats().firstUndecided();
   }
   return h;
 }
@@ -162,6 +162,46 @@ objects:
   const PlanResult around = plan(*P, h, checker, {1.5, -1.5}, {-1.5, -0.5}, po);
   EXPECT_EQ(around.status, PlanStatus::Success) << around.message;
   EXPECT_TRUE(around.certified);
+}
+
+// A U-shaped mesh channel (one non-convex piece, kept exact by its convex
+// decomposition): the triangle fits in its slot. Its hull would fill the slot
+// and leave those configurations blocked; here they are free, and the cell
+// planner joins the slot to the outside with a certified path. (The
+// silhouette roadmap does not certify this scene yet: neighbouring parts of a
+// decomposition share a face, and pieces of two groups that are one function
+// leave their vertex systems undecided; docs/roadmap.md.)
+TEST(RoadmapPlanner, TranslatingTriangleEntersTheSlotOfAMeshChannel) {
+  ProblemSpec spec = loadProblemFiles(kSrc + "/config/robots/planar_slider.urdf", "");
+  spec.scene = geometry::loadSceneString(R"(
+frame: world
+objects:
+  - id: channel
+    type: mesh
+    mesh: u_channel.obj
+    scale: [2, 2, 1]
+    position: [-1, -1, 0]
+)", kSrc + "/canny_planner/test/geometry/data", "channel");
+  auto P = buildProblem(spec);
+  EXPECT_EQ(P->obstaclePieces().size(), 3u);  // the channel's convex parts
+  const std::vector<double> inSlot{0.0, 0.3}, inWall{0.0, -0.8}, outside{1.6, 1.6};
+  EXPECT_TRUE(P->evaluate(P->space().toCoordinates(inSlot)).free);
+  EXPECT_FALSE(P->evaluate(P->space().toCoordinates(inWall)).free);
+  const fixtures::Grid g = fixtures::floodFill(*P, {-2.0, -2.0}, {2.0, 2.0}, 80);
+  EXPECT_EQ(g.components, 1);
+  RoadmapServiceOptions opt;
+  opt.cacheDir.clear();
+  opt.planner = "cells";
+  const RoadmapHandle h = obtainRoadmap(P, opt);
+  ASSERT_TRUE(h.cells);
+  collision::PathChecker checker(P);
+  const PlanResult r = plan(*P, h, checker, inSlot, outside, PlanOptions{});
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.message;
+  EXPECT_TRUE(r.certified);
+  for (size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
+    const auto rep = checker.checkJointValues(r.waypoints[i], r.waypoints[i + 1], collision::Interpolation::JointLinear);
+    EXPECT_TRUE(!rep.colliding && rep.certified) << "segment " << i;
+  }
 }
 
 }  // namespace canny::planner

@@ -21,9 +21,10 @@
 /// movable joint) nor allowed to touch by GroupSpec::allowedCollisions.
 /// Pieces on the root body against obstacles do not depend on the
 /// configuration; they are checked once (staticCollisions()) and left out.
-/// Non-convex pieces are replaced by their convex hull in the tree (flagged
-/// conservative: a reported collision may be false, a free answer is safe);
-/// overlapDisjunctive() decides them exactly.
+/// A non-convex piece enters as the convex parts of its exact convex
+/// decomposition (geometry::convexDecomposition: their union is its solid),
+/// one robot or obstacle piece per part; a convex hull is used only where the
+/// URDF or the scene asks for one (then flagged conservative at load time).
 ///
 /// Immutable after build(); every method is const and thread-safe. Scratch
 /// space for the fast path lives in EvaluationWorkspace.
@@ -53,8 +54,8 @@ inline constexpr double kCriticalTie = 1e-12;
 struct RobotPiece {
   int body = -1;
   std::string link;
-  geometry::Polyhedron shape;        ///< convex (hull if the source was not), body frame
-  geometry::Polyhedron source;       ///< as loaded (maybe non-convex)
+  geometry::Polyhedron shape;        ///< convex (a part of the source's convex decomposition), body frame
+  geometry::Polyhedron source;       ///< as loaded (maybe non-convex; shared by its parts)
   Eigen::Vector3d center;            ///< bounding sphere, body frame
   double radius = 0.0;
 };
