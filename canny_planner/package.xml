@@ -31,6 +31,7 @@
   <depend>octomap</depend>
   <depend>assimp</depend>
   <depend>yaml-cpp</depend>
+  <build_depend>libcgal-dev</build_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
