@@ -284,7 +284,8 @@ int PrismForm::pieceOffset(int group, int leaf) const {
 }
 
 int PrismForm::sourceIndex(int group, int piece) const {
-  return c_->pieceIndex(pairs_.at(group).group, pieceRef(group, alias_.at(group).at(piece)));
+  const int rep = merged_ > 0 ? alias_[group][piece] : piece;
+  return c_->pieceIndex(pairs_.at(group).group, pieceRef(group, rep));
 }
 
 int PrismForm::sourcePiece(int group, int leaf, int k) const { return sourceIndex(group, pieceOffset(group, leaf) + k); }
@@ -351,6 +352,10 @@ void PrismForm::candidatePieces(int group, int leaf, const Interval* box, std::v
     if (!algebra::overlaps(pieces[k], m)) continue;
     if (pieces[k].lo() == 0.0 && pieces[k].hi() == 0.0) {
       if (degenerate) *degenerate = true;
+      continue;
+    }
+    if (merged_ == 0) {
+      out.push_back(base + k);
       continue;
     }
     const int r = alias_[group][base + k];  // merged pieces are named by their representative
