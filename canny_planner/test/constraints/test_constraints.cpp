@@ -181,7 +181,9 @@ TEST_P(Properties, GradientsMatchFiniteDifferencesAndBoundsEnclose) {
       for (int i = 0; i < n; ++i)
         EXPECT_TRUE(gb[i].lo() - 1e-12 <= gy[i] && gy[i] <= gb[i].hi() + 1e-12)
             << name << " gradient " << i << ": " << gy[i] << " outside [" << gb[i].lo() << ", " << gb[i].hi() << "]";
-      if (!isCandidate) EXPECT_GT(con->groupValue(g, y.data()), 0) << name << " broad phase dropped a touching group";
+      if (!isCandidate) {
+        EXPECT_GT(con->groupValue(g, y.data()), 0) << name << " broad phase dropped a touching group";
+      }
     }
   }
   EXPECT_GT(checked, 10) << name;

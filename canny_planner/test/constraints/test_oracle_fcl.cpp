@@ -107,7 +107,9 @@ TEST_P(Oracle, WedgeFormAgreesWithFclAndDisjunctiveForm) {
       }
     }
     const bool fast = con->isFree(x.data(), ws);
-    if (decidedAll) EXPECT_EQ(fast, fclFreeAll) << name << " config " << it;
+    if (decidedAll) {
+      EXPECT_EQ(fast, fclFreeAll) << name << " config " << it;
+    }
     if (fast) ++st.configsFree;
     if (it % 50 == 0) {
       const Evaluation ev = con->evaluate(x);

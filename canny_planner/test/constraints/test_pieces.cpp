@@ -166,7 +166,9 @@ TEST(Pieces, PerturbedFreeSpaceContainsTheTrueOne) {
     for (int it = 0; it < 3000; ++it) {
       auto x = fixtures::randomCoordinates(*cs, rng);
       const bool f0 = plain->isFree(x.data(), ws), f1 = turned->isFree(x.data(), ws);
-      if (f0) EXPECT_TRUE(f1) << name << ": a free configuration collides after the perturbation";
+      if (f0) {
+        EXPECT_TRUE(f1) << name << ": a free configuration collides after the perturbation";
+      }
       free += f0;
       blocked += !f0;
       freed += !f0 && f1;
