@@ -5,6 +5,9 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
+#include "canny_planner/collision/path_checker.h"
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/geometry/scene_loader.h"
 #include "canny_planner/planner/problem.h"
@@ -34,10 +37,27 @@ objects:
     position: [-0.33, 0, 0.2]
 )";
 
-inline std::shared_ptr<const constraints::Constraints> trap2r() {
-  ProblemSpec spec = loadProblemFiles(kSrc + "/config/robots/planar_2r.urdf", "");
-  spec.scene = geometry::loadSceneString(kTrapScene, kSrc + "/config/scenes", "trap");
+/// A robot of config/robots among a scene given as YAML text (mesh paths relative to baseDir).
+inline std::shared_ptr<const constraints::Constraints> problemWithScene(const std::string& robot, const char* yaml,
+                                                                        const std::string& baseDir,
+                                                                        const std::string& name) {
+  ProblemSpec spec = loadProblemFiles(kSrc + "/config/robots/" + robot, "");
+  spec.scene = geometry::loadSceneString(yaml, baseDir, name);
   return buildProblem(spec);
+}
+
+inline std::shared_ptr<const constraints::Constraints> trap2r() {
+  return problemWithScene("planar_2r.urdf", kTrapScene, kSrc + "/config/scenes", "trap");
+}
+
+/// Every segment of a returned path, replayed as executed (joint-linear) by
+/// the exact checker: proven free.
+inline void expectExecutedSegmentsFree(const collision::PathChecker& checker,
+                                       const std::vector<std::vector<double>>& waypoints, const std::string& what) {
+  for (size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    const auto rep = checker.checkJointValues(waypoints[i], waypoints[i + 1], collision::Interpolation::JointLinear);
+    EXPECT_TRUE(!rep.colliding && rep.certified) << what << " segment " << i;
+  }
 }
 
 /// Brute-force components of a grid of joint values (4-neighbour flood fill

@@ -120,10 +120,7 @@ TEST(RoadmapPlanner, TranslatingTriangleAmongPolygonsMatchesTheFloodFill) {
     const PlanResult r = plan(*P, h, checker, a, b, po);
     ASSERT_EQ(r.status, PlanStatus::Success) << r.message;
     EXPECT_TRUE(r.certified);
-    for (size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
-      const auto rep = checker.checkJointValues(r.waypoints[i], r.waypoints[i + 1], collision::Interpolation::JointLinear);
-      EXPECT_TRUE(!rep.colliding && rep.certified) << "query " << t << " segment " << i;
-    }
+    fixtures::expectExecutedSegmentsFree(checker, r.waypoints, "query " + std::to_string(t));
   }
 }
 
@@ -131,8 +128,7 @@ TEST(RoadmapPlanner, TranslatingTriangleAmongPolygonsMatchesTheFloodFill) {
 // triangle's vertical edge, so pieces are merged there too): two components,
 // and a certified "no path" from one side to the other.
 TEST(RoadmapPlanner, TranslatingTriangleBehindAWallHasACertifiedNoPath) {
-  ProblemSpec spec = loadProblemFiles(kSrc + "/config/robots/planar_slider.urdf", "");
-  spec.scene = geometry::loadSceneString(R"(
+  auto P = fixtures::problemWithScene("planar_slider.urdf", R"(
 frame: world
 objects:
   - id: wall
@@ -144,7 +140,6 @@ objects:
     dimensions: [0.3, 0.3, 0.3]
     position: [0.8, -0.9, 0.15]
 )", kSrc + "/config/scenes", "wall");
-  auto P = buildProblem(spec);
   auto form = constraints::PrismForm::build(P);
   ASSERT_TRUE(form);
   EXPECT_GE(form->numMergedPieces(), 1);
@@ -172,8 +167,7 @@ objects:
 // decomposition share a face, and pieces of two groups that are one function
 // leave their vertex systems undecided; docs/roadmap.md.)
 TEST(RoadmapPlanner, TranslatingTriangleEntersTheSlotOfAMeshChannel) {
-  ProblemSpec spec = loadProblemFiles(kSrc + "/config/robots/planar_slider.urdf", "");
-  spec.scene = geometry::loadSceneString(R"(
+  auto P = fixtures::problemWithScene("planar_slider.urdf", R"(
 frame: world
 objects:
   - id: channel
@@ -182,7 +176,6 @@ objects:
     scale: [2, 2, 1]
     position: [-1, -1, 0]
 )", kSrc + "/canny_planner/test/geometry/data", "channel");
-  auto P = buildProblem(spec);
   EXPECT_EQ(P->obstaclePieces().size(), 3u);  // the channel's convex parts
   const std::vector<double> inSlot{0.0, 0.3}, inWall{0.0, -0.8}, outside{1.6, 1.6};
   EXPECT_TRUE(P->evaluate(P->space().toCoordinates(inSlot)).free);
@@ -198,10 +191,7 @@ objects:
   const PlanResult r = plan(*P, h, checker, inSlot, outside, PlanOptions{});
   ASSERT_EQ(r.status, PlanStatus::Success) << r.message;
   EXPECT_TRUE(r.certified);
-  for (size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
-    const auto rep = checker.checkJointValues(r.waypoints[i], r.waypoints[i + 1], collision::Interpolation::JointLinear);
-    EXPECT_TRUE(!rep.colliding && rep.certified) << "segment " << i;
-  }
+  fixtures::expectExecutedSegmentsFree(checker, r.waypoints, "slot to outside");
 }
 
 }  // namespace canny::planner
