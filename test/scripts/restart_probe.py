@@ -123,15 +123,27 @@ class Restart(unittest.TestCase):
         # race lets it finish first).
         outcomes = []
         self.start_node(build_on_start=False)
-        res = self.build(planner='cells', wait=False, force=True)
-        self.assertEqual(res.error_code, res.SUCCESS, res.message)
-        deadline = time.time() + 30
-        st = self.get(planner='cells')
-        while st.state != 'building' or st.progress <= 0.0:
-            self.assertEqual(st.state, 'building', 'the build finished before the probe could kill it')
-            self.assertLess(time.time(), deadline)
-            time.sleep(0.005)
+        # The cells build of this scene takes a fraction of a second: when it
+        # finishes before the probe sees it under way, its cache file is
+        # removed and the build is forced again (a race of the probe, not of
+        # the node).
+        caught = False
+        for attempt in range(20):
+            res = self.build(planner='cells', wait=False, force=True)
+            self.assertEqual(res.error_code, res.SUCCESS, res.message)
+            deadline = time.time() + 30
             st = self.get(planner='cells')
+            while st.state == 'building' and st.progress <= 0.0:
+                self.assertLess(time.time(), deadline)
+                time.sleep(0.005)
+                st = self.get(planner='cells')
+            if st.state == 'building':
+                caught = True
+                break
+            self.wait_ready()
+            for f in self.cache_files():
+                os.remove(os.path.join(self.cache, f))
+        self.assertTrue(caught, 'the build finished before the probe could kill it, 20 times')
         key = st.stats.key
         progress = st.progress
         self.stop_node(signal.SIGKILL)
