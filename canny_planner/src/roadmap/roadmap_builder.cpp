@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <future>
 #include <map>
 #include <set>
@@ -136,37 +137,70 @@ struct Localized {
 /// Most possibly decisive pieces per localization box whose combinations are taken.
 constexpr size_t kMaxDecisive = 16;
 
-void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int maxDepth, Localized& out) {
+/// A group that is neither positive nor excluded in a box, with the leaves
+/// that may be its maximum there. A sub-box inherits the list: a group proven
+/// positive on a box is positive on its parts, and a leaf that is below
+/// another throughout a box is never the maximum on its parts, so the maximum
+/// over the kept leaves is the group's value everywhere in the sub-box.
+struct OpenGroup {
+  int group;
+  std::vector<int> leaves;
+};
+
+void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int maxDepth, Localized& out,
+              const std::vector<OpenGroup>* inherited = nullptr) {
   if (out.cancel && out.cancel->load()) return;
   if (out.bytes >= out.maxBytes) {  // memory budget spent: what is left is not searched
     out.truncated = true;
     return;
   }
   const int m = set.dimension();
+  std::vector<OpenGroup> candidates, open;
   std::vector<int> groups;
   set.candidateGroups(X.data(), groups);
+  std::sort(groups.begin(), groups.end());
+  if (!inherited) {
+    for (int g : groups) {
+      candidates.push_back({g, std::vector<int>(set.numLeaves(g))});
+      for (int j = 0; j < set.numLeaves(g); ++j) candidates.back().leaves[j] = j;
+    }
+    inherited = &candidates;
+  }
   std::vector<LeafId> decisive;
   std::vector<int> pieces;
-  bool blocked = false, anyOpen = false;
-  for (int g : groups) {
-    std::vector<Interval> b(set.numLeaves(g));
-    set.groupBounds(g, X.data(), b.data());
+  std::vector<Interval> bounds;
+  bool blocked = false;
+  for (const OpenGroup& og : *inherited) {
+    const int g = og.group, nl = static_cast<int>(og.leaves.size());
+    if (!std::binary_search(groups.begin(), groups.end(), g)) continue;  // apart (broad phase)
+    bounds.resize(std::max(nl, set.numLeaves(g)));
+    if (nl == set.numLeaves(g)) {
+      set.groupBounds(g, X.data(), bounds.data());
+    } else {
+      for (int k = 0; k < nl; ++k) bounds[k] = set.bound(g, og.leaves[k], X.data());
+    }
     Interval mx;
-    for (int j = 0; j < set.numLeaves(g); ++j) mx = j == 0 ? b[j] : algebra::max(mx, b[j]);
+    for (int k = 0; k < nl; ++k) mx = k == 0 ? bounds[k] : algebra::max(mx, bounds[k]);
     if (mx.certainlyPositive()) continue;
     if (mx.certainlyNegative()) blocked = true;
-    anyOpen = true;
-    // Leaves that may be the group's maximum and vanish here; of those, the
-    // pieces that may be the leaf's value and vanish (strata are by piece).
-    for (int j = 0; j < set.numLeaves(g); ++j) {
-      if (!b[j].containsZero() || b[j].hi() < mx.lo()) continue;
+    OpenGroup next{g, {}};
+    // Leaves that may be the group's maximum (kept for the sub-boxes); of
+    // those that may vanish here, the pieces that may be the leaf's value and
+    // vanish (strata are by piece).
+    for (int k = 0; k < nl; ++k) {
+      if (bounds[k].hi() < mx.lo()) continue;
+      const int j = og.leaves[k];
+      next.leaves.push_back(j);
+      if (!bounds[k].containsZero()) continue;
       bool degenerate = false;
       set.candidatePieces(g, j, X.data(), pieces, &degenerate);
       if (degenerate) out.degenerate = true;
       for (int p : pieces)
         if (set.pieceBound(g, p, X.data()).containsZero()) decisive.push_back({g, p});
     }
+    open.push_back(std::move(next));
   }
+  const bool anyOpen = !open.empty();
   std::sort(decisive.begin(), decisive.end());
   decisive.erase(std::unique(decisive.begin(), decisive.end()), decisive.end());
   if (blocked) {
@@ -186,8 +220,8 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
     Box a = X, b = X;
     a[k] = Interval(X[k].lo(), c);
     b[k] = Interval(c, X[k].hi());
-    localize(set, a, depth + 1, maxDepth, out);
-    localize(set, b, depth + 1, maxDepth, out);
+    localize(set, a, depth + 1, maxDepth, out, &open);
+    localize(set, b, depth + 1, maxDepth, out, &open);
     return;
   }
   ++out.boundaryBoxes;
@@ -199,17 +233,25 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
   const int index = static_cast<int>(out.boxes.size());
   out.boxes.push_back(X);
   out.bytes += static_cast<long>(sizeof(Box) + X.size() * sizeof(Interval) + 16);  // vector + heap block
-  for (int mask = 1; mask < (1 << n); ++mask) {
-    if (__builtin_popcount(static_cast<unsigned>(mask)) > m) continue;
-    std::vector<LeafId> c;
-    for (int i = 0; i < n; ++i)
-      if (mask & (1 << i)) c.push_back(decisive[i]);
-    auto [it, inserted] = out.combos.try_emplace(std::move(c));
-    if (inserted)  // map node, key and index vector headers
-      out.bytes += static_cast<long>(64 + it->first.size() * sizeof(LeafId) + 2 * sizeof(std::vector<int>));
-    it->second.push_back(index);
-    out.bytes += static_cast<long>(sizeof(int));
-  }
+  // Every combination of at most m of them, in increasing index order (the
+  // pieces are sorted, so each key is sorted).
+  std::vector<int> pick;
+  std::vector<LeafId> c;
+  std::function<void(int)> extend = [&](int from) {
+    for (int i = from; i < n; ++i) {
+      pick.push_back(i);
+      c.clear();
+      for (int k : pick) c.push_back(decisive[k]);
+      auto [it, inserted] = out.combos.try_emplace(c);
+      if (inserted)  // map node, key and index vector headers
+        out.bytes += static_cast<long>(64 + it->first.size() * sizeof(LeafId) + 2 * sizeof(std::vector<int>));
+      it->second.push_back(index);
+      out.bytes += static_cast<long>(sizeof(int));
+      if (static_cast<int>(pick.size()) < m) extend(i + 1);
+      pick.pop_back();
+    }
+  };
+  extend(0);
 }
 
 bool meets(const Box& a, const Interval* b) {
