@@ -37,9 +37,11 @@ TEST(SimplifiedVoronoi, WallsOfARectangleGiveItsMedialAxis) {
   const auto& st = d->stats();
   EXPECT_EQ(st.components, 1);
   // Unresolved boxes only where three walls tie, at (1, 1) and (3, 1).
-  for (const auto& n : d->nodes())
-    if (n.kind == VoronoiNode::Junction)
+  for (const auto& n : d->nodes()) {
+    if (n.kind == VoronoiNode::Junction) {
       EXPECT_LT(std::min(std::hypot(n.x[0] - 1, n.x[1] - 1), std::hypot(n.x[0] - 3, n.x[1] - 1)), 0.05);
+    }
+  }
   // Medial axis: y = 1 for x in [1, 3], and the four diagonals to the corners.
   const double segs[5][4] = {{1, 1, 3, 1}, {0, 0, 1, 1}, {0, 2, 1, 1}, {4, 0, 3, 1}, {4, 2, 3, 1}};
   double length = 0.0;
