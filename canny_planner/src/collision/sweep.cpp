@@ -145,7 +145,42 @@ private:
     motion_.rates(a, b, ang_, lin_);
   }
 
-  double deltaOf(const SweepModel::Piece& p) const { return pieceDelta(p, ang_, lin_, h_); }
+  /// Motion bound of a piece over the node: pieceDelta() with each joint's
+  /// lever cut to what the midpoint shows. In the frame of the body a joint
+  /// moves, its axis is fixed and the piece moves only by the joints below, so
+  /// over the node the piece's distance from the axis is at most its distance
+  /// at the midpoint (bounding sphere, with the rounding of the placement)
+  /// plus h times the speed the joints below give it (static levers).
+  double deltaOf(int piece) {
+    if (deltaStamp_.size() != M_.pieces.size()) deltaStamp_.assign(M_.pieces.size(), -1), delta_.resize(M_.pieces.size());
+    if (deltaStamp_[piece] == stamp_) return delta_[piece];
+    deltaStamp_[piece] = stamp_;
+    const SweepModel::Piece& sp = M_.pieces[piece];
+    const BodyPose& X = poses_[sp.body];
+    const Eigen::Vector3d c = X.R * sp.center + X.t;
+    const double eC = X.eR * sp.center.lpNorm<1>() + X.et +
+                      6 * kU * ((1 + X.eR) * sp.center.lpNorm<1>() + X.t.lpNorm<Eigen::Infinity>());
+    double v = 0, below = 0;
+    for (size_t k = 0; k < sp.lever.size(); ++k) {
+      const auto [j, staticLever] = sp.lever[k];
+      double lever = staticLever;
+      if (ang_[j] > 0) {
+        const BodyPose& B = poses_[sp.axes[k].body];
+        const Eigen::Vector3d r = c - B.t;
+        double d = r.norm();
+        if (sp.axes[k].axis.squaredNorm() > 0) {
+          const Eigen::Vector3d a = B.R * sp.axes[k].axis;
+          d = (r - r.dot(a) * a).norm();
+        }
+        const double slack = eC + B.et + r.lpNorm<1>() * (12 * B.eR + 64 * kU) + magic::kTinyRadius;
+        lever = std::min(staticLever, upper(upper(d * (1 + 8 * kU) + slack + sp.radius) + upper(h_ * below)));
+      }
+      v += ang_[j] * lever + lin_[j];
+      below += ang_[j] * staticLever + lin_[j];
+      below = upper(below);
+    }
+    return delta_[piece] = upper(upper(v) * h_);
+  }
 
   Placed& place(int piece) {
     Placed& P = placed_[piece];
@@ -161,7 +196,7 @@ private:
       P.maxAbs = std::max(P.maxAbs, P.v[i].lpNorm<Eigen::Infinity>());
     }
     P.eV = upper(X.eR * sp.norm1 + X.et + 6 * kU * ((1 + X.eR) * sp.norm1 + X.t.lpNorm<Eigen::Infinity>()));
-    P.delta = deltaOf(sp);
+    P.delta = deltaOf(piece);
     return P;
   }
 
@@ -219,7 +254,7 @@ private:
     const Eigen::Vector3d c = X.R * sp.center + X.t;
     const double eC = X.eR * sp.center.lpNorm<1>() + X.et +
                       6 * kU * ((1 + X.eR) * sp.center.lpNorm<1>() + X.t.lpNorm<Eigen::Infinity>());
-    const double dP = deltaOf(sp);
+    const double dP = deltaOf(p.piece);
     if (!p.self) {
       const constraints::Box3& box = M_.obstacles[p.other].box;
       double d2 = 0;
@@ -237,7 +272,7 @@ private:
                        6 * kU * ((1 + Y.eR) * sq.center.lpNorm<1>() + Y.t.lpNorm<Eigen::Infinity>());
     const double dist = (c - cq).norm() * (1 - 8 * kU) - 2 * (eC + eCq) -
                         8 * kU * (c.lpNorm<Eigen::Infinity>() + cq.lpNorm<Eigen::Infinity>());
-    return dist > upper(sp.radius + sq.radius + dP + deltaOf(sq));
+    return dist > upper(sp.radius + sq.radius + dP + deltaOf(p.other));
   }
 
   /// Gap (minQ - maxP) along a, computed in double.
@@ -591,6 +626,8 @@ private:
   SweepResult res_;
   long budget_ = 0;
   long stamp_ = 0;
+  std::vector<long> deltaStamp_;  ///< per piece: node of delta_
+  std::vector<double> delta_;
   double m_ = 0, h_ = 0;
   std::vector<cspace::JointInput<Interval>> inI_;
   std::vector<cspace::JointInput<Ball>> inB_;
@@ -657,6 +694,10 @@ SweepModel::SweepModel(const constraints::Constraints& c) {
     for (int b = rp.body; b > 0; b = bodies[b].parent) {
       const int j = bodies[b].joint;
       p.lever.push_back({j, upper(L)});
+      Piece::Axis ax;
+      ax.body = b;
+      if (joints[j].kind != cspace::JointKind::Floating) ax.axis = joints[j].axis.normalized();
+      p.axes.push_back(ax);
       L += bodies[b].X_PJ.translation().norm() * (1 + 4 * kU) + reach[j];
     }
     pieces.push_back(std::move(p));

@@ -51,8 +51,17 @@ struct SweepModel {
     double radius = 0;
     double norm1 = 0;        ///< max |vertex|_1 (body frame)
     std::vector<Eigen::Vector3d> edgeDirs;  ///< pairwise non-parallel edge directions
-    /// (robot joint, distance bound from the joint's origin to any point of the piece)
+    /// (robot joint, distance bound from the joint's origin to any point of the
+    /// piece), from the piece's own body up to the root
     std::vector<std::pair<int, double>> lever;
+    /// Per lever entry: the body the joint moves and its rotation axis in that
+    /// body's frame (through the body's origin); zero for a free rotation
+    /// (floating joint), whose lever is the distance from the origin.
+    struct Axis {
+      int body = 0;
+      Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+    };
+    std::vector<Axis> axes;
     double faceSlack = 0;    ///< bound on |n . v - c| over the faces' vertices (rounding of the model)
   };
   struct Obstacle {
