@@ -172,7 +172,8 @@ private:
           const Eigen::Vector3d a = B.R * sp.axes[k].axis;
           d = (r - r.dot(a) * a).norm();
         }
-        const double slack = eC + B.et + r.lpNorm<1>() * (12 * B.eR + 64 * kU) + magic::kTinyRadius;
+        // eC and et bound coordinates: 2x covers their Euclidean norms.
+        const double slack = 2 * (eC + B.et) + r.lpNorm<1>() * (12 * B.eR + 64 * kU) + magic::kTinyRadius;
         lever = std::min(staticLever, upper(upper(d * (1 + 8 * kU) + slack + sp.radius) + upper(h_ * below)));
       }
       v += ang_[j] * lever + lin_[j];
@@ -651,10 +652,11 @@ SweepModel::SweepModel(const constraints::Constraints& c) {
   // Largest translation a joint's own motion can add to its body's origin.
   std::vector<double> reach(joints.size(), 0.0);
   const auto& coords = c.space().coordinates();
+  // Prismatic joints in the group or held at a fixed value (inside the limits).
+  for (size_t j = 0; j < joints.size(); ++j)
+    if (joints[j].kind == cspace::JointKind::Prismatic && joints[j].mimicOf.empty())
+      reach[j] = std::max(std::fabs(joints[j].lower), std::fabs(joints[j].upper));
   for (const auto& gj : c.space().groupJoints()) {
-    const auto& jm = joints[gj.joint];
-    if (jm.kind == cspace::JointKind::Prismatic)
-      reach[gj.joint] = std::max(std::fabs(jm.lower), std::fabs(jm.upper));
     if (gj.chart == cspace::Chart::Planar || gj.chart == cspace::Chart::Floating) {
       double r2 = 0;
       const int nt = gj.chart == cspace::Chart::Planar ? 2 : 3;
