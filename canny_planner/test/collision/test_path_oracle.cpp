@@ -17,8 +17,10 @@
 // pieces: d / (V_a + V_b)), and the grid points before that are free. The
 // result is the one of sampling every grid point, at a fraction of the cost.
 // Grid points inside a reported interval are not evidence of a miss; they are
-// sampled until one collides (a reported collision that no grid point sees
-// is a false positive: a contact shorter than the step, or touching).
+// sampled until one collides, and an interval that no grid point sees
+// colliding (shorter than the step) is checked at its midpoint: a false
+// positive is a certified interval (or decide mode's proven point) that the
+// static predicate finds free there (touching, or a wrong report).
 // Uncertified reports (treated as colliding by the planner) are counted
 // apart and are never false positives.
 //
@@ -77,7 +79,9 @@ public:
     std::vector<double> shift(robot.joints().size(), 0.0);
     for (size_t j = 0; j < robot.joints().size(); ++j) {
       const auto& J = robot.joints()[j];
-      if (J.kind == cspace::JointKind::Prismatic) shift[j] = std::max(std::abs(J.lower), std::abs(J.upper));
+      if (J.kind != cspace::JointKind::Prismatic) continue;
+      const auto& L = J.mimicOf.empty() ? J : robot.joints()[robot.jointIndex(J.mimicOf)];
+      shift[j] = std::max(std::abs(L.lower), std::abs(L.upper)) + (J.mimicOf.empty() ? 0.0 : std::abs(J.mimicOffset));
     }
     for (const auto& gj : space.groupJoints()) {
       const auto kind = robot.joints()[gj.joint].kind;
@@ -186,10 +190,10 @@ public:
         gap = (b.lo - centers_[a]).cwiseMax(centers_[a] - b.hi).cwiseMax(0.0).norm() - radius_[a];
         closing = speed_[a];
       }
-      if (gap <= 0) return 0.0;
+      if (!(gap > 0)) return 0.0;  // NaN included
       if (closing > 0) reach = std::min(reach, gap / closing);
     }
-    return reach * (1 - 1e-9);
+    return std::min(reach * (1 - 1e-9), 2.0);  // no pairs: past the segment
   }
 
 private:
@@ -258,13 +262,15 @@ TEST_P(PathOracle, NoFalseNegatives) {
         t.grid += n + 1;
         const char* what = mode == 0 ? " decide" : " full";
         const char* interp = in == Interpolation::Algebraic ? " algebraic" : " joint-linear";
-        bool anySample = false;
+        // Per reported interval: a grid point inside it was seen colliding.
+        std::vector<char> seen(r.intervals.size(), 0);
         for (long i = 0; i <= n;) {
           const double s = i * step;
           const auto cover = std::find_if(r.intervals.begin(), r.intervals.end(), [&](const auto& iv) {
             return iv.first - kTol <= s && s <= iv.second + kTol;
           });
-          if (cover != r.intervals.end() && (anySample || mode == 0)) {
+          const size_t ci = static_cast<size_t>(cover - r.intervals.begin());
+          if (cover != r.intervals.end() && (mode == 0 || seen[ci])) {
             i = std::max(i + 1, static_cast<long>(std::floor((cover->second + kTol) / step)) + 1);
             continue;
           }
@@ -272,7 +278,7 @@ TEST_P(PathOracle, NoFalseNegatives) {
           ++t.checked;
           if (!cons->isFree(x.data(), ws)) {
             if (cover != r.intervals.end()) {
-              anySample = true;
+              seen[ci] = 1;
             } else {
               ++t.misses;
               ADD_FAILURE() << c.robot << " segment " << k << interp << what << ": sample s=" << s
@@ -283,16 +289,22 @@ TEST_P(PathOracle, NoFalseNegatives) {
           }
           i += static_cast<long>(std::floor(advance.freeReach(ws) / step)) + 1;
         }
+        // A certified collision must collide: decide mode at its proven point;
+        // the full report in every interval (one no grid point saw colliding,
+        // e.g. shorter than the step, at its midpoint).
+        std::vector<double> claims;
         if (mode == 0 && r.colliding) {
-          // The proven colliding point must collide.
-          const auto x = pointAt(r.contacts.empty() ? r.intervals.front().first : r.contacts.front().s);
+          claims.push_back(r.contacts.empty() ? r.intervals.front().first : r.contacts.front().s);
+        } else if (mode == 1) {
+          for (size_t ci = 0; ci < r.intervals.size(); ++ci)
+            if (!seen[ci]) claims.push_back(0.5 * (r.intervals[ci].first + r.intervals[ci].second));
+        }
+        for (double s : claims) {
+          const auto x = pointAt(s);
           const bool fp = r.certified && cons->isFree(x.data(), ws);
           t.falsePositives += fp;
-          if (fp) std::cout << c.robot << " segment " << k << interp << what << ": reported contact at s="
-                            << (r.contacts.empty() ? r.intervals.front().first : r.contacts.front().s)
+          if (fp) std::cout << c.robot << " segment " << k << interp << what << ": reported collision at s=" << s
                             << " is free by the static predicate" << std::endl;
-        } else {
-          t.falsePositives += r.colliding && r.certified && !anySample;
         }
       }
     }
