@@ -151,15 +151,34 @@ private:
   /// over the node the piece's distance from the axis is at most its distance
   /// at the midpoint (bounding sphere, with the rounding of the placement)
   /// plus h times the speed the joints below give it (static levers).
-  double deltaOf(int piece) {
-    if (deltaStamp_.size() != M_.pieces.size()) deltaStamp_.assign(M_.pieces.size(), -1), delta_.resize(M_.pieces.size());
-    if (deltaStamp_[piece] == stamp_) return delta_[piece];
-    deltaStamp_[piece] = stamp_;
+  /// A piece's bounding-sphere centre at the node's midpoint, with a bound
+  /// on the error of each coordinate; computed once per node.
+  struct Centre {
+    long stamp = -1;
+    Eigen::Vector3d c;
+    double e = 0, delta = 0;
+    long deltaStamp = -1;
+  };
+  Centre& centre(int piece) {
+    if (centres_.size() != M_.pieces.size()) centres_.resize(M_.pieces.size());
+    Centre& C = centres_[piece];
+    if (C.stamp == stamp_) return C;
+    C.stamp = stamp_;
     const SweepModel::Piece& sp = M_.pieces[piece];
     const BodyPose& X = poses_[sp.body];
-    const Eigen::Vector3d c = X.R * sp.center + X.t;
-    const double eC = X.eR * sp.center.lpNorm<1>() + X.et +
-                      6 * kU * ((1 + X.eR) * sp.center.lpNorm<1>() + X.t.lpNorm<Eigen::Infinity>());
+    C.c = X.R * sp.center + X.t;
+    C.e = X.eR * sp.center.lpNorm<1>() + X.et +
+          6 * kU * ((1 + X.eR) * sp.center.lpNorm<1>() + X.t.lpNorm<Eigen::Infinity>());
+    return C;
+  }
+
+  double deltaOf(int piece) {
+    Centre& C = centre(piece);
+    if (C.deltaStamp == stamp_) return C.delta;
+    C.deltaStamp = stamp_;
+    const SweepModel::Piece& sp = M_.pieces[piece];
+    const Eigen::Vector3d& c = C.c;
+    const double eC = C.e;
     double v = 0, below = 0;
     for (size_t k = 0; k < sp.lever.size(); ++k) {
       const auto [j, staticLever] = sp.lever[k];
@@ -180,7 +199,7 @@ private:
       below += ang_[j] * staticLever + lin_[j];
       below = upper(below);
     }
-    return delta_[piece] = upper(upper(v) * h_);
+    return C.delta = upper(upper(v) * h_);
   }
 
   Placed& place(int piece) {
@@ -251,10 +270,9 @@ private:
   // ------------------------------------------------------------ tests
   bool spheresApart(const SweepModel::Pair& p) {
     const SweepModel::Piece& sp = M_.pieces[p.piece];
-    const BodyPose& X = poses_[sp.body];
-    const Eigen::Vector3d c = X.R * sp.center + X.t;
-    const double eC = X.eR * sp.center.lpNorm<1>() + X.et +
-                      6 * kU * ((1 + X.eR) * sp.center.lpNorm<1>() + X.t.lpNorm<Eigen::Infinity>());
+    const Centre& P = centre(p.piece);
+    const Eigen::Vector3d& c = P.c;
+    const double eC = P.e;
     const double dP = deltaOf(p.piece);
     if (!p.self) {
       const constraints::Box3& box = M_.obstacles[p.other].box;
@@ -267,10 +285,9 @@ private:
       return std::sqrt(d2) * (1 - 4 * kU) > upper(sp.radius + dP);
     }
     const SweepModel::Piece& sq = M_.pieces[p.other];
-    const BodyPose& Y = poses_[sq.body];
-    const Eigen::Vector3d cq = Y.R * sq.center + Y.t;
-    const double eCq = Y.eR * sq.center.lpNorm<1>() + Y.et +
-                       6 * kU * ((1 + Y.eR) * sq.center.lpNorm<1>() + Y.t.lpNorm<Eigen::Infinity>());
+    const Centre& Q = centre(p.other);
+    const Eigen::Vector3d& cq = Q.c;
+    const double eCq = Q.e;
     const double dist = (c - cq).norm() * (1 - 8 * kU) - 2 * (eC + eCq) -
                         8 * kU * (c.lpNorm<Eigen::Infinity>() + cq.lpNorm<Eigen::Infinity>());
     return dist > upper(sp.radius + sq.radius + dP + deltaOf(p.other));
@@ -627,8 +644,7 @@ private:
   SweepResult res_;
   long budget_ = 0;
   long stamp_ = 0;
-  std::vector<long> deltaStamp_;  ///< per piece: node of delta_
-  std::vector<double> delta_;
+  std::vector<Centre> centres_;  ///< per piece
   double m_ = 0, h_ = 0;
   std::vector<cspace::JointInput<Interval>> inI_;
   std::vector<cspace::JointInput<Ball>> inB_;
