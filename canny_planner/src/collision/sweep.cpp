@@ -27,12 +27,28 @@ constexpr double kU = magic::kUnitRoundoff;
 
 double upper(double x) { return x * magic::kRadiusSafety + magic::kTinyRadius; }
 
-/// h * (sum over the joints above the piece of angular rate x lever + linear rate).
+/// h * (sum over the joints of the piece's first n lever entries of angular
+/// rate x lever + linear rate).
 double pieceDelta(const SweepModel::Piece& p, const std::vector<double>& ang, const std::vector<double>& lin,
-                  double h) {
+                  double h, size_t n) {
   double v = 0;
-  for (const auto& [j, lever] : p.lever) v += ang[j] * lever + lin[j];
+  for (size_t k = 0; k < std::min(n, p.lever.size()); ++k) {
+    const auto [j, lever] = p.lever[k];
+    v += ang[j] * lever + lin[j];
+  }
   return upper(upper(v) * h);
+}
+
+/// Faces of a polyhedron with pairwise non-parallel normals (one of each
+/// opposite pair): the separating-axis candidates of its face directions.
+std::vector<int> axisFacesOf(const geometry::Polyhedron& p) {
+  std::vector<int> out;
+  for (size_t f = 0; f < p.faces.size(); ++f) {
+    bool dup = false;
+    for (int g : out) dup |= p.faces[g].normal.cross(p.faces[f].normal).squaredNorm() < 1e-18;
+    if (!dup) out.push_back(static_cast<int>(f));
+  }
+  return out;
 }
 
 /// Pairwise non-parallel directions among the edges of a polyhedron.
@@ -156,7 +172,8 @@ private:
   struct Centre {
     long stamp = -1;
     Eigen::Vector3d c;
-    double e = 0, delta = 0;
+    double e = 0;
+    std::vector<double> delta;  ///< [n]: the bound from the first n lever entries
     long deltaStamp = -1;
   };
   Centre& centre(int piece) {
@@ -172,14 +189,21 @@ private:
     return C;
   }
 
-  double deltaOf(int piece) {
+  /// The motion bound from the joints of the piece's first n lever entries
+  /// (n < 0: all of them).
+  double deltaOf(int piece, int n = -1) {
     Centre& C = centre(piece);
-    if (C.deltaStamp == stamp_) return C.delta;
+    if (C.deltaStamp != stamp_) motionBounds(piece, C);
+    return n < 0 ? C.delta.back() : C.delta[n];
+  }
+
+  void motionBounds(int piece, Centre& C) {
     C.deltaStamp = stamp_;
     const SweepModel::Piece& sp = M_.pieces[piece];
     const Eigen::Vector3d& c = C.c;
     const double eC = C.e;
     double v = 0, below = 0;
+    C.delta.assign(sp.lever.size() + 1, 0.0);
     for (size_t k = 0; k < sp.lever.size(); ++k) {
       const auto [j, staticLever] = sp.lever[k];
       double lever = staticLever;
@@ -198,8 +222,8 @@ private:
       v += ang_[j] * lever + lin_[j];
       below += ang_[j] * staticLever + lin_[j];
       below = upper(below);
+      C.delta[k + 1] = upper(upper(v) * h_);
     }
-    return C.delta = upper(upper(v) * h_);
   }
 
   Placed& place(int piece) {
@@ -247,10 +271,10 @@ private:
   }
 
   // ------------------------------------------------------------ views of the other piece
-  /// The second piece of a pair as the tests see it (an obstacle is exact, delta 0).
+  /// The second piece of a pair as the tests see it (an obstacle is exact).
   struct Other {
     const std::vector<Eigen::Vector3d>* v = nullptr;
-    double maxAbs = 0, eV = 0, delta = 0;
+    double maxAbs = 0, eV = 0;
   };
 
   Other other(const SweepModel::Pair& p) {
@@ -258,7 +282,7 @@ private:
     if (p.self) {
       Placed& Q = place(p.other);
       o.v = &Q.v;
-      o.maxAbs = Q.maxAbs, o.eV = Q.eV, o.delta = Q.delta;
+      o.maxAbs = Q.maxAbs, o.eV = Q.eV;
     } else {
       const auto& ob = M_.obstacles[p.other];
       o.v = &ob.shape->vertices;
@@ -273,7 +297,7 @@ private:
     const Centre& P = centre(p.piece);
     const Eigen::Vector3d& c = P.c;
     const double eC = P.e;
-    const double dP = deltaOf(p.piece);
+    const double dP = deltaOf(p.piece, p.leversP);
     if (!p.self) {
       const constraints::Box3& box = M_.obstacles[p.other].box;
       double d2 = 0;
@@ -290,7 +314,7 @@ private:
     const double eCq = Q.e;
     const double dist = (c - cq).norm() * (1 - 8 * kU) - 2 * (eC + eCq) -
                         8 * kU * (c.lpNorm<Eigen::Infinity>() + cq.lpNorm<Eigen::Infinity>());
-    return dist > upper(sp.radius + sq.radius + dP + deltaOf(p.other));
+    return dist > upper(sp.radius + sq.radius + dP + deltaOf(p.other, p.leversQ));
   }
 
   /// Gap (minQ - maxP) along a, computed in double.
@@ -309,13 +333,16 @@ private:
     return minQ - maxP;
   }
 
-  /// Certified: the plane with normal a separates P(s) and Q(s) for all s in the node.
-  static bool planeSeparates(const Eigen::Vector3d& a, const Placed& P, const Other& Q, double* gapOut = nullptr) {
+  /// Certified: a plane with normal a at the midpoint separates P(s) and
+  /// Q(s) for all s in the node, where no point of P (Q) moves farther than
+  /// dP (dQ) from its place at the midpoint. The plane is fixed in the frame
+  /// those bounds are relative to (the world for an obstacle pair, the common
+  /// ancestor body of a self pair); distances do not depend on the frame.
+  static bool planeSeparates(const Eigen::Vector3d& a, const Placed& P, const Other& Q, double dP, double dQ) {
     double rev;
     const double gap = gapAlong(a, P.v, *Q.v, rev);
-    if (gapOut) *gapOut = gap;
     const double na = a.norm() * (1 + 4 * kU);
-    const double need = na * (P.delta + Q.delta + 2 * P.eV + 2 * Q.eV) +
+    const double need = na * (dP + dQ + 2 * P.eV + 2 * Q.eV) +
                         32 * kU * a.lpNorm<Eigen::Infinity>() * (P.maxAbs + Q.maxAbs) + magic::kTinyRadius;
     return gap > upper(need);
   }
@@ -335,19 +362,18 @@ private:
       if (g > bestGap) bestGap = g, best = a;
       if (rev > bestGap) bestGap = rev, best = -a;
     };
-    for (const auto& n : P.n) tryAxis(n);
-    const std::vector<Eigen::Vector3d>* qn;
-    std::vector<Eigen::Vector3d> qdirs;
+    // One face per normal direction: gapAlong sees both orientations.
+    for (int f : M_.pieces[p.piece].axisFaces) tryAxis(P.n[f]);
     const std::vector<Eigen::Vector3d>* qd;
     if (p.self) {
       Placed& Qp = faces(p.other);
-      qn = &Qp.n;
+      for (int f : M_.pieces[p.other].axisFaces) tryAxis(Qp.n[f]);
       qd = &edges(p.other).dirs;
     } else {
-      qn = &obstacleNormals(p.other);
+      const auto& qn = obstacleNormals(p.other);
+      for (int f : M_.obstacles[p.other].axisFaces) tryAxis(qn[f]);
       qd = &M_.obstacles[p.other].edgeDirs;
     }
-    for (const auto& n : *qn) tryAxis(n);
     // Edge-edge axes only where no face plane separates at all: a positive
     // face gap too small for the motion bounds shrinks with the node instead.
     if (bestGap > 0) return bestGap;
@@ -480,12 +506,13 @@ private:
     if (spheresApart(p)) return Verdict::Free;
     Placed& P = place(p.piece);
     const Other Q = other(p);
-    if (axis_[k].squaredNorm() > 0 && planeSeparates(axis_[k], P, Q)) return Verdict::Free;
+    const double dP = deltaOf(p.piece, p.leversP), dQ = p.self ? deltaOf(p.other, p.leversQ) : 0.0;
+    if (axis_[k].squaredNorm() > 0 && planeSeparates(axis_[k], P, Q, dP, dQ)) return Verdict::Free;
     Eigen::Vector3d a = Eigen::Vector3d::Zero();
     const double gap = bestAxis(p, a);
     if (gap > 0) {
       axis_[k] = a;
-      return planeSeparates(a, P, Q) ? Verdict::Free : Verdict::Undecided;
+      return planeSeparates(a, P, Q, dP, dQ) ? Verdict::Free : Verdict::Undecided;
     }
     bool whole = false;
     overlapProofs(p, whole, collidesAtMid);
@@ -705,6 +732,7 @@ SweepModel::SweepModel(const constraints::Constraints& c) {
     }
     p.radius = upper(cx * (1 + 8 * kU));
     p.edgeDirs = uniqueDirections(rp.shape);
+    p.axisFaces = axisFacesOf(rp.shape);
     p.faceSlack = faceSlackOf(rp.shape);
     // Walk to the root: the distance from joint b's origin to the piece is at
     // most the link offsets (and prismatic reaches) below b plus rho.
@@ -731,19 +759,44 @@ SweepModel::SweepModel(const constraints::Constraints& c) {
       o.maxAbs = std::max(o.maxAbs, v.lpNorm<Eigen::Infinity>());
     }
     o.edgeDirs = uniqueDirections(op.shape);
+    o.axisFaces = axisFacesOf(op.shape);
     o.faceSlack = faceSlackOf(op.shape);
     obstacles.push_back(std::move(o));
   }
-  for (const auto& ps : c.pairs()) pairs.push_back({ps.robotPiece, ps.other, ps.self});
+  for (const auto& ps : c.pairs()) {
+    Pair pr{ps.robotPiece, ps.other, ps.self};
+    const Piece& P = pieces[ps.robotPiece];
+    pr.leversP = static_cast<int>(P.lever.size());
+    if (ps.self) {
+      const Piece& Q = pieces[ps.other];
+      // Common ancestor: the first body above Q's that is P's body or above it.
+      std::vector<char> aboveP(bodies.size(), 0);
+      for (int b = P.body;; b = bodies[b].parent) {
+        aboveP[b] = 1;
+        if (b == 0) break;
+      }
+      int anc = Q.body;
+      while (!aboveP[anc]) anc = bodies[anc].parent;
+      auto below = [anc](const Piece& x) {
+        int n = 0;
+        while (n < static_cast<int>(x.axes.size()) && x.axes[n].body != anc) ++n;
+        return n;
+      };
+      pr.leversP = below(P);
+      pr.leversQ = below(Q);
+    }
+    pairs.push_back(pr);
+  }
   geometry = pairGeometries(c);
   constraints = &c;
 }
 
-double motionBound(const SweepModel& model, const SegmentMotion& motion, int piece, double a, double b) {
+double motionBound(const SweepModel& model, const SegmentMotion& motion, int piece, double a, double b, int levers) {
   std::vector<double> ang, lin;
   motion.rates(a, b, ang, lin);
   const double m = 0.5 * (a + b);
-  return pieceDelta(model.pieces[piece], ang, lin, upper(std::max(m - a, b - m)));
+  const size_t n = levers < 0 ? model.pieces[piece].lever.size() : static_cast<size_t>(levers);
+  return pieceDelta(model.pieces[piece], ang, lin, upper(std::max(m - a, b - m)), n);
 }
 
 SweepResult sweep(const SweepModel& model, const SegmentMotion& motion, const SweepOptions& options,

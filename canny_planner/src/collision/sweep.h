@@ -8,9 +8,10 @@
 /// once, at s = m, in ball arithmetic (ball.h), and every piece gets a motion
 /// bound delta = h * V: V bounds the speed |dp/ds| of any point p of the piece
 /// over [a, b] (sum over the joints above it of angular rate times the
-/// distance from the joint's origin, which the chain's link lengths bound,
-/// plus linear rates; SegmentMotion::rates). Every point of the piece at any
-/// s in [a, b] is thus within delta of where its material point is at m.
+/// distance from the joint's axis, plus linear rates; SegmentMotion::rates).
+/// Every point of the piece at any s in [a, b] is thus within delta of where
+/// its material point is at m. A self pair uses the motion relative to the
+/// frame of the two bodies' common ancestor: the sum over the joints below it.
 /// Per pair still active at the node:
 ///   * free on [a, b] when the bounding spheres (sphere/box for obstacles)
 ///     are apart by more than the deltas, or when a plane separates the
@@ -51,6 +52,7 @@ struct SweepModel {
     double radius = 0;
     double norm1 = 0;        ///< max |vertex|_1 (body frame)
     std::vector<Eigen::Vector3d> edgeDirs;  ///< pairwise non-parallel edge directions
+    std::vector<int> axisFaces;  ///< faces with pairwise non-parallel normals
     /// (robot joint, distance bound from the joint's origin to any point of the
     /// piece), from the piece's own body up to the root
     std::vector<std::pair<int, double>> lever;
@@ -69,12 +71,20 @@ struct SweepModel {
     constraints::Box3 box;
     double maxAbs = 0;       ///< max |coordinate| of a vertex
     std::vector<Eigen::Vector3d> edgeDirs;
+    std::vector<int> axisFaces;
     double faceSlack = 0;
   };
   struct Pair {
     int piece = 0;
     int other = 0;   ///< obstacle index, or robot piece when self
     bool self = false;
+    /// Lever entries (from each piece's own body up) that move the pieces
+    /// relative to each other: all of the piece's for an obstacle pair; for a
+    /// self pair those below the bodies' common ancestor (the joints above it
+    /// move both pieces rigidly, which neither the distance of their
+    /// bounding spheres nor a separating plane fixed in the ancestor's frame
+    /// sees).
+    int leversP = 0, leversQ = 0;
   };
   std::vector<Piece> pieces;
   std::vector<Obstacle> obstacles;
@@ -112,8 +122,12 @@ struct SweepResult {
 
 /// \brief The sweep's motion bound of a robot piece over [a, b]: no point of
 /// the piece is farther than this from where its material point is at
-/// s = (a + b) / 2, for any s in [a, b].
-double motionBound(const SweepModel& model, const SegmentMotion& motion, int piece, double a, double b);
+/// s = (a + b) / 2, for any s in [a, b]. With levers >= 0, the bound from the
+/// joints of the first `levers` lever entries only: the motion relative to
+/// the body above them (a self pair's leversP / leversQ: relative to the
+/// common ancestor).
+double motionBound(const SweepModel& model, const SegmentMotion& motion, int piece, double a, double b,
+                   int levers = -1);
 
 /// \brief Runs the sweep over [0, 1]. `leaf` is called in increasing s per pair.
 SweepResult sweep(const SweepModel& model, const SegmentMotion& motion, const SweepOptions& options,

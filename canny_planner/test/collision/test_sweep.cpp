@@ -110,6 +110,71 @@ TEST(Sweep, MotionBoundsHoldOnSampledPaths) {
   }
 }
 
+/// A self pair's relative bounds: the vertices of each piece, seen from the
+/// two bodies' common ancestor (found here from the body tree), move no more
+/// than motionBound over the lever entries the model keeps for the pair.
+TEST(Sweep, SelfPairRelativeMotionBoundsHold) {
+  for (const char* robot : {"ur5_like", "planar_3r"}) {
+    auto cons = testing::buildFromConfig(robot, geometry::Scene{});
+    const auto& space = cons->space();
+    const auto& bodies = space.robot().bodies();
+    const detail::SweepModel model(*cons);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> U(0, 1);
+    int selfPairs = 0, shorter = 0;
+    double worst = 0;
+    for (const auto& pr : model.pairs) {
+      if (!pr.self) continue;
+      ++selfPairs;
+      const int bp = model.pieces[pr.piece].body, bq = model.pieces[pr.other].body;
+      std::vector<int> upP;
+      for (int b = bp;; b = bodies[b].parent) {
+        upP.push_back(b);
+        if (b == 0) break;
+      }
+      int anc = bq;
+      while (std::find(upP.begin(), upP.end(), anc) == upP.end()) anc = bodies[anc].parent;
+      shorter += pr.leversP < static_cast<int>(model.pieces[pr.piece].lever.size());
+      for (int t = 0; t < 6; ++t) {
+        const auto q0 = testing::randomJointValues(space, rng), q1 = testing::randomJointValues(space, rng);
+        const detail::JointLinearMotion jl(space, q0, q1);
+        const double w = std::ldexp(1.0, -2 * (t % 3)), a = U(rng) * (1 - w), b = a + w, m = 0.5 * (a + b);
+        auto local = [&](double s, int piece, const Eigen::Vector3d& v) {
+          std::vector<cspace::HTransform<double>> X;
+          const auto x = space.toCoordinates(testing::jointLinearPoint(space, q0, q1, s));
+          space.bodyTransformsAt(x.data(), X);
+          auto world = [&](const cspace::HTransform<double>& T, const Eigen::Vector3d& y) {
+            return Eigen::Vector3d(T.m[0] * y.x() + T.m[1] * y.y() + T.m[2] * y.z() + T.t.x,
+                                   T.m[3] * y.x() + T.m[4] * y.y() + T.m[5] * y.z() + T.t.y,
+                                   T.m[6] * y.x() + T.m[7] * y.y() + T.m[8] * y.z() + T.t.z);
+          };
+          const Eigen::Vector3d p = world(X[model.pieces[piece].body], v);
+          const auto& A = X[anc];
+          const Eigen::Vector3d r = p - Eigen::Vector3d(A.t.x, A.t.y, A.t.z);
+          // The ancestor's rotation is orthonormal: its transpose inverts it.
+          return Eigen::Vector3d(A.m[0] * r.x() + A.m[3] * r.y() + A.m[6] * r.z(),
+                                 A.m[1] * r.x() + A.m[4] * r.y() + A.m[7] * r.z(),
+                                 A.m[2] * r.x() + A.m[5] * r.y() + A.m[8] * r.z());
+        };
+        for (const auto& [piece, levers] : {std::pair{pr.piece, pr.leversP}, std::pair{pr.other, pr.leversQ}}) {
+          const double bound = detail::motionBound(model, jl, piece, a, b, levers);
+          for (const auto& v : model.pieces[piece].shape->vertices) {
+            const Eigen::Vector3d at = local(m, piece, v);
+            for (int i = 0; i <= 8; ++i) {
+              const double moved = (local(a + (b - a) * i / 8.0, piece, v) - at).norm();
+              ASSERT_LE(moved, bound + 1e-12) << robot << " pieces " << pr.piece << "/" << pr.other;
+              if (bound > 1e-9) worst = std::max(worst, moved / bound);
+            }
+          }
+        }
+      }
+    }
+    EXPECT_GT(selfPairs, 0) << robot;
+    EXPECT_GT(shorter, 0) << robot << ": no self pair has a common ancestor below the root";
+    EXPECT_GT(worst, 0.05) << robot << ": the bound should not be vacuous";
+  }
+}
+
 TEST(Sweep, DecisionModeFindsTheThinWall) {
   geometry::Scene scene;
   scene.obstacles.push_back(testing::boxObstacle("wall", {0.002, 2.0, 2.0}, {0, 0, 0}));
