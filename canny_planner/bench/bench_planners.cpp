@@ -12,7 +12,9 @@
 // Ours: planner::plan() on the cell decomposition ("cells"), on the
 // silhouette roadmap ("roadmap") and, on two-dimensional spaces, on the
 // simplified Voronoi diagram ("voronoi", under the roadmap's build budget),
-// each built once (preprocessing, under a build budget) and then queried.
+// each built once (preprocessing, under a build budget) and then queried;
+// on spaces of more than three coordinates the freeway planner ("freeways",
+// traced per query within the query's budget) instead of cells and roadmap.
 // Every returned path is measured the same way: length (joint space),
 // clearance (FCL distance to obstacles at samples of the executed motion),
 // and a replay of its segments through collision::PathChecker with
@@ -213,7 +215,7 @@ Row runOmpl(const std::string& name, std::shared_ptr<const constraints::Constrai
 
 Row runOurs(const std::string& name, std::shared_ptr<const constraints::Constraints> con,
             const collision::PathChecker& checker, const std::vector<Query>& qs, double buildBudget,
-            double queryCap, double rowSeconds, bool verbose, const std::function<void()>& built) {
+            double queryCap, double rowSeconds, double queryBudget, bool verbose, const std::function<void()>& built) {
   Row row;
   row.planner = "canny_" + name;
   row.family = "ours";
@@ -270,6 +272,7 @@ Row runOurs(const std::string& name, std::shared_ptr<const constraints::Constrai
     std::atomic<bool> stop{false};
     planner::PlanOptions popt;
     popt.cancel = &stop;
+    popt.freewaySeconds = queryBudget;  // high-DOF tracing: the query's own budget, as OMPL's
     planner::PlanResult r;
     const auto q0 = std::chrono::steady_clock::now();
     try {
@@ -567,6 +570,8 @@ int main(int argc, char** argv) {
                                  [&](const std::function<void()>& built) { return runOmpl(p, con, qs, budget, built); }));
     }
     std::vector<std::string> ours{"cells", "roadmap"};
+    // Spaces of more than three coordinates: both names mean the freeway planner.
+    if (planner::effectivePlanner(*con, "cells") == "freeways") ours = {"freeways"};
     if (twoD) ours.push_back("voronoi");  // ch. 5: 2-D spaces
     for (const std::string& p : ours) {
       std::cerr << "  ours " << p << "\n";
@@ -576,7 +581,7 @@ int main(int argc, char** argv) {
       const double cap = budget * st.oursQueryCapFactor;
       rows.push_back(runIsolated("canny_" + p, "ours", qs.size(), bb + st.buildGrace, bb + st.buildGrace + rowS + cap,
                                  [&](const std::function<void()>& built) {
-                                   return runOurs(p, con, checker, qs, bb, cap, rowS, st.verbose, built);
+                                   return runOurs(p, con, checker, qs, bb, cap, rowS, budget, st.verbose, built);
                                  }));
     }
     std::vector<int> verifiedBy(qs.size(), 0);

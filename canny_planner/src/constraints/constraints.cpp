@@ -209,6 +209,32 @@ double Constraints::groupValue(int group, const double* x) const {
   return pairValue(P, Q, ws);
 }
 
+void Constraints::groupValues(const double* x, std::vector<double>& values, EvaluationWorkspace& ws,
+                              std::vector<int>* bestLeaf) const {
+  space_->bodyTransformsAt(x, ws.X);
+  const int nR = static_cast<int>(robot_.size());
+  ws.placed.resize(nR);
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  for (int i = 0; i < nR; ++i) {
+    toRt(ws.X[robot_[i].body], R, t);
+    ws.placed[i].place(robot_[i].shape, R, t);
+  }
+  if (ws.obstaclesOf != this) {
+    ws.obstacles.resize(obstacles_.size());
+    for (size_t j = 0; j < obstacles_.size(); ++j)
+      ws.obstacles[j].place(obstacles_[j].shape, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+    ws.obstaclesOf = this;
+  }
+  values.resize(pairs_.size());
+  if (bestLeaf) bestLeaf->resize(pairs_.size());
+  for (size_t g = 0; g < pairs_.size(); ++g) {
+    const PairSpec& p = pairs_[g];
+    const PlacedPiece& Q = p.self ? ws.placed[p.other] : ws.obstacles[p.other];
+    values[g] = pairValue(ws.placed[p.robotPiece], Q, ws.wedge, bestLeaf ? &(*bestLeaf)[g] : nullptr);
+  }
+}
+
 double Constraints::value(int group, int leaf, const double* x) const {
   PlacedPiece P, Q;
   placePair(group, x, P, Q);
@@ -234,17 +260,15 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords) const {
   checkCoordinates(coords.data());
   Evaluation ev;
   ev.rho = std::numeric_limits<double>::infinity();
-  std::vector<HTransform<double>> X;
-  space_->bodyTransformsAt(coords.data(), X);
-  std::vector<double> values(pairs_.size());
-  std::vector<int> best(pairs_.size());
+  std::vector<double> values;
+  std::vector<int> best;
+  {
+    EvaluationWorkspace ews;
+    groupValues(coords.data(), values, ews, &best);
+  }
+  for (double v : values) ev.rho = std::min(ev.rho, v);
   PlacedPiece P, Q;
   WedgeWorkspace ws;
-  for (size_t g = 0; g < pairs_.size(); ++g) {
-    placePair(static_cast<int>(g), coords.data(), P, Q);
-    values[g] = pairValue(P, Q, ws, &best[g]);
-    ev.rho = std::min(ev.rho, values[g]);
-  }
   ev.free = ev.rho > 0;
   // Certified sign from interval evaluation at the point.
   std::vector<Interval> xi(coords.begin(), coords.end());

@@ -288,6 +288,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   // would trade the clearance they were chosen for.
   bool followDiagram = false;
   bool cellsUnfinished = false;  // the refinement stopped on its budget
+  std::string freewayStats;
   std::string method, why;
   if (structure.cells) {
     method = "certified cell decomposition";
@@ -316,6 +317,19 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     } else {
       why = vq.reason;
     }
+  } else if (structure.freeways) {
+    method = "opportunistic freeway roadmap (high-DOF mode: not complete, a failure proves nothing)";
+    const FreewayResult fr = structure.freeways->query(start, goal, checker, opt.cancel, opt.freewaySeconds);
+    if (fr.found) {
+      for (const auto& p : fr.path) coordPath.push_back(toEigen(p));
+    } else {
+      why = fr.reason;
+    }
+    freewayStats = "; " + std::to_string(fr.stats.sweeps) + (fr.stats.sweeps == 1 ? " sweep, " : " sweeps, ") +
+                   std::to_string(fr.stats.freeways) +
+                   " freeways, " + std::to_string(fr.stats.events) + " events, " + std::to_string(fr.stats.nodes) +
+                   " points, " + std::to_string(fr.stats.checks) + " exact segment checks, traced in " +
+                   std::to_string(fr.stats.seconds).substr(0, 5) + " s";
   } else {
     method = "silhouette roadmap";
     // Segments are certified below as executed (joint-linear), not as roadmap chords.
@@ -361,7 +375,8 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     r.waypoints = opt.shorten && !followDiagram ? exec.shorten(w) : w;
     r.status = PlanStatus::Success;
     r.certified = true;
-    r.message = "path found by the " + method + "; every segment certified collision-free as executed (joint-linear)";
+    r.message = "path found by the " + method + "; every segment certified collision-free as executed (joint-linear)" +
+                freewayStats;
     summarize(c, opt, r);
     return true;
   };
@@ -425,7 +440,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
            (cq.reason.empty() ? "no certified path" : cq.reason);
   }
   r.status = PlanStatus::NotFound;
-  r.message = "no path found (not certified): " + why;
+  r.message = "no path found (not certified): " + why + freewayStats;
   return finish(r);
 }
 

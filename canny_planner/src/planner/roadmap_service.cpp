@@ -183,10 +183,18 @@ std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const c
   return problem;
 }
 
-bool knownPlanner(const std::string& name) { return name == "roadmap" || name == "cells" || name == "voronoi"; }
+bool knownPlanner(const std::string& name) {
+  return name == "roadmap" || name == "cells" || name == "voronoi" || name == "freeways";
+}
+
+std::string effectivePlanner(const constraints::Constraints& problem, const std::string& name) {
+  if ((name == "cells" || name == "roadmap") && problem.dimension() > 3) return "freeways";
+  return name;
+}
 
 bool RoadmapHandle::certified() const {
   if (roadmap) return roadmap->certified();
+  if (freeways) return false;
   // Its arcs are certified, but it never certifies "no path" (docs/voronoi.md).
   if (voronoi) return false;
   return cells && !cells->stats().cancelled;
@@ -229,6 +237,7 @@ void removeOrphanedTemporaries(const std::string& path) {
 void saveRoadmapFile(const RoadmapHandle& h, const std::string& path) {
   if (!h) throw Error("saveRoadmapFile: nothing to save");
   if (h.voronoi) throw Error("saveRoadmapFile: Voronoi diagrams are rebuilt, not saved");
+  if (h.freeways) throw Error("saveRoadmapFile: freeways are traced per query, there is nothing to save");
   removeOrphanedTemporaries(path);
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
@@ -272,7 +281,16 @@ RoadmapHandle loadCachedRoadmap(std::shared_ptr<const constraints::Constraints> 
 RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> problem,
                             const RoadmapServiceOptions& opt) {
   if (!knownPlanner(opt.planner))
-    throw Error("unknown planner '" + opt.planner + "' (use 'roadmap', 'cells' or 'voronoi')");
+    throw Error("unknown planner '" + opt.planner + "' (use 'roadmap', 'cells', 'voronoi' or 'freeways')");
+  if (effectivePlanner(*problem, opt.planner) == "freeways") {
+    RoadmapHandle h;
+    h.key = roadmapKey(*problem, opt);
+    h.set = problem;
+    FreewayOptions fo = opt.freeways;
+    if (!fo.cancel) fo.cancel = opt.build.cancel;
+    h.freeways = std::make_shared<const FreewayPlanner>(problem, fo);
+    return h;
+  }
   if (opt.planner == "voronoi") {
     RoadmapHandle h;
     h.key = roadmapKey(*problem, opt);

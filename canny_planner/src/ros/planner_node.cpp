@@ -235,7 +235,7 @@ struct PlannerNode::Impl {
   // ------------------------------------------------------------ roadmaps
   bool plannerSupported(const std::string& p, std::string& error) const {
     if (planner::knownPlanner(p)) return true;
-    error = "unknown planner '" + p + "' (use 'roadmap', 'cells' or 'voronoi')";
+    error = "unknown planner '" + p + "' (use 'roadmap', 'cells', 'voronoi' or 'freeways')";
     return false;
   }
 
@@ -418,6 +418,7 @@ struct PlannerNode::Impl {
     // slice (0.1 s) as usual, then most of what is left for more refinement.
     planner::PlanOptions po;
     po.cellQueryExtraSeconds = std::max(0.0, 0.8 * (budget - since(t0)) - po.cellQuery.maxSeconds - po.sliceSearchSeconds);
+    po.freewaySeconds = std::max(0.01, 0.8 * (budget - since(t0)));
     planner::PlanResult r = planner::plan(*p, st.handle, *chk, qs, qg, po);
     res.message = r.message;
     res.certified = r.certified;

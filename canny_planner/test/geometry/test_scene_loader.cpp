@@ -31,8 +31,9 @@ TEST(SceneLoader, ExampleScenesLoad) {
     const Aabb box = boundingBox(o.pieces[0]);
     EXPECT_NEAR(box.min.z(), 0.0, 1e-9);
     EXPECT_NEAR(box.max.z(), 0.5, 1e-9);
-    if (!wall)
+    if (!wall) {
       for (const auto& v : o.pieces[0].vertices) EXPECT_GT(v.head<2>().norm(), 0.6);
+    }
   }
   EXPECT_TRUE(find(d, "post_south").pieces[0].conservative);
   EXPECT_EQ(find(d, "post_south").pieces[0].name, "post_south/cylinder");

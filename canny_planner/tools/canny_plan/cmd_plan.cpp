@@ -65,7 +65,7 @@ int runPlan(const Args& args, std::ostream& out) {
 
 const bool reg = registerCommand(
     "plan",
-    {"plan --urdf R.urdf [--scene S.yaml] --start v1,... --goal w1,... [--planner roadmap|cells|voronoi] [--roadmap FILE] [--cache-dir D | --no-cache]",
+    {"plan --urdf R.urdf [--scene S.yaml] --start v1,... --goal w1,... [--planner roadmap|cells|voronoi|freeways] [--roadmap FILE] [--cache-dir D | --no-cache]",
      {"no-cache", "no-shorten"},
      runPlan});
 

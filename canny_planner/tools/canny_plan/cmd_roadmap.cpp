@@ -1,7 +1,8 @@
 // canny_plan roadmap: build the roadmap (--planner roadmap, the default), the
 // certified cell decomposition (--planner cells) or the simplified Voronoi
 // diagram (--planner voronoi, 2-D spaces) of a robot among a scene and print
-// its statistics; --out writes it (text, checksummed; not the diagram).
+// its statistics; --out writes it (text, checksummed; not the diagram). Spaces
+// of more than three coordinates get the freeway planner, traced per query.
 #include <fstream>
 #include <sstream>
 
@@ -32,6 +33,14 @@ std::string roadmapStatsJson(const planner::RoadmapHandle& h) {
       << ", \"junctions\": " << st.junctions << ", \"undecided\": " << st.undecided
       << ", \"build_s\": " << jsonNumber(st.seconds) << ", \"certified\": " << (h.certified() ? "true" : "false")
       << ", \"from_cache\": false, \"key\": " << jsonString(h.key) << "}";
+    return o.str();
+  }
+  if (h.freeways) {
+    // Nothing is built ahead: freeways are traced per query (plan).
+    const auto& fo = h.freeways->options();
+    o << "{\"planner\": \"freeways\", \"nodes\": 0, \"edges\": 0, \"components\": null, \"build_s\": 0"
+      << ", \"certified\": false, \"traced_per_query\": true, \"step\": " << jsonNumber(fo.step)
+      << ", \"sweeps\": " << fo.sweeps << ", \"from_cache\": false, \"key\": " << jsonString(h.key) << "}";
     return o.str();
   }
   const auto& rm = *h.roadmap;
@@ -73,7 +82,7 @@ int runRoadmap(const Args& args, std::ostream& out) {
 
 const bool reg = registerCommand(
     "roadmap",
-    {"roadmap --urdf R.urdf [--scene S.yaml] [--planner roadmap|cells|voronoi] [--out FILE] [--cache-dir D | --no-cache] [--seed N]",
+    {"roadmap --urdf R.urdf [--scene S.yaml] [--planner roadmap|cells|voronoi|freeways] [--out FILE] [--cache-dir D | --no-cache] [--seed N]",
      {"no-cache"},
      runRoadmap});
 

@@ -107,6 +107,9 @@ struct EvaluationWorkspace {
   /// Per group: the separating face or wedge found last (pairSeparated()'s hint).
   std::vector<int> hints;
   int lastHit = -1; ///< group found in collision last, tried first
+  /// groupValues(): the obstacle pieces placed (once per constraint set).
+  std::vector<PlacedPiece> obstacles;
+  const void* obstaclesOf = nullptr;
 };
 
 struct ConstraintsOptions {
@@ -153,6 +156,11 @@ public:
   Certainty freeDisjunctive(const std::vector<double>& coords) const;
   /// Pair value (group value) at a configuration.
   double groupValue(int group, const double* x) const;
+  /// \brief Every group's value at x (rho is their minimum), the chain
+  /// evaluated and each piece placed once; `bestLeaf` (optional) receives the
+  /// leaf at each group's maximum.
+  void groupValues(const double* x, std::vector<double>& values, EvaluationWorkspace& ws,
+                   std::vector<int>* bestLeaf = nullptr) const;
   /// The critical primitive of a leaf at x.
   PrimitiveRef criticalPrimitive(int group, int leaf, const double* x) const;
   /// Placed pieces of a pair at x (for tests and oracles): first robot piece, then the other.

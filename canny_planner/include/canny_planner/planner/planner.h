@@ -56,6 +56,9 @@ struct PlanOptions {
   /// scaled with the time. Services give it most of a request's remaining
   /// allowed time, so cheap certificates come first [0, 3600].
   double cellQueryExtraSeconds = 0.0;
+  /// High-DOF spaces (RoadmapHandle::freeways): the tracing's time cap (s;
+  /// 0 = the planner's own option) [0, 3600].
+  double freewaySeconds = 0.0;
   const std::atomic<bool>* cancel = nullptr;
 };
 

@@ -11,6 +11,7 @@
 
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/planner/cell_decomposition.h"
+#include "canny_planner/planner/freeway_planner.h"
 #include "canny_planner/roadmap/roadmap.h"
 #include "canny_planner/voronoi/simplified_voronoi.h"
 
@@ -24,13 +25,16 @@ struct RoadmapServiceOptions {
   /// decomposition (the localization step of the roadmap construction, a
   /// complete-within-its-resolution method of its own); "voronoi": the
   /// simplified Voronoi diagram (ch. 5, two-dimensional spaces), for paths of
-  /// maximum clearance. Joins the key.
+  /// maximum clearance; "freeways": the opportunistic freeway tracing of
+  /// freeway_planner.h, which "roadmap" and "cells" become where the set has
+  /// more than three dimensions (6-7 joints, free bodies). Joins the key.
   std::string planner = "roadmap";
   roadmap::BuildOptions build;
   /// Cell decomposition defaults for services: a bounded build (about 1 ms per
   /// cell on robot spaces), cells beyond the budget stay undecided.
   CellOptions cells = defaultCellOptions();
   voronoi::VoronoiOptions voronoi;
+  FreewayOptions freeways;
 
   static CellOptions defaultCellOptions() {
     CellOptions c;
@@ -42,12 +46,14 @@ struct RoadmapServiceOptions {
   static std::string defaultCacheDir();
 };
 
-/// \brief What a planner name builds: exactly one of the three is set.
+/// \brief What a planner name builds: exactly one of the four is set.
 struct RoadmapHandle {
   std::shared_ptr<const roadmap::Roadmap> roadmap;
   std::shared_ptr<const CellDecomposition> cells;
   /// Built, never cached: the diagram of a 2-D space takes about a second.
   std::shared_ptr<const voronoi::VoronoiDiagram> voronoi;
+  /// Nothing built: traced per query (high-DOF spaces), never certified.
+  std::shared_ptr<const FreewayPlanner> freeways;
   /// The set it was built on (roadmapSet() of the problem); planning uses its
   /// bounds for certificates too. Null in handles made by hand: the problem.
   std::shared_ptr<const constraints::MinMaxSet> set;
@@ -57,13 +63,13 @@ struct RoadmapHandle {
   std::string key;          ///< cache key (hash of problem, planner and build seed)
   std::string cacheNote;    ///< why a cached file was not used, if one was rejected
 
-  explicit operator bool() const { return roadmap || cells || voronoi; }
+  explicit operator bool() const { return roadmap || cells || voronoi || freeways; }
   bool certified() const;
   bool cancelled() const;
   double buildSeconds() const;
 };
 
-/// Planner names accepted by obtainRoadmap(): "roadmap", "cells", "voronoi".
+/// Planner names accepted by obtainRoadmap(): "roadmap", "cells", "voronoi", "freeways".
 bool knownPlanner(const std::string& name);
 
 /// The cache key of a problem for a planner and build options.
@@ -72,6 +78,11 @@ std::string roadmapKey(const constraints::Constraints& problem, const RoadmapSer
 /// The set both planners work on: the exact planar (prism) form of the
 /// problem where it applies (constraints::PrismForm), else the problem itself.
 std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const constraints::Constraints> problem);
+
+/// The planner a name resolves to for a problem: "freeways" for "roadmap"
+/// and "cells" where the problem has more than three coordinates (both are
+/// built for dimension <= 3 only), else the name itself.
+std::string effectivePlanner(const constraints::Constraints& problem, const std::string& name);
 
 /// Loads the cached roadmap or builds (and caches) it.
 /// \throws canny::Error if the cache folder cannot be created or written.
