@@ -1,6 +1,7 @@
 #include "canny_planner/constraints/constraints.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -40,6 +41,8 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
                                                       const ConstraintsOptions& options) {
   if (!space) throw canny::Error("Constraints: null configuration space");
   std::shared_ptr<Constraints> c(new Constraints());
+  static std::atomic<std::uint64_t> instances{0};
+  c->instance_ = ++instances;
   c->space_ = space;
   c->options_ = options;
   const cspace::RobotModel& robot = space->robot();
@@ -220,11 +223,11 @@ void Constraints::groupValues(const double* x, std::vector<double>& values, Eval
     toRt(ws.X[robot_[i].body], R, t);
     ws.placed[i].place(robot_[i].shape, R, t);
   }
-  if (ws.obstaclesOf != this) {
+  if (ws.obstaclesOf != instance_) {
     ws.obstacles.resize(obstacles_.size());
     for (size_t j = 0; j < obstacles_.size(); ++j)
       ws.obstacles[j].place(obstacles_[j].shape, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
-    ws.obstaclesOf = this;
+    ws.obstaclesOf = instance_;
   }
   values.resize(pairs_.size());
   if (bestLeaf) bestLeaf->resize(pairs_.size());

@@ -73,7 +73,7 @@ public:
     add(0, start, -1);
     if (diff.norm() == 0.0) {
       res_.found = true;
-      res_.path = {space_.toCoordinates(toStd(start)), space_.toCoordinates(toStd(goal))};
+      res_.path = {toStd(start), toStd(goal)};
       return finish();
     }
     add(1, goal, -1);
@@ -296,7 +296,9 @@ private:
     return x;
   }
 
+  /// The segment checked exact; false without a check once the budget is spent.
   bool certified(const Node& a, const Vec& x) {
+    if (res_.stats.checks >= opt_.maxChecks || (opt_.cancel && opt_.cancel->load())) return false;
     ++res_.stats.checks;
     const auto rep = checker_.checkJointValues(toStd(a.x), toStd(x), collision::Interpolation::JointLinear);
     return !rep.colliding && rep.certified;
@@ -355,20 +357,23 @@ private:
   void joined(int s, int i, int j) {
     const int a = s == 0 ? i : j, b = s == 0 ? j : i;
     std::vector<std::vector<double>> path;
-    for (int k = a; k >= 0; k = side_[0][k].parent) path.push_back(space_.toCoordinates(toStd(side_[0][k].x)));
+    for (int k = a; k >= 0; k = side_[0][k].parent) path.push_back(toStd(side_[0][k].x));
     std::reverse(path.begin(), path.end());
-    for (int k = b; k >= 0; k = side_[1][k].parent) path.push_back(space_.toCoordinates(toStd(side_[1][k].x)));
+    for (int k = b; k >= 0; k = side_[1][k].parent) path.push_back(toStd(side_[1][k].x));
     res_.found = true;
     res_.path = std::move(path);
   }
 
-  /// Accepts x as a step from node `from` of side s; -1 when the sides joined,
-  /// -2 when x joins ground this side explored already, else the new node.
+  /// Accepts x as a step from node `from` of side s; -1 when the sides
+  /// joined, -2 when x joins ground this side explored already (within a
+  /// fraction of a step of an earlier point), else the new node.
   int accept(int s, int from, const Vec& x) {
     double dist;
     const int near = nearest(s, x, from, dist);
     const int k = add(s, x, from);
     if (connect(s, k)) return -1;
+    // Its own trace's points count too: a trace that stalls in small steps
+    // stops here rather than spend bridges (measured: more holes found).
     if (near >= 0 && dist < magic::kMergeRadius * opt_.step) return -2;
     return k;
   }
@@ -472,6 +477,7 @@ private:
           if (link < 0 && stepFrom(s, cur, dir, opt_.step, {d_}, z)) {
             const int x = accept(s, cur, z);
             if (x == -1) return;
+            // -2: explored ground, no new freeway.
             if (x >= 0) frontier.push_back(x);
             exited = true;
             break;

@@ -320,16 +320,24 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   } else if (structure.freeways) {
     method = "opportunistic freeway roadmap (high-DOF mode: not complete, a failure proves nothing)";
     const FreewayResult fr = structure.freeways->query(start, goal, checker, opt.cancel, opt.freewaySeconds);
-    if (fr.found) {
-      for (const auto& p : fr.path) coordPath.push_back(toEigen(p));
-    } else {
-      why = fr.reason;
-    }
     freewayStats = "; " + std::to_string(fr.stats.sweeps) + (fr.stats.sweeps == 1 ? " sweep, " : " sweeps, ") +
                    std::to_string(fr.stats.freeways) +
                    " freeways, " + std::to_string(fr.stats.events) + " events, " + std::to_string(fr.stats.nodes) +
                    " points, " + std::to_string(fr.stats.checks) + " exact segment checks, traced in " +
                    std::to_string(fr.stats.seconds).substr(0, 5) + " s";
+    if (fr.found) {
+      // Its waypoints are joint values whose joint-linear segments were
+      // certified as they were traced: kept as they are, then shortened.
+      r.roadmapSegments = static_cast<int>(fr.path.size()) - 1;
+      r.waypoints = opt.shorten ? exec.shorten(fr.path) : fr.path;
+      r.status = PlanStatus::Success;
+      r.certified = true;
+      r.message = "path found by the " + method +
+                  "; every segment certified collision-free as executed (joint-linear)" + freewayStats;
+      summarize(c, opt, r);
+      return finish(r);
+    }
+    why = fr.reason;
   } else {
     method = "silhouette roadmap";
     // Segments are certified below as executed (joint-linear), not as roadmap chords.
@@ -367,9 +375,13 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       ok = exec.cover(path, w);
     }
     if (ok) {
-      // toJointValues round trip: end exactly at the requested goal.
+      // toJointValues round trip: end exactly at the requested goal, and start
+      // exactly at the requested start (a joint beyond (-pi, pi] comes back
+      // wound differently: the first segment is certified again from it).
       w.back() = goal;
       if (w.size() >= 2 && !exec.certified(w[w.size() - 2], goal)) ok = false;
+      const Joints from = space.toJointValues(toStd(path.front()));
+      if (ok && w.size() >= 2 && distance(from, start) > 1e-12 && !exec.certified(start, w[1])) ok = false;
     }
     if (!ok) return false;
     r.waypoints = opt.shorten && !followDiagram ? exec.shorten(w) : w;

@@ -283,12 +283,13 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
   if (!knownPlanner(opt.planner))
     throw Error("unknown planner '" + opt.planner + "' (use 'roadmap', 'cells', 'voronoi' or 'freeways')");
   if (effectivePlanner(*problem, opt.planner) == "freeways") {
+    // Nothing to build: each query traces (and is cancelled) on its own.
+    RoadmapServiceOptions named = opt;
+    named.planner = "freeways";
     RoadmapHandle h;
-    h.key = roadmapKey(*problem, opt);
+    h.key = roadmapKey(*problem, named);
     h.set = problem;
-    FreewayOptions fo = opt.freeways;
-    if (!fo.cancel) fo.cancel = opt.build.cancel;
-    h.freeways = std::make_shared<const FreewayPlanner>(problem, fo);
+    h.freeways = std::make_shared<const FreewayPlanner>(problem, opt.freeways);
     return h;
   }
   if (opt.planner == "voronoi") {

@@ -282,6 +282,13 @@ struct PlannerNode::Impl {
       s.undecided = vs.junctions + vs.undecided;
       return;
     }
+    if (st.handle.freeways) {
+      s.dimension = st.handle.set ? st.handle.set->dimension() : 0;
+      s.certified = false;
+      s.message = (s.message.empty() ? "" : s.message + "; ") +
+                  "freeways: more than three coordinates, traced per request from start and goal (not complete)";
+      return;
+    }
     if (!st.handle.roadmap) return;
     const auto& rm = *st.handle.roadmap;
     s.dimension = rm.rotatedSet().dimension();

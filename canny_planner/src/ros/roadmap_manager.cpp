@@ -87,7 +87,8 @@ void RoadmapManager::run(std::shared_ptr<Job> job, std::shared_ptr<const constra
       planner::RoadmapServiceOptions buildOpt = opt;
       buildOpt.cacheDir.clear();
       h = planner::obtainRoadmap(problem, buildOpt);
-      if (!h.cancelled() && !opt.cacheDir.empty() && !h.voronoi) {  // diagrams are rebuilt
+      // Diagrams are rebuilt; freeways are traced per request.
+      if (!h.cancelled() && !opt.cacheDir.empty() && !h.voronoi && !h.freeways) {
         try {
           std::error_code ec;
           std::filesystem::create_directories(opt.cacheDir, ec);

@@ -95,6 +95,15 @@ TEST(FreewayPlanner, SixJointArmAroundAPillar) {
   EXPECT_TRUE(r.certified);
   EXPECT_NE(r.message.find("not complete"), std::string::npos) << r.message;
   EXPECT_GE(r.waypoints.size(), 3u);
+  // The continuous wrist beyond pi: the path starts and ends at exactly the
+  // requested values (no other winding), every segment certified from them.
+  std::vector<double> qs2 = qs, qg2 = qg;
+  qs2[5] = 4.0;
+  qg2[5] = -2.0;
+  const PlanResult r2 = planWith(P, qs2, qg2);
+  ASSERT_EQ(r2.status, PlanStatus::Success) << r2.message;
+  for (size_t i = 0; i + 1 < r2.waypoints.size(); ++i)
+    EXPECT_LE(std::fabs(r2.waypoints[i + 1][5] - r2.waypoints[i][5]), 6.0 + 1e-9) << "segment " << i;
 }
 
 /// Five seeded holes and free end poses, one on each side of the wall (the
@@ -158,7 +167,7 @@ objects:
   const FreewayResult r = fp.query(qs, qg, checker);
   EXPECT_FALSE(r.found);
   EXPECT_FALSE(r.reason.empty());
-  EXPECT_LE(r.stats.checks, fo.maxChecks + 2);  // the last step's checks may finish
+  EXPECT_LE(r.stats.checks, fo.maxChecks);
   EXPECT_GE(r.stats.sweeps, 1);
 }
 

@@ -107,9 +107,10 @@ struct EvaluationWorkspace {
   /// Per group: the separating face or wedge found last (pairSeparated()'s hint).
   std::vector<int> hints;
   int lastHit = -1; ///< group found in collision last, tried first
-  /// groupValues(): the obstacle pieces placed (once per constraint set).
+  /// groupValues(): the obstacle pieces placed, once per constraint set
+  /// (its instance number: an address could be reused by a later set).
   std::vector<PlacedPiece> obstacles;
-  const void* obstaclesOf = nullptr;
+  std::uint64_t obstaclesOf = 0;
 };
 
 struct ConstraintsOptions {
@@ -233,6 +234,7 @@ private:
   std::vector<std::string> staticCollisions_;
   long long numPrimitives_ = 0;
   std::string hash_;
+  std::uint64_t instance_ = 0;  ///< unique per built object (workspace caches)
   ConstraintsOptions options_;
 };
 

@@ -62,8 +62,8 @@ struct FreewayStats {
 
 struct FreewayResult {
   bool found = false;
-  /// Configuration coordinates, start to goal; consecutive points are joined by
-  /// joint-linear segments (between their joint values) certified free.
+  /// Joint values (group order), from exactly the start to exactly the goal;
+  /// consecutive points are joined by joint-linear segments certified free.
   std::vector<std::vector<double>> path;
   std::string reason;     ///< why not found (budget, cancelled, no exit)
   FreewayStats stats;
