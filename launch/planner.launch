@@ -1,7 +1,7 @@
 <launch>
   <!-- The planning node for any robot and scene file.
        roslaunch launch/planner.launch urdf:=FILE scene:=FILE [joints:=a,b,c] [world_frame:=F]
-                                       [planner:=cells|roadmap|voronoi] -->
+                                       [planner:=cells|roadmap|voronoi|freeways] -->
   <arg name="urdf" default="$(find canny_planner)/../config/robots/default_arm.urdf"/>
   <arg name="scene" default="$(find canny_planner)/../config/scenes/default.yaml"/>
   <arg name="joints" default=""/>
