@@ -118,6 +118,7 @@ private:
     for (auto& side : side_) side.clear();
     add(0, start, -1);
     add(1, goal, -1);
+    res_.stats.nodes -= 2;  // start and goal count once per query
     std::deque<int> frontier[2] = {{0}, {0}};
     while (!out()) {
       bool any = false;
