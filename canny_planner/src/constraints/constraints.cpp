@@ -265,12 +265,9 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords) const {
   ev.rho = std::numeric_limits<double>::infinity();
   std::vector<double> values;
   std::vector<int> best;
-  {
-    EvaluationWorkspace ews;
-    groupValues(coords.data(), values, ews, &best);
-  }
+  EvaluationWorkspace ews;  // its placed pieces serve the critical leaves below
+  groupValues(coords.data(), values, ews, &best);
   for (double v : values) ev.rho = std::min(ev.rho, v);
-  PlacedPiece P, Q;
   WedgeWorkspace ws;
   ev.free = ev.rho > 0;
   // Certified sign from interval evaluation at the point.
@@ -297,7 +294,9 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords) const {
   // Critical leaves (5.4): groups at the minimum, leaves at their maximum.
   for (size_t g = 0; g < pairs_.size(); ++g) {
     if (values[g] > ev.rho + magic::kCriticalTie) continue;
-    placePair(static_cast<int>(g), coords.data(), P, Q);
+    const PairSpec& pg = pairs_[g];
+    const PlacedPiece& P = ews.placed[pg.robotPiece];
+    const PlacedPiece& Q = pg.self ? ews.placed[pg.other] : ews.obstacles[pg.other];
     fillVertexFaceTables(P, Q, ws);
     for (int l = 0; l < numLeaves(static_cast<int>(g)); ++l) {
       PrimitiveRef r;

@@ -281,6 +281,14 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   const Eigen::VectorXd cs = toEigen(csv), cg = toEigen(cgv);
 
   ExecutedPath exec(c, checker, opt, r);
+  // Every success: waypoints whose joint-linear segments are certified.
+  auto succeed = [&](std::vector<Joints> w, const std::string& message) {
+    r.waypoints = std::move(w);
+    r.status = PlanStatus::Success;
+    r.certified = true;
+    r.message = message;
+    summarize(c, opt, r);
+  };
   // Ask the structure: a coordinate path, a certified "none", or a reason.
   std::vector<Eigen::VectorXd> coordPath;
   bool provenNone = false;
@@ -329,12 +337,9 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       // Its waypoints are joint values whose joint-linear segments were
       // certified as they were traced: kept as they are, then shortened.
       r.roadmapSegments = static_cast<int>(fr.path.size()) - 1;
-      r.waypoints = opt.shorten ? exec.shorten(fr.path) : fr.path;
-      r.status = PlanStatus::Success;
-      r.certified = true;
-      r.message = "path found by the " + method +
-                  "; every segment certified collision-free as executed (joint-linear)" + freewayStats;
-      summarize(c, opt, r);
+      succeed(opt.shorten ? exec.shorten(fr.path) : fr.path,
+              "path found by the " + method + "; every segment certified collision-free as executed (joint-linear)" +
+                  freewayStats);
       return finish(r);
     }
     why = fr.reason;
@@ -384,12 +389,8 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       if (ok && w.size() >= 2 && distance(from, start) > 1e-12 && !exec.certified(start, w[1])) ok = false;
     }
     if (!ok) return false;
-    r.waypoints = opt.shorten && !followDiagram ? exec.shorten(w) : w;
-    r.status = PlanStatus::Success;
-    r.certified = true;
-    r.message = "path found by the " + method + "; every segment certified collision-free as executed (joint-linear)" +
-                freewayStats;
-    summarize(c, opt, r);
+    succeed(opt.shorten && !followDiagram ? exec.shorten(w) : w,
+            "path found by the " + method + "; every segment certified collision-free as executed (joint-linear)");
     return true;
   };
   if (coordPath.size() >= 2) {
@@ -406,11 +407,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   }
   // The straight joint-linear segment is always a valid answer when it is certified.
   if (exec.certified(start, goal)) {
-    r.waypoints = {start, goal};
-    r.status = PlanStatus::Success;
-    r.certified = true;
-    r.message = "direct segment certified collision-free as executed; " + why;
-    summarize(c, opt, r);
+    succeed({start, goal}, "direct segment certified collision-free as executed; " + why);
     return finish(r);
   }
   // A hyperplane of C-obstacle between start and goal proves that none exists.
