@@ -165,6 +165,19 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
       for (const auto& v : rp.shape.vertices) h.add(v);
   }
   c->hash_ = h.hex();
+  // Centred forms: coordinates of revolute (tan-half) and prismatic joints, no mimics.
+  const int n = space->dimension();
+  c->centred_ = std::none_of(robot.joints().begin(), robot.joints().end(),
+                             [](const cspace::JointModel& j) { return !j.mimicOf.empty(); });
+  c->moves_.assign(bodies.size() * static_cast<size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    const cspace::Coordinate& co = space->coordinates()[i];
+    if (co.kind != cspace::CoordinateKind::TanHalfAngle && co.kind != cspace::CoordinateKind::Linear) c->centred_ = false;
+    const int moved = robot.joints()[space->groupJoints()[co.groupJoint].joint].body;
+    for (size_t b = 0; b < bodies.size(); ++b)
+      for (int a = static_cast<int>(b); a >= 0; a = bodies[a].parent)
+        if (a == moved) c->moves_[b * n + i] = 1;
+  }
   return c;
 }
 

@@ -4,6 +4,19 @@
 
 namespace canny::constraints {
 
+void MappedBox::key(int n, bool withMap, std::vector<double>& out) const {
+  out.clear();
+  for (int i = 0; i < n; ++i) {
+    out.push_back(hull[i].lo());
+    out.push_back(hull[i].hi());
+    out.push_back(centre[i].lo());
+    out.push_back(centre[i].hi());
+  }
+  if (!withMap) return;
+  out.insert(out.end(), map, map + n * k);
+  out.insert(out.end(), radius, radius + k);
+}
+
 algebra::Interval MinMaxSet::equalityBound(int k, const algebra::Interval* box) const {
   return algebra::Interval(0.0);
 }

@@ -1,6 +1,7 @@
 #include "canny_planner/constraints/prism_form.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -125,6 +126,8 @@ std::shared_ptr<const PrismForm> PrismForm::build(std::shared_ptr<const Constrai
     return nullptr;
   }
   p->c_ = std::move(c);
+  static std::atomic<std::uint64_t> instances{0};
+  p->instance_ = ++instances;
   p->mergeAffineDuplicates();
   return p;
 }
@@ -343,16 +346,29 @@ void PrismForm::candidatePieces(int group, int leaf, const Interval* box, std::v
                                 bool* degenerate) const {
   std::vector<Interval> pieces;
   const Interval m = leafEnclosure(group, leaf, box, pieces);
+  candidatesFrom(group, leaf, pieces.data(), m, out, degenerate);
+}
+
+void PrismForm::candidatesFrom(int group, int leaf, const Interval* pieces, const Interval& m, std::vector<int>& out,
+                               bool* degenerate, const MappedPieces* mp) const {
   out.clear();
   if (degenerate) *degenerate = false;
   const int base = pieceOffset(group, leaf);
   // The leaf is the minimum of its pieces: a piece whose lower end lies above
   // the smallest upper end is never the minimum in the box.
-  for (int k = 0; k < static_cast<int>(pieces.size()); ++k) {
+  const int size = leafSize(group, leaf);
+  for (int k = 0; k < size; ++k) {
     if (!algebra::overlaps(pieces[k], m)) continue;
     if (pieces[k].lo() == 0.0 && pieces[k].hi() == 0.0) {
       if (degenerate) *degenerate = true;
       continue;
+    }
+    // Above another piece of the leaf throughout the box: never its minimum.
+    if (mp) {
+      bool dominated = false;
+      for (int q = 0; q < size && !dominated; ++q)
+        dominated = q != k && algebra::overlaps(pieces[q], m) && mp->above(base + k, base + q);
+      if (dominated) continue;
     }
     if (merged_ == 0) {
       out.push_back(base + k);
@@ -412,6 +428,116 @@ void PrismForm::pieceGradientBound(int group, int piece, const Interval* box, In
 
 void PrismForm::pieceHessianBound(int group, int piece, const Interval* box, Interval* hess) const {
   c_->pieceHessianBound(pairs_.at(group).group, sourceIndex(group, piece), box, hess);
+}
+
+bool PrismForm::MappedPieces::above(int p, int q) const {
+  if (bounds[p].lo() > bounds[q].hi()) return true;
+  Interval d = centres[p] - centres[q];
+  for (int j = 0; j < k; ++j)
+    d = d + (slopes[p * k + j] - slopes[q * k + j]) * Interval(-radius[j], radius[j]);
+  return d.certainlyPositive();
+}
+
+const PrismForm::MappedPieces* PrismForm::mappedPieces(int group, const MappedBox& b, bool compute) const {
+  thread_local MappedPieces memo;
+  thread_local std::vector<double> key;
+  b.key(dimension(), true, key);
+  if (memo.owner == instance_ && memo.group == group && memo.key == key) return &memo;
+  if (!compute) return nullptr;
+  memo.owner = instance_;
+  memo.group = group;
+  memo.key = key;
+  memo.k = b.k;
+  memo.radius.assign(b.radius, b.radius + b.k);
+  const int np = numPieces(group);
+  memo.source.resize(np);
+  for (int p = 0; p < np; ++p) memo.source[p] = sourceIndex(group, p);
+  memo.bounds.resize(np);
+  memo.centres.resize(np);
+  memo.slopes.resize(static_cast<size_t>(np) * b.k);
+  c_->centredPieceBounds(pairs_[group].group, memo.source.data(), np, b, memo.bounds.data(), memo.centres.data(),
+                         memo.slopes.data());
+  for (auto& v : memo.bounds) v = lifted(v);
+  return &memo;
+}
+
+void PrismForm::mappedRange(int group, int first, int count, const MappedBox& b, Interval* out) const {
+  thread_local std::vector<int> source;
+  source.resize(count);
+  for (int k = 0; k < count; ++k) source[k] = sourceIndex(group, first + k);
+  c_->centredPieceBounds(pairs_[group].group, source.data(), count, b, out);
+  for (int k = 0; k < count; ++k) out[k] = lifted(out[k]);
+}
+
+Interval PrismForm::leafOf(int group, int leaf, const std::vector<Interval>& pieces) const {
+  const int base = pieceOffset(group, leaf);
+  Interval m = pieces[base];
+  for (int k = 1; k < leafSize(group, leaf); ++k) m = algebra::min(m, pieces[base + k]);
+  return m;
+}
+
+void PrismForm::groupBoundsMapped(int group, const MappedBox& b, Interval* out) const {
+  if (!c_->hasCentredForms()) return groupBounds(group, b.hull, out);
+  const std::vector<Interval>& pieces = mappedPieces(group, b)->bounds;
+  for (int l = 0; l < numLeaves(group); ++l) out[l] = leafOf(group, l, pieces);
+}
+
+// A leaf or a piece alone (as the event solver asks for them) is bounded
+// alone unless its group is kept for this box.
+Interval PrismForm::boundMapped(int group, int leaf, const MappedBox& b) const {
+  if (!c_->hasCentredForms()) return bound(group, leaf, b.hull);
+  if (const MappedPieces* mp = mappedPieces(group, b, false)) return leafOf(group, leaf, mp->bounds);
+  thread_local std::vector<Interval> pieces;
+  const int size = leafSize(group, leaf);
+  pieces.resize(size);
+  mappedRange(group, pieceOffset(group, leaf), size, b, pieces.data());
+  Interval m = pieces[0];
+  for (int k = 1; k < size; ++k) m = algebra::min(m, pieces[k]);
+  return m;
+}
+
+Interval PrismForm::pieceBoundMapped(int group, int piece, const MappedBox& b) const {
+  if (!c_->hasCentredForms()) return pieceBound(group, piece, b.hull);
+  if (const MappedPieces* mp = mappedPieces(group, b, false)) return mp->bounds.at(piece);
+  if (piece < 0 || piece >= numPieces(group)) throw Error("PrismForm: piece " + std::to_string(piece) + " out of range");
+  Interval v;
+  mappedRange(group, piece, 1, b, &v);
+  return v;
+}
+
+void PrismForm::candidatePiecesMapped(int group, int leaf, const MappedBox& b, std::vector<int>& out,
+                                      bool* degenerate) const {
+  if (!c_->hasCentredForms()) return candidatePieces(group, leaf, b.hull, out, degenerate);
+  const MappedPieces& mp = *mappedPieces(group, b);
+  candidatesFrom(group, leaf, mp.bounds.data() + pieceOffset(group, leaf), leafOf(group, leaf, mp.bounds), out,
+                 degenerate, &mp);
+}
+
+void PrismForm::maximalLeavesMapped(int group, const MappedBox& b, std::vector<int>& leaves) const {
+  if (!c_->hasCentredForms() || leaves.size() < 2) return;
+  const MappedPieces& mp = *mappedPieces(group, b);
+  const int nl = static_cast<int>(leaves.size());
+  std::vector<std::vector<int>> cand(nl);
+  for (int i = 0; i < nl; ++i) {
+    const int l = leaves[i];
+    candidatesFrom(group, l, mp.bounds.data() + pieceOffset(group, l), leafOf(group, l, mp.bounds), cand[i], nullptr,
+                   &mp);
+  }
+  // a <= p for each piece p of a; b is the minimum of its candidates.
+  auto below = [&](int i, int j) {
+    if (cand[j].empty()) return false;
+    for (int p : cand[i]) {
+      if (std::all_of(cand[j].begin(), cand[j].end(), [&](int q) { return mp.above(q, p); })) return true;
+    }
+    return false;
+  };
+  std::vector<int> kept;
+  for (int i = 0; i < nl; ++i) {
+    bool dominated = false;
+    for (int j = 0; j < nl && !dominated; ++j) dominated = j != i && below(i, j);
+    if (!dominated) kept.push_back(leaves[i]);
+  }
+  leaves.swap(kept);
 }
 
 std::string PrismForm::pieceName(int group, int piece) const {

@@ -187,11 +187,13 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
     // Leaves that may be the group's maximum (kept for the sub-boxes); of
     // those that may vanish here, the pieces that may be the leaf's value and
     // vanish (strata are by piece).
-    for (int k = 0; k < nl; ++k) {
-      if (bounds[k].hi() < mx.lo()) continue;
-      const int j = og.leaves[k];
-      next.leaves.push_back(j);
-      if (!bounds[k].containsZero()) continue;
+    for (int k = 0; k < nl; ++k)
+      if (bounds[k].hi() >= mx.lo()) next.leaves.push_back(og.leaves[k]);
+    if (next.leaves.size() > 1) set.maximalLeaves(g, X.data(), next.leaves);
+    for (size_t k = 0, at = 0; k < next.leaves.size(); ++k) {
+      const int j = next.leaves[k];
+      while (og.leaves[at] != j) ++at;  // both lists in the same order
+      if (!bounds[at].containsZero()) continue;
       bool degenerate = false;
       set.candidatePieces(g, j, X.data(), pieces, &degenerate);
       if (degenerate) out.degenerate = true;

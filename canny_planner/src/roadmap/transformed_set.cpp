@@ -45,6 +45,9 @@ RotatedSet::RotatedSet(std::shared_ptr<const constraints::MinMaxSet> base, Eigen
     throw Error("RotatedSet: equality constraints (manifold charts) are not supported by the roadmap yet");
   if (static_cast<int>(base_->box().size()) != n_) throw Error("RotatedSet: base box size differs from dimension");
   Qt_ = Q_.transpose();
+  qtRows_.resize(static_cast<size_t>(n_) * n_);
+  for (int i = 0; i < n_; ++i)
+    for (int k = 0; k < n_; ++k) qtRows_[static_cast<size_t>(i) * n_ + k] = Qt_(i, k);
   box_ = multiplyEnclose(Q_, base_->box().data());
   // A margin keeps S (and its vertices on the rotated box's extreme points)
   // in the interior of the box, where Krawczyk proofs can hold.
@@ -55,6 +58,25 @@ RotatedSet::RotatedSet(std::shared_ptr<const constraints::MinMaxSet> base, Eigen
 }
 
 std::vector<Interval> RotatedSet::baseBox(const Interval* box) const { return multiplyEnclose(Qt_, box); }
+
+RotatedSet::Mapped RotatedSet::mapped(const Interval* box) const {
+  Mapped m;
+  m.hull = baseBox(box);
+  std::vector<Interval> mid(n_);
+  m.radius.resize(n_);
+  for (int k = 0; k < n_; ++k) {
+    const double c = box[k].mid();
+    mid[k] = Interval(c);
+    m.radius[k] = std::max((Interval(box[k].hi()) - mid[k]).hi(), (mid[k] - Interval(box[k].lo())).hi());
+  }
+  m.centre = multiplyEnclose(Qt_, mid.data());
+  m.box.hull = m.hull.data();
+  m.box.centre = m.centre.data();
+  m.box.map = qtRows_.data();
+  m.box.radius = m.radius.data();
+  m.box.k = n_;
+  return m;
+}
 
 int RotatedSet::numLeaves(int group) const { return isFace(group) ? 1 : base_->numLeaves(group); }
 
@@ -97,12 +119,13 @@ void RotatedSet::hessian(int group, int leaf, const double* y, double* hess) con
 }
 
 Interval RotatedSet::bound(int group, int leaf, const Interval* box) const {
-  std::vector<Interval> X = baseBox(box);
   if (isFace(group)) {
+    std::vector<Interval> X = baseBox(box);
     Face f = faceOf(base_->box(), group - base_->numGroups());
     return Interval(f.sign) * X[f.coord] + Interval(f.offset);
   }
-  return base_->bound(group, leaf, X.data());
+  const Mapped m = mapped(box);
+  return base_->boundMapped(group, leaf, m.box);
 }
 
 void RotatedSet::groupBounds(int group, const Interval* box, Interval* out) const {
@@ -110,8 +133,14 @@ void RotatedSet::groupBounds(int group, const Interval* box, Interval* out) cons
     out[0] = bound(group, 0, box);
     return;
   }
-  std::vector<Interval> X = baseBox(box);
-  base_->groupBounds(group, X.data(), out);
+  const Mapped m = mapped(box);
+  base_->groupBoundsMapped(group, m.box, out);
+}
+
+void RotatedSet::maximalLeaves(int group, const Interval* box, std::vector<int>& leaves) const {
+  if (isFace(group)) return;
+  const Mapped m = mapped(box);
+  base_->maximalLeavesMapped(group, m.box, leaves);
 }
 
 void RotatedSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
@@ -134,8 +163,8 @@ int RotatedSet::numPieces(int group) const { return isFace(group) ? 1 : base_->n
 void RotatedSet::candidatePieces(int group, int leaf, const Interval* box, std::vector<int>& out,
                                  bool* degenerate) const {
   if (isFace(group)) return MinMaxSet::candidatePieces(group, leaf, box, out, degenerate);
-  std::vector<Interval> X = baseBox(box);
-  base_->candidatePieces(group, leaf, X.data(), out, degenerate);
+  const Mapped m = mapped(box);
+  base_->candidatePiecesMapped(group, leaf, m.box, out, degenerate);
 }
 
 double RotatedSet::pieceValue(int group, int piece, const double* y) const {
@@ -161,8 +190,8 @@ void RotatedSet::pieceHessian(int group, int piece, const double* y, double* hes
 
 Interval RotatedSet::pieceBound(int group, int piece, const Interval* box) const {
   if (isFace(group)) return bound(group, 0, box);
-  std::vector<Interval> X = baseBox(box);
-  return base_->pieceBound(group, piece, X.data());
+  const Mapped m = mapped(box);
+  return base_->pieceBoundMapped(group, piece, m.box);
 }
 
 void RotatedSet::pieceGradientBound(int group, int piece, const Interval* box, Interval* grad) const {
@@ -280,6 +309,10 @@ void SliceSet::hessian(int group, int leaf, const double* x, double* hess) const
 
 Interval SliceSet::bound(int group, int leaf, const Interval* box) const {
   return parent_->bound(group, leaf, lift(box).data());
+}
+
+void SliceSet::maximalLeaves(int group, const Interval* box, std::vector<int>& leaves) const {
+  parent_->maximalLeaves(group, lift(box).data(), leaves);
 }
 
 void SliceSet::groupBounds(int group, const Interval* box, Interval* out) const {

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+
+#include <Eigen/QR>
 
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/constraints/prism_form.h"
@@ -178,6 +181,100 @@ TEST(PrismForm, MergedDuplicatesLiftTheSetOverTheExactOne) {
   ASSERT_TRUE(generic);
   EXPECT_EQ(generic->numMergedPieces(), 0);
   EXPECT_EQ(generic->lift(), 0.0);
+}
+
+// Over a rotated box (a box of y mapped by x = c + M (y - mid), M orthogonal,
+// as the roadmap's generic rotation does) the centred forms enclose every
+// sampled piece and leaf value, keep the candidate piece of every sampled
+// leaf value, and are tighter than the enclosures over the box's hull.
+TEST(PrismForm, CentredFormsOverRotatedBoxesEncloseAndTighten) {
+  for (const char* name : {"planar_2r", "planar_3r", "default_arm", "planar_slider"}) {
+    auto cs = fixtures::loadSpace(name);
+    auto con = Constraints::build(cs, uprightScene(6));
+    ASSERT_TRUE(con->hasCentredForms()) << name;
+    auto pf = PrismForm::build(con);
+    ASSERT_TRUE(pf) << name;
+    const int n = pf->dimension();
+    std::mt19937 rng(17);
+    std::normal_distribution<double> G(0, 1);
+    std::uniform_real_distribution<double> W(0.002, 0.03), U(-1, 1);
+    double widthMapped = 0, widthHull = 0;
+    int removedLeaves = 0;
+    for (int it = 0; it < 60; ++it) {
+      Eigen::MatrixXd A(n, n);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) A(i, j) = G(rng);
+      const Eigen::MatrixXd M = Eigen::HouseholderQR<Eigen::MatrixXd>(A).householderQ();
+      std::vector<double> map(n * n), radius(n);
+      for (int i = 0; i < n; ++i)
+        for (int k = 0; k < n; ++k) map[i * n + k] = M(i, k);
+      for (int k = 0; k < n; ++k) radius[k] = W(rng);
+      const auto c = fixtures::randomCoordinates(*cs, rng);
+      std::vector<Interval> hull(n), centre(n);
+      for (int i = 0; i < n; ++i) {
+        centre[i] = Interval(c[i]);
+        hull[i] = centre[i];
+        for (int k = 0; k < n; ++k) hull[i] = hull[i] + Interval(map[i * n + k]) * Interval(-radius[k], radius[k]);
+      }
+      MappedBox b;
+      b.hull = hull.data();
+      b.centre = centre.data();
+      b.map = map.data();
+      b.radius = radius.data();
+      b.k = n;
+      std::vector<std::vector<double>> samples;
+      for (int s = 0; s < 6; ++s) {
+        Eigen::VectorXd y(n);
+        for (int k = 0; k < n; ++k) y[k] = U(rng) * radius[k];
+        const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(c.data(), n) + M * y;
+        samples.emplace_back(x.data(), x.data() + n);
+      }
+      for (int g = 0; g < pf->numGroups(); ++g) {
+        std::vector<Interval> leaves(pf->numLeaves(g));
+        pf->groupBoundsMapped(g, b, leaves.data());
+        for (int p = 0; p < pf->numPieces(g); ++p) {
+          const Interval mapped = pf->pieceBoundMapped(g, p, b), plain = pf->pieceBound(g, p, hull.data());
+          widthMapped += mapped.width();
+          widthHull += plain.width();
+          for (const auto& x : samples) {
+            const double v = pf->pieceValue(g, p, x.data());
+            ASSERT_GE(v, mapped.lo() - 1e-12) << name << " " << pf->pieceName(g, p);
+            ASSERT_LE(v, mapped.hi() + 1e-12) << name << " " << pf->pieceName(g, p);
+          }
+        }
+        // The leaves kept as possible maxima carry the group's value.
+        std::vector<int> maximal(pf->numLeaves(g));
+        for (int l = 0; l < pf->numLeaves(g); ++l) maximal[l] = l;
+        pf->maximalLeavesMapped(g, b, maximal);
+        for (const auto& x : samples) {
+          double all = -1e300, kept = -1e300;
+          for (int l = 0; l < pf->numLeaves(g); ++l) all = std::max(all, pf->value(g, l, x.data()));
+          for (int l : maximal) kept = std::max(kept, pf->value(g, l, x.data()));
+          ASSERT_EQ(all, kept) << name << " group " << g;
+        }
+        removedLeaves += pf->numLeaves(g) - static_cast<int>(maximal.size());
+        for (int l = 0; l < pf->numLeaves(g); ++l) {
+          EXPECT_EQ(pf->boundMapped(g, l, b).lo(), leaves[l].lo());
+          std::vector<int> cand;
+          pf->candidatePiecesMapped(g, l, b, cand);
+          for (const auto& x : samples) {
+            const double v = pf->value(g, l, x.data());
+            EXPECT_GE(v, leaves[l].lo() - 1e-12);
+            EXPECT_LE(v, leaves[l].hi() + 1e-12);
+            const bool matched = std::any_of(cand.begin(), cand.end(), [&](int p) {
+              return std::fabs(pf->pieceValue(g, p, x.data()) - v) <= 1e-12 * (1 + std::fabs(v));
+            });
+            EXPECT_TRUE(matched) << name << " " << pf->leafName(g, l);
+          }
+        }
+      }
+    }
+    // Measured: 0.35-0.45 of the hull's widths for the arms, 0.81 for the
+    // translating robot (affine pieces: only the wrapping is saved).
+    EXPECT_LT(widthMapped, (std::string(name) == "planar_slider" ? 0.9 : 0.6) * widthHull) << name;
+    RecordProperty(std::string("mapped_over_hull_") + name, std::to_string(widthMapped / widthHull));
+    std::printf("%s: centred / hull width %.3f, leaves removed %d\n", name, widthMapped / widthHull, removedLeaves);
+  }
 }
 
 // Where the reduction does not hold the form is refused, naming the reason.

@@ -211,6 +211,26 @@ public:
   /// Name of a primitive of a group ("type A face 2 of link1/collision0, vertex 5 of table/box").
   std::string primitiveName(int group, const PrimitiveRef& p) const;
 
+  /// Whether centredPieceBounds() has centred forms: every coordinate is a
+  /// tan-half angle or a prismatic displacement and no joint is a mimic.
+  bool hasCentredForms() const { return centred_; }
+  /// Enclosures of `count` pieces of a group over a mapped box: the natural
+  /// enclosure over the hull intersected, for type A and B pieces, with the
+  /// centred form (MappedBox). The gradient is enclosed from the joint twists
+  /// over the hull: a face normal N and a vertex X (world frame) on bodies F
+  /// and V give d(piece)/d(theta_i) = (s_V - s_F) (X - J_i) . (N x w_i) for a
+  /// revolute joint at J_i about w_i, and (s_V - s_F) N . e_i for a prismatic
+  /// joint along e_i, where s_B = 1 when the joint moves body B; times
+  /// d theta / du = 2 / (1 + u^2) in the tan-half chart. Without centred
+  /// forms every piece gets its natural enclosure over the hull.
+  /// When `centres` and `slopes` are given, they receive per piece the
+  /// enclosure of its value at the centre and of its derivatives along the
+  /// mapped box's k directions over the box (row j of slopes, k entries; a
+  /// piece without a centred form gets entire slopes), from which callers
+  /// form centred differences of pieces.
+  void centredPieceBounds(int group, const int* pieces, int count, const MappedBox& b, algebra::Interval* out,
+                          algebra::Interval* centres = nullptr, algebra::Interval* slopes = nullptr) const;
+
 private:
   Constraints() = default;
   const geometry::Polyhedron& otherShape(const PairSpec& p) const;
@@ -235,6 +255,9 @@ private:
   long long numPrimitives_ = 0;
   std::string hash_;
   std::uint64_t instance_ = 0;  ///< unique per built object (workspace caches)
+  bool centred_ = false;        ///< see hasCentredForms()
+  /// Per body: the coordinates whose joint moves it (row-major bodies x dimension).
+  std::vector<char> moves_;
   ConstraintsOptions options_;
 };
 

@@ -11,6 +11,26 @@
 
 namespace canny::constraints {
 
+/// \brief The image of a box Y of other coordinates under an affine map into
+/// a set's coordinates, x = c + M (y - mid Y). `hull` (n intervals) encloses
+/// the image, `centre` (n intervals) encloses c, the image of mid Y; `map` is
+/// M (n x k, row-major) and `radius` the k half-widths of Y, rounded up. A set
+/// can bound a smooth function f over the image by the centred form
+/// f(c) + sum_k (grad f . M)_k [-r_k, r_k] with the gradient enclosed over the
+/// hull; unlike an enclosure over the hull, it does not grow with the
+/// wrapping of a rotated box (a box of y maps to a tilted box of x, up to
+/// sqrt(n) times wider per coordinate when enclosed axis-aligned).
+struct MappedBox {
+  const algebra::Interval* hull = nullptr;
+  const algebra::Interval* centre = nullptr;
+  const double* map = nullptr;
+  const double* radius = nullptr;
+  int k = 0;
+  /// The box as a cache key (n = the set's dimension): hull and centre
+  /// endpoints, and with `withMap` the map and the half-widths too.
+  void key(int n, bool withMap, std::vector<double>& out) const;
+};
+
 /// \brief S = { x in box : h_k(x) = 0 for all k, rho(x) >= 0 } with
 /// rho(x) = min over groups i of ( max over leaves j of g_ij(x) ).
 ///
@@ -98,6 +118,36 @@ public:
   }
   virtual std::string pieceName(int group, int piece) const { return leafName(group, piece); }
   ///@}
+
+  /// \name Bounds over a mapped box (MappedBox)
+  /// The same contracts as groupBounds(), bound(), pieceBound() and
+  /// candidatePieces(), over the image of the mapped box. The defaults use its
+  /// hull; sets with centred forms (cheap gradient enclosures) override them.
+  ///@{
+  virtual void groupBoundsMapped(int group, const MappedBox& b, algebra::Interval* out) const {
+    groupBounds(group, b.hull, out);
+  }
+  virtual algebra::Interval boundMapped(int group, int leaf, const MappedBox& b) const {
+    return bound(group, leaf, b.hull);
+  }
+  virtual algebra::Interval pieceBoundMapped(int group, int piece, const MappedBox& b) const {
+    return pieceBound(group, piece, b.hull);
+  }
+  virtual void candidatePiecesMapped(int group, int leaf, const MappedBox& b, std::vector<int>& out,
+                                     bool* degenerate = nullptr) const {
+    candidatePieces(group, leaf, b.hull, out, degenerate);
+  }
+  virtual void maximalLeavesMapped(int group, const MappedBox& b, std::vector<int>& leaves) const {
+    maximalLeaves(group, b.hull, leaves);
+  }
+  ///@}
+
+  /// Removes from `leaves` (leaves of a group) those that lie below another
+  /// leaf of the list throughout the box, so never are the group's maximum
+  /// there; what is left still has the group's value as its maximum. A
+  /// refinement beyond comparing the leaves' bounds, which the caller does;
+  /// the default removes nothing.
+  virtual void maximalLeaves(int group, const algebra::Interval* box, std::vector<int>& leaves) const {}
 
   /// Equality k: value, gradient, enclosure (no-ops when numEqualities() == 0).
   virtual double equalityValue(int k, const double* x) const { return 0.0; }

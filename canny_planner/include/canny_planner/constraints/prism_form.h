@@ -43,6 +43,7 @@
 /// within 1e-9 m of touching are refused, as are non-prism pieces: build()
 /// then returns null with the reason, and callers use the wedge form.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -109,6 +110,16 @@ public:
   void equalityGradientBound(int k, const algebra::Interval* box, algebra::Interval* grad) const override {
     c_->equalityGradientBound(k, box, grad);
   }
+  /// Over a mapped box every piece has the centred form of
+  /// Constraints::centredPieceBounds (where the constraints have them).
+  void groupBoundsMapped(int group, const MappedBox& b, algebra::Interval* out) const override;
+  algebra::Interval boundMapped(int group, int leaf, const MappedBox& b) const override;
+  algebra::Interval pieceBoundMapped(int group, int piece, const MappedBox& b) const override;
+  void candidatePiecesMapped(int group, int leaf, const MappedBox& b, std::vector<int>& out,
+                             bool* degenerate = nullptr) const override;
+  /// Leaf a lies below leaf b throughout the box when one of a's pieces lies
+  /// below every candidate piece of b (centred differences).
+  void maximalLeavesMapped(int group, const MappedBox& b, std::vector<int>& leaves) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
   std::string leafName(int group, int leaf) const override;
 
@@ -140,6 +151,32 @@ private:
   /// Piece enclosures of a leaf and the leaf enclosure (their min).
   algebra::Interval leafEnclosure(int group, int leaf, const algebra::Interval* box,
                                   std::vector<algebra::Interval>& pieces) const;
+  /// Every piece of a group over a mapped box: enclosures (lifted), values
+  /// at the centre and slopes along the box's directions.
+  struct MappedPieces {
+    std::uint64_t owner = 0;
+    int group = -1;
+    std::vector<double> key;
+    std::vector<int> source;
+    std::vector<algebra::Interval> bounds, centres, slopes;
+    std::vector<double> radius;
+    int k = 0;
+    /// Piece p exceeds piece q throughout the box (centred form of p - q).
+    bool above(int p, int q) const;
+  };
+  /// The pieces of a group over a mapped box, kept per thread for the last
+  /// group and box asked about. With `compute` false, null unless kept.
+  const MappedPieces* mappedPieces(int group, const MappedBox& b, bool compute = true) const;
+  /// Enclosures of `count` consecutive pieces from `first` over a mapped box (lifted).
+  void mappedRange(int group, int first, int count, const MappedBox& b, algebra::Interval* out) const;
+  /// The minimum of a leaf's pieces among `pieces` (all pieces of the group).
+  algebra::Interval leafOf(int group, int leaf, const std::vector<algebra::Interval>& pieces) const;
+  /// Pieces that may be a leaf's value, from the enclosures of its pieces
+  /// (`pieces` holds the leaf's own, in order) and the leaf's enclosure m;
+  /// with `mp`, also without those that exceed another piece of the leaf
+  /// throughout the box.
+  void candidatesFrom(int group, int leaf, const algebra::Interval* pieces, const algebra::Interval& m,
+                      std::vector<int>& out, bool* degenerate, const MappedPieces* mp = nullptr) const;
 
   std::shared_ptr<const Constraints> c_;
   std::vector<Pair> pairs_;
@@ -148,6 +185,7 @@ private:
   std::vector<std::vector<int>> alias_;  ///< per group and piece: its representative
   int merged_ = 0;
   double lift_ = 0.0;
+  std::uint64_t instance_ = 0;  ///< unique per built object (the per-thread cache of mappedPieces)
 };
 
 } // namespace canny::constraints

@@ -44,6 +44,7 @@ public:
   void hessianBound(int group, int leaf, const algebra::Interval* box,
                     algebra::Interval* hess) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
+  void maximalLeaves(int group, const algebra::Interval* box, std::vector<int>& leaves) const override;
   std::string leafName(int group, int leaf) const override;
   int numPieces(int group) const override;
   void candidatePieces(int group, int leaf, const algebra::Interval* box, std::vector<int>& out,
@@ -64,6 +65,13 @@ public:
 
 private:
   std::vector<algebra::Interval> baseBox(const algebra::Interval* box) const;
+  /// A box of y as the base set's mapped box x = Q^T y (its hull and centre held here).
+  struct Mapped {
+    std::vector<algebra::Interval> hull, centre;
+    std::vector<double> radius;
+    constraints::MappedBox box;
+  };
+  Mapped mapped(const algebra::Interval* box) const;
   bool isFace(int group) const { return group >= base_->numGroups(); }
   void faceGradient(int group, double* grad) const;
   void faceGradientBound(int group, algebra::Interval* grad) const;
@@ -74,6 +82,7 @@ private:
   std::shared_ptr<const constraints::MinMaxSet> base_;
   int n_;
   Eigen::MatrixXd Q_, Qt_;
+  std::vector<double> qtRows_;  ///< Q^T row-major (MappedBox::map)
   std::vector<algebra::Interval> box_;
 };
 
@@ -97,6 +106,7 @@ public:
   bool providesHessianBounds() const override { return parent_->providesHessianBounds(); }
   void hessianBound(int group, int leaf, const algebra::Interval* box,
                     algebra::Interval* hess) const override;
+  void maximalLeaves(int group, const algebra::Interval* box, std::vector<int>& leaves) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
   std::string leafName(int group, int leaf) const override { return parent_->leafName(group, leaf); }
   int numPieces(int group) const override { return parent_->numPieces(group); }

@@ -1,0 +1,166 @@
+// Centred forms of the pieces of Constraints over a mapped box (see
+// Constraints::centredPieceBounds in constraints.h and MappedBox in
+// min_max_set.h).
+#include <algorithm>
+#include <vector>
+
+#include "canny_planner/constraints/constraints.h"
+#include "canny_planner/constraints/primitive_forms.h"
+
+namespace canny::constraints {
+namespace {
+
+using algebra::Interval;
+using cspace::HTransform;
+using cspace::Vec3;
+
+/// What every piece over one mapped box shares: the chain over the hull and
+/// at the centre, and per coordinate the joint's axis (revolute) or direction
+/// (prismatic) and origin in the world frame over the hull, and d theta / du.
+struct BoxData {
+  std::uint64_t owner = 0;  ///< Constraints instance
+  std::vector<double> key;  ///< hull and centre endpoints
+  bool usable = false;      ///< every transform has w = 1 exactly
+  std::vector<HTransform<Interval>> hull, centre;
+  std::vector<Vec3<Interval>> axis, origin;
+  std::vector<Interval> chart;
+};
+
+bool unitDenominators(const std::vector<HTransform<Interval>>& X) {
+  return std::all_of(X.begin(), X.end(), [](const HTransform<Interval>& x) { return x.w.lo() == 1.0 && x.w.hi() == 1.0; });
+}
+
+} // namespace
+
+void Constraints::centredPieceBounds(int group, const int* pieces, int count, const MappedBox& b, Interval* out,
+                                     Interval* centres, Interval* slopes) const {
+  const int n = dimension();
+  thread_local BoxData d;
+  thread_local std::vector<double> key;
+  b.key(n, false, key);
+  if (d.owner != instance_ || d.key != key) {
+    d.owner = instance_;
+    d.key = key;
+    space_->bodyTransformsAt(b.hull, d.hull);
+    space_->bodyTransformsAt(b.centre, d.centre);
+    d.usable = centred_ && unitDenominators(d.hull) && unitDenominators(d.centre);
+    d.axis.resize(n);
+    d.origin.resize(n);
+    d.chart.resize(n);
+    const cspace::RobotModel& robot = space_->robot();
+    for (int i = 0; i < n && d.usable; ++i) {
+      const cspace::Coordinate& co = space_->coordinates()[i];
+      const cspace::JointModel& j = robot.joints()[space_->groupJoints()[co.groupJoint].joint];
+      // X_B = X_parent X_PJ motion: the motion turns about (or slides along)
+      // the axis through the body frame's origin, and leaves the axis fixed.
+      d.axis[i] = d.hull[j.body].rotate(j.axis);
+      d.origin[i] = d.hull[j.body].t;
+      d.chart[i] = co.kind == cspace::CoordinateKind::TanHalfAngle
+                       ? Interval(2.0) / (Interval(1.0) + algebra::sqr(b.hull[i]))
+                       : Interval(1.0);
+    }
+  }
+  const PairSpec& p = pairs_.at(group);
+  const RobotPiece& rp = robot_[p.robotPiece];
+  const geometry::Polyhedron& P = rp.shape;
+  const geometry::Polyhedron& Q = otherShape(p);
+  const int bP = rp.body, bQ = p.self ? robot_[p.other].body : -1;
+  const HTransform<Interval> fixed = HTransform<Interval>::identity();
+  const HTransform<Interval>& XPh = d.hull[bP];
+  const HTransform<Interval>& XQh = bQ >= 0 ? d.hull[bQ] : fixed;
+  if (!d.usable) {
+    for (int j = 0; j < count; ++j) {
+      out[j] = primitiveFraction(pieceRef(group, pieces[j]), P, XPh, Q, XQh).value();
+      if (centres) centres[j] = out[j];
+      if (slopes) std::fill(slopes + j * b.k, slopes + (j + 1) * b.k, Interval::entire());
+    }
+    return;
+  }
+  const HTransform<Interval>& XPc = d.centre[bP];
+  const HTransform<Interval>& XQc = bQ >= 0 ? d.centre[bQ] : fixed;
+  auto moves = [&](int body, int i) { return body >= 0 && moves_[static_cast<size_t>(body) * n + i] != 0; };
+  // Faces and vertices of both pieces in the world frame over the hull and at
+  // the centre, each placed once per call (a face is shared by the pieces of
+  // its leaf, a vertex by the faces of the other piece).
+  struct Placed {
+    bool done = false;
+    Vec3<Interval> hull, centre;
+    std::vector<Vec3<Interval>> turn;  // faces: N x w_i per coordinate (revolute)
+  };
+  thread_local std::vector<Placed> faces, vertices;
+  const size_t nf = P.faces.size() + Q.faces.size(), nv = P.vertices.size() + Q.vertices.size();
+  faces.resize(std::max(faces.size(), nf));
+  vertices.resize(std::max(vertices.size(), nv));
+  for (size_t f = 0; f < nf; ++f) faces[f].done = false;
+  for (size_t v = 0; v < nv; ++v) vertices[v].done = false;
+  auto face = [&](bool ofP, int f) -> const Placed& {
+    Placed& r = faces[ofP ? f : P.faces.size() + f];
+    if (!r.done) {
+      const Eigen::Vector3d& nrm = (ofP ? P : Q).faces[f].normal;
+      r.hull = (ofP ? XPh : XQh).rotate(nrm);
+      r.centre = (ofP ? XPc : XQc).rotate(nrm);
+      r.turn.resize(n);
+      for (int i = 0; i < n; ++i)
+        if (space_->coordinates()[i].kind == cspace::CoordinateKind::TanHalfAngle) r.turn[i] = cross(r.hull, d.axis[i]);
+      r.done = true;
+    }
+    return r;
+  };
+  auto vertex = [&](bool ofP, int v) -> const Placed& {
+    Placed& r = vertices[ofP ? v : P.vertices.size() + v];
+    if (!r.done) {
+      const Eigen::Vector3d& x = (ofP ? P : Q).vertices[v];
+      r.hull = (ofP ? XPh : XQh).apply(x);
+      r.centre = (ofP ? XPc : XQc).apply(x);
+      r.done = true;
+    }
+    return r;
+  };
+  thread_local std::vector<Interval> g;
+  g.resize(n);
+  for (int j = 0; j < count; ++j) {
+    const PrimitiveRef ref = pieceRef(group, pieces[j]);
+    if (ref.type == PrimitiveType::C) {
+      out[j] = primitiveFraction(ref, P, XPh, Q, XQh).value();
+      if (centres) centres[j] = out[j];
+      if (slopes) std::fill(slopes + j * b.k, slopes + (j + 1) * b.k, Interval::entire());
+      continue;
+    }
+    // Face f (outward normal n, offset c: n . x = c in its body frame) on body
+    // F, vertex v on body V; the piece is N . (X - t_F) - c in the world.
+    const bool a = ref.type == PrimitiveType::A;
+    const int F = a ? bP : bQ, V = a ? bQ : bP;
+    const geometry::Face& fc = a ? P.faces[ref.a] : Q.faces[ref.b];
+    const Placed& fp = face(a, a ? ref.a : ref.b);
+    const Placed& vp = vertex(!a, a ? ref.b : ref.a);
+    const HTransform<Interval>& XFh = a ? XPh : XQh;
+    const HTransform<Interval>& XFc = a ? XPc : XQc;
+    const Interval offset(fc.offset);
+    const Interval natural = dot(fp.hull, vp.hull - XFh.t) - offset;
+    const Interval atCentre = dot(fp.centre, vp.centre - XFc.t) - offset;
+    for (int i = 0; i < n; ++i) {
+      const int s = static_cast<int>(moves(V, i)) - static_cast<int>(moves(F, i));
+      if (s == 0) {
+        g[i] = Interval(0.0);
+        continue;
+      }
+      const Interval rate = space_->coordinates()[i].kind == cspace::CoordinateKind::TanHalfAngle
+                                ? dot(vp.hull - d.origin[i], fp.turn[i]) * d.chart[i]
+                                : dot(fp.hull, d.axis[i]);
+      g[i] = s > 0 ? rate : -rate;
+    }
+    Interval centred = atCentre;
+    for (int k = 0; k < b.k; ++k) {
+      Interval gk(0.0);
+      for (int i = 0; i < n; ++i)
+        if (g[i].lo() != 0.0 || g[i].hi() != 0.0) gk = gk + g[i] * Interval(b.map[i * b.k + k]);
+      centred = centred + gk * Interval(-b.radius[k], b.radius[k]);
+      if (slopes) slopes[j * b.k + k] = gk;
+    }
+    if (centres) centres[j] = atCentre;
+    const Interval both = algebra::intersect(natural, centred);
+    out[j] = both.isEmpty() ? natural : both;
+  }
+}
+
+} // namespace canny::constraints
