@@ -6,6 +6,7 @@
 
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/constraints/primitive_forms.h"
+#include "twist_derivatives.h"
 
 namespace canny::constraints {
 namespace {
@@ -15,15 +16,13 @@ using cspace::HTransform;
 using cspace::Vec3;
 
 /// What every piece over one mapped box shares: the chain over the hull and
-/// at the centre, and per coordinate the joint's axis (revolute) or direction
-/// (prismatic) and origin in the world frame over the hull, and d theta / du.
+/// at the centre, and the joint twists over the hull.
 struct BoxData {
   std::uint64_t owner = 0;  ///< Constraints instance
   std::vector<double> key;  ///< hull and centre endpoints
   bool usable = false;      ///< every transform has w = 1 exactly
   std::vector<HTransform<Interval>> hull, centre;
-  std::vector<Vec3<Interval>> axis, origin;
-  std::vector<Interval> chart;
+  detail::Twists<Interval> twist;
 };
 
 bool unitDenominators(const std::vector<HTransform<Interval>>& X) {
@@ -44,21 +43,7 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
     space_->bodyTransformsAt(b.hull, d.hull);
     space_->bodyTransformsAt(b.centre, d.centre);
     d.usable = centred_ && unitDenominators(d.hull) && unitDenominators(d.centre);
-    d.axis.resize(n);
-    d.origin.resize(n);
-    d.chart.resize(n);
-    const cspace::RobotModel& robot = space_->robot();
-    for (int i = 0; i < n && d.usable; ++i) {
-      const cspace::Coordinate& co = space_->coordinates()[i];
-      const cspace::JointModel& j = robot.joints()[space_->groupJoints()[co.groupJoint].joint];
-      // X_B = X_parent X_PJ motion: the motion turns about (or slides along)
-      // the axis through the body frame's origin, and leaves the axis fixed.
-      d.axis[i] = d.hull[j.body].rotate(j.axis);
-      d.origin[i] = d.hull[j.body].t;
-      d.chart[i] = co.kind == cspace::CoordinateKind::TanHalfAngle
-                       ? Interval(2.0) / (Interval(1.0) + algebra::sqr(b.hull[i]))
-                       : Interval(1.0);
-    }
+    if (d.usable) detail::twistsAt(*space_, d.hull, b.hull, d.twist);
   }
   const PairSpec& p = pairs_.at(group);
   const RobotPiece& rp = robot_[p.robotPiece];
@@ -101,7 +86,7 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
       r.centre = (ofP ? XPc : XQc).rotate(nrm);
       r.turn.resize(n);
       for (int i = 0; i < n; ++i)
-        if (space_->coordinates()[i].kind == cspace::CoordinateKind::TanHalfAngle) r.turn[i] = cross(r.hull, d.axis[i]);
+        if (d.twist.revolute[i]) r.turn[i] = cross(r.hull, d.twist.axis[i]);
       r.done = true;
     }
     return r;
@@ -144,9 +129,9 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
         g[i] = Interval(0.0);
         continue;
       }
-      const Interval rate = space_->coordinates()[i].kind == cspace::CoordinateKind::TanHalfAngle
-                                ? dot(vp.hull - d.origin[i], fp.turn[i]) * d.chart[i]
-                                : dot(fp.hull, d.axis[i]);
+      // The gradient of twist_derivatives.h, with N x w_i kept per face.
+      const Interval rate = d.twist.revolute[i] ? dot(vp.hull - d.twist.origin[i], fp.turn[i]) * d.twist.d1[i]
+                                                : dot(fp.hull, d.twist.axis[i]);
       g[i] = s > 0 ? rate : -rate;
     }
     Interval centred = atCentre;

@@ -7,6 +7,7 @@
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/constraints/primitive_forms.h"
+#include "twist_derivatives.h"
 
 namespace canny::constraints {
 namespace {
@@ -507,14 +508,49 @@ double Constraints::pieceValue(int group, int piece, const double* x) const {
   return primitiveAt(group, pieceRef(group, piece), transformsAt<double>(space_, x, dimension(), seedValues<double>));
 }
 
+template <class S>
+bool Constraints::twistPieceDerivatives(int group, int piece, const std::vector<HTransform<S>>& X, const S* x, S* grad,
+                                        S* hess) const {
+  const PrimitiveRef ref = pieceRef(group, piece);
+  if (!centred_ || ref.type == PrimitiveType::C) return false;
+  for (const auto& T : X)
+    if constexpr (std::is_same_v<S, double>) {
+      if (T.w != 1.0) return false;
+    } else {
+      if (T.w.lo() != 1.0 || T.w.hi() != 1.0) return false;
+    }
+  const PairSpec& p = pairs_.at(group);
+  const RobotPiece& rp = robot_[p.robotPiece];
+  const geometry::Polyhedron& P = rp.shape;
+  const geometry::Polyhedron& Q = otherShape(p);
+  const int bP = rp.body, bQ = p.self ? robot_[p.other].body : -1;
+  const HTransform<S> fixed = HTransform<S>::identity();
+  const HTransform<S>& XP = X[bP];
+  const HTransform<S>& XQ = bQ >= 0 ? X[bQ] : fixed;
+  const bool a = ref.type == PrimitiveType::A;
+  const cspace::Vec3<S> N = (a ? XP : XQ).rotate(a ? P.faces[ref.a].normal : Q.faces[ref.b].normal);
+  const cspace::Vec3<S> V = (a ? XQ : XP).apply(a ? Q.vertices[ref.b] : P.vertices[ref.a]);
+  thread_local detail::Twists<S> t;
+  detail::twistsAt(*space_, X, x, t);
+  detail::twistDerivatives(N, V, a ? bP : bQ, a ? bQ : bP, t, moves_.data(), dimension(), grad, hess);
+  return true;
+}
+
 void Constraints::pieceGradient(int group, int piece, const double* x, double* grad) const {
   const int n = dimension();
+  if (twistPieceDerivatives(group, piece, transformsAt<double>(space_, x, n, seedValues<double>), x, grad,
+                            static_cast<double*>(nullptr)))
+    return;
   const D v = primitiveAt(group, pieceRef(group, piece), transformsAt<D>(space_, x, n, seedGradient<double>));
   for (int i = 0; i < n; ++i) grad[i] = v.grad(i);
 }
 
 void Constraints::pieceHessian(int group, int piece, const double* x, double* hess) const {
   const int n = dimension();
+  thread_local std::vector<double> grad;
+  grad.resize(n);
+  if (twistPieceDerivatives(group, piece, transformsAt<double>(space_, x, n, seedValues<double>), x, grad.data(), hess))
+    return;
   const DD v = primitiveAt(group, pieceRef(group, piece), transformsAt<DD>(space_, x, n, seedHessian<double>));
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) hess[i * n + j] = v.grad(i).grad(j);
@@ -527,6 +563,9 @@ Interval Constraints::pieceBound(int group, int piece, const Interval* box) cons
 
 void Constraints::pieceGradientBound(int group, int piece, const Interval* box, Interval* grad) const {
   const int n = dimension();
+  if (twistPieceDerivatives(group, piece, transformsAt<Interval>(space_, box, n, seedValues<Interval>), box, grad,
+                            static_cast<Interval*>(nullptr)))
+    return;
   const DI v = primitiveAt(group, pieceRef(group, piece), transformsAt<DI>(space_, box, n, seedGradient<Interval>));
   for (int i = 0; i < n; ++i) grad[i] = v.grad(i);
 }
@@ -534,6 +573,11 @@ void Constraints::pieceGradientBound(int group, int piece, const Interval* box, 
 void Constraints::pieceHessianBound(int group, int piece, const Interval* box, Interval* hess) const {
   using DDI = algebra::Dual<DI, Eigen::Dynamic>;
   const int n = dimension();
+  thread_local std::vector<Interval> grad;
+  grad.resize(n);
+  if (twistPieceDerivatives(group, piece, transformsAt<Interval>(space_, box, n, seedValues<Interval>), box,
+                            grad.data(), hess))
+    return;
   const DDI v = primitiveAt(group, pieceRef(group, piece), transformsAt<DDI>(space_, box, n, seedHessian<Interval>));
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) hess[i * n + j] = v.grad(i).grad(j);

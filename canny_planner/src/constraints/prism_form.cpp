@@ -518,14 +518,18 @@ void PrismForm::maximalLeavesMapped(int group, const MappedBox& b, std::vector<i
   const MappedPieces& mp = *mappedPieces(group, b);
   const int nl = static_cast<int>(leaves.size());
   std::vector<std::vector<int>> cand(nl);
+  std::vector<char> degenerate(nl, 0);
   for (int i = 0; i < nl; ++i) {
     const int l = leaves[i];
-    candidatesFrom(group, l, mp.bounds.data() + pieceOffset(group, l), leafOf(group, l, mp.bounds), cand[i], nullptr,
+    bool zero = false;
+    candidatesFrom(group, l, mp.bounds.data() + pieceOffset(group, l), leafOf(group, l, mp.bounds), cand[i], &zero,
                    &mp);
+    degenerate[i] = zero;
   }
-  // a <= p for each piece p of a; b is the minimum of its candidates.
+  // a <= p for each piece p of a; b is the minimum of its candidates (unless
+  // a piece left out as identically zero may be its value).
   auto below = [&](int i, int j) {
-    if (cand[j].empty()) return false;
+    if (cand[j].empty() || degenerate[j]) return false;
     for (int p : cand[i]) {
       if (std::all_of(cand[j].begin(), cand[j].end(), [&](int q) { return mp.above(q, p); })) return true;
     }

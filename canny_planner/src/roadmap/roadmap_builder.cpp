@@ -136,6 +136,11 @@ struct Localized {
 
 /// Most possibly decisive pieces per localization box whose combinations are taken.
 constexpr size_t kMaxDecisive = 16;
+/// Boxes with more possibly decisive pieces split on past the depth limit:
+/// every combination of them becomes a candidate stratum searched in the box
+/// (up to 41 of at most three pieces from 6, 696 from 16), so smaller boxes
+/// near crowded places cost less in the event solver than they add here.
+constexpr size_t kSplitDecisive = 6;
 
 /// A group that is neither positive nor excluded in a box, with the leaves
 /// that may be its maximum there. A sub-box inherits the list: a group proven
@@ -192,7 +197,8 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
     if (next.leaves.size() > 1) set.maximalLeaves(g, X.data(), next.leaves);
     for (size_t k = 0, at = 0; k < next.leaves.size(); ++k) {
       const int j = next.leaves[k];
-      while (og.leaves[at] != j) ++at;  // both lists in the same order
+      while (at < og.leaves.size() && og.leaves[at] != j) ++at;  // both lists in the same order
+      if (at == og.leaves.size()) throw Error("roadmap: maximalLeaves reordered the leaves of group " + std::to_string(g));
       if (!bounds[at].containsZero()) continue;
       bool degenerate = false;
       set.candidatePieces(g, j, X.data(), pieces, &degenerate);
@@ -213,10 +219,11 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
     ++out.freeBoxes;
     return;
   }
-  // Crowded boxes (more pieces than the combinations below can take) split on
-  // past the depth limit, up to eight more bisections per coordinate.
-  const bool crowded = decisive.size() > kMaxDecisive && depth < (maxDepth + 8) * m;
-  if (static_cast<int>(decisive.size()) > m && (depth < maxDepth * m || crowded)) {
+  // Boxes with many pieces split on past the depth limit, up to eight more
+  // bisections per coordinate (kSplitDecisive); beyond kMaxDecisive at the
+  // end they are crowded (below).
+  const bool busy = decisive.size() > kSplitDecisive && depth < (maxDepth + 8) * m;
+  if (static_cast<int>(decisive.size()) > m && (depth < maxDepth * m || busy)) {
     int k = depth % m;
     double c = X[k].mid();
     Box a = X, b = X;

@@ -78,12 +78,26 @@ TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
         const double fd = (con->pieceValue(g, p, yp.data()) - con->pieceValue(g, p, ym.data())) / (2 * h);
         EXPECT_NEAR(gy[i], fd, 1e-5 * (1 + std::fabs(fd))) << name << " coord " << i;
         for (int j = 0; j < n; ++j) EXPECT_TRUE(hb[i * n + j].contains(hy[i * n + j])) << name << " Hessian";
+        // Hessian row i against central differences of the gradient.
+        std::vector<double> gp(n), gm(n);
+        const double hh = 1e-5;
+        yp = y;
+        ym = y;
+        yp[i] += hh;
+        ym[i] -= hh;
+        con->pieceGradient(g, p, yp.data(), gp.data());
+        con->pieceGradient(g, p, ym.data(), gm.data());
+        for (int j = 0; j < n; ++j) {
+          const double fd2 = (gp[j] - gm[j]) / (2 * hh);
+          EXPECT_NEAR(hy[i * n + j], fd2, 1e-4 * (1 + std::fabs(fd2))) << name << " Hessian " << i << "," << j;
+        }
       }
     }
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Robots, Pieces, ::testing::Values("planar_2r", "planar_3r", "puma3", "default_arm"),
+INSTANTIATE_TEST_SUITE_P(Robots, Pieces,
+                         ::testing::Values("planar_2r", "planar_3r", "puma3", "default_arm", "planar_slider"),
                          [](const auto& info) { return std::string(info.param); });
 
 // Piece evaluations reuse the body transforms of the last point or box per

@@ -244,6 +244,12 @@ private:
   /// Primitive r of a pair, given the body transforms (double, duals or intervals).
   template <class S>
   S primitiveAt(int group, const PrimitiveRef& r, const std::vector<cspace::HTransform<S>>& X) const;
+  /// Gradient (and Hessian, if hess) of a type A or B piece from the joint
+  /// twists (twist_derivatives.h) at a point or over a box whose transforms
+  /// are X; false where they do not apply (no centred forms, type C, w != 1).
+  template <class S>
+  bool twistPieceDerivatives(int group, int piece, const std::vector<cspace::HTransform<S>>& X, const S* x, S* grad,
+                             S* hess) const;
 
   std::shared_ptr<const cspace::ConfigurationSpace> space_;
   std::vector<RobotPiece> robot_;

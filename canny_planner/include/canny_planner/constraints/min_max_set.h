@@ -144,9 +144,9 @@ public:
 
   /// Removes from `leaves` (leaves of a group) those that lie below another
   /// leaf of the list throughout the box, so never are the group's maximum
-  /// there; what is left still has the group's value as its maximum. A
-  /// refinement beyond comparing the leaves' bounds, which the caller does;
-  /// the default removes nothing.
+  /// there; what is left keeps its order and still has the group's value as
+  /// its maximum. A refinement beyond comparing the leaves' bounds, which the
+  /// caller does; the default removes nothing.
   virtual void maximalLeaves(int group, const algebra::Interval* box, std::vector<int>& leaves) const {}
 
   /// Equality k: value, gradient, enclosure (no-ops when numEqualities() == 0).

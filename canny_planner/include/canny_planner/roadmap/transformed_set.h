@@ -69,7 +69,11 @@ private:
   struct Mapped {
     std::vector<algebra::Interval> hull, centre;
     std::vector<double> radius;
-    constraints::MappedBox box;
+    constraints::MappedBox box;  ///< points into the vectors above (moves keep them)
+    Mapped() = default;
+    Mapped(Mapped&&) = default;
+    Mapped(const Mapped&) = delete;
+    Mapped& operator=(const Mapped&) = delete;
   };
   Mapped mapped(const algebra::Interval* box) const;
   bool isFace(int group) const { return group >= base_->numGroups(); }
