@@ -530,9 +530,22 @@ bool Constraints::twistPieceDerivatives(int group, int piece, const std::vector<
   const bool a = ref.type == PrimitiveType::A;
   const cspace::Vec3<S> N = (a ? XP : XQ).rotate(a ? P.faces[ref.a].normal : Q.faces[ref.b].normal);
   const cspace::Vec3<S> V = (a ? XQ : XP).apply(a ? Q.vertices[ref.b] : P.vertices[ref.a]);
-  thread_local detail::Twists<S> t;
-  detail::twistsAt(*space_, X, x, t);
-  detail::twistDerivatives(N, V, a ? bP : bQ, a ? bQ : bP, t, moves_.data(), dimension(), grad, hess);
+  // The twists of the last point or box (the solver asks for many pieces there).
+  struct Cache {
+    std::uint64_t owner = 0;
+    std::vector<double> key;
+    detail::Twists<S> t;
+  };
+  thread_local Cache cache;
+  thread_local std::vector<double> key;
+  key.clear();
+  for (int i = 0; i < dimension(); ++i) appendKey(key, x[i]);
+  if (cache.owner != instance_ || cache.key != key) {
+    detail::twistsAt(*space_, X, x, cache.t);
+    cache.owner = instance_;
+    cache.key = key;
+  }
+  detail::twistDerivatives(N, V, a ? bP : bQ, a ? bQ : bP, cache.t, moves_.data(), dimension(), grad, hess);
   return true;
 }
 
