@@ -544,6 +544,12 @@ void PrismForm::maximalLeavesMapped(int group, const MappedBox& b, std::vector<i
   leaves.swap(kept);
 }
 
+bool PrismForm::canVanishTogetherMapped(int group, int p, int q, const MappedBox& b) const {
+  if (!c_->hasCentredForms()) return canVanishTogether(group, p, q, b.hull);
+  const MappedPieces& mp = *mappedPieces(group, b);
+  return !mp.above(p, q) && !mp.above(q, p);
+}
+
 std::string PrismForm::pieceName(int group, int piece) const {
   return c_->primitiveName(pairs_.at(group).group, pieceRef(group, alias_.at(group).at(piece)));
 }

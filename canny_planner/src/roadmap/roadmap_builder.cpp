@@ -246,8 +246,17 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
   // pieces are sorted, so each key is sorted).
   std::vector<int> pick;
   std::vector<LeafId> c;
+  // Two pieces of a group that cannot vanish together in the box (their
+  // difference keeps a sign) are in no stratum of it.
+  std::vector<char> apart(static_cast<size_t>(n) * n, 0);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (decisive[i].group == decisive[j].group &&
+          !set.canVanishTogether(decisive[i].group, decisive[i].leaf, decisive[j].leaf, X.data()))
+        apart[i * n + j] = 1;
   std::function<void(int)> extend = [&](int from) {
     for (int i = from; i < n; ++i) {
+      if (std::any_of(pick.begin(), pick.end(), [&](int k) { return apart[k * n + i] != 0; })) continue;
       pick.push_back(i);
       c.clear();
       for (int k : pick) c.push_back(decisive[k]);

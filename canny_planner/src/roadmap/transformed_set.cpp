@@ -143,6 +143,12 @@ void RotatedSet::maximalLeaves(int group, const Interval* box, std::vector<int>&
   base_->maximalLeavesMapped(group, m.box, leaves);
 }
 
+bool RotatedSet::canVanishTogether(int group, int p, int q, const Interval* box) const {
+  if (isFace(group)) return true;
+  const Mapped m = mapped(box);
+  return base_->canVanishTogetherMapped(group, p, q, m.box);
+}
+
 void RotatedSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
   if (isFace(group)) return faceGradientBound(group, grad);
   std::vector<Interval> X = baseBox(box), gx(n_);
@@ -313,6 +319,10 @@ Interval SliceSet::bound(int group, int leaf, const Interval* box) const {
 
 void SliceSet::maximalLeaves(int group, const Interval* box, std::vector<int>& leaves) const {
   parent_->maximalLeaves(group, lift(box).data(), leaves);
+}
+
+bool SliceSet::canVanishTogether(int group, int p, int q, const Interval* box) const {
+  return parent_->canVanishTogether(group, p, q, lift(box).data());
 }
 
 void SliceSet::groupBounds(int group, const Interval* box, Interval* out) const {

@@ -199,7 +199,7 @@ TEST(PrismForm, CentredFormsOverRotatedBoxesEncloseAndTighten) {
     std::normal_distribution<double> G(0, 1);
     std::uniform_real_distribution<double> W(0.002, 0.03), U(-1, 1);
     double widthMapped = 0, widthHull = 0;
-    int removedLeaves = 0;
+    int removedLeaves = 0, apartPairs = 0;
     for (int it = 0; it < 60; ++it) {
       Eigen::MatrixXd A(n, n);
       for (int i = 0; i < n; ++i)
@@ -253,6 +253,17 @@ TEST(PrismForm, CentredFormsOverRotatedBoxesEncloseAndTighten) {
           ASSERT_EQ(all, kept) << name << " group " << g;
         }
         removedLeaves += pf->numLeaves(g) - static_cast<int>(maximal.size());
+        // Pieces that cannot vanish together keep the sign of their difference.
+        for (int p = 0; p < pf->numPieces(g); p += 3)
+          for (int q = p + 1; q < pf->numPieces(g); q += 5) {
+            if (pf->canVanishTogetherMapped(g, p, q, b)) continue;
+            ++apartPairs;
+            const double d0 = pf->pieceValue(g, p, samples[0].data()) - pf->pieceValue(g, q, samples[0].data());
+            for (const auto& x : samples) {
+              const double d = pf->pieceValue(g, p, x.data()) - pf->pieceValue(g, q, x.data());
+              ASSERT_GT(d * d0, 0.0) << name << " " << pf->pieceName(g, p) << " / " << pf->pieceName(g, q);
+            }
+          }
         for (int l = 0; l < pf->numLeaves(g); ++l) {
           EXPECT_EQ(pf->boundMapped(g, l, b).lo(), leaves[l].lo());
           std::vector<int> cand;
@@ -273,7 +284,9 @@ TEST(PrismForm, CentredFormsOverRotatedBoxesEncloseAndTighten) {
     // translating robot (affine pieces: only the wrapping is saved).
     EXPECT_LT(widthMapped, (std::string(name) == "planar_slider" ? 0.9 : 0.6) * widthHull) << name;
     RecordProperty(std::string("mapped_over_hull_") + name, std::to_string(widthMapped / widthHull));
-    std::printf("%s: centred / hull width %.3f, leaves removed %d\n", name, widthMapped / widthHull, removedLeaves);
+    EXPECT_GT(apartPairs, 0) << name;
+    std::printf("%s: centred / hull width %.3f, leaves removed %d, pieces apart %d\n", name, widthMapped / widthHull,
+                removedLeaves, apartPairs);
   }
 }
 

@@ -140,6 +140,9 @@ public:
   virtual void maximalLeavesMapped(int group, const MappedBox& b, std::vector<int>& leaves) const {
     maximalLeaves(group, b.hull, leaves);
   }
+  virtual bool canVanishTogetherMapped(int group, int p, int q, const MappedBox& b) const {
+    return canVanishTogether(group, p, q, b.hull);
+  }
   ///@}
 
   /// Removes from `leaves` (leaves of a group) those that lie below another
@@ -148,6 +151,9 @@ public:
   /// its maximum. A refinement beyond comparing the leaves' bounds, which the
   /// caller does; the default removes nothing.
   virtual void maximalLeaves(int group, const algebra::Interval* box, std::vector<int>& leaves) const {}
+  /// False only when pieces p and q of a group cannot both vanish anywhere in
+  /// the box (p - q keeps a sign there). The default does not decide (true).
+  virtual bool canVanishTogether(int group, int p, int q, const algebra::Interval* box) const { return true; }
 
   /// Equality k: value, gradient, enclosure (no-ops when numEqualities() == 0).
   virtual double equalityValue(int k, const double* x) const { return 0.0; }

@@ -120,6 +120,8 @@ public:
   /// Leaf a lies below leaf b throughout the box when one of a's pieces lies
   /// below every candidate piece of b (centred differences).
   void maximalLeavesMapped(int group, const MappedBox& b, std::vector<int>& leaves) const override;
+  /// By the centred difference of the two pieces.
+  bool canVanishTogetherMapped(int group, int p, int q, const MappedBox& b) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
   std::string leafName(int group, int leaf) const override;
 
