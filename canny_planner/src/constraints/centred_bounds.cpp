@@ -45,11 +45,10 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
     d.usable = centred_ && unitDenominators(d.hull) && unitDenominators(d.centre);
     if (d.usable) detail::twistsAt(*space_, d.hull, b.hull, d.twist);
   }
-  const PairSpec& p = pairs_.at(group);
-  const RobotPiece& rp = robot_[p.robotPiece];
-  const geometry::Polyhedron& P = rp.shape;
-  const geometry::Polyhedron& Q = otherShape(p);
-  const int bP = rp.body, bQ = p.self ? robot_[p.other].body : -1;
+  const PairShapes pair = pairShapes(group);
+  const geometry::Polyhedron& P = pair.P;
+  const geometry::Polyhedron& Q = pair.Q;
+  const int bP = pair.bodyP, bQ = pair.bodyQ;
   const HTransform<Interval> fixed = HTransform<Interval>::identity();
   const HTransform<Interval>& XPh = d.hull[bP];
   const HTransform<Interval>& XQh = bQ >= 0 ? d.hull[bQ] : fixed;

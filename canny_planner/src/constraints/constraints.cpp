@@ -181,6 +181,12 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
   return c;
 }
 
+Constraints::PairShapes Constraints::pairShapes(int group) const {
+  const PairSpec& p = pairs_.at(group);
+  const RobotPiece& rp = robot_[p.robotPiece];
+  return {rp.shape, otherShape(p), rp.body, p.self ? robot_[p.other].body : -1};
+}
+
 const geometry::Polyhedron& Constraints::otherShape(const PairSpec& p) const {
   return p.self ? robot_[p.other].shape : obstacles_[p.other].shape;
 }

@@ -519,11 +519,10 @@ bool Constraints::twistPieceDerivatives(int group, int piece, const std::vector<
     } else {
       if (T.w.lo() != 1.0 || T.w.hi() != 1.0) return false;
     }
-  const PairSpec& p = pairs_.at(group);
-  const RobotPiece& rp = robot_[p.robotPiece];
-  const geometry::Polyhedron& P = rp.shape;
-  const geometry::Polyhedron& Q = otherShape(p);
-  const int bP = rp.body, bQ = p.self ? robot_[p.other].body : -1;
+  const PairShapes pair = pairShapes(group);
+  const geometry::Polyhedron& P = pair.P;
+  const geometry::Polyhedron& Q = pair.Q;
+  const int bP = pair.bodyP, bQ = pair.bodyQ;
   const HTransform<S> fixed = HTransform<S>::identity();
   const HTransform<S>& XP = X[bP];
   const HTransform<S>& XQ = bQ >= 0 ? X[bQ] : fixed;

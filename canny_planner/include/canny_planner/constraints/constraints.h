@@ -234,6 +234,13 @@ public:
 private:
   Constraints() = default;
   const geometry::Polyhedron& otherShape(const PairSpec& p) const;
+  /// The two pieces of a group and their bodies (-1 for an obstacle: the fixed world).
+  struct PairShapes {
+    const geometry::Polyhedron& P;
+    const geometry::Polyhedron& Q;
+    int bodyP, bodyQ;
+  };
+  PairShapes pairShapes(int group) const;
   std::string otherName(const PairSpec& p) const;
   void checkCoordinates(const double* x) const;
   /// Wedge value over a box with primitive enclosures; `prims` (optional)
