@@ -58,12 +58,14 @@ bool inBox(const std::vector<algebra::Interval>& box, const Eigen::VectorXd& x) 
 
 }  // namespace
 
+bool correctInHyperplane(const AtomEvaluator& ev, const CurveSpec& c, const Eigen::VectorXd& normal,
+                         Eigen::VectorXd& x) {
+  const Eigen::VectorXd x0 = x;
+  return correct(ev, c, x0, normal, 0.0, x);
+}
+
 bool correctAtFixedX1(const AtomEvaluator& ev, const CurveSpec& c, Eigen::VectorXd& x) {
-  const int m = static_cast<int>(x.size());
-  Eigen::VectorXd t = Eigen::VectorXd::Zero(m);
-  t[0] = 1.0;
-  Eigen::VectorXd x0 = x;
-  return correct(ev, c, x0, t, 0.0, x);
+  return correctInHyperplane(ev, c, Eigen::VectorXd::Unit(x.size(), 0), x);
 }
 
 TraceResult traceCurve(const AtomEvaluator& ev, const CurveSpec& c, const std::vector<algebra::Interval>& box,

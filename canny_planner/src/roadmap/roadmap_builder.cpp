@@ -592,10 +592,15 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
           Eigen::VectorXd mid = pl[pl.size() / 2];
           bool onCurve = true;
           if (pl.size() <= 2) {
+            // Across the chord, not at fixed x1: along a curve that runs
+            // nearly parallel to the slices, holding x1 would slide the point
+            // along the curve, far from a chord that the curve is close to.
+            const Eigen::VectorXd chord = pl.back() - pl.front();
             mid = 0.5 * (pl.front() + pl.back());
             const Eigen::VectorXd guess = mid;
-            // Newton must stay near the chord (not jump to another branch at this x1).
-            onCurve = correctAtFixedX1(ev, curve, mid) && (mid - guess).norm() <= 0.1 * (pl.back() - pl.front()).norm();
+            // Newton must stay near the chord (not jump to another branch).
+            onCurve = chord.norm() > 0 && correctInHyperplane(ev, curve, chord / chord.norm(), mid) &&
+                      (mid - guess).norm() <= 0.1 * chord.norm();
           }
           Box mb(m);
           for (int i = 0; i < m; ++i) mb[i] = Interval(mid[i]);

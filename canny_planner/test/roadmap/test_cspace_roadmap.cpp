@@ -236,3 +236,24 @@ TEST(CspaceRoadmap, PrismFormWallProvesNoPathBetweenSides) {
   roadmap::QueryResult within = rm->query(coords(*c, {1.0, 0.0}), coords(*c, {2.5, -2.0}), false);
   EXPECT_EQ(within.status, roadmap::QueryStatus::PathFound) << within.reason;
 }
+
+// The bench scene with three components (two posts cut joint1 at +-90 deg).
+// Some of its curve pieces between two events are a single chord along a
+// curve that runs nearly parallel to the slices: the point that classifies
+// such a piece is found across the chord. Held at fixed x1 it slid along the
+// curve, away from the chord, and the pieces were dropped as undecided (the
+// build was not certified).
+TEST(CspaceRoadmap, PrismFormThreeComponentsCertifiedAcrossNearlyVerticalChords) {
+  auto c = problem("planar_2r", geometry::loadSceneFile(configFile("scenes/bench/planar_2r_infeasible.yaml")));
+  auto pf = constraints::PrismForm::build(c);
+  ASSERT_TRUE(pf);
+  roadmap::BuildOptions opt;
+  opt.threads = 1;
+  auto rm = roadmap::Roadmap::build(pf, opt);
+  EXPECT_TRUE(rm->certified()) << rm->stats().firstUndecided();
+  EXPECT_EQ(rm->stats().undecided, 0);
+  EXPECT_EQ(rm->numComponents(), floodFill(*c, 160));
+  EXPECT_EQ(rm->numComponents(), 3);
+  roadmap::QueryResult across = rm->query(coords(*c, {0.0, 0.0}), coords(*c, {2.5, 0.0}), false);
+  EXPECT_EQ(across.status, roadmap::QueryStatus::ProvenNoPath) << across.reason;
+}

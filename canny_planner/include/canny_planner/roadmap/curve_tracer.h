@@ -35,8 +35,12 @@ TraceResult traceCurve(const AtomEvaluator& eval, const CurveSpec& curve, const 
                        const std::vector<Eigen::VectorXd>& events, int start, double sign,
                        const TraceOptions& opt);
 
-/// Newton onto the curve with the first coordinate held fixed (m - 1 unknowns);
-/// false if it does not converge.
+/// Newton onto the curve within the hyperplane through x orthogonal to
+/// `normal` (m - 1 free directions); false if it does not converge.
+bool correctInHyperplane(const AtomEvaluator& eval, const CurveSpec& curve, const Eigen::VectorXd& normal,
+                         Eigen::VectorXd& x);
+
+/// correctInHyperplane with the first coordinate held fixed.
 bool correctAtFixedX1(const AtomEvaluator& eval, const CurveSpec& curve, Eigen::VectorXd& x);
 
 } // namespace canny::roadmap
