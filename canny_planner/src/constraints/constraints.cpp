@@ -34,15 +34,60 @@ void toRt(const HTransform<double>& X, Eigen::Matrix3d& R, Eigen::Vector3d& t) {
   t = Eigen::Vector3d(X.t.x, X.t.y, X.t.z);
 }
 
+/// Unique per built object (keys of the per-thread workspace caches).
+std::uint64_t nextInstance() {
+  static std::atomic<std::uint64_t> instances{0};
+  return ++instances;
+}
+
+/// Every vertex of `inner` certified inside (or on) every face plane of `outer`.
+bool insideFaces(const geometry::Polyhedron& inner, const geometry::Polyhedron& outer) {
+  for (const auto& v : inner.vertices)
+    for (const auto& f : outer.faces) {
+      algebra::Interval d = algebra::Interval(-f.offset);
+      for (int k = 0; k < 3; ++k) d = d + algebra::Interval(f.normal[k]) * algebra::Interval(v[k]);
+      if (!(d.hi() <= 0.0)) return false;
+    }
+  return true;
+}
+
+/// Same vertex count and the same faces (vertex loops).
+bool sameFeatures(const geometry::Polyhedron& a, const geometry::Polyhedron& b) {
+  if (a.vertices.size() != b.vertices.size() || a.faces.size() != b.faces.size()) return false;
+  for (size_t f = 0; f < a.faces.size(); ++f)
+    if (a.faces[f].vertices != b.faces[f].vertices) return false;
+  return true;
+}
+
 } // namespace
+
+std::shared_ptr<const Constraints> Constraints::withInnerShapes(const std::vector<geometry::Polyhedron>& robot,
+                                                                const std::vector<geometry::Polyhedron>& obstacles) const {
+  if (robot.size() != robot_.size() || obstacles.size() != obstacles_.size())
+    throw canny::Error("Constraints::withInnerShapes: " + std::to_string(robot.size()) + " robot and " +
+                       std::to_string(obstacles.size()) + " obstacle shapes for " + std::to_string(robot_.size()) +
+                       " and " + std::to_string(obstacles_.size()) + " pieces");
+  std::shared_ptr<Constraints> c(new Constraints(*this));
+  c->instance_ = nextInstance();
+  auto replace = [](const geometry::Polyhedron& old, const geometry::Polyhedron& next) {
+    if (!sameFeatures(old, next))
+      throw canny::Error("Constraints::withInnerShapes: piece '" + old.name + "' changes its features");
+    if (!insideFaces(next, old))
+      throw canny::Error("Constraints::withInnerShapes: piece '" + old.name + "' has a vertex not inside its old faces");
+    return next;
+  };
+  for (size_t i = 0; i < robot.size(); ++i) c->robot_[i].shape = replace(robot_[i].shape, robot[i]);
+  for (size_t j = 0; j < obstacles.size(); ++j) c->obstacles_[j].shape = replace(obstacles_[j].shape, obstacles[j]);
+  // The hash names the scene (paths are certified on it), not this copy.
+  return c;
+}
 
 std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspace::ConfigurationSpace> space,
                                                       const geometry::Scene& scene,
                                                       const ConstraintsOptions& options) {
   if (!space) throw canny::Error("Constraints: null configuration space");
   std::shared_ptr<Constraints> c(new Constraints());
-  static std::atomic<std::uint64_t> instances{0};
-  c->instance_ = ++instances;
+  c->instance_ = nextInstance();
   c->space_ = space;
   c->options_ = options;
   const cspace::RobotModel& robot = space->robot();

@@ -1,5 +1,7 @@
 #include "canny_planner/constraints/prism_form.h"
 
+#include <array>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -116,9 +118,132 @@ bool planarMotion(const cspace::RobotModel& robot, std::string& why) {
   return true;
 }
 
+/// Grid of the exact contacts (m): 2^-20, about 1 um.
+constexpr double kGrid = 1.0 / 1048576.0;
+/// Largest |x|, |y| (m) of a grid vertex: 2^5. A grid coordinate then has at
+/// most 25 significant bits and a difference of two at most 26, so the
+/// products and sums n . a of a side normal (a difference) and a vertex have
+/// at most 52 bits: exact in double arithmetic.
+constexpr double kGridRange = 32.0;
+/// How far the sides move inward (m): four grid steps, so that rounding to
+/// the grid (at most half a step per coordinate) keeps the prism inside.
+constexpr double kInset = 4.0 * kGrid;
+/// How far the caps move inward (m), so that the moved vertices lie inside
+/// cap planes whose normals were rounded off the vertical (heights only enter
+/// as constants, compared with a margin of 1e-9 m).
+constexpr double kCapInset = 1.0 / 1099511627776.0;  // 2^-40
+
+/// The two bottom-cap vertices of each vertical face, as positions in `cap`.
+bool capEnds(const geometry::Polyhedron& S, const std::vector<int>& vertical, const std::vector<int>& cap,
+             std::vector<std::array<int, 2>>& ends, std::string& why) {
+  ends.assign(vertical.size(), {-1, -1});
+  for (size_t i = 0; i < vertical.size(); ++i) {
+    int k = 0;
+    for (int v : S.faces[vertical[i]].vertices) {
+      const auto it = std::find(cap.begin(), cap.end(), v);
+      if (it == cap.end()) continue;
+      if (k == 2) {
+        why = "piece '" + S.name + "': side face " + std::to_string(vertical[i]) + " has more than two bottom vertices";
+        return false;
+      }
+      ends[i][k++] = static_cast<int>(it - cap.begin());
+    }
+    if (k != 2) {
+      why = "piece '" + S.name + "': side face " + std::to_string(vertical[i]) + " has fewer than two bottom vertices";
+      return false;
+    }
+  }
+  return true;
+}
+
+/// The inverse incidence: the two faces (positions in `vertical`) at each cap vertex.
+bool facesAt(const std::vector<std::array<int, 2>>& ends, size_t numCap, std::vector<std::array<int, 2>>& at) {
+  at.assign(numCap, {-1, -1});
+  std::vector<int> count(numCap, 0);
+  for (size_t i = 0; i < ends.size(); ++i)
+    for (int v : ends[i]) {
+      if (count[v] == 2) return false;
+      at[v][count[v]++] = static_cast<int>(i);
+    }
+  return std::all_of(count.begin(), count.end(), [](int c) { return c == 2; });
+}
+
+/// The prism S moved inward onto the grid (PrismFormOptions::exactContacts):
+/// each bottom vertex moves by kInset along the bisector of its two sides (so
+/// both sides move inward by kInset) and is rounded to the grid, the vertex
+/// above it follows, every side gets the normal (b - a) x z of its cap
+/// vertices a, b and the offset n . a (both exact), caps get (0, 0, +-1).
+/// False with why when S is beyond the grid's range or the moved polygon is not
+/// strictly convex with the same sides (checked exactly).
+bool snapInward(const geometry::Polyhedron& S, const std::vector<int>& vertical, const std::vector<int>& cap,
+                geometry::Polyhedron& out, std::string& why) {
+  std::vector<std::array<int, 2>> ends, at;
+  if (!capEnds(S, vertical, cap, ends, why)) return false;
+  if (!facesAt(ends, cap.size(), at)) {
+    why = "piece '" + S.name + "': a bottom vertex is not on exactly two side faces";
+    return false;
+  }
+  out = S;
+  std::vector<Eigen::Vector2d> moved(cap.size());
+  for (size_t k = 0; k < cap.size(); ++k) {
+    const Eigen::Vector3d& v = S.vertices[cap[k]];
+    const Eigen::Vector3d& n1 = S.faces[vertical[at[k][0]]].normal;
+    const Eigen::Vector3d& n2 = S.faces[vertical[at[k][1]]].normal;
+    const Eigen::Vector2d a(n1.x(), n1.y()), b(n2.x(), n2.y());
+    const Eigen::Vector2d bisector = (a + b) / (1.0 + a.dot(b));
+    Eigen::Vector2d p = Eigen::Vector2d(v.x(), v.y()) - kInset * bisector;
+    for (int i = 0; i < 2; ++i) {
+      p[i] = std::nearbyint(p[i] / kGrid) * kGrid;
+      if (!(std::abs(p[i]) < kGridRange)) {
+        why = "piece '" + S.name + "' reaches beyond " + std::to_string(kGridRange) + " m of its frame";
+        return false;
+      }
+    }
+    moved[k] = p;
+  }
+  const double zlo = S.vertices[cap.front()].z();
+  for (size_t v = 0; v < S.vertices.size(); ++v) {
+    for (size_t k = 0; k < cap.size(); ++k)
+      if (S.vertices[v].x() == S.vertices[cap[k]].x() && S.vertices[v].y() == S.vertices[cap[k]].y()) {
+        out.vertices[v].x() = moved[k].x();
+        out.vertices[v].y() = moved[k].y();
+      }
+    out.vertices[v].z() += S.vertices[v].z() == zlo ? kCapInset : -kCapInset;
+  }
+  for (size_t i = 0; i < vertical.size(); ++i) {
+    geometry::Face& f = out.faces[vertical[i]];
+    const Eigen::Vector2d& a = moved[ends[i][0]];
+    const Eigen::Vector2d& b = moved[ends[i][1]];
+    Eigen::Vector3d n(b.y() - a.y(), a.x() - b.x(), 0.0);
+    if (n.dot(S.faces[vertical[i]].normal) < 0.0) n = -n;
+    const double c = n.x() * a.x() + n.y() * a.y();
+    bool ok = n.x() * b.x() + n.y() * b.y() == c;
+    for (size_t k = 0; k < cap.size() && ok; ++k)
+      if (static_cast<int>(k) != ends[i][0] && static_cast<int>(k) != ends[i][1])
+        ok = n.x() * moved[k].x() + n.y() * moved[k].y() < c;
+    if (!ok) {
+      why = "piece '" + S.name + "': moved onto the grid, side face " + std::to_string(vertical[i]) +
+            " would not keep the polygon strictly convex";
+      return false;
+    }
+    f.normal = n;
+    f.offset = c;
+  }
+  for (size_t f = 0; f < out.faces.size(); ++f) {
+    if (std::find(vertical.begin(), vertical.end(), static_cast<int>(f)) != vertical.end()) continue;
+    const double z = out.vertices[out.faces[f].vertices.front()].z();
+    const double sz = S.faces[f].normal.z() > 0.0 ? 1.0 : -1.0;
+    out.faces[f].normal = Eigen::Vector3d(0.0, 0.0, sz);
+    out.faces[f].offset = sz * z;
+  }
+  for (auto& e : out.edges) e.direction = (out.vertices[e.v1] - out.vertices[e.v0]).normalized();
+  return true;
+}
+
 } // namespace
 
-std::shared_ptr<const PrismForm> PrismForm::build(std::shared_ptr<const Constraints> c, std::string* why) {
+std::shared_ptr<const PrismForm> PrismForm::build(std::shared_ptr<const Constraints> c, std::string* why,
+                                                  const PrismFormOptions& options) {
   std::string reason = "no constraints";
   std::shared_ptr<PrismForm> p(new PrismForm());
   if (!c || !p->analyse(*c, reason)) {
@@ -128,8 +253,156 @@ std::shared_ptr<const PrismForm> PrismForm::build(std::shared_ptr<const Constrai
   p->c_ = std::move(c);
   static std::atomic<std::uint64_t> instances{0};
   p->instance_ = ++instances;
-  p->mergeAffineDuplicates();
+  if (!options.exactContacts || !p->makeContactsExact()) p->mergeAffineDuplicates();
   return p;
+}
+
+bool PrismForm::makeContactsExact() {
+  const cspace::ConfigurationSpace& space = c_->space();
+  const cspace::RobotModel& robot = space.robot();
+  // The identities behind contactCurves() need rigid motions in exact
+  // arithmetic: joint frames turned by a signed permutation, tan-half charts
+  // centred at 0, joints outside the group at 0, no mimics (their offsets and
+  // cos/sin of other angles are rounded, so the rotations would not be exactly
+  // orthogonal).
+  if (!c_->hasCentredForms()) return false;
+  for (const auto& b : robot.bodies()) {
+    if (b.joint < 0) continue;
+    const Eigen::Matrix3d& R = b.X_PJ.linear();
+    for (int i = 0; i < 9; ++i)
+      if (R(i) != 0.0 && R(i) != 1.0 && R(i) != -1.0) return false;
+  }
+  std::vector<bool> inGroup(robot.joints().size(), false);
+  for (const auto& gj : space.groupJoints()) {
+    inGroup[gj.joint] = true;
+    if (gj.chart == cspace::Chart::TanHalf && gj.center != 0.0) return false;
+  }
+  const auto& fixed = space.groupSpec().fixedJointValues;
+  for (size_t j = 0; j < robot.joints().size(); ++j) {
+    const cspace::JointModel& jm = robot.joints()[j];
+    if (inGroup[j] || jm.kind == cspace::JointKind::Prismatic) continue;
+    const auto it = fixed.find(jm.name);
+    if (it != fixed.end() && it->second != 0.0) return false;
+  }
+  for (const Pair& pr : pairs_) {
+    const PairSpec& spec = c_->pairs()[pr.group];
+    if (translationOnly(robot, c_->robotPieces()[spec.robotPiece].body) &&
+        (!spec.self || translationOnly(robot, c_->robotPieces()[spec.other].body)))
+      return false;  // constant relative orientation: the merge applies instead
+  }
+  std::string why;
+  auto snapped = [&](const geometry::Polyhedron& S, geometry::Polyhedron& out) {
+    std::vector<int> vertical, cap;
+    double zlo = 0.0, zhi = 0.0;
+    return prismFeatures(S, vertical, cap, zlo, zhi, why) && snapInward(S, vertical, cap, out, why);
+  };
+  std::vector<geometry::Polyhedron> robotShapes(c_->robotPieces().size()), obstacleShapes(c_->obstaclePieces().size());
+  for (size_t i = 0; i < robotShapes.size(); ++i)
+    if (!snapped(c_->robotPieces()[i].shape, robotShapes[i])) return false;
+  for (size_t j = 0; j < obstacleShapes.size(); ++j)
+    if (!snapped(c_->obstaclePieces()[j].shape, obstacleShapes[j])) return false;
+  std::shared_ptr<const Constraints> exact;
+  try {
+    exact = c_->withInnerShapes(robotShapes, obstacleShapes);
+  } catch (const Error&) {
+    return false;  // a moved vertex not certified inside: the form without exact contacts
+  }
+  PrismForm check;
+  if (!check.analyse(*exact, why)) return false;
+  std::vector<Pair> pairs = check.pairs_;
+  for (Pair& pr : pairs) {
+    const PairSpec& spec = exact->pairs()[pr.group];
+    const geometry::Polyhedron& P = exact->robotPieces()[spec.robotPiece].shape;
+    const geometry::Polyhedron& Q = spec.self ? exact->robotPieces()[spec.other].shape
+                                              : exact->obstaclePieces()[spec.other].shape;
+    if (!capEnds(P, pr.facesP, pr.capP, pr.endsP, why) || !capEnds(Q, pr.facesQ, pr.capQ, pr.endsQ, why) ||
+        !facesAt(pr.endsP, pr.capP.size(), pr.atP) || !facesAt(pr.endsQ, pr.capQ.size(), pr.atQ))
+      return false;
+  }
+  c_ = std::move(exact);
+  pairs_ = std::move(pairs);
+  fromSource_ = check.fromSource_;
+  dropped_ = check.dropped_;
+  alias_.assign(pairs_.size(), {});
+  for (size_t g = 0; g < pairs_.size(); ++g) {
+    alias_[g].resize(numPieces(static_cast<int>(g)));
+    for (size_t k = 0; k < alias_[g].size(); ++k) alias_[g][k] = static_cast<int>(k);
+  }
+  merged_ = 0;
+  lift_ = 0.0;
+  exact_ = true;
+  return true;
+}
+
+MinMaxSet::ContactCurve PrismForm::contact(int group, std::array<int, 2> e, std::array<int, 2> b,
+                                            std::array<int, 2> a, std::array<int, 2> f) const {
+  const Pair& pr = pairs_[group];
+  const int nQ = static_cast<int>(pr.capQ.size()), nP = static_cast<int>(pr.capP.size());
+  const int nA = static_cast<int>(pr.facesP.size()) * nQ;
+  ContactCurve c;
+  c.p = e[0] * nQ + b[0];
+  c.q = e[1] * nQ + b[1];
+  c.pieces = {c.p, c.q, nA + f[0] * nP + a[0], nA + f[1] * nP + a[1]};
+  return c;
+}
+
+MinMaxSet::ContactCurve PrismForm::vertexOnVertex(int group, int a, int b) const {
+  // Vertex a of P (its sides e1, e2) on vertex b of Q (its sides f1, f2):
+  // A(e1, b) = A(e2, b) = 0 puts b on both lines of the sides at a, which
+  // meet only in a (the polygon is strictly convex); then b is a, which lies
+  // on f1 and f2 exactly, so B(a, f1) = B(a, f2) = 0.
+  const Pair& pr = pairs_[group];
+  return contact(group, pr.atP[a], {b, b}, {a, a}, pr.atQ[b]);
+}
+
+MinMaxSet::ContactCurve PrismForm::edgeAlongEdge(int group, int e, int f) const {
+  // Side e of P along side f of Q: A(e, b1) = A(e, b2) = 0 puts both ends of
+  // f on the line of e, so the lines are one and both ends of e lie on f's.
+  const Pair& pr = pairs_[group];
+  return contact(group, {e, e}, pr.endsQ[f], pr.endsP[e], {f, f});
+}
+
+bool PrismForm::contactCurves(int group, int p, int q, std::vector<ContactCurve>& out) const {
+  out.clear();
+  if (!exact_ || p == q) return false;
+  const Pair& pr = pairs_.at(group);
+  const int nQ = static_cast<int>(pr.capQ.size()), nP = static_cast<int>(pr.capP.size());
+  const int nA = static_cast<int>(pr.facesP.size()) * nQ;
+  // Piece k as (side, vertex): type A is side k / nQ of P against vertex k % nQ
+  // of Q; type B is vertex (k - nA) % nP of P against side (k - nA) / nP of Q.
+  struct Contact {
+    bool a;
+    int side, vertex;
+  };
+  auto of = [&](int k) { return k < nA ? Contact{true, k / nQ, k % nQ} : Contact{false, (k - nA) / nP, (k - nA) % nP}; };
+  auto has = [](const std::array<int, 2>& two, int x) { return two[0] == x || two[1] == x; };
+  const Contact u = of(p), w = of(q);
+  if (u.a == w.a) {
+    const auto& ends = u.a ? pr.endsQ : pr.endsP;  // sides of the polygon the vertices belong to
+    const auto& at = u.a ? pr.atP : pr.atQ;        // sides at the vertex of the polygon the sides belong to
+    if (u.side == w.side) {  // one side against two vertices: an edge along an edge if they bound a side
+      const auto& sidesAt = u.a ? pr.atQ : pr.atP;
+      for (int s : sidesAt[u.vertex])
+        if (has(ends[s], w.vertex))
+          out.push_back(u.a ? edgeAlongEdge(group, u.side, s) : edgeAlongEdge(group, s, u.side));
+    } else if (u.vertex == w.vertex) {  // two sides against one vertex: a vertex on a vertex if they meet
+      const auto& endsOfSides = u.a ? pr.endsP : pr.endsQ;
+      for (int v : endsOfSides[u.side])
+        if (has(endsOfSides[w.side], v) && has(at[v], u.side) && has(at[v], w.side))
+          out.push_back(u.a ? vertexOnVertex(group, v, u.vertex) : vertexOnVertex(group, u.vertex, v));
+    }
+  } else {
+    // A(e, b) with B(a, f): b on the line of e and a on the line of f. If a
+    // is an end of e and b an end of f, either a = b or both lines hold a and
+    // b and are one: the union of the vertex and the edge contact.
+    const Contact& A = u.a ? u : w;
+    const Contact& B = u.a ? w : u;
+    if (has(pr.endsP[A.side], B.vertex) && has(pr.endsQ[B.side], A.vertex)) {
+      out.push_back(vertexOnVertex(group, B.vertex, A.vertex));
+      out.push_back(edgeAlongEdge(group, A.side, B.side));
+    }
+  }
+  return !out.empty();
 }
 
 void PrismForm::mergeAffineDuplicates() {

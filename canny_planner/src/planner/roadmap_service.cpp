@@ -126,8 +126,9 @@ RoadmapHandle decodeAny(const std::string& text, const std::string& key,
   RoadmapHandle h;
   h.key = key;
   h.fromCache = true;
-  h.set = roadmapSet(problem);
-  if (text.rfind(kCellMagic, 0) == 0) {
+  const bool cells = text.rfind(kCellMagic, 0) == 0;
+  h.set = roadmapSet(problem, cells ? "cells" : "roadmap");
+  if (cells) {
     const std::string body = verified(text, source);
     std::istringstream in(body);
     std::string line;
@@ -167,7 +168,7 @@ std::string RoadmapServiceOptions::defaultCacheDir() {
 std::string roadmapKey(const constraints::Constraints& problem, const RoadmapServiceOptions& opt) {
   std::string k = problem.contentHash() + "-" + opt.planner + "-s" + std::to_string(opt.build.seed);
   // The set a roadmap is built on is part of what it means.
-  if (constraints::PrismForm::applies(problem)) k += "-prism";
+  if (constraints::PrismForm::applies(problem)) k += opt.planner == "roadmap" ? "-prism-exact" : "-prism";
   // So are the cell budget and the version of the classification: a file from
   // an older build stays sound but may decide far fewer cells, and is rebuilt.
   if (opt.planner == "cells")
@@ -178,8 +179,11 @@ std::string roadmapKey(const constraints::Constraints& problem, const RoadmapSer
   return k;
 }
 
-std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const constraints::Constraints> problem) {
-  if (auto prism = constraints::PrismForm::build(problem)) return prism;
+std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const constraints::Constraints> problem,
+                                                         const std::string& planner) {
+  constraints::PrismFormOptions po;
+  po.exactContacts = planner == "roadmap";
+  if (auto prism = constraints::PrismForm::build(problem, nullptr, po)) return prism;
   return problem;
 }
 
@@ -314,7 +318,7 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
   }
   RoadmapHandle h = loadCachedRoadmap(problem, opt);
   if (h) return h;
-  h.set = roadmapSet(problem);
+  h.set = roadmapSet(problem, opt.planner);
   if (opt.planner == "cells") {
     CellOptions co = opt.cells;
     if (!co.progress) co.progress = opt.build.progress;

@@ -1,5 +1,7 @@
 #include "canny_planner/roadmap/roadmap.h"
 
+#include <algorithm>
+
 #include <chrono>
 
 #include "canny_planner/algebra/error.h"
@@ -61,9 +63,18 @@ void Roadmap::mapToOriginal() {
 }
 
 int Roadmap::numComponents() const {
-  int k = 0;
-  graphOriginal_.componentLabels(&k);
-  return k;
+  // A node on no edge (a critical point whose curve leaves S on both sides,
+  // kept for its critical value) is no component: in general position S has
+  // no isolated points, and its slices carry the change it marks.
+  const RoadmapGraph& g = graphOriginal_;
+  std::vector<char> onEdge(g.nodes().size(), 0);
+  for (const auto& e : g.edges()) onEdge[e.a] = onEdge[e.b] = 1;
+  const std::vector<int> label = g.componentLabels();
+  std::vector<int> seen;
+  for (size_t i = 0; i < label.size(); ++i)
+    if (onEdge[i] || g.nodes()[i].kind == NodeKind::Query) seen.push_back(label[i]);
+  std::sort(seen.begin(), seen.end());
+  return static_cast<int>(std::unique(seen.begin(), seen.end()) - seen.begin());
 }
 
 namespace {

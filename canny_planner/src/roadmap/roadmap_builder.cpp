@@ -152,6 +152,55 @@ struct OpenGroup {
   std::vector<int> leaves;
 };
 
+/// Dimension 3: the candidate strata that a combination of pieces stands for,
+/// given the contact curves of its pairs (MinMaxSet::contactCurves). A pair
+/// that is not a curve's own pair (p, q) is replaced by the own pair of each
+/// of its curves, and where it is two curves (a vertex on a vertex and an edge
+/// along an edge) their crossing is added (one curve's pair with a piece of
+/// the other). A combination with a third piece that vanishes on the curve of
+/// two of its pieces is left out: its zero set is that curve, not points, and
+/// the curve is the stratum of its own pair.
+void contactStrata(const constraints::MinMaxSet& set, const std::vector<LeafId>& c,
+                   std::vector<std::vector<LeafId>>& out) {
+  std::vector<constraints::MinMaxSet::ContactCurve> curves;
+  for (size_t i = 0; i < c.size(); ++i)
+    for (size_t j = i + 1; j < c.size(); ++j) {
+      const int g = c[i].group;
+      if (c[j].group != g || !set.contactCurves(g, c[i].leaf, c[j].leaf, curves)) continue;
+      std::vector<LeafId> rest;
+      for (size_t k = 0; k < c.size(); ++k)
+        if (k != i && k != j) rest.push_back(c[k]);
+      auto onCurve = [&](const constraints::MinMaxSet::ContactCurve& k) {
+        return std::any_of(rest.begin(), rest.end(), [&](const LeafId& r) {
+          return r.group == g && std::find(k.pieces.begin(), k.pieces.end(), r.leaf) != k.pieces.end();
+        });
+      };
+      if (curves.size() == 1 && std::minmax(curves[0].p, curves[0].q) == std::minmax(c[i].leaf, c[j].leaf)) {
+        if (onCurve(curves[0])) return;
+        continue;  // the curve's own pair
+      }
+      const std::vector<constraints::MinMaxSet::ContactCurve> these = curves;
+      for (const auto& k : these) {
+        if (onCurve(k)) continue;
+        std::vector<LeafId> n = rest;
+        n.push_back({g, k.p});
+        n.push_back({g, k.q});
+        std::sort(n.begin(), n.end());
+        contactStrata(set, n, out);
+      }
+      if (these.size() == 2 && rest.empty())
+        for (int r : these[1].pieces)
+          if (std::find(these[0].pieces.begin(), these[0].pieces.end(), r) == these[0].pieces.end()) {
+            std::vector<LeafId> n{{g, these[0].p}, {g, these[0].q}, {g, r}};
+            std::sort(n.begin(), n.end());
+            contactStrata(set, n, out);
+            break;
+          }
+      return;
+    }
+  out.push_back(c);
+}
+
 void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int maxDepth, Localized& out,
               const std::vector<OpenGroup>* inherited = nullptr) {
   if (out.cancel && out.cancel->load()) return;
@@ -246,6 +295,7 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
   // pieces are sorted, so each key is sorted).
   std::vector<int> pick;
   std::vector<LeafId> c;
+  std::vector<std::vector<LeafId>> strata;
   // Two pieces of a group that cannot vanish together in the box (their
   // difference keeps a sign) are in no stratum of it.
   std::vector<char> apart(static_cast<size_t>(n) * n, 0);
@@ -260,11 +310,17 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
       pick.push_back(i);
       c.clear();
       for (int k : pick) c.push_back(decisive[k]);
-      auto [it, inserted] = out.combos.try_emplace(c);
-      if (inserted)  // map node, key and index vector headers
-        out.bytes += static_cast<long>(64 + it->first.size() * sizeof(LeafId) + 2 * sizeof(std::vector<int>));
-      it->second.push_back(index);
-      out.bytes += static_cast<long>(sizeof(int));
+      strata.clear();
+      if (m == 3 && c.size() > 1) contactStrata(set, c, strata);
+      else strata.push_back(c);
+      for (const auto& key : strata) {
+        auto [it, inserted] = out.combos.try_emplace(key);
+        if (inserted)  // map node, key and index vector headers
+          out.bytes += static_cast<long>(64 + it->first.size() * sizeof(LeafId) + 2 * sizeof(std::vector<int>));
+        if (!it->second.empty() && it->second.back() == index) continue;  // the same stratum twice from this box
+        it->second.push_back(index);
+        out.bytes += static_cast<long>(sizeof(int));
+      }
       if (static_cast<int>(pick.size()) < m) extend(i + 1);
       pick.pop_back();
     }
@@ -435,7 +491,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   progress(0.05, "events");
   AtomEvaluator ev(set);
   std::vector<Event> events;
-  for (const auto& spec : eventSystems(m, combos)) {
+  for (const auto& spec : eventSystems(m, combos, &set)) {
     if (cancelled(opt)) {
       res.stats.cancelled = true;
       return res;
@@ -448,7 +504,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     // Only where localization saw this combination can its stratum (hence
     // the event) lie: solve in each of those boxes (closed, so a root on a
     // shared face is found from both sides and kept once).
-    const std::vector<int>& where = loc.combos.at(spec.leaves);
+    const std::vector<int>& where = loc.combos.at(spec.combo);
     KrawczykResult kr;
     for (int wi : where) {
       const Box& w = loc.boxes[wi];

@@ -187,42 +187,56 @@ Eigen::VectorXd curveTangent(const Eigen::MatrixXd& J) {
   return nrm > 0 ? Eigen::VectorXd(t / nrm) : t;
 }
 
-std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>>& combos) {
+std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>>& combos,
+                                    const constraints::MinMaxSet* set) {
   std::vector<EventSpec> out;
+  std::vector<constraints::MinMaxSet::ContactCurve> contact;
   auto V = [](LeafId a) { return Atom{Atom::Value, a, {}, 0}; };
   auto P = [](LeafId a, int j) { return Atom{Atom::Partial, a, {}, j}; };
   for (const auto& c : combos) {
     if (m == 2) {
       if (c.size() == 1)
-        out.push_back({EventKind::Critical, c, {V(c[0]), P(c[0], 1)}, {{CurveKind::Boundary2D, c}}, true, false});
+        out.push_back({EventKind::Critical, c, {V(c[0]), P(c[0], 1)}, {{CurveKind::Boundary2D, c}}, true, false, {}});
       if (c.size() == 2)
         out.push_back({EventKind::Vertex, c, {V(c[0]), V(c[1])},
-                       {{CurveKind::Boundary2D, {c[0]}}, {CurveKind::Boundary2D, {c[1]}}}, false, false});
+                       {{CurveKind::Boundary2D, {c[0]}}, {CurveKind::Boundary2D, {c[1]}}}, false, false, {}});
     } else if (m == 3) {
       if (c.size() == 1) {
         out.push_back({EventKind::Critical, c, {V(c[0]), P(c[0], 1), P(c[0], 2)}, {{CurveKind::Silhouette3D, c}},
-                       true, false});
+                       true, false, {}});
         out.push_back({EventKind::Fold, c, {V(c[0]), P(c[0], 2), Atom{Atom::SecondPartial, c[0], {}, 2}},
-                       {{CurveKind::Silhouette3D, c}}, true, true});
+                       {{CurveKind::Silhouette3D, c}}, true, true, {}});
       }
       if (c.size() == 2) {
         out.push_back({EventKind::Critical, c, {V(c[0]), V(c[1]), Atom{Atom::Cross, c[0], c[1], 0}},
-                       {{CurveKind::Edge3D, c}}, true, false});
+                       {{CurveKind::Edge3D, c}}, true, false, {}});
         for (int k = 0; k < 2; ++k) {  // silhouette of c[k] meets the zero set of the other
           LeafId a = c[k], b = c[1 - k];
           out.push_back({EventKind::Meet, c, {V(a), P(a, 2), V(b)},
-                         {{CurveKind::Silhouette3D, {a}}, {CurveKind::Edge3D, c}}, true, false});
+                         {{CurveKind::Silhouette3D, {a}}, {CurveKind::Edge3D, c}}, true, false, {}});
         }
+        const int g = c[0].group;
+        if (set && c[1].group == g && set->contactCurves(g, c[0].leaf, c[1].leaf, contact) && contact.size() == 1 &&
+            std::minmax(contact[0].p, contact[0].q) == std::minmax(c[0].leaf, c[1].leaf))
+          for (int r : contact[0].pieces) {
+            if (r == c[0].leaf || r == c[1].leaf) continue;
+            const LeafId lr{g, r};
+            std::vector<LeafId> zero{c[0], c[1], lr};
+            std::sort(zero.begin(), zero.end());
+            out.push_back({EventKind::Meet, zero, {V(c[0]), V(c[1]), P(lr, 2)},
+                           {{CurveKind::Silhouette3D, {lr}}, {CurveKind::Edge3D, c}}, true, false, {}});
+          }
       }
       if (c.size() == 3)
         out.push_back({EventKind::Vertex, c, {V(c[0]), V(c[1]), V(c[2])},
                        {{CurveKind::Edge3D, {c[0], c[1]}}, {CurveKind::Edge3D, {c[0], c[2]}},
                         {CurveKind::Edge3D, {c[1], c[2]}}},
-                       false, false});
+                       false, false, {}});
     } else {
       throw Error("eventSystems: sets of dimension " + std::to_string(m) +
                   " need the Lagrange form of the silhouette, not implemented");
     }
+    for (auto it = out.rbegin(); it != out.rend() && it->combo.empty(); ++it) it->combo = c;
   }
   return out;
 }
@@ -254,13 +268,19 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
       continue;
     }
     bool anyZeroLeaf = false, unknown = false;
+    std::vector<int> zeroHere, active;  // the group's zero pieces; those that are a leaf's value
+    for (const auto& z : zero)
+      if (z.group == g) zeroHere.push_back(z.leaf);
     for (int j = 0; j < set.numLeaves(g); ++j) {
       // A leaf that can only be one of the zero pieces vanishes at the point,
       // whatever the rounding of a point found by Newton's method gives it.
       bool degenerate = false;
       set.candidatePieces(g, j, X, cand, &degenerate);
+      if (!bs[j].certainlyNegative())
+        for (int p : cand)
+          if (std::find(zeroHere.begin(), zeroHere.end(), p) != zeroHere.end()) active.push_back(p);
       bool allZero = !cand.empty() && !degenerate;
-      for (int p : cand) allZero = allZero && std::find(zero.begin(), zero.end(), LeafId{g, p}) != zero.end();
+      for (int p : cand) allZero = allZero && std::find(zeroHere.begin(), zeroHere.end(), p) != zeroHere.end();
       if (allZero) {
         anyZeroLeaf = true;
         continue;
@@ -269,8 +289,26 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
       if (bs[j].certainlyPositive()) return Certainty::Refuted;  // the pair is apart: interior of S
       unknown = true;
     }
+    // A zero piece that is no leaf's value there (or only of negative
+    // leaves) bounds nothing: the point is not on this stratum, only on the
+    // zero set of that piece. Pieces of a contact curve of two zero pieces are
+    // exempt: the curve is a stratum where any of its pieces bound.
+    std::vector<int> covered;
+    std::vector<constraints::MinMaxSet::ContactCurve> curves;
+    for (size_t a = 0; a < zeroHere.size(); ++a)
+      for (size_t b = a + 1; b < zeroHere.size(); ++b)
+        if (set.contactCurves(g, zeroHere[a], zeroHere[b], curves))
+          for (const auto& k : curves) covered.insert(covered.end(), k.pieces.begin(), k.pieces.end());
+    for (int z : zeroHere)
+      if (std::find(active.begin(), active.end(), z) == active.end() &&
+          std::find(covered.begin(), covered.end(), z) == covered.end())
+        return Certainty::Refuted;
+    // A leaf that is one of the zero pieces makes the group's maximum at
+    // least 0 whatever its undecided leaves are (they may vanish too, as on a
+    // contact curve, or be positive): the point is in S.
+    if (anyZeroLeaf) continue;
     if (unknown) c = Certainty::Undecided;
-    else if (!anyZeroLeaf) return Certainty::Refuted;
+    else return Certainty::Refuted;
   }
   return c;
 }

@@ -149,6 +149,10 @@ bool RotatedSet::canVanishTogether(int group, int p, int q, const Interval* box)
   return base_->canVanishTogetherMapped(group, p, q, m.box);
 }
 
+bool RotatedSet::contactCurves(int group, int p, int q, std::vector<ContactCurve>& out) const {
+  return !isFace(group) && base_->contactCurves(group, p, q, out);
+}
+
 void RotatedSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
   if (isFace(group)) return faceGradientBound(group, grad);
   std::vector<Interval> X = baseBox(box), gx(n_);
@@ -323,6 +327,10 @@ void SliceSet::maximalLeaves(int group, const Interval* box, std::vector<int>& l
 
 bool SliceSet::canVanishTogether(int group, int p, int q, const Interval* box) const {
   return parent_->canVanishTogether(group, p, q, lift(box).data());
+}
+
+bool SliceSet::contactCurves(int group, int p, int q, std::vector<ContactCurve>& out) const {
+  return parent_->contactCurves(group, p, q, out);
 }
 
 void SliceSet::groupBounds(int group, const Interval* box, Interval* out) const {

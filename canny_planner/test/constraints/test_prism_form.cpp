@@ -291,6 +291,110 @@ TEST(PrismForm, CentredFormsOverRotatedBoxesEncloseAndTighten) {
 }
 
 // Where the reduction does not hold the form is refused, naming the reason.
+// With exact contacts (the roadmap's option) every prism lies a few um inside
+// the given one on a grid, each side plane passes exactly through its two
+// bottom vertices, and on every contact curve all its pieces vanish: a point
+// that Newton's method puts on a curve's own pair zeroes the other two pieces
+// too, and a point on a mixed pair lies on one of its two curves.
+TEST(PrismForm, ExactContactsPutSidesThroughTheirVerticesAndFourPiecesOnEachCurve) {
+  auto cs = fixtures::loadSpace("planar_3r");
+  auto con = Constraints::build(cs, uprightScene(5));
+  PrismFormOptions po;
+  po.exactContacts = true;
+  auto pf = PrismForm::build(con, nullptr, po);
+  ASSERT_TRUE(pf);
+  ASSERT_TRUE(pf->exactContacts());
+  auto plain = PrismForm::build(con);
+  ASSERT_TRUE(plain);
+  EXPECT_FALSE(plain->exactContacts());
+  std::vector<MinMaxSet::ContactCurve> curves;
+  for (int p = 1; p < plain->numPieces(0); ++p) EXPECT_FALSE(plain->contactCurves(0, 0, p, curves));
+
+  auto checkShape = [](const geometry::Polyhedron& S, const geometry::Polyhedron& old) {
+    double zlo = S.vertices[0].z();
+    for (const auto& v : S.vertices) zlo = std::min(zlo, v.z());
+    for (const auto& f : S.faces) {
+      if (f.normal.z() != 0.0) continue;
+      int bottom = 0;
+      for (int v : f.vertices) {
+        const Eigen::Vector3d& p = S.vertices[v];
+        if (p.z() != zlo) continue;
+        ++bottom;
+        EXPECT_EQ(f.normal.x() * p.x() + f.normal.y() * p.y(), f.offset) << S.name;  // exactly on its side
+      }
+      EXPECT_EQ(bottom, 2) << S.name;
+    }
+    for (size_t v = 0; v < S.vertices.size(); ++v) {
+      for (const auto& f : old.faces) EXPECT_LT(f.normal.dot(S.vertices[v]) - f.offset, 0.0) << S.name;  // inside
+      const double moved = (S.vertices[v] - old.vertices[v]).norm();
+      EXPECT_GT(moved, 1e-6) << S.name;  // a few um
+      EXPECT_LT(moved, 1e-5) << S.name;
+    }
+  };
+  for (size_t i = 0; i < con->robotPieces().size(); ++i)
+    checkShape(pf->constraints().robotPieces()[i].shape, con->robotPieces()[i].shape);
+  for (size_t j = 0; j < con->obstaclePieces().size(); ++j)
+    checkShape(pf->constraints().obstaclePieces()[j].shape, con->obstaclePieces()[j].shape);
+
+  // Newton's method (minimum-norm steps) on pieces p and q from random starts.
+  std::mt19937 rng(4);
+  const int n = pf->dimension();
+  auto onPair = [&](int g, int p, int q, std::vector<double>& x) {
+    for (int it = 0; it < 40; ++it) {
+      Eigen::Vector2d F(pf->pieceValue(g, p, x.data()), pf->pieceValue(g, q, x.data()));
+      if (F.norm() < 1e-14) return true;
+      Eigen::MatrixXd J(2, n);
+      std::vector<double> grad(n);
+      pf->pieceGradient(g, p, x.data(), grad.data());
+      for (int i = 0; i < n; ++i) J(0, i) = grad[i];
+      pf->pieceGradient(g, q, x.data(), grad.data());
+      for (int i = 0; i < n; ++i) J(1, i) = grad[i];
+      const Eigen::VectorXd dx = J.completeOrthogonalDecomposition().solve(F);
+      for (int i = 0; i < n; ++i) {
+        x[i] -= dx[i];
+        if (!pf->box()[i].contains(x[i])) return false;
+      }
+    }
+    return false;
+  };
+  auto vanish = [&](int g, const MinMaxSet::ContactCurve& k, const std::vector<double>& x) {
+    for (int r : k.pieces)
+      if (std::abs(pf->pieceValue(g, r, x.data())) > 1e-11) return false;
+    return true;
+  };
+  int own = 0, mixed = 0;
+  for (int g = 0; g < pf->numGroups(); ++g)
+    for (int p = 0; p < pf->numPieces(g); ++p)
+      for (int q = p + 1; q < pf->numPieces(g); ++q) {
+        if (!pf->contactCurves(g, p, q, curves)) continue;
+        for (const auto& k : curves) {
+          EXPECT_EQ(k.pieces.size(), 4u);
+          EXPECT_NE(std::find(k.pieces.begin(), k.pieces.end(), k.p), k.pieces.end());
+          EXPECT_NE(std::find(k.pieces.begin(), k.pieces.end(), k.q), k.pieces.end());
+        }
+        for (int trial = 0; trial < 3; ++trial) {
+          std::vector<double> x = fixtures::randomCoordinates(*cs, rng);
+          if (!onPair(g, p, q, x)) continue;
+          if (curves.size() == 1) {
+            ++own;
+            EXPECT_TRUE(vanish(g, curves[0], x)) << pf->pieceName(g, p) << " | " << pf->pieceName(g, q);
+          } else {
+            ++mixed;
+            EXPECT_TRUE(vanish(g, curves[0], x) || vanish(g, curves[1], x))
+                << pf->pieceName(g, p) << " | " << pf->pieceName(g, q);
+          }
+        }
+      }
+  EXPECT_GT(own, 50);
+  EXPECT_GT(mixed, 50);
+
+  // A translating robot keeps its relative orientations: the merge of
+  // parallel-edge pieces applies there instead.
+  auto slider = PrismForm::build(Constraints::build(fixtures::loadSpace("planar_slider"), uprightScene(5)), nullptr, po);
+  ASSERT_TRUE(slider);
+  EXPECT_FALSE(slider->exactContacts());
+}
+
 TEST(PrismForm, RefusedForSpatialArmsAndNonPrismPieces) {
   std::string why;
   EXPECT_FALSE(PrismForm::build(Constraints::build(fixtures::loadSpace("puma3"), uprightScene(1)), &why));

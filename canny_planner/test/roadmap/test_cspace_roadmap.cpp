@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <memory>
 #include <thread>
 #include <string>
@@ -11,7 +13,9 @@
 
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/constraints/prism_form.h"
+#include "canny_planner/cspace/configuration_space.h"
 #include "canny_planner/cspace/group_spec.h"
+#include "canny_planner/cspace/robot_model.h"
 #include "canny_planner/geometry/scene_loader.h"
 #include "canny_planner/roadmap/roadmap.h"
 
@@ -234,6 +238,51 @@ TEST(CspaceRoadmap, PrismFormWallProvesNoPathBetweenSides) {
   roadmap::QueryResult across = rm->query(coords(*c, {1.0, 0.0}), coords(*c, {-1.0, 0.0}), false);
   EXPECT_EQ(across.status, roadmap::QueryStatus::ProvenNoPath) << across.reason;
   roadmap::QueryResult within = rm->query(coords(*c, {1.0, 0.0}), coords(*c, {2.5, -2.0}), false);
+  EXPECT_EQ(within.status, roadmap::QueryStatus::PathFound) << within.reason;
+}
+
+// planar_3r with joint1 within +-0.3 rad (joints 2 and 3 within +-1.5) and a
+// post on the x axis at 0.75 m that link 2 meets around joint1 + joint2 = 0:
+// two components. Links 2 and 3 meet the post vertex on vertex and edge along
+// edge, curves on which four pieces vanish at once; with exact contacts each
+// is the stratum of its own pair and the combinations holding a third piece of
+// it are no event systems (without, their solver runs subdivided those curves
+// to the box budget: the events were not done after 10 minutes).
+TEST(CspaceRoadmap, Planar3RAroundAPostCertifiedWithExactContacts) {
+  std::ifstream in(configFile("robots/planar_3r.urdf"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string urdf = text.str();
+  const std::string wide = "lower=\"-3.0\" upper=\"3.0\"";
+  for (const char* limits : {"lower=\"-0.3\" upper=\"0.3\"", "lower=\"-1.5\" upper=\"1.5\"", "lower=\"-1.5\" upper=\"1.5\""}) {
+    const size_t at = urdf.find(wide);
+    ASSERT_NE(at, std::string::npos);
+    urdf.replace(at, wide.size(), limits);
+  }
+  auto model = std::make_shared<const cspace::RobotModel>(cspace::RobotModel::fromUrdfString(urdf, configFile("robots")));
+  auto space = std::make_shared<const cspace::ConfigurationSpace>(
+      model, cspace::loadGroupSpecFile(configFile("robots/planar_3r.yaml")));
+  auto c = constraints::Constraints::build(space, geometry::loadSceneString(R"(frame: world
+objects:
+  - id: post
+    type: box
+    dimensions: [0.1, 0.1, 0.3]
+    position: [0.75, 0.0, 0.15]
+)", "."));
+  constraints::PrismFormOptions po;
+  po.exactContacts = true;
+  auto pf = constraints::PrismForm::build(c, nullptr, po);
+  ASSERT_TRUE(pf);
+  ASSERT_TRUE(pf->exactContacts());
+  roadmap::BuildOptions opt;
+  opt.threads = 1;
+  auto rm = roadmap::Roadmap::build(pf, opt);
+  EXPECT_TRUE(rm->certified()) << rm->stats().firstUndecided();
+  EXPECT_EQ(rm->numComponents(), floodFill(*c, 40));
+  EXPECT_EQ(rm->numComponents(), 2);
+  roadmap::QueryResult across = rm->query(coords(*c, {0.0, 0.8, 0.0}), coords(*c, {0.0, -0.8, 0.0}), false);
+  EXPECT_EQ(across.status, roadmap::QueryStatus::ProvenNoPath) << across.reason;
+  roadmap::QueryResult within = rm->query(coords(*c, {0.0, 0.8, 0.0}), coords(*c, {0.2, 1.2, -0.5}), false);
   EXPECT_EQ(within.status, roadmap::QueryStatus::PathFound) << within.reason;
 }
 

@@ -137,6 +137,15 @@ public:
                                                   const geometry::Scene& scene,
                                                   const ConstraintsOptions& options = {});
 
+  /// \brief A copy whose convex pieces have the given shapes instead (same
+  /// order, the same vertex and face lists; every vertex of a new shape inside
+  /// the shape it replaces, so the free space can only grow and the broad
+  /// phase of this object stays valid). A new object for the workspace caches.
+  /// \throws canny::Error naming the piece whose new shape differs in its
+  /// features or has a vertex not certified inside the old shape's faces.
+  std::shared_ptr<const Constraints> withInnerShapes(const std::vector<geometry::Polyhedron>& robot,
+                                                     const std::vector<geometry::Polyhedron>& obstacles) const;
+
   const cspace::ConfigurationSpace& space() const { return *space_; }
   const std::vector<RobotPiece>& robotPieces() const { return robot_; }
   const std::vector<ObstaclePiece>& obstaclePieces() const { return obstacles_; }

@@ -155,6 +155,17 @@ public:
   /// the box (p - q keeps a sign there). The default does not decide (true).
   virtual bool canVanishTogether(int group, int p, int q, const algebra::Interval* box) const { return true; }
 
+  /// \brief A curve along which several pieces of a group vanish together
+  /// (for polygons: a vertex on a vertex, or an edge along an edge).
+  struct ContactCurve {
+    int p = -1, q = -1;       ///< two pieces whose common zero set is exactly the curve
+    std::vector<int> pieces;  ///< every piece that vanishes at every point of it (p and q among them)
+  };
+  /// The common zero set of pieces p and q of a group as a union of contact
+  /// curves, where the set knows it exactly (in real arithmetic on its own
+  /// data, not up to rounding); false when it knows nothing (the default).
+  virtual bool contactCurves(int group, int p, int q, std::vector<ContactCurve>& out) const { return false; }
+
   /// Equality k: value, gradient, enclosure (no-ops when numEqualities() == 0).
   virtual double equalityValue(int k, const double* x) const { return 0.0; }
   virtual void equalityGradient(int k, const double* x, double* grad) const {}

@@ -43,6 +43,7 @@
 /// within 1e-9 m of touching are refused, as are non-prism pieces: build()
 /// then returns null with the reason, and callers use the wedge form.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -53,10 +54,29 @@
 
 namespace canny::constraints {
 
+struct PrismFormOptions {
+  /// Exact contacts (for the roadmap): every prism is moved inward by about
+  /// 4 um onto a grid of 2^-20 m, with unnormalized side normals (b - a) x z
+  /// and offsets that are exact in double arithmetic, so every side plane
+  /// passes exactly through its two vertices. Then a vertex on a vertex and an
+  /// edge along an edge are curves on which four pieces vanish exactly
+  /// (contactCurves()). The prisms lie inside the given ones, so the free
+  /// space contains the exact one: a "no path" proven here holds for the
+  /// scene. Only where no pair keeps a constant relative orientation (those
+  /// need the merge of parallel-edge pieces, which compares unit-normal
+  /// values); elsewhere, or where a prism does not fit the grid (beyond 32 m,
+  /// sides shorter than the move), the form is built as without the option
+  /// and exactContacts() says so.
+  bool exactContacts = false;
+};
+
 class PrismForm final : public MinMaxSet {
 public:
   /// \brief The planar form of `c`, or null when it does not apply (reason in *why).
-  static std::shared_ptr<const PrismForm> build(std::shared_ptr<const Constraints> c, std::string* why = nullptr);
+  static std::shared_ptr<const PrismForm> build(std::shared_ptr<const Constraints> c, std::string* why = nullptr,
+                                                const PrismFormOptions& options = {});
+  /// Whether the exact contacts of PrismFormOptions are in place.
+  bool exactContacts() const { return exact_; }
   /// Whether build() would succeed.
   static bool applies(const Constraints& c, std::string* why = nullptr);
 
@@ -122,6 +142,12 @@ public:
   void maximalLeavesMapped(int group, const MappedBox& b, std::vector<int>& leaves) const override;
   /// By the centred difference of the two pieces.
   bool canVanishTogetherMapped(int group, int p, int q, const MappedBox& b) const override;
+  /// With exact contacts: a vertex of one polygon on a vertex of the other
+  /// (two sides at one vertex against the same vertex, or the reverse) and an
+  /// edge along an edge (both ends of one side against the same side); a
+  /// side's piece with a piece of one of its vertices against a side at the
+  /// first vertex gives both curves.
+  bool contactCurves(int group, int p, int q, std::vector<ContactCurve>& out) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
   std::string leafName(int group, int leaf) const override;
 
@@ -132,7 +158,21 @@ private:
     std::vector<int> facesP;     ///< vertical faces of the robot piece
     std::vector<int> facesQ;     ///< vertical faces of the other piece
     std::vector<int> capP, capQ; ///< bottom-cap vertices (one per vertical edge)
+    /// With exact contacts: per face (position in facesP / facesQ) the
+    /// positions of its two cap vertices, and per cap vertex the positions of
+    /// its two faces.
+    std::vector<std::array<int, 2>> endsP, endsQ, atP, atQ;
   };
+  /// Replaces c_ by its exact-contact copy and fills the incidences; false
+  /// (nothing changed) where the option does not apply.
+  bool makeContactsExact();
+  /// The pieces of a vertex-vertex and of an edge-edge contact (positions as in Pair).
+  ContactCurve vertexOnVertex(int group, int a, int b) const;
+  ContactCurve edgeAlongEdge(int group, int e, int f) const;
+  /// The contact with own pair A(e[0], b[0]), A(e[1], b[1]) (sides of P
+  /// against vertices of Q) and the pieces B(a[k], f[k]) besides.
+  ContactCurve contact(int group, std::array<int, 2> e, std::array<int, 2> b, std::array<int, 2> a,
+                       std::array<int, 2> f) const;
   PrismForm() = default;
   /// Fills pairs_, fromSource_, dropped_ from c; false with the reason when the form does not apply.
   bool analyse(const Constraints& c, std::string& why);
@@ -188,6 +228,7 @@ private:
   int merged_ = 0;
   double lift_ = 0.0;
   std::uint64_t instance_ = 0;  ///< unique per built object (the per-thread cache of mappedPieces)
+  bool exact_ = false;          ///< exact contacts in place
 };
 
 } // namespace canny::constraints

@@ -75,9 +75,11 @@ bool knownPlanner(const std::string& name);
 /// The cache key of a problem for a planner and build options.
 std::string roadmapKey(const constraints::Constraints& problem, const RoadmapServiceOptions& opt);
 
-/// The set both planners work on: the exact planar (prism) form of the
-/// problem where it applies (constraints::PrismForm), else the problem itself.
-std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const constraints::Constraints> problem);
+/// The set a planner works on: the exact planar (prism) form of the problem
+/// where it applies (constraints::PrismForm; with exact contacts for the
+/// roadmap, PrismFormOptions), else the problem itself.
+std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const constraints::Constraints> problem,
+                                                         const std::string& planner = "cells");
 
 /// The planner a name resolves to for a problem: "freeways" for "roadmap"
 /// and "cells" where the problem has more than three coordinates (both are

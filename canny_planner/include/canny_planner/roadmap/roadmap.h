@@ -46,6 +46,7 @@ public:
   double buildSeconds() const { return buildSeconds_; }
   /// Every decision certified (no undecided event, trace, slice or merge).
   bool certified() const { return stats_.undecided == 0 && !stats_.cancelled; }
+  /// Components of the graph among nodes on an edge (and query nodes).
   int numComponents() const;
   const RotatedSet& rotatedSet() const { return *rotated_; }
 

@@ -45,6 +45,7 @@ struct EventSpec {
   std::vector<CurveSpec> curves; ///< curves through the event
   bool needsHessianBounds = false;
   bool exclusionOnly = false;    ///< no Jacobian enclosure exists (folds: third derivatives)
+  std::vector<LeafId> combo;     ///< the candidate stratum it was built on (leaves, unless a contact curve's)
   std::string key() const;
 };
 
@@ -71,11 +72,20 @@ private:
 };
 
 /// All event systems for dimension m (2 or 3) built on the given leaf
-/// combinations (each sorted; sizes 1..m).
-std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>>& combos);
+/// combinations (each sorted; sizes 1..m). With `set`, a pair that is a
+/// contact curve's own pair (MinMaxSet::contactCurves) also gets, for every
+/// other piece vanishing on the curve, the points where that piece's
+/// silhouette meets the curve (its zero set contains the curve, so the
+/// curve's own equations and the piece's silhouette condition).
+std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>>& combos,
+                                    const constraints::MinMaxSet* set = nullptr);
 
-/// Is a point (or tiny box) where exactly `zero` vanish on the boundary stratum
-/// of those leaves, inside S? Proven / Refuted / Undecided with interval signs.
+/// Is a point (or tiny box) where `zero` vanish on the boundary stratum of
+/// those leaves, inside S? Proven when it is in S with some leaf of each group
+/// of `zero` equal to a zero piece (other leaves of the group may vanish too,
+/// as on a contact curve); Refuted when it is outside S or a leaf of such a
+/// group is positive (the pair is apart there: not this stratum); Undecided
+/// otherwise. Decided with interval signs.
 Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero,
                             const algebra::Interval* X);
 

@@ -46,6 +46,7 @@ public:
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
   void maximalLeaves(int group, const algebra::Interval* box, std::vector<int>& leaves) const override;
   bool canVanishTogether(int group, int p, int q, const algebra::Interval* box) const override;
+  bool contactCurves(int group, int p, int q, std::vector<ContactCurve>& out) const override;
   std::string leafName(int group, int leaf) const override;
   int numPieces(int group) const override;
   void candidatePieces(int group, int leaf, const algebra::Interval* box, std::vector<int>& out,
@@ -113,6 +114,7 @@ public:
                     algebra::Interval* hess) const override;
   void maximalLeaves(int group, const algebra::Interval* box, std::vector<int>& leaves) const override;
   bool canVanishTogether(int group, int p, int q, const algebra::Interval* box) const override;
+  bool contactCurves(int group, int p, int q, std::vector<ContactCurve>& out) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
   std::string leafName(int group, int leaf) const override { return parent_->leafName(group, leaf); }
   int numPieces(int group) const override { return parent_->numPieces(group); }
