@@ -90,6 +90,24 @@ bool translationOnly(const cspace::RobotModel& robot, int b) {
   return true;
 }
 
+/// Bodies a and b (-1: the root) keep their relative orientation: only
+/// prismatic joints on the path between them through their common ancestor.
+bool constantRelativeOrientation(const cspace::RobotModel& robot, int a, int b) {
+  auto up = [&](int x) { return x < 0 ? -1 : robot.bodies()[x].parent; };
+  std::vector<int> aboveA;
+  for (int x = a; x >= 0; x = up(x)) aboveA.push_back(x);
+  int lca = b;
+  while (lca >= 0 && std::find(aboveA.begin(), aboveA.end(), lca) == aboveA.end()) lca = up(lca);
+  auto prismaticUpTo = [&](int x) {
+    for (; x >= 0 && x != lca; x = up(x)) {
+      const int j = robot.bodies()[x].joint;
+      if (j >= 0 && robot.joints()[j].kind != cspace::JointKind::Prismatic) return false;
+    }
+    return true;
+  };
+  return prismaticUpTo(a) && prismaticUpTo(b);
+}
+
 /// Every movable body keeps its z axis along the root's: rotations about z and
 /// horizontal translations only (exact structural test on the tree).
 bool planarMotion(const cspace::RobotModel& robot, std::string& why) {
@@ -277,18 +295,24 @@ bool PrismForm::makeContactsExact() {
     inGroup[gj.joint] = true;
     if (gj.chart == cspace::Chart::TanHalf && gj.center != 0.0) return false;
   }
-  const auto& fixed = space.groupSpec().fixedJointValues;
+  // Joints outside the group turn by their held value (0 clamped into the
+  // limits unless given): cos and sin must be exact, so 0, +-1 only.
+  std::vector<double> centre;
+  for (const auto& iv : space.box()) centre.push_back(iv.mid());
+  std::vector<cspace::JointInput<double>> inputs;
+  space.jointInputs(centre.data(), inputs);
   for (size_t j = 0; j < robot.joints().size(); ++j) {
-    const cspace::JointModel& jm = robot.joints()[j];
-    if (inGroup[j] || jm.kind == cspace::JointKind::Prismatic) continue;
-    const auto it = fixed.find(jm.name);
-    if (it != fixed.end() && it->second != 0.0) return false;
+    const cspace::JointKind kind = robot.joints()[j].kind;
+    if (inGroup[j] || (kind != cspace::JointKind::Revolute && kind != cspace::JointKind::Continuous)) continue;
+    const cspace::JointInput<double>& r = inputs[j];
+    auto unit = [](double v) { return v == 0.0 || v == 1.0 || v == -1.0; };
+    if (!unit(r.c) || !unit(r.s) || r.c * r.c + r.s * r.s != 1.0) return false;
   }
   for (const Pair& pr : pairs_) {
     const PairSpec& spec = c_->pairs()[pr.group];
-    if (translationOnly(robot, c_->robotPieces()[spec.robotPiece].body) &&
-        (!spec.self || translationOnly(robot, c_->robotPieces()[spec.other].body)))
-      return false;  // constant relative orientation: the merge applies instead
+    if (constantRelativeOrientation(robot, c_->robotPieces()[spec.robotPiece].body,
+                                    spec.self ? c_->robotPieces()[spec.other].body : -1))
+      return false;  // the pieces of such a pair repeat each other: the merge applies instead
   }
   std::string why;
   auto snapped = [&](const geometry::Polyhedron& S, geometry::Polyhedron& out) {

@@ -142,6 +142,12 @@ constexpr size_t kMaxDecisive = 16;
 /// near crowded places cost less in the event solver than they add here.
 constexpr size_t kSplitDecisive = 6;
 
+/// Solver steps on one localization box before its sub-boxes are also tested
+/// for the stratum (mayHoldStratum): on the 2R bench scenes, testing every
+/// sub-box made builds up to 2.5 times slower; from the 32nd step on it costs
+/// nothing there and prunes the 3R systems that split far.
+constexpr int kHoldAfter = 32;
+
 /// A group that is neither positive nor excluded in a box, with the leaves
 /// that may be its maximum there. A sub-box inherits the list: a group proven
 /// positive on a box is positive on its parts, and a leaf that is below
@@ -513,7 +519,13 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
         return res;
       }
       // A cancel drops the remaining boxes at once (the build then returns cancelled).
-      KrawczykResult part = solveSquareSystem(sys, w, ko, [&opt](const Interval*) { return cancelled(opt); });
+      // Sub-boxes where the stratum cannot lie hold no event of it (a root
+      // there would be refuted by its membership). The test costs about a
+      // solver step, so it starts once a box has needed a few (kHoldAfter).
+      int calls = 0;
+      KrawczykResult part = solveSquareSystem(sys, w, ko, [&](const Interval* sub) {
+        return cancelled(opt) || (++calls > kHoldAfter && !mayHoldStratum(set, spec.leaves, sub));
+      });
       for (auto& r : part.roots) {
         bool seen = false;
         for (const auto& q : kr.roots) seen = seen || meets(q.box, r.box.data());

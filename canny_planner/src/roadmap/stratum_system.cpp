@@ -241,6 +241,39 @@ std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>
   return out;
 }
 
+bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const Interval* X) {
+  thread_local std::vector<Interval> bs;
+  thread_local std::vector<int> cand, covered;
+  thread_local std::vector<constraints::MinMaxSet::ContactCurve> curves;
+  for (size_t i = 0; i < zero.size(); ++i) {
+    const int g = zero[i].group;
+    if (i > 0 && zero[i - 1].group == g) continue;  // sorted: one pass per group
+    bs.resize(set.numLeaves(g));
+    set.groupBounds(g, X, bs.data());
+    Interval mx = bs[0];
+    for (size_t j = 1; j < bs.size(); ++j) mx = algebra::max(mx, bs[j]);
+    if (!mx.containsZero()) return false;  // the pair is apart or overlaps throughout
+    covered.clear();
+    for (size_t a = i; a < zero.size() && zero[a].group == g; ++a)
+      for (size_t b = a + 1; b < zero.size() && zero[b].group == g; ++b)
+        if (set.contactCurves(g, zero[a].leaf, zero[b].leaf, curves))
+          for (const auto& k : curves) covered.insert(covered.end(), k.pieces.begin(), k.pieces.end());
+    for (size_t a = i; a < zero.size() && zero[a].group == g; ++a) {
+      const int z = zero[a].leaf;
+      if (std::find(covered.begin(), covered.end(), z) != covered.end()) continue;
+      bool value = false;
+      for (size_t j = 0; j < bs.size() && !value; ++j) {
+        if (bs[j].certainlyNegative() || bs[j].hi() < mx.lo()) continue;  // below 0 or below another leaf
+        bool degenerate = false;  // a piece exactly 0 on the box is left out of the candidates
+        set.candidatePieces(g, static_cast<int>(j), X, cand, &degenerate);
+        value = degenerate || std::find(cand.begin(), cand.end(), z) != cand.end();
+      }
+      if (!value) return false;
+    }
+  }
+  return true;
+}
+
 Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const Interval* X) {
   // `zero` names pieces ({group, piece}) assumed to vanish at the point. It
   // lies on the boundary stratum of those pieces when every other group is
@@ -276,9 +309,13 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
       // whatever the rounding of a point found by Newton's method gives it.
       bool degenerate = false;
       set.candidatePieces(g, j, X, cand, &degenerate);
-      if (!bs[j].certainlyNegative())
+      if (!bs[j].certainlyNegative()) {
+        // A piece exactly 0 on the box is left out of the candidates
+        // (degenerate): every zero piece may be that one.
+        if (degenerate) active.insert(active.end(), zeroHere.begin(), zeroHere.end());
         for (int p : cand)
           if (std::find(zeroHere.begin(), zeroHere.end(), p) != zeroHere.end()) active.push_back(p);
+      }
       bool allZero = !cand.empty() && !degenerate;
       for (int p : cand) allZero = allZero && std::find(zeroHere.begin(), zeroHere.end(), p) != zeroHere.end();
       if (allZero) {

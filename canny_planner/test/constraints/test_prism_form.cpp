@@ -11,6 +11,7 @@
 
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/constraints/prism_form.h"
+#include "canny_planner/cspace/group_spec.h"
 #include "canny_planner/geometry/polyhedron_ops.h"
 #include "canny_planner/geometry/shapes.h"
 #include "oracle_scene.h"
@@ -393,6 +394,40 @@ TEST(PrismForm, ExactContactsPutSidesThroughTheirVerticesAndFourPiecesOnEachCurv
   auto slider = PrismForm::build(Constraints::build(fixtures::loadSpace("planar_slider"), uprightScene(5)), nullptr, po);
   ASSERT_TRUE(slider);
   EXPECT_FALSE(slider->exactContacts());
+
+  // Refused where a rotation would not be exact or two links keep their
+  // relative orientation: a joint outside the group held at its lower limit
+  // (0.5 rad: cos and sin rounded), and links 1 and 3 of an arm whose joints 2
+  // and 3 are prismatic.
+  auto arm = [](const char* j2, const char* j3, const char* j4) {
+    auto link = [](const std::string& name, double length) {
+      return "<link name=\"" + name + "\"><collision><origin xyz=\"" + std::to_string(length / 2) +
+             " 0 0.15\"/><geometry><box size=\"" + std::to_string(length) + " 0.06 0.1\"/></geometry></collision></link>";
+    };
+    auto joint = [](const std::string& name, const std::string& parent, const std::string& child, double x,
+                    const std::string& spec) {
+      return "<joint name=\"" + name + "\" " + spec.substr(0, spec.find('|')) + "><parent link=\"" + parent +
+             "\"/><child link=\"" + child + "\"/><origin xyz=\"" + std::to_string(x) + " 0 0\"/>" +
+             spec.substr(spec.find('|') + 1) + "</joint>";
+    };
+    const std::string revolute = "type=\"revolute\"|<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>";
+    std::string urdf = "<robot name=\"arm\"><link name=\"base\"/>" + link("l1", 0.5) + link("l2", 0.4) + link("l3", 0.3) +
+                       link("l4", 0.2) + joint("joint1", "base", "l1", 0.0, revolute) + joint("joint2", "l1", "l2", 0.5, j2) +
+                       joint("joint3", "l2", "l3", 0.4, j3) + joint("joint4", "l3", "l4", 0.3, j4) + "</robot>";
+    auto model = std::make_shared<const cspace::RobotModel>(cspace::RobotModel::fromUrdfString(urdf));
+    return std::make_shared<const cspace::ConfigurationSpace>(model,
+                                                              cspace::parseGroupSpec("group: [joint1, joint2, joint3]"));
+  };
+  const std::string revolute = "type=\"revolute\"|<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>";
+  const std::string held = "type=\"revolute\"|<axis xyz=\"0 0 1\"/><limit lower=\"0.5\" upper=\"1\" effort=\"1\" velocity=\"1\"/>";
+  const std::string slide = "type=\"prismatic\"|<axis xyz=\"1 0 0\"/><limit lower=\"0\" upper=\"0.2\" effort=\"1\" velocity=\"1\"/>";
+  auto exactFor = [&](const std::shared_ptr<const cspace::ConfigurationSpace>& space) {
+    auto f = PrismForm::build(Constraints::build(space, uprightScene(5)), nullptr, po);
+    return f && f->exactContacts();
+  };
+  EXPECT_TRUE(exactFor(arm(revolute.c_str(), revolute.c_str(), revolute.c_str())));  // joint4 held at 0
+  EXPECT_FALSE(exactFor(arm(revolute.c_str(), revolute.c_str(), held.c_str())));
+  EXPECT_FALSE(exactFor(arm(slide.c_str(), slide.c_str(), revolute.c_str())));
 }
 
 TEST(PrismForm, RefusedForSpatialArmsAndNonPrismPieces) {

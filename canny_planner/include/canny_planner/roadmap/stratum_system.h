@@ -89,6 +89,12 @@ std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>
 Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero,
                             const algebra::Interval* X);
 
+/// False only when no point of the box lies on the boundary stratum of `zero`
+/// (the pieces' groups cannot vanish there, or a zero piece that is on no
+/// contact curve of two zero pieces is no leaf's value that may be its group's
+/// maximum there): the event solver's exclusion of sub-boxes.
+bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const algebra::Interval* X);
+
 /// Unit tangent of a curve from its Jacobian ((m-1) x m), sign by the generalized cross product.
 Eigen::VectorXd curveTangent(const Eigen::MatrixXd& J);
 
