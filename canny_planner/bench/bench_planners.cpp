@@ -285,10 +285,16 @@ Row runOurs(const std::string& name, std::shared_ptr<const constraints::Constrai
     }
     a.seconds = secondsSince(q0);
     spent += a.seconds;
-    if (verbose)
-      std::fprintf(stderr, "  %s query %zu: %.4f s, %d pieces, %d checks, %s: %s\n", row.planner.c_str(),
-                   row.answers.size(), a.seconds, r.roadmapSegments, r.certifiedChecks, planner::toString(r.status),
-                   r.message.c_str());
+    if (verbose) {
+      auto values = [](const std::vector<double>& v) {
+        std::string t;
+        for (double x : v) t += (t.empty() ? "" : ",") + std::to_string(x);
+        return t;
+      };
+      std::fprintf(stderr, "  %s query %zu (%s -> %s): %.4f s, %d pieces, %d checks, %s: %s\n", row.planner.c_str(),
+                   row.answers.size(), values(q.start).c_str(), values(q.goal).c_str(), a.seconds, r.roadmapSegments,
+                   r.certifiedChecks, planner::toString(r.status), r.message.c_str());
+    }
     if (a.kind.empty()) {
       switch (r.status) {
         case planner::PlanStatus::Success: a.kind = "path"; break;
