@@ -181,7 +181,7 @@ void contactStrata(const constraints::MinMaxSet& set, const std::vector<LeafId>&
           return r.group == g && std::find(k.pieces.begin(), k.pieces.end(), r.leaf) != k.pieces.end();
         });
       };
-      if (curves.size() == 1 && std::minmax(curves[0].p, curves[0].q) == std::minmax(c[i].leaf, c[j].leaf)) {
+      if (ownPair(curves, c[i].leaf, c[j].leaf)) {
         if (onCurve(curves[0])) return;
         continue;  // the curve's own pair
       }

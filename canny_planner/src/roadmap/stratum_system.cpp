@@ -187,6 +187,20 @@ Eigen::VectorXd curveTangent(const Eigen::MatrixXd& J) {
   return nrm > 0 ? Eigen::VectorXd(t / nrm) : t;
 }
 
+bool ownPair(const std::vector<constraints::MinMaxSet::ContactCurve>& curves, int p, int q) {
+  return curves.size() == 1 && std::minmax(curves[0].p, curves[0].q) == std::minmax(p, q);
+}
+
+void contactCovered(const constraints::MinMaxSet& set, int group, const std::vector<int>& pieces,
+                    std::vector<int>& covered) {
+  thread_local std::vector<constraints::MinMaxSet::ContactCurve> curves;
+  covered.clear();
+  for (size_t a = 0; a < pieces.size(); ++a)
+    for (size_t b = a + 1; b < pieces.size(); ++b)
+      if (set.contactCurves(group, pieces[a], pieces[b], curves))
+        for (const auto& k : curves) covered.insert(covered.end(), k.pieces.begin(), k.pieces.end());
+}
+
 std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>>& combos,
                                     const constraints::MinMaxSet* set) {
   std::vector<EventSpec> out;
@@ -216,8 +230,8 @@ std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>
                          {{CurveKind::Silhouette3D, {a}}, {CurveKind::Edge3D, c}}, true, false, {}});
         }
         const int g = c[0].group;
-        if (set && c[1].group == g && set->contactCurves(g, c[0].leaf, c[1].leaf, contact) && contact.size() == 1 &&
-            std::minmax(contact[0].p, contact[0].q) == std::minmax(c[0].leaf, c[1].leaf))
+        if (set && c[1].group == g && set->contactCurves(g, c[0].leaf, c[1].leaf, contact) &&
+            ownPair(contact, c[0].leaf, c[1].leaf))
           for (int r : contact[0].pieces) {
             if (r == c[0].leaf || r == c[1].leaf) continue;
             const LeafId lr{g, r};
@@ -243,8 +257,7 @@ std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>
 
 bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const Interval* X) {
   thread_local std::vector<Interval> bs;
-  thread_local std::vector<int> cand, covered;
-  thread_local std::vector<constraints::MinMaxSet::ContactCurve> curves;
+  thread_local std::vector<int> cand, covered, zeroHere;
   for (size_t i = 0; i < zero.size(); ++i) {
     const int g = zero[i].group;
     if (i > 0 && zero[i - 1].group == g) continue;  // sorted: one pass per group
@@ -253,13 +266,10 @@ bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>
     Interval mx = bs[0];
     for (size_t j = 1; j < bs.size(); ++j) mx = algebra::max(mx, bs[j]);
     if (!mx.containsZero()) return false;  // the pair is apart or overlaps throughout
-    covered.clear();
-    for (size_t a = i; a < zero.size() && zero[a].group == g; ++a)
-      for (size_t b = a + 1; b < zero.size() && zero[b].group == g; ++b)
-        if (set.contactCurves(g, zero[a].leaf, zero[b].leaf, curves))
-          for (const auto& k : curves) covered.insert(covered.end(), k.pieces.begin(), k.pieces.end());
-    for (size_t a = i; a < zero.size() && zero[a].group == g; ++a) {
-      const int z = zero[a].leaf;
+    zeroHere.clear();
+    for (size_t a = i; a < zero.size() && zero[a].group == g; ++a) zeroHere.push_back(zero[a].leaf);
+    contactCovered(set, g, zeroHere, covered);
+    for (int z : zeroHere) {
       if (std::find(covered.begin(), covered.end(), z) != covered.end()) continue;
       bool value = false;
       for (size_t j = 0; j < bs.size() && !value; ++j) {
@@ -331,11 +341,7 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
     // zero set of that piece. Pieces of a contact curve of two zero pieces are
     // exempt: the curve is a stratum where any of its pieces bound.
     std::vector<int> covered;
-    std::vector<constraints::MinMaxSet::ContactCurve> curves;
-    for (size_t a = 0; a < zeroHere.size(); ++a)
-      for (size_t b = a + 1; b < zeroHere.size(); ++b)
-        if (set.contactCurves(g, zeroHere[a], zeroHere[b], curves))
-          for (const auto& k : curves) covered.insert(covered.end(), k.pieces.begin(), k.pieces.end());
+    contactCovered(set, g, zeroHere, covered);
     for (int z : zeroHere)
       if (std::find(active.begin(), active.end(), z) == active.end() &&
           std::find(covered.begin(), covered.end(), z) == covered.end())

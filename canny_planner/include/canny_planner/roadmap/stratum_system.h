@@ -71,6 +71,14 @@ private:
   int n_;
 };
 
+/// Whether pieces p and q are the own pair of the contact curves that
+/// MinMaxSet::contactCurves gave for them (one curve, whose pair they are).
+bool ownPair(const std::vector<constraints::MinMaxSet::ContactCurve>& curves, int p, int q);
+
+/// Every piece on a contact curve of two of `pieces` (one group).
+void contactCovered(const constraints::MinMaxSet& set, int group, const std::vector<int>& pieces,
+                    std::vector<int>& covered);
+
 /// All event systems for dimension m (2 or 3) built on the given leaf
 /// combinations (each sorted; sizes 1..m). With `set`, a pair that is a
 /// contact curve's own pair (MinMaxSet::contactCurves) also gets, for every
