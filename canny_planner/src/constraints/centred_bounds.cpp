@@ -137,7 +137,7 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
     for (int k = 0; k < b.k; ++k) {
       Interval gk(0.0);
       for (int i = 0; i < n; ++i)
-        if (g[i].lo() != 0.0 || g[i].hi() != 0.0) gk = gk + g[i] * Interval(b.map[i * b.k + k]);
+        if (g[i].lo() != 0.0 || g[i].hi() != 0.0) gk = gk + g[i] * b.map[i * b.k + k];
       centred = centred + gk * Interval(-b.radius[k], b.radius[k]);
       if (slopes) slopes[j * b.k + k] = gk;
     }

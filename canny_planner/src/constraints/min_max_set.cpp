@@ -13,7 +13,10 @@ void MappedBox::key(int n, bool withMap, std::vector<double>& out) const {
     out.push_back(centre[i].hi());
   }
   if (!withMap) return;
-  out.insert(out.end(), map, map + n * k);
+  for (int i = 0; i < n * k; ++i) {
+    out.push_back(map[i].lo());
+    out.push_back(map[i].hi());
+  }
   out.insert(out.end(), radius, radius + k);
 }
 

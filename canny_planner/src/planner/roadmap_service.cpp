@@ -1,5 +1,6 @@
 #include "canny_planner/planner/roadmap_service.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -139,7 +140,7 @@ RoadmapHandle decodeAny(const std::string& text, const std::string& key,
     h.cells = CellDecomposition::deserialize(rest.str(), problem, h.set);
     h.cellWorkspace = std::make_shared<CellQueryWorkspace>();
   } else {
-    h.roadmap = decode(text, key, h.set, opt.build, source);
+    h.roadmap = decode(text, key, h.set, roadmapBuildOptions(*problem, opt.build), source);
   }
   return h;
 }
@@ -169,6 +170,11 @@ std::string roadmapKey(const constraints::Constraints& problem, const RoadmapSer
   std::string k = problem.contentHash() + "-" + opt.planner + "-s" + std::to_string(opt.build.seed);
   // The set a roadmap is built on is part of what it means.
   if (constraints::PrismForm::applies(problem)) k += opt.planner == "roadmap" ? "-prism-exact" : "-prism";
+  // And the chart it is built in.
+  if (opt.planner == "roadmap") {
+    const std::vector<bool> q = roadmapBuildOptions(problem, opt.build).quarterAngle;
+    if (std::find(q.begin(), q.end(), true) != q.end()) k += "-quarter";
+  }
   // So are the cell budget and the version of the classification: a file from
   // an older build stays sound but may decide far fewer cells, and is rebuilt.
   if (opt.planner == "cells")
@@ -185,6 +191,14 @@ std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const c
   po.exactContacts = planner == "roadmap";
   if (auto prism = constraints::PrismForm::build(problem, nullptr, po)) return prism;
   return problem;
+}
+
+roadmap::BuildOptions roadmapBuildOptions(const constraints::Constraints& problem, const roadmap::BuildOptions& base) {
+  roadmap::BuildOptions o = base;
+  const auto& coords = problem.space().coordinates();
+  o.quarterAngle.assign(coords.size(), false);
+  for (size_t i = 0; i < coords.size(); ++i) o.quarterAngle[i] = coords[i].kind == cspace::CoordinateKind::TanHalfAngle;
+  return o;
 }
 
 bool knownPlanner(const std::string& name) {
@@ -326,7 +340,7 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
     h.cells = CellDecomposition::build(problem, co, h.set);
     h.cellWorkspace = std::make_shared<CellQueryWorkspace>();
   } else {
-    h.roadmap = roadmap::Roadmap::build(h.set, opt.build);
+    h.roadmap = roadmap::Roadmap::build(h.set, roadmapBuildOptions(*problem, opt.build));
   }
   h.fromCache = false;
   if (!opt.cacheDir.empty() && !h.cancelled()) {

@@ -22,7 +22,7 @@ std::shared_ptr<const Roadmap> Roadmap::build(std::shared_ptr<const constraints:
   auto t0 = std::chrono::steady_clock::now();
   auto r = std::shared_ptr<Roadmap>(new Roadmap());
   r->opt_ = opt;
-  r->rotated_ = std::make_shared<RotatedSet>(set, genericRotation(set->dimension(), opt.seed));
+  r->wrap(set);
   LevelResult lr = buildLevel(r->rotated_, {}, opt, 0);
   r->graphRotated_ = std::move(lr.graph);
   r->stats_ = lr.stats;
@@ -37,7 +37,7 @@ std::shared_ptr<const Roadmap> Roadmap::restore(std::shared_ptr<const constraint
   if (!set) throw Error("Roadmap::restore: null set");
   auto r = std::shared_ptr<Roadmap>(new Roadmap());
   r->opt_ = opt;
-  r->rotated_ = std::make_shared<RotatedSet>(set, genericRotation(set->dimension(), opt.seed));
+  r->wrap(set);
   for (const auto& n : rotatedGraph.nodes())
     if (n.x.size() != set->dimension())
       throw Error("Roadmap::restore: node of dimension " + std::to_string(n.x.size()) + ", set has " +
@@ -49,14 +49,31 @@ std::shared_ptr<const Roadmap> Roadmap::restore(std::shared_ptr<const constraint
   return r;
 }
 
+void Roadmap::wrap(std::shared_ptr<const constraints::MinMaxSet> set) {
+  const bool charted = std::find(opt_.quarterAngle.begin(), opt_.quarterAngle.end(), true) != opt_.quarterAngle.end();
+  if (charted) {
+    chart_ = std::make_shared<QuarterAngleSet>(set, opt_.quarterAngle);
+    set = chart_;
+  }
+  rotated_ = std::make_shared<RotatedSet>(set, genericRotation(set->dimension(), opt_.seed));
+}
+
+Eigen::VectorXd Roadmap::toOriginal(const Eigen::VectorXd& y) const {
+  return chart_ ? chart_->toBase(rotated_->toBase(y)) : rotated_->toBase(y);
+}
+
+Eigen::VectorXd Roadmap::fromOriginal(const Eigen::VectorXd& x) const {
+  return rotated_->fromBase(chart_ ? chart_->fromBase(x) : x);
+}
+
 void Roadmap::mapToOriginal() {
   RoadmapGraph g;
   for (auto n : graphRotated_.nodes()) {
-    n.x = rotated_->toBase(n.x);
+    n.x = toOriginal(n.x);
     g.addNode(std::move(n));
   }
   for (auto e : graphRotated_.edges()) {
-    for (auto& p : e.polyline) p = rotated_->toBase(p);
+    for (auto& p : e.polyline) p = toOriginal(p);
     g.addEdge(std::move(e));
   }
   graphOriginal_ = std::move(g);
@@ -96,7 +113,7 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
   if (start.size() != n || goal.size() != n)
     throw Error("Roadmap::query: start/goal have " + std::to_string(start.size()) + "/" + std::to_string(goal.size()) +
                 " entries, the set has dimension " + std::to_string(n));
-  Eigen::VectorXd ys = rotated_->fromBase(start), yg = rotated_->fromBase(goal);
+  Eigen::VectorXd ys = fromOriginal(start), yg = fromOriginal(goal);
   if (pointInSet(*rotated_, ys) != Certainty::Proven) {
     res.status = QueryStatus::StartInvalid;
     res.reason = "start is not (certifiably) inside the set";
@@ -161,9 +178,7 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
   if (!checkSegments) res.uncertifiedSegments = -1;
   for (size_t i = 0; checkSegments && i + 1 < clean.size(); ++i)
     if (segmentInSet(*rotated_, clean[i], clean[i + 1]) != Certainty::Proven) ++res.uncertifiedSegments;
-  for (auto& p : clean) {
-    p = rotated_->toBase(p);
-  }
+  for (auto& p : clean) p = toOriginal(p);
   for (size_t i = 0; i + 1 < clean.size(); ++i) res.length += (clean[i + 1] - clean[i]).norm();
   res.path = std::move(clean);
   res.status = QueryStatus::PathFound;

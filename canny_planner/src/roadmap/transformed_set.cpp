@@ -1,6 +1,7 @@
 #include "canny_planner/roadmap/transformed_set.h"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -11,6 +12,13 @@
 namespace canny::roadmap {
 
 using algebra::Interval;
+
+namespace {
+/// The half-width of x about its midpoint c (a point interval), rounded up.
+double radiusAbout(const Interval& x, const Interval& c) {
+  return std::max((Interval(x.hi()) - c).hi(), (c - Interval(x.lo())).hi());
+}
+}  // namespace
 
 std::vector<Interval> multiplyEnclose(const Eigen::MatrixXd& M, const Interval* X) {
   std::vector<Interval> out(M.rows());
@@ -47,7 +55,7 @@ RotatedSet::RotatedSet(std::shared_ptr<const constraints::MinMaxSet> base, Eigen
   Qt_ = Q_.transpose();
   qtRows_.resize(static_cast<size_t>(n_) * n_);
   for (int i = 0; i < n_; ++i)
-    for (int k = 0; k < n_; ++k) qtRows_[static_cast<size_t>(i) * n_ + k] = Qt_(i, k);
+    for (int k = 0; k < n_; ++k) qtRows_[static_cast<size_t>(i) * n_ + k] = Interval(Qt_(i, k));
   box_ = multiplyEnclose(Q_, base_->box().data());
   // A margin keeps S (and its vertices on the rotated box's extreme points)
   // in the interior of the box, where Krawczyk proofs can hold.
@@ -67,7 +75,7 @@ RotatedSet::Mapped RotatedSet::mapped(const Interval* box) const {
   for (int k = 0; k < n_; ++k) {
     const double c = box[k].mid();
     mid[k] = Interval(c);
-    m.radius[k] = std::max((Interval(box[k].hi()) - mid[k]).hi(), (mid[k] - Interval(box[k].lo())).hi());
+    m.radius[k] = radiusAbout(box[k], mid[k]);
   }
   m.centre = multiplyEnclose(Qt_, mid.data());
   m.box.hull = m.hull.data();
@@ -397,6 +405,357 @@ void SliceSet::restrictHessian(const T* h, T* hess) const {
   const int m = n_ + 1;
   for (int i = 0; i < n_; ++i)
     for (int j = 0; j < n_; ++j) hess[i * n_ + j] = h[(i + 1) * m + j + 1];
+}
+
+
+// ---------------------------------------------------------------- QuarterAngleSet
+
+namespace {
+// The formulas within the knot, at a point enclosure.
+Interval chartFormula(const Interval& x) { return Interval(2.0) * x / (Interval(1.0) - algebra::sqr(x)); }
+Interval slopeFormula(const Interval& x) {
+  const Interval s = algebra::sqr(x);
+  return Interval(2.0) * (Interval(1.0) + s) / algebra::sqr(Interval(1.0) - s);
+}
+Interval curvatureFormula(const Interval& x) {
+  const Interval s = algebra::sqr(x), d = Interval(1.0) - s;
+  return Interval(4.0) * x * (Interval(3.0) + s) / (d * d * d);
+}
+}  // namespace
+
+QuarterChart::QuarterChart(double knot) : k_(knot) {
+  if (!(knot > 0.0 && knot < 1.0)) throw Error("QuarterChart: knot " + std::to_string(knot) + " outside (0, 1)");
+  Pi_ = chartFormula(Interval(k_));
+  Di_ = slopeFormula(Interval(k_));
+  Ci_ = curvatureFormula(Interval(k_));
+  P_ = Pi_.mid();
+  D_ = Di_.mid();
+  C_ = Ci_.mid();
+}
+
+double QuarterChart::value(double v) const {
+  const double a = std::fabs(v);
+  if (a <= k_) return 2.0 * v / (1.0 - v * v);
+  const double w = a - k_;
+  return std::copysign(P_ + w * (D_ + 0.5 * C_ * w), v);
+}
+
+double QuarterChart::slope(double v) const {
+  const double a = std::fabs(v);
+  if (a <= k_) {
+    const double s = v * v, q = 1.0 - s;
+    return 2.0 * (1.0 + s) / (q * q);
+  }
+  return D_ + C_ * (a - k_);
+}
+
+double QuarterChart::curvature(double v) const {
+  if (std::fabs(v) <= k_) {
+    const double s = v * v, q = 1.0 - s;
+    return 4.0 * v * (3.0 + s) / (q * q * q);
+  }
+  return std::copysign(C_, v);
+}
+
+Interval QuarterChart::valueAt(double x) const {
+  if (std::fabs(x) <= k_) return chartFormula(Interval(x));
+  const Interval w = Interval(std::fabs(x)) - Interval(k_);
+  const Interval u = Pi_ + w * (Di_ + Interval(0.5) * Ci_ * w);
+  return x > 0 ? u : -u;
+}
+
+Interval QuarterChart::slopeAt(double x) const {
+  if (std::fabs(x) <= k_) return slopeFormula(Interval(x));
+  return Di_ + Ci_ * (Interval(std::fabs(x)) - Interval(k_));
+}
+
+Interval QuarterChart::curvatureAt(double x) const {
+  if (std::fabs(x) <= k_) return curvatureFormula(Interval(x));
+  return x > 0 ? Ci_ : -Ci_;
+}
+
+// u is increasing, u' is even and increasing in |v|, u'' is increasing (odd
+// within the knot, constant beyond): each is bounded by its ends.
+Interval QuarterChart::value(const Interval& v) const {
+  if (v.isEmpty() || !v.isFinite()) return Interval::entire();
+  return Interval(valueAt(v.lo()).lo(), valueAt(v.hi()).hi());
+}
+
+Interval QuarterChart::slope(const Interval& v) const {
+  if (v.isEmpty() || !v.isFinite()) return Interval::entire();
+  return Interval(slopeAt(v.mig()).lo(), slopeAt(v.mag()).hi());
+}
+
+Interval QuarterChart::curvature(const Interval& v) const {
+  if (v.isEmpty() || !v.isFinite()) return Interval::entire();
+  return Interval(curvatureAt(v.lo()).lo(), curvatureAt(v.hi()).hi());
+}
+
+namespace {
+/// The outward v box of a u range and the knot halfway to the pole.
+double chartKnot(const std::vector<Interval>& base, const std::vector<bool>& charted) {
+  double edge = 0.0;
+  for (size_t i = 0; i < base.size(); ++i)
+    if (charted[i]) edge = std::max({edge, std::fabs(QuarterChart::inverse(base[i].lo())), std::fabs(QuarterChart::inverse(base[i].hi()))});
+  return 0.5 * (1.0 + std::min(edge + 1e-6, 0.999));
+}
+}  // namespace
+
+QuarterAngleSet::QuarterAngleSet(std::shared_ptr<const constraints::MinMaxSet> base, std::vector<bool> charted)
+    : base_(std::move(base)), charted_(std::move(charted)), n_(base_->dimension()) {
+  if (static_cast<int>(charted_.size()) != n_)
+    throw Error("QuarterAngleSet: " + std::to_string(charted_.size()) + " chart flags for a set of dimension " +
+                std::to_string(n_));
+  if (base_->numEqualities() != 0) throw Error("QuarterAngleSet: sets with equality constraints are not supported");
+  box_ = base_->box();
+  for (int i = 0; i < n_; ++i)
+    if (charted_[i] && (!std::isfinite(box_[i].lo()) || !std::isfinite(box_[i].hi())))
+      throw Error("QuarterAngleSet: coordinate " + std::to_string(i) + " has an unbounded range");
+  chart_ = QuarterChart(chartKnot(box_, charted_));
+  for (int i = 0; i < n_; ++i) {
+    if (!charted_[i]) continue;
+    // Outward: the chart's image of the new box contains the old one.
+    const double lo = box_[i].lo(), hi = box_[i].hi();
+    double a = QuarterChart::inverse(lo), b = QuarterChart::inverse(hi);
+    while (chart_.value(Interval(a)).hi() > lo) a = algebra::detail::nextDown(a);
+    while (chart_.value(Interval(b)).lo() < hi) b = algebra::detail::nextUp(b);
+    if (!(std::fabs(a) < chart_.knot() && std::fabs(b) < chart_.knot()))
+      throw Error("QuarterAngleSet: coordinate " + std::to_string(i) + " reaches the chart's pole");
+    box_[i] = Interval(a, b);
+  }
+}
+
+Eigen::VectorXd QuarterAngleSet::toBase(const Eigen::VectorXd& v) const {
+  Eigen::VectorXd u = v;
+  for (int i = 0; i < n_; ++i)
+    if (charted_[i]) u[i] = chart_.value(v[i]);
+  return u;
+}
+
+Eigen::VectorXd QuarterAngleSet::fromBase(const Eigen::VectorXd& u) const {
+  Eigen::VectorXd v = u;
+  for (int i = 0; i < n_; ++i)
+    if (charted_[i]) v[i] = QuarterChart::inverse(u[i]);
+  return v;
+}
+
+std::vector<Interval> QuarterAngleSet::baseBox(const Interval* box) const {
+  std::vector<Interval> u(box, box + n_);
+  for (int i = 0; i < n_; ++i)
+    if (charted_[i]) u[i] = chart_.value(box[i]);
+  return u;
+}
+
+QuarterAngleSet::Mapped QuarterAngleSet::mapped(const constraints::MappedBox& b) const {
+  Mapped m;
+  m.hull = baseBox(b.hull);
+  m.centre = baseBox(b.centre);
+  m.map.assign(b.map, b.map + static_cast<size_t>(n_) * b.k);
+  for (int i = 0; i < n_; ++i) {
+    if (!charted_[i]) continue;
+    // u - u(c) = u'(zeta) (v - c) with zeta between v and c, both in the hull.
+    const Interval slope = chart_.slope(b.hull[i]);
+    for (int k = 0; k < b.k; ++k) m.map[static_cast<size_t>(i) * b.k + k] = slope * m.map[static_cast<size_t>(i) * b.k + k];
+  }
+  m.box.hull = m.hull.data();
+  m.box.centre = m.centre.data();
+  m.box.map = m.map.data();
+  m.box.radius = b.radius;
+  m.box.k = b.k;
+  return m;
+}
+
+namespace {
+/// A box of the set's own coordinates as a mapped box (identity map about its midpoint).
+struct OwnBox {
+  std::vector<Interval> centre, map;
+  std::vector<double> radius;
+  constraints::MappedBox box;
+  OwnBox(const Interval* X, int n) : centre(n), map(static_cast<size_t>(n) * n, Interval(0.0)), radius(n) {
+    for (int i = 0; i < n; ++i) {
+      const double c = X[i].mid();
+      centre[i] = Interval(c);
+      radius[i] = radiusAbout(X[i], centre[i]);
+      map[static_cast<size_t>(i) * n + i] = Interval(1.0);
+    }
+    box.hull = X;
+    box.centre = centre.data();
+    box.map = map.data();
+    box.radius = radius.data();
+    box.k = n;
+  }
+  OwnBox(const OwnBox&) = delete;
+  OwnBox& operator=(const OwnBox&) = delete;
+};
+}  // namespace
+
+void QuarterAngleSet::compose(const double* v, const double* gu, const double* hu, double* grad, double* hess) const {
+  std::vector<double> d(n_, 1.0);
+  for (int i = 0; i < n_; ++i)
+    if (charted_[i]) d[i] = chart_.slope(v[i]);
+  for (int i = 0; i < n_; ++i) grad[i] = gu[i] * d[i];
+  if (!hess) return;
+  for (int i = 0; i < n_; ++i) {
+    for (int j = 0; j < n_; ++j) hess[i * n_ + j] = d[i] * hu[i * n_ + j] * d[j];
+    if (charted_[i]) hess[i * n_ + i] += gu[i] * chart_.curvature(v[i]);
+  }
+}
+
+void QuarterAngleSet::composeBound(const Interval* box, const Interval* gu, const Interval* hu, Interval* grad,
+                                   Interval* hess) const {
+  std::vector<Interval> d(n_, Interval(1.0));
+  for (int i = 0; i < n_; ++i)
+    if (charted_[i]) d[i] = chart_.slope(box[i]);
+  if (grad)
+    for (int i = 0; i < n_; ++i) grad[i] = gu[i] * d[i];
+  if (!hess) return;
+  for (int i = 0; i < n_ * n_; ++i)
+    if (!hu[i].isFinite()) return std::fill(hess, hess + n_ * n_, Interval::entire());  // a possible kink
+  for (int i = 0; i < n_; ++i) {
+    for (int j = 0; j < n_; ++j) hess[i * n_ + j] = d[i] * hu[i * n_ + j] * d[j];
+    if (charted_[i]) hess[i * n_ + i] = hess[i * n_ + i] + gu[i] * chart_.curvature(box[i]);
+  }
+}
+
+double QuarterAngleSet::value(int group, int leaf, const double* v) const {
+  const Eigen::VectorXd u = toBase(Eigen::Map<const Eigen::VectorXd>(v, n_));
+  return base_->value(group, leaf, u.data());
+}
+
+void QuarterAngleSet::gradient(int group, int leaf, const double* v, double* grad) const {
+  const Eigen::VectorXd u = toBase(Eigen::Map<const Eigen::VectorXd>(v, n_));
+  std::vector<double> gu(n_);
+  base_->gradient(group, leaf, u.data(), gu.data());
+  compose(v, gu.data(), nullptr, grad, nullptr);
+}
+
+void QuarterAngleSet::hessian(int group, int leaf, const double* v, double* hess) const {
+  const Eigen::VectorXd u = toBase(Eigen::Map<const Eigen::VectorXd>(v, n_));
+  std::vector<double> gu(n_), hu(n_ * n_), grad(n_);
+  base_->gradient(group, leaf, u.data(), gu.data());
+  base_->hessian(group, leaf, u.data(), hu.data());
+  compose(v, gu.data(), hu.data(), grad.data(), hess);
+}
+
+double QuarterAngleSet::pieceValue(int group, int piece, const double* v) const {
+  const Eigen::VectorXd u = toBase(Eigen::Map<const Eigen::VectorXd>(v, n_));
+  return base_->pieceValue(group, piece, u.data());
+}
+
+void QuarterAngleSet::pieceGradient(int group, int piece, const double* v, double* grad) const {
+  const Eigen::VectorXd u = toBase(Eigen::Map<const Eigen::VectorXd>(v, n_));
+  std::vector<double> gu(n_);
+  base_->pieceGradient(group, piece, u.data(), gu.data());
+  compose(v, gu.data(), nullptr, grad, nullptr);
+}
+
+void QuarterAngleSet::pieceHessian(int group, int piece, const double* v, double* hess) const {
+  const Eigen::VectorXd u = toBase(Eigen::Map<const Eigen::VectorXd>(v, n_));
+  std::vector<double> gu(n_), hu(n_ * n_), grad(n_);
+  base_->pieceGradient(group, piece, u.data(), gu.data());
+  base_->pieceHessian(group, piece, u.data(), hu.data());
+  compose(v, gu.data(), hu.data(), grad.data(), hess);
+}
+
+void QuarterAngleSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
+  const std::vector<Interval> U = baseBox(box);
+  std::vector<Interval> gu(n_);
+  base_->gradientBound(group, leaf, U.data(), gu.data());
+  composeBound(box, gu.data(), nullptr, grad, nullptr);
+}
+
+void QuarterAngleSet::pieceGradientBound(int group, int piece, const Interval* box, Interval* grad) const {
+  const std::vector<Interval> U = baseBox(box);
+  std::vector<Interval> gu(n_);
+  base_->pieceGradientBound(group, piece, U.data(), gu.data());
+  composeBound(box, gu.data(), nullptr, grad, nullptr);
+}
+
+void QuarterAngleSet::hessianBound(int group, int leaf, const Interval* box, Interval* hess) const {
+  if (!base_->providesHessianBounds()) return std::fill(hess, hess + n_ * n_, Interval::entire());
+  const std::vector<Interval> U = baseBox(box);
+  std::vector<Interval> gu(n_), hu(n_ * n_);
+  base_->gradientBound(group, leaf, U.data(), gu.data());
+  base_->hessianBound(group, leaf, U.data(), hu.data());
+  composeBound(box, gu.data(), hu.data(), nullptr, hess);
+}
+
+void QuarterAngleSet::pieceHessianBound(int group, int piece, const Interval* box, Interval* hess) const {
+  if (!base_->providesHessianBounds()) return std::fill(hess, hess + n_ * n_, Interval::entire());
+  const std::vector<Interval> U = baseBox(box);
+  std::vector<Interval> gu(n_), hu(n_ * n_);
+  base_->pieceGradientBound(group, piece, U.data(), gu.data());
+  base_->pieceHessianBound(group, piece, U.data(), hu.data());
+  composeBound(box, gu.data(), hu.data(), nullptr, hess);
+}
+
+// Plain boxes are bounded as mapped boxes of their own (identity map), so the
+// base set's centred forms apply through the chart.
+Interval QuarterAngleSet::bound(int group, int leaf, const Interval* box) const {
+  const OwnBox own(box, n_);
+  return boundMapped(group, leaf, own.box);
+}
+
+void QuarterAngleSet::groupBounds(int group, const Interval* box, Interval* out) const {
+  const OwnBox own(box, n_);
+  groupBoundsMapped(group, own.box, out);
+}
+
+void QuarterAngleSet::candidatePieces(int group, int leaf, const Interval* box, std::vector<int>& out,
+                                      bool* degenerate) const {
+  const OwnBox own(box, n_);
+  candidatePiecesMapped(group, leaf, own.box, out, degenerate);
+}
+
+Interval QuarterAngleSet::pieceBound(int group, int piece, const Interval* box) const {
+  const OwnBox own(box, n_);
+  return pieceBoundMapped(group, piece, own.box);
+}
+
+void QuarterAngleSet::maximalLeaves(int group, const Interval* box, std::vector<int>& leaves) const {
+  const OwnBox own(box, n_);
+  maximalLeavesMapped(group, own.box, leaves);
+}
+
+bool QuarterAngleSet::canVanishTogether(int group, int p, int q, const Interval* box) const {
+  const OwnBox own(box, n_);
+  return canVanishTogetherMapped(group, p, q, own.box);
+}
+
+void QuarterAngleSet::groupBoundsMapped(int group, const constraints::MappedBox& b, Interval* out) const {
+  const Mapped m = mapped(b);
+  base_->groupBoundsMapped(group, m.box, out);
+}
+
+Interval QuarterAngleSet::boundMapped(int group, int leaf, const constraints::MappedBox& b) const {
+  const Mapped m = mapped(b);
+  return base_->boundMapped(group, leaf, m.box);
+}
+
+Interval QuarterAngleSet::pieceBoundMapped(int group, int piece, const constraints::MappedBox& b) const {
+  const Mapped m = mapped(b);
+  return base_->pieceBoundMapped(group, piece, m.box);
+}
+
+void QuarterAngleSet::candidatePiecesMapped(int group, int leaf, const constraints::MappedBox& b,
+                                            std::vector<int>& out, bool* degenerate) const {
+  const Mapped m = mapped(b);
+  base_->candidatePiecesMapped(group, leaf, m.box, out, degenerate);
+}
+
+void QuarterAngleSet::maximalLeavesMapped(int group, const constraints::MappedBox& b, std::vector<int>& leaves) const {
+  const Mapped m = mapped(b);
+  base_->maximalLeavesMapped(group, m.box, leaves);
+}
+
+bool QuarterAngleSet::canVanishTogetherMapped(int group, int p, int q, const constraints::MappedBox& b) const {
+  const Mapped m = mapped(b);
+  return base_->canVanishTogetherMapped(group, p, q, m.box);
+}
+
+void QuarterAngleSet::candidateGroups(const Interval* box, std::vector<int>& out) const {
+  const std::vector<Interval> U = baseBox(box);
+  base_->candidateGroups(U.data(), out);
 }
 
 } // namespace canny::roadmap

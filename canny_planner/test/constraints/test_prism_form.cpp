@@ -206,16 +206,17 @@ TEST(PrismForm, CentredFormsOverRotatedBoxesEncloseAndTighten) {
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) A(i, j) = G(rng);
       const Eigen::MatrixXd M = Eigen::HouseholderQR<Eigen::MatrixXd>(A).householderQ();
-      std::vector<double> map(n * n), radius(n);
+      std::vector<Interval> map(n * n);
+      std::vector<double> radius(n);
       for (int i = 0; i < n; ++i)
-        for (int k = 0; k < n; ++k) map[i * n + k] = M(i, k);
+        for (int k = 0; k < n; ++k) map[i * n + k] = Interval(M(i, k));
       for (int k = 0; k < n; ++k) radius[k] = W(rng);
       const auto c = fixtures::randomCoordinates(*cs, rng);
       std::vector<Interval> hull(n), centre(n);
       for (int i = 0; i < n; ++i) {
         centre[i] = Interval(c[i]);
         hull[i] = centre[i];
-        for (int k = 0; k < n; ++k) hull[i] = hull[i] + Interval(map[i * n + k]) * Interval(-radius[k], radius[k]);
+        for (int k = 0; k < n; ++k) hull[i] = hull[i] + map[i * n + k] * Interval(-radius[k], radius[k]);
       }
       MappedBox b;
       b.hull = hull.data();

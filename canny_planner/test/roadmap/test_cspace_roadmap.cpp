@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 #include <memory>
+#include <random>
+#include <cmath>
 #include <thread>
 #include <string>
 #include <vector>
@@ -305,4 +307,127 @@ TEST(CspaceRoadmap, PrismFormThreeComponentsCertifiedAcrossNearlyVerticalChords)
   EXPECT_EQ(rm->numComponents(), 3);
   roadmap::QueryResult across = rm->query(coords(*c, {0.0, 0.0}), coords(*c, {2.5, 0.0}), false);
   EXPECT_EQ(across.status, roadmap::QueryStatus::ProvenNoPath) << across.reason;
+}
+
+// The quarter-angle chart over a real C-space: planar_3r (limits +-3 rad)
+// and a rotated box, exact contacts. Values are the base set's at the
+// chart's image, derivatives agree with central differences, and every
+// enclosure over rotated boxes (the roadmap's mapped boxes, the centred forms
+// carried through the chart) holds the sampled values, gradients and
+// Hessians of every piece.
+TEST(QuarterAngleSet, ComposesTheBaseSetAndEnclosesOverRotatedBoxes) {
+  auto c = problem("planar_3r", geometry::loadSceneString(R"(frame: world
+objects:
+  - id: block
+    type: box
+    dimensions: [0.14, 0.14, 0.3]
+    position: [0.95, 0.4, 0.15]
+    orientation: [0, 0, 0.2474040, 0.9689124]
+)", "."));
+  constraints::PrismFormOptions po;
+  po.exactContacts = true;
+  auto pf = constraints::PrismForm::build(c, nullptr, po);
+  ASSERT_TRUE(pf);
+  const int n = pf->dimension();
+  auto q = std::make_shared<roadmap::QuarterAngleSet>(pf, std::vector<bool>(n, true));
+  for (int i = 0; i < n; ++i) {
+    EXPECT_TRUE(q->chart().value(q->box()[i]).contains(pf->box()[i])) << i;
+    EXPECT_GT(q->box()[i].lo(), -0.94);
+    EXPECT_LT(q->box()[i].hi(), 0.94);  // tan(3/4) = 0.9316
+  }
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> U(0, 1);
+  auto inBox = [&](const std::vector<algebra::Interval>& box) {
+    Eigen::VectorXd x(n);
+    for (int i = 0; i < n; ++i) x[i] = box[i].lo() + U(rng) * box[i].width();
+    return x;
+  };
+  // Points: values, gradients and Hessians against the base and differences.
+  const double h = 1e-6;
+  for (int it = 0; it < 100; ++it) {
+    const Eigen::VectorXd v = inBox(q->box());
+    const Eigen::VectorXd u = q->toBase(v);
+    EXPECT_NEAR((q->fromBase(u) - v).norm(), 0.0, 1e-14);
+    const int g = it % pf->numGroups();
+    const int p = it % pf->numPieces(g);
+    EXPECT_EQ(q->pieceValue(g, p, v.data()), pf->pieceValue(g, p, u.data()));
+    std::vector<double> grad(n), hess(n * n), gp(n), gm(n);
+    q->pieceGradient(g, p, v.data(), grad.data());
+    q->pieceHessian(g, p, v.data(), hess.data());
+    for (int i = 0; i < n; ++i) {
+      Eigen::VectorXd a = v, b = v;
+      a[i] += h;
+      b[i] -= h;
+      const double diff = (q->pieceValue(g, p, a.data()) - q->pieceValue(g, p, b.data())) / (2 * h);
+      EXPECT_NEAR(grad[i], diff, 1e-6 * (1 + std::fabs(diff))) << "gradient " << i;
+      q->pieceGradient(g, p, a.data(), gp.data());
+      q->pieceGradient(g, p, b.data(), gm.data());
+      for (int j = 0; j < n; ++j) {
+        const double hd = (gp[j] - gm[j]) / (2 * h);
+        EXPECT_NEAR(hess[j * n + i], hd, 1e-5 * (1 + std::fabs(hd))) << "Hessian " << i << "," << j;
+      }
+    }
+  }
+  // Rotated boxes: every enclosure of the rotated quarter-angle set holds
+  // the samples.
+  roadmap::RotatedSet rs(q, roadmap::genericRotation(n, 5));
+  int checked = 0;
+  for (int it = 0; it < 40; ++it) {
+    const Eigen::VectorXd centre = rs.fromBase(inBox(q->box()));
+    std::vector<algebra::Interval> Y(n);
+    for (int i = 0; i < n; ++i) {
+      const double r = 0.002 + 0.02 * U(rng);  // |v| stays below 0.97
+      Y[i] = algebra::Interval(centre[i] - r, centre[i] + r);
+    }
+    for (int g = 0; g < pf->numGroups(); ++g) {
+      for (int p = 0; p < pf->numPieces(g); ++p) {
+        const algebra::Interval B = rs.pieceBound(g, p, Y.data());
+        std::vector<algebra::Interval> G(n), H(n * n);
+        rs.pieceGradientBound(g, p, Y.data(), G.data());
+        rs.pieceHessianBound(g, p, Y.data(), H.data());
+        for (int s = 0; s < 4; ++s) {
+          const Eigen::VectorXd y = inBox(Y);
+          const double val = rs.pieceValue(g, p, y.data());
+          ASSERT_TRUE(B.contains(val)) << g << " " << p << ": " << val << " not in [" << B.lo() << ", " << B.hi() << "]";
+          std::vector<double> grad(n), hess(n * n);
+          rs.pieceGradient(g, p, y.data(), grad.data());
+          rs.pieceHessian(g, p, y.data(), hess.data());
+          for (int i = 0; i < n; ++i) ASSERT_TRUE(G[i].contains(grad[i])) << g << " " << p << " gradient " << i;
+          for (int i = 0; i < n * n; ++i) ASSERT_TRUE(H[i].contains(hess[i])) << g << " " << p << " Hessian " << i;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+// The chart's continuation past its knot is C^2 and its enclosures hold
+// point values on intervals within, across and beyond the knot (and past the
+// pole |v| = 1 of the formula).
+TEST(QuarterChart, ContinuesPastTheKnotAndEncloses) {
+  const roadmap::QuarterChart c(0.9);
+  const double k = c.knot(), e = 1e-9;
+  EXPECT_NEAR(c.value(k + e), c.value(k - e), 1e-5);
+  EXPECT_NEAR(c.slope(k + e), c.slope(k - e), 1e-4);
+  EXPECT_NEAR(c.curvature(k + e), c.curvature(k - e), 1e-3);
+  EXPECT_NEAR(c.value(-k - e), -c.value(k + e), 1e-12);
+  for (double t : {-0.8, -0.2, 0.0, 0.3, 0.85}) EXPECT_NEAR(roadmap::QuarterChart::inverse(c.value(t)), t, 1e-14);
+  EXPECT_NEAR(c.value(std::tan(0.6)), std::tan(1.2), 1e-12);  // v = tan(theta/4) -> u = tan(theta/2)
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-1.6, 1.6), W(0, 0.4), S(0, 1);
+  for (int it = 0; it < 2000; ++it) {
+    const double lo = U(rng), hi = lo + W(rng);
+    const algebra::Interval V(lo, hi), val = c.value(V), sl = c.slope(V), cu = c.curvature(V);
+    for (int s = 0; s < 5; ++s) {
+      const double v = lo + S(rng) * (hi - lo);
+      ASSERT_TRUE(val.contains(c.value(v))) << v;
+      ASSERT_TRUE(sl.contains(c.slope(v))) << v;
+      ASSERT_TRUE(cu.contains(c.curvature(v))) << v;
+      // The derivatives are those of the values (central differences).
+      const double h = 1e-6;
+      EXPECT_NEAR(c.slope(v), (c.value(v + h) - c.value(v - h)) / (2 * h), 1e-5 * (1 + c.slope(v)));
+      EXPECT_NEAR(c.curvature(v), (c.slope(v + h) - c.slope(v - h)) / (2 * h), 1e-4 * (1 + std::fabs(c.curvature(v))));
+    }
+  }
 }

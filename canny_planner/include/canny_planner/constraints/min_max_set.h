@@ -11,19 +11,23 @@
 
 namespace canny::constraints {
 
-/// \brief The image of a box Y of other coordinates under an affine map into
-/// a set's coordinates, x = c + M (y - mid Y). `hull` (n intervals) encloses
-/// the image, `centre` (n intervals) encloses c, the image of mid Y; `map` is
-/// M (n x k, row-major) and `radius` the k half-widths of Y, rounded up. A set
-/// can bound a smooth function f over the image by the centred form
-/// f(c) + sum_k (grad f . M)_k [-r_k, r_k] with the gradient enclosed over the
-/// hull; unlike an enclosure over the hull, it does not grow with the
-/// wrapping of a rotated box (a box of y maps to a tilted box of x, up to
-/// sqrt(n) times wider per coordinate when enclosed axis-aligned).
+/// \brief The image of a box Y of other coordinates under a map into a set's
+/// coordinates, in mean-value form: every image point is x = c + M (y - mid Y)
+/// for some matrix M in the enclosure `map`. `hull` (n intervals) encloses
+/// the image, `centre` (n intervals) encloses c, the image of mid Y; `map`
+/// (n x k intervals, row-major) encloses M, and `radius` holds the k
+/// half-widths of Y, rounded up. For an affine map (a rotation) M is a point
+/// matrix; for a non-linear one (a chart composed with a rotation) it encloses
+/// the map's Jacobian over Y. A set can bound a smooth function f over the
+/// image by the centred form f(c) + sum_k (grad f . M)_k [-r_k, r_k] with the
+/// gradient enclosed over the hull; unlike an enclosure over the hull, it does
+/// not grow with the wrapping of a rotated box (a box of y maps to a tilted
+/// box of x, up to sqrt(n) times wider per coordinate when enclosed
+/// axis-aligned).
 struct MappedBox {
   const algebra::Interval* hull = nullptr;
   const algebra::Interval* centre = nullptr;
-  const double* map = nullptr;
+  const algebra::Interval* map = nullptr;
   const double* radius = nullptr;
   int k = 0;
   /// The box as a cache key (n = the set's dimension): hull and centre

@@ -81,6 +81,12 @@ std::string roadmapKey(const constraints::Constraints& problem, const RoadmapSer
 std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const constraints::Constraints> problem,
                                                          const std::string& planner = "cells");
 
+/// The roadmap's build options for a problem: `base` with every tan-half
+/// joint coordinate in the quarter-angle chart (BuildOptions::quarterAngle,
+/// roadmap::QuarterAngleSet), where boxes of equal width are nearly equal in
+/// angle over the whole joint range. Used to build and to restore.
+roadmap::BuildOptions roadmapBuildOptions(const constraints::Constraints& problem, const roadmap::BuildOptions& base);
+
 /// The planner a name resolves to for a problem: "freeways" for "roadmap"
 /// and "cells" where the problem has more than three coordinates (both are
 /// built for dimension <= 3 only), else the name itself.

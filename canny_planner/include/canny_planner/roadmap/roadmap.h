@@ -27,7 +27,8 @@ struct QueryResult {
 
 class Roadmap {
 public:
-  /// Builds R0 of `set` in coordinates rotated by genericRotation(n, opt.seed).
+  /// Builds R0 of `set` in coordinates rotated by genericRotation(n, opt.seed),
+  /// after the quarter-angle chart of the coordinates opt.quarterAngle names.
   static std::shared_ptr<const Roadmap> build(std::shared_ptr<const constraints::MinMaxSet> set,
                                               const BuildOptions& opt = {});
 
@@ -41,7 +42,7 @@ public:
   /// Graph in the set's original coordinates.
   const RoadmapGraph& graph() const { return graphOriginal_; }
   const BuildStats& stats() const { return stats_; }
-  /// Graph in the generic (rotated) coordinates the roadmap was built in.
+  /// Graph in the generic (rotated, charted) coordinates the roadmap was built in.
   const RoadmapGraph& rotatedGraph() const { return graphRotated_; }
   double buildSeconds() const { return buildSeconds_; }
   /// Every decision certified (no undecided event, trace, slice or merge).
@@ -52,15 +53,23 @@ public:
 
   /// Plans from start to goal (original coordinates). ProvenNoPath only when
   /// the roadmap and both link slices are certified. With checkSegments, every
-  /// straight segment of the path is analysed by the line check
-  /// (uncertifiedSegments); callers that certify segments their own way (the
-  /// planner checks the executed, joint-linear motion) pass false.
+  /// segment of the path, straight in the coordinates the roadmap was built in
+  /// (a curve of the original ones where a quarter-angle chart is used), is
+  /// analysed by the line check (uncertifiedSegments); callers that certify
+  /// segments their own way (the planner checks the executed, joint-linear
+  /// motion) pass false.
   QueryResult query(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, bool checkSegments = true) const;
 
 private:
+  /// The set's coordinates from the built ones and back.
+  Eigen::VectorXd toOriginal(const Eigen::VectorXd& y) const;
+  Eigen::VectorXd fromOriginal(const Eigen::VectorXd& x) const;
+  /// Builds chart_ (where opt_ asks for it) and rotated_ over `set`.
+  void wrap(std::shared_ptr<const constraints::MinMaxSet> set);
   /// Fills graphOriginal_ from graphRotated_.
   void mapToOriginal();
 
+  std::shared_ptr<const QuarterAngleSet> chart_;  ///< null without a quarter-angle chart
   std::shared_ptr<const RotatedSet> rotated_;
   BuildOptions opt_;
   RoadmapGraph graphRotated_, graphOriginal_;

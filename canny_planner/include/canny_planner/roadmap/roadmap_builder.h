@@ -27,6 +27,11 @@ struct BuildOptions {
   double sliceOffset = 1e-3;    ///< slices at v +- delta, delta <= this * box scale [1e-6, 1e-2]
   int localizeDepth = 4;        ///< bisections per coordinate when localizing [1, 8]
   int threads = 2;              ///< slice builds in parallel at the top level [1, 2]
+  /// Coordinates the roadmap is built in through the quarter-angle chart
+  /// (QuarterAngleSet, for tan-half joint coordinates): one flag per
+  /// coordinate of the set, or empty for none. Used by Roadmap::build and
+  /// Roadmap::restore (which must be given the same flags).
+  std::vector<bool> quarterAngle;
   /// Localization keeps its boundary boxes and, per box, every combination
   /// of the box's possibly decisive pieces. Beyond this estimate of their
   /// memory the recursion stops and the build is not certified (a noted

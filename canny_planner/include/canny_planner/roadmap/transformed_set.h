@@ -4,6 +4,7 @@
 /// rotation (general position, §4.3-4.4: almost every linear map is one-generic)
 /// and a slice x1 = c (the recursion of (4.19) and Algorithm 4.5).
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -88,7 +89,7 @@ private:
   std::shared_ptr<const constraints::MinMaxSet> base_;
   int n_;
   Eigen::MatrixXd Q_, Qt_;
-  std::vector<double> qtRows_;  ///< Q^T row-major (MappedBox::map)
+  std::vector<algebra::Interval> qtRows_;  ///< Q^T row-major (MappedBox::map)
   std::vector<algebra::Interval> box_;
 };
 
@@ -143,5 +144,124 @@ private:
   std::vector<algebra::Interval> box_;
 };
 
+
+/// \brief The chart u = 2 v / (1 - v^2) (the tangent's double-angle formula:
+/// for u = tan(theta/2), v = tan(theta/4)) on [-k, k], continued beyond the
+/// knot k < 1 by its second-order Taylor polynomial at +-k. The continuation
+/// is C^2, increasing, and finite on the whole line, so bounds over boxes that
+/// reach past the pole |v| = 1 stay finite (the roadmap's rotated boxes and
+/// slice lines do; their parts outside the set's box are excluded by its
+/// faces, whatever the chart gives there). Point values and certified
+/// enclosures of u, u' and u'' (value, slope, curvature).
+class QuarterChart {
+public:
+  explicit QuarterChart(double knot = 0.99);
+  double knot() const { return k_; }
+  double value(double v) const;
+  double slope(double v) const;
+  double curvature(double v) const;
+  algebra::Interval value(const algebra::Interval& v) const;
+  algebra::Interval slope(const algebra::Interval& v) const;
+  algebra::Interval curvature(const algebra::Interval& v) const;
+  /// v = u / (1 + sqrt(1 + u^2)), the inverse on (-1, 1) (|u| within the knot's image).
+  static double inverse(double u) { return u / (1.0 + std::sqrt(1.0 + u * u)); }
+
+private:
+  /// Enclosures at one point (of the formula within the knot, of the continuation beyond).
+  algebra::Interval valueAt(double x) const;
+  algebra::Interval slopeAt(double x) const;
+  algebra::Interval curvatureAt(double x) const;
+  double k_;
+  double P_, D_, C_;                 ///< u, u', u'' at the knot (rounded)
+  algebra::Interval Pi_, Di_, Ci_;   ///< their enclosures
+};
+
+/// \brief The set in a narrower chart: each selected coordinate u is replaced
+/// by v through QuarterChart (u = 2 v / (1 - v^2) on the set's box). Over a
+/// joint range of +-3 rad, u = tan(theta/2) spans [-14, 14] and its derivative
+/// in theta varies by a factor of 200; v spans [-0.93, 0.93] and its
+/// derivative varies by 1.9, so equal boxes of v are nearly equal in angle.
+/// Values, derivatives and enclosures are those of the base set composed with
+/// the chart (chain rule; boxes mapped by the chart's monotone enclosure). A
+/// mapped box passes on as a mapped box whose map is the given map times the
+/// enclosure of the chart's slope over the hull (a mean-value form), so the
+/// base set's centred forms still apply.
+///
+/// The box of v is rounded outward: its image contains the base box, so the
+/// set here contains the base set's image, and a "no path" proven here holds
+/// for the base set. The knot lies halfway between the box and the pole.
+/// toBase() and fromBase() convert points.
+class QuarterAngleSet : public constraints::MinMaxSet {
+public:
+  /// \throws canny::Error for a size mismatch, equalities, or a selected
+  ///         coordinate whose box is not finite.
+  QuarterAngleSet(std::shared_ptr<const constraints::MinMaxSet> base, std::vector<bool> charted);
+
+  const QuarterChart& chart() const { return chart_; }
+
+  Eigen::VectorXd toBase(const Eigen::VectorXd& v) const;
+  Eigen::VectorXd fromBase(const Eigen::VectorXd& u) const;
+  const std::vector<bool>& charted() const { return charted_; }
+
+  int dimension() const override { return n_; }
+  const std::vector<algebra::Interval>& box() const override { return box_; }
+  int numGroups() const override { return base_->numGroups(); }
+  int numLeaves(int group) const override { return base_->numLeaves(group); }
+  double value(int group, int leaf, const double* v) const override;
+  void gradient(int group, int leaf, const double* v, double* grad) const override;
+  void hessian(int group, int leaf, const double* v, double* hess) const override;
+  algebra::Interval bound(int group, int leaf, const algebra::Interval* box) const override;
+  void gradientBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* grad) const override;
+  void groupBounds(int group, const algebra::Interval* box, algebra::Interval* out) const override;
+  bool providesHessianBounds() const override { return base_->providesHessianBounds(); }
+  void hessianBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* hess) const override;
+  int numPieces(int group) const override { return base_->numPieces(group); }
+  void candidatePieces(int group, int leaf, const algebra::Interval* box, std::vector<int>& out,
+                       bool* degenerate = nullptr) const override;
+  double pieceValue(int group, int piece, const double* v) const override;
+  void pieceGradient(int group, int piece, const double* v, double* grad) const override;
+  void pieceHessian(int group, int piece, const double* v, double* hess) const override;
+  algebra::Interval pieceBound(int group, int piece, const algebra::Interval* box) const override;
+  void pieceGradientBound(int group, int piece, const algebra::Interval* box, algebra::Interval* grad) const override;
+  void pieceHessianBound(int group, int piece, const algebra::Interval* box, algebra::Interval* hess) const override;
+  std::string pieceName(int group, int piece) const override { return base_->pieceName(group, piece); }
+  void groupBoundsMapped(int group, const constraints::MappedBox& b, algebra::Interval* out) const override;
+  algebra::Interval boundMapped(int group, int leaf, const constraints::MappedBox& b) const override;
+  algebra::Interval pieceBoundMapped(int group, int piece, const constraints::MappedBox& b) const override;
+  void candidatePiecesMapped(int group, int leaf, const constraints::MappedBox& b, std::vector<int>& out,
+                             bool* degenerate = nullptr) const override;
+  void maximalLeavesMapped(int group, const constraints::MappedBox& b, std::vector<int>& leaves) const override;
+  bool canVanishTogetherMapped(int group, int p, int q, const constraints::MappedBox& b) const override;
+  void maximalLeaves(int group, const algebra::Interval* box, std::vector<int>& leaves) const override;
+  bool canVanishTogether(int group, int p, int q, const algebra::Interval* box) const override;
+  bool contactCurves(int group, int p, int q, std::vector<ContactCurve>& out) const override {
+    return base_->contactCurves(group, p, q, out);
+  }
+  void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
+  std::string leafName(int group, int leaf) const override { return base_->leafName(group, leaf); }
+
+private:
+  std::vector<algebra::Interval> baseBox(const algebra::Interval* box) const;
+  /// A mapped box of v as the base set's mapped box (vectors held here).
+  struct Mapped {
+    std::vector<algebra::Interval> hull, centre, map;
+    constraints::MappedBox box;
+    Mapped() = default;
+    Mapped(Mapped&&) = default;
+    Mapped(const Mapped&) = delete;
+    Mapped& operator=(const Mapped&) = delete;
+  };
+  Mapped mapped(const constraints::MappedBox& b) const;
+  /// Point derivatives: the base's at u(v), composed (grad only when hess is null).
+  void compose(const double* v, const double* gu, const double* hu, double* grad, double* hess) const;
+  void composeBound(const algebra::Interval* box, const algebra::Interval* gu, const algebra::Interval* hu,
+                    algebra::Interval* grad, algebra::Interval* hess) const;
+
+  std::shared_ptr<const constraints::MinMaxSet> base_;
+  std::vector<bool> charted_;
+  int n_;
+  std::vector<algebra::Interval> box_;
+  QuarterChart chart_;
+};
 
 } // namespace canny::roadmap
