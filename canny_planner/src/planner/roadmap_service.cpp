@@ -197,7 +197,11 @@ roadmap::BuildOptions roadmapBuildOptions(const constraints::Constraints& proble
   roadmap::BuildOptions o = base;
   const auto& coords = problem.space().coordinates();
   o.quarterAngle.assign(coords.size(), false);
-  for (size_t i = 0; i < coords.size(); ++i) o.quarterAngle[i] = coords[i].kind == cspace::CoordinateKind::TanHalfAngle;
+  // Where the joint's range stays within +-pi/2 of the chart's centre (|u| <= 1)
+  // the tan-half chart is within a factor 2 of uniform in angle already.
+  for (size_t i = 0; i < coords.size(); ++i)
+    o.quarterAngle[i] = coords[i].kind == cspace::CoordinateKind::TanHalfAngle &&
+                        std::max(std::fabs(coords[i].lo), std::fabs(coords[i].hi)) > 1.0;
   return o;
 }
 

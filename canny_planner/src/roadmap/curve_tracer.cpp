@@ -1,6 +1,7 @@
 #include "canny_planner/roadmap/curve_tracer.h"
 
 #include <cmath>
+#include <limits>
 
 #include <Eigen/LU>
 
@@ -10,13 +11,25 @@ namespace {
 
 constexpr double kResidual = 1e-12;
 
+/// How long Newton may take: the tracer's corrector gives up on slow
+/// contraction (a sign that the step may reach for another branch); a point
+/// between two close branches (a slice just past a fold of the curve, where
+/// two roots are close and Newton contracts by about half per step) needs
+/// more patience, bounded by how far the point may move instead.
+struct Patience {
+  int iterations = 8;
+  double contraction = 0.5;
+  double maxMove = std::numeric_limits<double>::infinity();
+};
+
 // Newton on [F(y); t.(y - x) - h] (the augmented square system). Returns
-// false on slow contraction or divergence.
+// false on slow contraction, divergence or a move beyond the limit.
 bool correct(const AtomEvaluator& ev, const CurveSpec& c, const Eigen::VectorXd& x, const Eigen::VectorXd& t,
-             double h, Eigen::VectorXd& y) {
+             double h, Eigen::VectorXd& y, const Patience& pat = {}) {
   const int m = static_cast<int>(x.size());
+  const Eigen::VectorXd y0 = y;
   double prev = -1;
-  for (int it = 0; it < 8; ++it) {
+  for (int it = 0; it < pat.iterations; ++it) {
     Eigen::VectorXd F;
     Eigen::MatrixXd J;
     ev.curve(c, y.data(), F, J);
@@ -30,7 +43,8 @@ bool correct(const AtomEvaluator& ev, const CurveSpec& c, const Eigen::VectorXd&
     if (!std::isfinite(d.norm())) return false;
     y -= d;
     double dn = d.norm();
-    if (prev >= 0 && dn > 0.5 * prev && dn > 1e-13) return false;
+    if (prev >= 0 && dn > pat.contraction * prev && dn > 1e-13) return false;
+    if ((y - y0).norm() > pat.maxMove) return false;
     prev = dn;
     if (dn < 1e-14 * (1 + y.norm())) {
       ev.curve(c, y.data(), F, J);
@@ -64,8 +78,13 @@ bool correctInHyperplane(const AtomEvaluator& ev, const CurveSpec& c, const Eige
   return correct(ev, c, x0, normal, 0.0, x);
 }
 
-bool correctAtFixedX1(const AtomEvaluator& ev, const CurveSpec& c, Eigen::VectorXd& x) {
-  return correctInHyperplane(ev, c, Eigen::VectorXd::Unit(x.size(), 0), x);
+bool correctAtFixedX1(const AtomEvaluator& ev, const CurveSpec& c, Eigen::VectorXd& x, double maxMove) {
+  const Eigen::VectorXd x0 = x;
+  Patience pat;
+  pat.iterations = 80;
+  pat.contraction = 0.9;
+  pat.maxMove = maxMove;
+  return correct(ev, c, x0, Eigen::VectorXd::Unit(x.size(), 0), 0.0, x, pat);
 }
 
 TraceResult traceCurve(const AtomEvaluator& ev, const CurveSpec& c, const std::vector<algebra::Interval>& box,

@@ -409,7 +409,10 @@ std::vector<int> mergeSlice(const constraints::MinMaxSet& set, RoadmapGraph& par
       double s = u / (u - w);
       Eigen::VectorXd q = edge.polyline[i] + s * (edge.polyline[i + 1] - edge.polyline[i]);
       q[0] = c;
-      if (!correctAtFixedX1(ev, curve, q)) {
+      // The curve stays within a tenth of a step of its chords (the tracer's
+      // midpoint test), so its crossing lies within two chord lengths of the
+      // chord's.
+      if (!correctAtFixedX1(ev, curve, q, 2.0 * (edge.polyline[i + 1] - edge.polyline[i]).norm())) {
         note(stats, "crossing of " + edge.stratum + " with slice not refined");
         break;
       }

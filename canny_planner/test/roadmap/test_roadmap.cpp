@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <functional>
 
+#include "canny_planner/roadmap/curve_tracer.h"
 #include "canny_planner/roadmap/line_check.h"
 #include "canny_planner/roadmap/roadmap.h"
 #include "canny_planner/roadmap/test_sets.h"
@@ -240,4 +241,29 @@ TEST(Krawczyk, CertifiesCircleLineIntersections) {
   ASSERT_EQ(r.roots.size(), 2u);
   EXPECT_TRUE(r.undecided.empty());
   for (const auto& root : r.roots) EXPECT_TRUE(root.box[0].contains(std::sqrt(0.5)) || root.box[0].contains(-std::sqrt(0.5)));
+}
+
+// Where a slice passes just beside a fold of a curve (the leftmost point of
+// a circle), its two crossings are close and Newton at fixed x1 contracts by
+// about half per step from between them: the crossing is found with
+// patience, and refused when it would move farther than allowed.
+TEST(CurveTracer, CrossingBesideAFoldIsFoundWithPatience) {
+  TestSet t = squareWithDiscs({Eigen::Vector3d(0.5, 0.5, 0.2)}, 1);
+  AtomEvaluator ev(*t.set);
+  CurveSpec curve;
+  curve.kind = CurveKind::Boundary2D;
+  for (int g = 0; g < t.set->numGroups(); ++g)
+    for (int l = 0; l < t.set->numLeaves(g); ++l) {
+      const double at[2] = {0.3, 0.5};
+      if (std::fabs(t.set->value(g, l, at)) < 1e-12) curve.leaves = {LeafId{g, l}};
+    }
+  ASSERT_EQ(curve.leaves.size(), 1u);
+  const double c = 0.3 + 1e-8, half = std::sqrt(0.04 - 0.2 * 0.2 + 2 * 0.2 * 1e-8 - 1e-16);  // roots 0.5 +- half
+  Eigen::VectorXd x(2);
+  x << c, 0.5 + 1e-6;
+  ASSERT_TRUE(correctAtFixedX1(ev, curve, x, 0.01));
+  EXPECT_EQ(x[0], c);
+  EXPECT_NEAR(std::fabs(x[1] - 0.5), half, 1e-9);
+  x << c, 0.5 + 1e-6;
+  EXPECT_FALSE(correctAtFixedX1(ev, curve, x, 1e-3));  // its first step moves 2e-3
 }

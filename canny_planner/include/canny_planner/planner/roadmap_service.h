@@ -82,7 +82,8 @@ std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const c
                                                          const std::string& planner = "cells");
 
 /// The roadmap's build options for a problem: `base` with every tan-half
-/// joint coordinate in the quarter-angle chart (BuildOptions::quarterAngle,
+/// joint coordinate whose range passes |u| = 1 (more than pi/2 from the
+/// chart's centre) in the quarter-angle chart (BuildOptions::quarterAngle,
 /// roadmap::QuarterAngleSet), where boxes of equal width are nearly equal in
 /// angle over the whole joint range. Used to build and to restore.
 roadmap::BuildOptions roadmapBuildOptions(const constraints::Constraints& problem, const roadmap::BuildOptions& base);

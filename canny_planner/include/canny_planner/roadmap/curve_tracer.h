@@ -40,7 +40,9 @@ TraceResult traceCurve(const AtomEvaluator& eval, const CurveSpec& curve, const 
 bool correctInHyperplane(const AtomEvaluator& eval, const CurveSpec& curve, const Eigen::VectorXd& normal,
                          Eigen::VectorXd& x);
 
-/// correctInHyperplane with the first coordinate held fixed.
-bool correctAtFixedX1(const AtomEvaluator& eval, const CurveSpec& curve, Eigen::VectorXd& x);
+/// Newton onto the curve with the first coordinate held fixed (where a traced
+/// curve crosses a slice), patient with slow contraction near a fold of the
+/// curve (two close roots) but false if x would move by more than maxMove.
+bool correctAtFixedX1(const AtomEvaluator& eval, const CurveSpec& curve, Eigen::VectorXd& x, double maxMove);
 
 } // namespace canny::roadmap
