@@ -199,9 +199,11 @@ roadmap::BuildOptions roadmapBuildOptions(const constraints::Constraints& proble
   o.quarterAngle.assign(coords.size(), false);
   // Where the joint's range stays within +-pi/2 of the chart's centre (|u| <= 1)
   // the tan-half chart is within a factor 2 of uniform in angle already.
+  // Ranges reaching close to +-pi stay in the tan-half chart.
   for (size_t i = 0; i < coords.size(); ++i)
     o.quarterAngle[i] = coords[i].kind == cspace::CoordinateKind::TanHalfAngle &&
-                        std::max(std::fabs(coords[i].lo), std::fabs(coords[i].hi)) > 1.0;
+                        std::max(std::fabs(coords[i].lo), std::fabs(coords[i].hi)) > 1.0 &&
+                        roadmap::QuarterAngleSet::chartable(algebra::Interval(coords[i].lo, coords[i].hi));
   return o;
 }
 

@@ -491,13 +491,18 @@ Interval QuarterChart::curvature(const Interval& v) const {
   return Interval(curvatureAt(v.lo()).lo(), curvatureAt(v.hi()).hi());
 }
 
+bool QuarterAngleSet::chartable(const Interval& range) {
+  return range.isFinite() && std::fabs(QuarterChart::inverse(range.lo())) <= kMaxEdge &&
+         std::fabs(QuarterChart::inverse(range.hi())) <= kMaxEdge;
+}
+
 namespace {
-/// The outward v box of a u range and the knot halfway to the pole.
+/// The knot halfway between the charted coordinates' v edges and the pole.
 double chartKnot(const std::vector<Interval>& base, const std::vector<bool>& charted) {
   double edge = 0.0;
   for (size_t i = 0; i < base.size(); ++i)
     if (charted[i]) edge = std::max({edge, std::fabs(QuarterChart::inverse(base[i].lo())), std::fabs(QuarterChart::inverse(base[i].hi()))});
-  return 0.5 * (1.0 + std::min(edge + 1e-6, 0.999));
+  return 0.5 * (1.0 + std::min(edge + 1e-6, QuarterAngleSet::kMaxEdge));
 }
 }  // namespace
 
@@ -509,18 +514,26 @@ QuarterAngleSet::QuarterAngleSet(std::shared_ptr<const constraints::MinMaxSet> b
   if (base_->numEqualities() != 0) throw Error("QuarterAngleSet: sets with equality constraints are not supported");
   box_ = base_->box();
   for (int i = 0; i < n_; ++i)
-    if (charted_[i] && (!std::isfinite(box_[i].lo()) || !std::isfinite(box_[i].hi())))
-      throw Error("QuarterAngleSet: coordinate " + std::to_string(i) + " has an unbounded range");
+    if (charted_[i] && !chartable(box_[i]))
+      throw Error("QuarterAngleSet: coordinate " + std::to_string(i) + " has a range [" + std::to_string(box_[i].lo()) +
+                  ", " + std::to_string(box_[i].hi()) + "] too wide for the chart (|v| > " + std::to_string(kMaxEdge) +
+                  ")");
   chart_ = QuarterChart(chartKnot(box_, charted_));
   for (int i = 0; i < n_; ++i) {
     if (!charted_[i]) continue;
-    // Outward: the chart's image of the new box contains the old one.
+    // Outward: the chart's image of the new box contains the old one. The
+    // edges start within the knot, where the chart is the formula and the
+    // inverse is accurate to a few ulps.
     const double lo = box_[i].lo(), hi = box_[i].hi();
     double a = QuarterChart::inverse(lo), b = QuarterChart::inverse(hi);
-    while (chart_.value(Interval(a)).hi() > lo) a = algebra::detail::nextDown(a);
-    while (chart_.value(Interval(b)).lo() < hi) b = algebra::detail::nextUp(b);
-    if (!(std::fabs(a) < chart_.knot() && std::fabs(b) < chart_.knot()))
-      throw Error("QuarterAngleSet: coordinate " + std::to_string(i) + " reaches the chart's pole");
+    for (int k = 0; chart_.value(Interval(a)).hi() > lo; ++k) {
+      if (k > 64) throw Error("QuarterAngleSet: coordinate " + std::to_string(i) + ": no outward lower edge");
+      a = algebra::detail::nextDown(a);
+    }
+    for (int k = 0; chart_.value(Interval(b)).lo() < hi; ++k) {
+      if (k > 64) throw Error("QuarterAngleSet: coordinate " + std::to_string(i) + ": no outward upper edge");
+      b = algebra::detail::nextUp(b);
+    }
     box_[i] = Interval(a, b);
   }
 }

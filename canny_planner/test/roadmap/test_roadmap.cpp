@@ -267,3 +267,18 @@ TEST(CurveTracer, CrossingBesideAFoldIsFoundWithPatience) {
   x << c, 0.5 + 1e-6;
   EXPECT_FALSE(correctAtFixedX1(ev, curve, x, 1e-3));  // its first step moves 2e-3
 }
+
+// A coordinate whose range reaches close to the chart's pole (a tan-half
+// joint limited to +-3.1415 rad: |u| = 21590) is refused at once, not
+// rounded outward step by step.
+TEST(QuarterAngleSet, RefusesRangesReachingThePole) {
+  const Interval wide(-21590.0, 21590.0), usual(-14.1, 14.1);
+  EXPECT_FALSE(QuarterAngleSet::chartable(wide));
+  EXPECT_TRUE(QuarterAngleSet::chartable(usual));
+  auto set = std::make_shared<PolynomialSet>("wide", std::vector<Interval>{wide, usual},
+                                             std::vector<std::vector<Polynomial>>{{Polynomial::coordinate(2, 1)}});
+  EXPECT_THROW(QuarterAngleSet(set, {true, false}), std::exception);
+  QuarterAngleSet q(set, {false, true});
+  EXPECT_TRUE(q.chart().value(q.box()[1]).contains(usual));
+  EXPECT_LT(q.box()[1].hi(), 0.94);
+}

@@ -194,8 +194,15 @@ private:
 class QuarterAngleSet : public constraints::MinMaxSet {
 public:
   /// \throws canny::Error for a size mismatch, equalities, or a selected
-  ///         coordinate whose box is not finite.
+  ///         coordinate whose range is not chartable().
   QuarterAngleSet(std::shared_ptr<const constraints::MinMaxSet> base, std::vector<bool> charted);
+
+  /// The widest |v| a charted coordinate may reach (a joint range within about
+  /// +-3.1376 rad of the tan-half chart's centre): the knot lies halfway
+  /// between it and the pole.
+  static constexpr double kMaxEdge = 0.998;
+  /// Whether a coordinate range (of u) can be charted: finite, with |v| <= kMaxEdge.
+  static bool chartable(const algebra::Interval& range);
 
   const QuarterChart& chart() const { return chart_; }
 
