@@ -43,8 +43,12 @@ constraints::ConstraintsOptions perturbed(double angle) {
 }
 
 /// Components of the free cells of an N^d grid of cell centres over the joint
-/// box (d = 2 or 3), face neighbours joined.
-int floodFill(const constraints::Constraints& c, int N, std::vector<int>* labelOut = nullptr) {
+/// box (d = 2 or 3), face neighbours joined. The grid is uniform in the
+/// coordinates, or with uniformInAngle in the joint angle of tan-half
+/// coordinates (2 atan(u)), whose cells near u = 0 are otherwise twice as
+/// wide in angle as the u box is wide per cell.
+int floodFill(const constraints::Constraints& c, int N, std::vector<int>* labelOut = nullptr,
+              bool uniformInAngle = false) {
   const int d = c.dimension();
   const auto& box = c.box();
   long total = 1;
@@ -55,7 +59,13 @@ int floodFill(const constraints::Constraints& c, int N, std::vector<int>* labelO
   for (long k = 0; k < total; ++k) {
     long r = k;
     for (int i = 0; i < d; ++i) {
-      x[i] = box[i].lo() + (r % N + 0.5) * box[i].width() / N;
+      const double t = (r % N + 0.5) / N;
+      if (uniformInAngle && c.space().coordinates()[i].kind == cspace::CoordinateKind::TanHalfAngle) {
+        const double a = std::atan(box[i].lo()), b = std::atan(box[i].hi());
+        x[i] = std::tan(a + t * (b - a));
+      } else {
+        x[i] = box[i].lo() + t * box[i].width();
+      }
       r /= N;
     }
     free[k] = c.isFree(x.data(), ws);
@@ -286,6 +296,62 @@ objects:
   EXPECT_EQ(across.status, roadmap::QueryStatus::ProvenNoPath) << across.reason;
   roadmap::QueryResult within = rm->query(coords(*c, {0.0, 0.8, 0.0}), coords(*c, {0.2, 1.2, -0.5}), false);
   EXPECT_EQ(within.status, roadmap::QueryStatus::PathFound) << within.reason;
+}
+
+// planar_3r with joint1 over its full +-3 rad (built in the quarter-angle
+// chart) and joints 2 and 3 within +-0.6 rad, around a post that link 2
+// cannot pass: certified, with the flood fill's two components, through the
+// chart (paths and queries in the problem's coordinates).
+TEST(CspaceRoadmap, Planar3RWideFirstJointCertifiedThroughTheQuarterAngleChart) {
+  std::ifstream in(configFile("robots/planar_3r.urdf"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string urdf = text.str();
+  const std::string wide = "lower=\"-3.0\" upper=\"3.0\"";
+  size_t at = urdf.find(wide);
+  ASSERT_NE(at, std::string::npos);
+  for (int k = 0; k < 2; ++k) {  // joints 2 and 3
+    at = urdf.find(wide, at + wide.size());
+    ASSERT_NE(at, std::string::npos);
+    urdf.replace(at, wide.size(), "lower=\"-0.6\" upper=\"0.6\"");
+  }
+  auto model = std::make_shared<const cspace::RobotModel>(cspace::RobotModel::fromUrdfString(urdf, configFile("robots")));
+  auto space = std::make_shared<const cspace::ConfigurationSpace>(
+      model, cspace::loadGroupSpecFile(configFile("robots/planar_3r.yaml")));
+  auto c = constraints::Constraints::build(space, geometry::loadSceneString(R"(frame: world
+objects:
+  - id: post
+    type: box
+    dimensions: [0.1, 0.1, 0.3]
+    position: [0.75, 0.0, 0.15]
+)", "."));
+  constraints::PrismFormOptions po;
+  po.exactContacts = true;
+  auto pf = constraints::PrismForm::build(c, nullptr, po);
+  ASSERT_TRUE(pf);
+  roadmap::BuildOptions opt;
+  opt.threads = 1;
+  opt.quarterAngle = {true, false, false};
+  auto rm = roadmap::Roadmap::build(pf, opt);
+  EXPECT_TRUE(rm->certified()) << rm->stats().firstUndecided();
+  // Link 2 cannot pass the post: its tip is always farther from the base
+  // than the post, joint 2 always nearer, so the post stays on one side of
+  // it. The blocked band is about 0.23 rad wide in joint1; a grid uniform in
+  // u = tan(theta1/2) (28 units wide) has cells 0.28 rad wide near
+  // theta1 = 0 even at N = 200 and leaks through it (1 component), so the
+  // grid is uniform in angle (0.05 rad).
+  EXPECT_EQ(rm->numComponents(), floodFill(*c, 120, nullptr, true));
+  EXPECT_EQ(rm->numComponents(), 2);
+  // Nodes come back in the problem's coordinates, inside its box (to rounding).
+  for (const auto& n : rm->graph().nodes())
+    for (int i = 0; i < 3; ++i)
+      ASSERT_LE(std::fabs(n.x[i] - c->box()[i].mid()), 0.5 * c->box()[i].width() * (1 + 1e-9)) << i;
+  roadmap::QueryResult across = rm->query(coords(*c, {1.0, 0.0, 0.0}), coords(*c, {-1.0, 0.0, 0.0}), false);
+  EXPECT_EQ(across.status, roadmap::QueryStatus::ProvenNoPath) << across.reason;
+  roadmap::QueryResult within = rm->query(coords(*c, {1.0, 0.0, 0.0}), coords(*c, {2.5, 0.3, -0.3}), false);
+  ASSERT_EQ(within.status, roadmap::QueryStatus::PathFound) << within.reason;
+  EXPECT_NEAR((within.path.front() - coords(*c, {1.0, 0.0, 0.0})).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((within.path.back() - coords(*c, {2.5, 0.3, -0.3})).norm(), 0.0, 1e-12);
 }
 
 // The bench scene with three components (two posts cut joint1 at +-90 deg).
