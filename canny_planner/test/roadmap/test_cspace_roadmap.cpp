@@ -10,6 +10,7 @@
 #include <random>
 #include <cmath>
 #include <thread>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -124,6 +125,33 @@ objects:
 
 // 2R arm, one pillar in reach of link 2 only: link 2 folds past it.
 geometry::Scene pillarScene() { return geometry::loadSceneFile(configFile("scenes/planar_2r_pillar.yaml")); }
+
+/// planar_3r with the given joint limits (an empty string keeps the URDF's
+/// +-3 rad) around a post on the x axis at 0.75 m.
+std::shared_ptr<const constraints::Constraints> planar3RAroundAPost(const std::vector<std::string>& limits) {
+  std::ifstream in(configFile("robots/planar_3r.urdf"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string urdf = text.str();
+  const std::string wide = "lower=\"-3.0\" upper=\"3.0\"";
+  size_t at = 0;
+  for (const std::string& limit : limits) {
+    at = urdf.find(wide, at);
+    if (at == std::string::npos) throw std::runtime_error("planar_3r.urdf: fewer joints limited to +-3.0 than expected");
+    if (!limit.empty()) urdf.replace(at, wide.size(), limit);
+    at += limit.empty() ? wide.size() : limit.size();
+  }
+  auto model = std::make_shared<const cspace::RobotModel>(cspace::RobotModel::fromUrdfString(urdf, configFile("robots")));
+  auto space = std::make_shared<const cspace::ConfigurationSpace>(
+      model, cspace::loadGroupSpecFile(configFile("robots/planar_3r.yaml")));
+  return constraints::Constraints::build(space, geometry::loadSceneString(R"(frame: world
+objects:
+  - id: post
+    type: box
+    dimensions: [0.1, 0.1, 0.3]
+    position: [0.75, 0.0, 0.15]
+)", "."));
+}
 
 }  // namespace
 
@@ -261,26 +289,7 @@ TEST(CspaceRoadmap, PrismFormWallProvesNoPathBetweenSides) {
 // it are no event systems (without, their solver runs subdivided those curves
 // to the box budget: the events were not done after 10 minutes).
 TEST(CspaceRoadmap, Planar3RAroundAPostCertifiedWithExactContacts) {
-  std::ifstream in(configFile("robots/planar_3r.urdf"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string urdf = text.str();
-  const std::string wide = "lower=\"-3.0\" upper=\"3.0\"";
-  for (const char* limits : {"lower=\"-0.3\" upper=\"0.3\"", "lower=\"-1.5\" upper=\"1.5\"", "lower=\"-1.5\" upper=\"1.5\""}) {
-    const size_t at = urdf.find(wide);
-    ASSERT_NE(at, std::string::npos);
-    urdf.replace(at, wide.size(), limits);
-  }
-  auto model = std::make_shared<const cspace::RobotModel>(cspace::RobotModel::fromUrdfString(urdf, configFile("robots")));
-  auto space = std::make_shared<const cspace::ConfigurationSpace>(
-      model, cspace::loadGroupSpecFile(configFile("robots/planar_3r.yaml")));
-  auto c = constraints::Constraints::build(space, geometry::loadSceneString(R"(frame: world
-objects:
-  - id: post
-    type: box
-    dimensions: [0.1, 0.1, 0.3]
-    position: [0.75, 0.0, 0.15]
-)", "."));
+  auto c = planar3RAroundAPost({"lower=\"-0.3\" upper=\"0.3\"", "lower=\"-1.5\" upper=\"1.5\"", "lower=\"-1.5\" upper=\"1.5\""});
   constraints::PrismFormOptions po;
   po.exactContacts = true;
   auto pf = constraints::PrismForm::build(c, nullptr, po);
@@ -303,28 +312,7 @@ objects:
 // cannot pass: certified, with the flood fill's two components, through the
 // chart (paths and queries in the problem's coordinates).
 TEST(CspaceRoadmap, Planar3RWideFirstJointCertifiedThroughTheQuarterAngleChart) {
-  std::ifstream in(configFile("robots/planar_3r.urdf"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string urdf = text.str();
-  const std::string wide = "lower=\"-3.0\" upper=\"3.0\"";
-  size_t at = urdf.find(wide);
-  ASSERT_NE(at, std::string::npos);
-  for (int k = 0; k < 2; ++k) {  // joints 2 and 3
-    at = urdf.find(wide, at + wide.size());
-    ASSERT_NE(at, std::string::npos);
-    urdf.replace(at, wide.size(), "lower=\"-0.6\" upper=\"0.6\"");
-  }
-  auto model = std::make_shared<const cspace::RobotModel>(cspace::RobotModel::fromUrdfString(urdf, configFile("robots")));
-  auto space = std::make_shared<const cspace::ConfigurationSpace>(
-      model, cspace::loadGroupSpecFile(configFile("robots/planar_3r.yaml")));
-  auto c = constraints::Constraints::build(space, geometry::loadSceneString(R"(frame: world
-objects:
-  - id: post
-    type: box
-    dimensions: [0.1, 0.1, 0.3]
-    position: [0.75, 0.0, 0.15]
-)", "."));
+  auto c = planar3RAroundAPost({"", "lower=\"-0.6\" upper=\"0.6\"", "lower=\"-0.6\" upper=\"0.6\""});
   constraints::PrismFormOptions po;
   po.exactContacts = true;
   auto pf = constraints::PrismForm::build(c, nullptr, po);
