@@ -595,6 +595,56 @@ void Constraints::pieceHessianBound(int group, int piece, const Interval* box, I
     for (int j = 0; j < n; ++j) hess[i * n + j] = v.grad(i).grad(j);
 }
 
+namespace {
+// The scalar of third derivatives along a direction d: x(s, t, r) = x + (s + t) d + r,
+// s and t one variable each (the two inner levels), r the gradient's n
+// variables (the outer level), so that for a function f evaluated on the seeds,
+// f.d[i].d[0].d[0] = sum_ab f_abi d_a d_b.
+template <class T>
+using Along = algebra::Dual<T, 1>;
+template <class T>
+using AlongTwice = algebra::Dual<Along<T>, 1>;
+template <class T>
+using Third = algebra::Dual<AlongTwice<T>, Eigen::Dynamic>;
+
+template <class T>
+void seedThird(const T* at, const T* dir, int n, Third<T>* out) {
+  for (int i = 0; i < n; ++i) {
+    typename Along<T>::Vec ds;
+    ds[0] = dir[i];
+    typename AlongTwice<T>::Vec dt;
+    dt[0] = Along<T>(dir[i]);
+    typename Third<T>::Vec dr = Third<T>::Vec::Constant(n, AlongTwice<T>(Along<T>(T(0.0))));
+    dr[i] = AlongTwice<T>(Along<T>(T(1.0)));
+    out[i] = Third<T>(AlongTwice<T>(Along<T>(at[i], ds), dt), dr);
+  }
+}
+}  // namespace
+
+template <class T>
+void Constraints::pieceThirdAt(int group, int piece, const T* at, const T* dir, T* out) const {
+  const int n = dimension();
+  // Not through the transform cache: its key is the point alone, and the seeds depend on dir.
+  thread_local std::vector<Third<T>> xs;
+  thread_local std::vector<HTransform<Third<T>>> X;
+  xs.resize(n);
+  seedThird(at, dir, n, xs.data());
+  space_->bodyTransformsAt(xs.data(), X);
+  const Third<T> v = primitiveAt(group, pieceRef(group, piece), X);
+  for (int i = 0; i < n; ++i) out[i] = v.grad(i).grad(0).grad(0);
+}
+
+bool Constraints::pieceThirdBound(int group, int piece, const Interval* box, const Interval* dir,
+                                  Interval* out) const {
+  pieceThirdAt(group, piece, box, dir, out);
+  return true;
+}
+
+bool Constraints::pieceThird(int group, int piece, const double* x, const double* dir, double* out) const {
+  pieceThirdAt(group, piece, x, dir, out);
+  return true;
+}
+
 std::string Constraints::pieceName(int group, int piece) const {
   return primitiveName(group, pieceRef(group, piece));
 }

@@ -727,6 +727,14 @@ void PrismForm::pieceHessianBound(int group, int piece, const Interval* box, Int
   c_->pieceHessianBound(pairs_.at(group).group, sourceIndex(group, piece), box, hess);
 }
 
+bool PrismForm::pieceThirdBound(int group, int piece, const Interval* box, const Interval* dir, Interval* out) const {
+  return c_->pieceThirdBound(pairs_.at(group).group, sourceIndex(group, piece), box, dir, out);
+}
+
+bool PrismForm::pieceThird(int group, int piece, const double* x, const double* dir, double* out) const {
+  return c_->pieceThird(pairs_.at(group).group, sourceIndex(group, piece), x, dir, out);
+}
+
 bool PrismForm::MappedPieces::above(int p, int q) const {
   if (bounds[p].lo() > bounds[q].hi()) return true;
   Interval d = centres[p] - centres[q];

@@ -38,7 +38,7 @@ std::string EventSpec::key() const {
 }
 
 AtomEvaluator::AtomEvaluator(const constraints::MinMaxSet& set)
-    : set_(set), hess_(set.providesHessianBounds()), n_(set.dimension()) {}
+    : set_(set), hess_(set.providesHessianBounds()), third_(set.providesThirdBounds()), n_(set.dimension()) {}
 
 void AtomEvaluator::point(const Atom& t, const double* x, double& v, double* grad) const {
   const int n = n_;
@@ -68,8 +68,11 @@ void AtomEvaluator::point(const Atom& t, const double* x, double& v, double* gra
     case Atom::SecondPartial: {
       set_.pieceHessian(t.a.group, t.a.leaf, x, H.data());
       v = H[t.j * n + t.j];
-      // Third derivatives are not part of the interface: central differences,
-      // used only for Newton refinement, never for a proof.
+      std::vector<double> e(n, 0.0);
+      e[t.j] = 1.0;
+      if (set_.pieceThird(t.a.group, t.a.leaf, x, e.data(), grad)) return;
+      // A set without third derivatives: central differences, used only for
+      // Newton refinement, never for a proof.
       std::vector<double> y(x, x + n), Hp(n * n), Hm(n * n);
       for (int i = 0; i < n; ++i) {
         double h = 1e-6 * (1.0 + std::abs(x[i]));
@@ -114,11 +117,15 @@ bool AtomEvaluator::box(const Atom& t, const Interval* X, Interval& v, Interval*
         grad[i] = H[n + i] * gb[2] + g[1] * Hb[2 * n + i] - H[2 * n + i] * gb[1] - g[2] * Hb[n + i];
       return ok;
     }
-    case Atom::SecondPartial:
-      hessB(t.a, H.data());
+    case Atom::SecondPartial: {
+      bool ok = hessB(t.a, H.data());
       v = H[t.j * n + t.j];
+      std::vector<Interval> e(n, Interval(0.0));
+      e[t.j] = Interval(1.0);
+      if (third_ && set_.pieceThirdBound(t.a.group, t.a.leaf, X, e.data(), grad)) return ok;
       for (int i = 0; i < n; ++i) grad[i] = Interval::entire();
       return false;
+    }
   }
   return false;
 }
@@ -218,8 +225,9 @@ std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>
       if (c.size() == 1) {
         out.push_back({EventKind::Critical, c, {V(c[0]), P(c[0], 1), P(c[0], 2)}, {{CurveKind::Silhouette3D, c}},
                        true, false, {}});
+        // Its Jacobian holds third derivatives: without them only exclusion.
         out.push_back({EventKind::Fold, c, {V(c[0]), P(c[0], 2), Atom{Atom::SecondPartial, c[0], {}, 2}},
-                       {{CurveKind::Silhouette3D, c}}, true, true, {}});
+                       {{CurveKind::Silhouette3D, c}}, true, !(set && set->providesThirdBounds()), {}});
       }
       if (c.size() == 2) {
         out.push_back({EventKind::Critical, c, {V(c[0]), V(c[1]), Atom{Atom::Cross, c[0], c[1], 0}},

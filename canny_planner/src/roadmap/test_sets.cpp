@@ -110,6 +110,8 @@ PolynomialSet::PolynomialSet(std::string name, std::vector<Interval> box,
       for (int i = 0; i < n_; ++i) leaf.grad.push_back(f.derivative(i));
       for (int i = 0; i < n_; ++i)
         for (int k = 0; k < n_; ++k) leaf.hess.push_back(leaf.grad[i].derivative(k));
+      for (int ab = 0; ab < n_ * n_; ++ab)
+        for (int i = 0; i < n_; ++i) leaf.third.push_back(leaf.hess[ab].derivative(i));
       leaves.push_back(std::move(leaf));
     }
     leaves_.push_back(std::move(leaves));
@@ -139,6 +141,29 @@ void PolynomialSet::hessian(int group, int leaf, const double* x, double* hess) 
 void PolynomialSet::hessianBound(int group, int leaf, const Interval* box, Interval* hess) const {
   const Leaf& l = leafAt(group, leaf);
   for (int i = 0; i < n_ * n_; ++i) hess[i] = l.hess[i].evalBox(box);
+}
+
+bool PolynomialSet::pieceThirdBound(int group, int piece, const Interval* box, const Interval* dir,
+                                    Interval* out) const {
+  const Leaf& l = leafAt(group, piece);
+  for (int i = 0; i < n_; ++i) {
+    Interval s(0.0);
+    for (int a = 0; a < n_; ++a)
+      for (int b = 0; b < n_; ++b) s = s + l.third[(a * n_ + b) * n_ + i].evalBox(box) * dir[a] * dir[b];
+    out[i] = s;
+  }
+  return true;
+}
+
+bool PolynomialSet::pieceThird(int group, int piece, const double* x, const double* dir, double* out) const {
+  const Leaf& l = leafAt(group, piece);
+  for (int i = 0; i < n_; ++i) {
+    double s = 0.0;
+    for (int a = 0; a < n_; ++a)
+      for (int b = 0; b < n_; ++b) s += l.third[(a * n_ + b) * n_ + i].eval(x) * dir[a] * dir[b];
+    out[i] = s;
+  }
+  return true;
 }
 
 void PolynomialSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {

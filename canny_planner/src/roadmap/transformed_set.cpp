@@ -227,6 +227,33 @@ void RotatedSet::pieceHessianBound(int group, int piece, const Interval* box, In
   rotateHessianBound(Hx.data(), hess);
 }
 
+// x = Q^T y: a derivative along dir in y is one along Q^T dir in x, and the
+// gradient in y is Q times the gradient in x.
+bool RotatedSet::pieceThirdBound(int group, int piece, const Interval* box, const Interval* dir, Interval* out) const {
+  if (isFace(group)) {
+    std::fill(out, out + n_, Interval(0.0));
+    return true;
+  }
+  const std::vector<Interval> X = baseBox(box), d = multiplyEnclose(Qt_, dir);
+  std::vector<Interval> gx(n_);
+  if (!base_->pieceThirdBound(group, piece, X.data(), d.data(), gx.data())) return false;
+  rotateGradientBound(gx.data(), out);
+  return true;
+}
+
+bool RotatedSet::pieceThird(int group, int piece, const double* y, const double* dir, double* out) const {
+  if (isFace(group)) {
+    std::fill(out, out + n_, 0.0);
+    return true;
+  }
+  const Eigen::VectorXd x = Qt_ * Eigen::Map<const Eigen::VectorXd>(y, n_);
+  const Eigen::VectorXd d = Qt_ * Eigen::Map<const Eigen::VectorXd>(dir, n_);
+  Eigen::VectorXd gx(n_);
+  if (!base_->pieceThird(group, piece, x.data(), d.data(), gx.data())) return false;
+  Eigen::Map<Eigen::VectorXd>(out, n_) = Q_ * gx;
+  return true;
+}
+
 std::string RotatedSet::pieceName(int group, int piece) const {
   return isFace(group) ? leafName(group, 0) : base_->pieceName(group, piece);
 }
@@ -396,6 +423,22 @@ void SliceSet::pieceHessianBound(int group, int piece, const Interval* box, Inte
   restrictHessian(h.data(), hess);
 }
 
+bool SliceSet::pieceThirdBound(int group, int piece, const Interval* box, const Interval* dir, Interval* out) const {
+  std::vector<Interval> d(n_ + 1, Interval(0.0)), g(n_ + 1);
+  std::copy(dir, dir + n_, d.begin() + 1);
+  if (!parent_->pieceThirdBound(group, piece, lift(box).data(), d.data(), g.data())) return false;
+  std::copy(g.begin() + 1, g.end(), out);
+  return true;
+}
+
+bool SliceSet::pieceThird(int group, int piece, const double* x, const double* dir, double* out) const {
+  std::vector<double> d(n_ + 1, 0.0), g(n_ + 1);
+  std::copy(dir, dir + n_, d.begin() + 1);
+  if (!parent_->pieceThird(group, piece, lift(x).data(), d.data(), g.data())) return false;
+  std::copy(g.begin() + 1, g.end(), out);
+  return true;
+}
+
 void SliceSet::candidateGroups(const Interval* box, std::vector<int>& out) const {
   parent_->candidateGroups(lift(box).data(), out);
 }
@@ -420,6 +463,10 @@ Interval slopeFormula(const Interval& x) {
 Interval curvatureFormula(const Interval& x) {
   const Interval s = algebra::sqr(x), d = Interval(1.0) - s;
   return Interval(4.0) * x * (Interval(3.0) + s) / (d * d * d);
+}
+// u = 1/(1 - v) - 1/(1 + v), so u^(3) = 6/(1 - v)^4 + 6/(1 + v)^4.
+Interval thirdFormula(const Interval& x) {
+  return Interval(6.0) / algebra::pow(Interval(1.0) - x, 4) + Interval(6.0) / algebra::pow(Interval(1.0) + x, 4);
 }
 }  // namespace
 
@@ -457,6 +504,12 @@ double QuarterChart::curvature(double v) const {
   return std::copysign(C_, v);
 }
 
+double QuarterChart::third(double v) const {
+  if (std::fabs(v) > k_) return 0.0;
+  const double a = 1.0 - v, b = 1.0 + v;
+  return 6.0 / (a * a * a * a) + 6.0 / (b * b * b * b);
+}
+
 Interval QuarterChart::valueAt(double x) const {
   if (std::fabs(x) <= k_) return chartFormula(Interval(x));
   const Interval w = Interval(std::fabs(x)) - Interval(k_);
@@ -489,6 +542,15 @@ Interval QuarterChart::slope(const Interval& v) const {
 Interval QuarterChart::curvature(const Interval& v) const {
   if (v.isEmpty() || !v.isFinite()) return Interval::entire();
   return Interval(curvatureAt(v.lo()).lo(), curvatureAt(v.hi()).hi());
+}
+
+// u^(3) is even and increasing in |v| within the knot, and 0 beyond it.
+Interval QuarterChart::third(const Interval& v) const {
+  if (v.isEmpty() || !v.isFinite()) return Interval::entire();
+  const double a = v.mig(), b = v.mag();
+  if (a > k_) return Interval(0.0);
+  const Interval inner(thirdFormula(Interval(a)).lo(), thirdFormula(Interval(std::min(b, k_))).hi());
+  return b >= k_ ? algebra::hull(inner, Interval(0.0)) : inner;
 }
 
 bool QuarterAngleSet::chartable(const Interval& range) {
@@ -700,6 +762,69 @@ void QuarterAngleSet::pieceHessianBound(int group, int piece, const Interval* bo
   base_->pieceGradientBound(group, piece, U.data(), gu.data());
   base_->pieceHessianBound(group, piece, U.data(), hu.data());
   composeBound(box, gu.data(), hu.data(), nullptr, hess);
+}
+
+namespace {
+/// The chain rule of third derivatives along d for a chart acting per
+/// coordinate (u_c = phi_c(v_c); uncharted: slope 1, higher derivatives 0):
+///   out_c = phi'_c T[e, e]_c + 2 d_c phi''_c (H e)_c + phi'_c (H w)_c + d_c^2 phi^(3)_c g_c,
+/// with e = phi' d, w = phi'' d^2, and g, H, T[e, e] the base's gradient,
+/// Hessian and third derivative along e.
+template <class T>
+void composeThird(int n, const T* d, const T* s1, const T* s2, const T* s3, const T* g, const T* H, const T* Tee,
+                  T* out) {
+  std::vector<T> e(n), w(n);
+  for (int i = 0; i < n; ++i) {
+    e[i] = s1[i] * d[i];
+    w[i] = s2[i] * d[i] * d[i];
+  }
+  for (int c = 0; c < n; ++c) {
+    T He(0.0), Hw(0.0);
+    for (int b = 0; b < n; ++b) {
+      He = He + H[c * n + b] * e[b];
+      Hw = Hw + H[c * n + b] * w[b];
+    }
+    out[c] = s1[c] * Tee[c] + T(2.0) * d[c] * s2[c] * He + s1[c] * Hw + d[c] * d[c] * s3[c] * g[c];
+  }
+}
+}  // namespace
+
+bool QuarterAngleSet::pieceThirdBound(int group, int piece, const Interval* box, const Interval* dir,
+                                      Interval* out) const {
+  if (!base_->providesHessianBounds()) return false;
+  const std::vector<Interval> U = baseBox(box);
+  std::vector<Interval> s1(n_, Interval(1.0)), s2(n_, Interval(0.0)), s3(n_, Interval(0.0)), e(n_);
+  for (int i = 0; i < n_; ++i)
+    if (charted_[i]) {
+      s1[i] = chart_.slope(box[i]);
+      s2[i] = chart_.curvature(box[i]);
+      s3[i] = chart_.third(box[i]);
+    }
+  for (int i = 0; i < n_; ++i) e[i] = s1[i] * dir[i];
+  std::vector<Interval> g(n_), H(n_ * n_), Tee(n_);
+  if (!base_->pieceThirdBound(group, piece, U.data(), e.data(), Tee.data())) return false;
+  base_->pieceGradientBound(group, piece, U.data(), g.data());
+  base_->pieceHessianBound(group, piece, U.data(), H.data());
+  composeThird(n_, dir, s1.data(), s2.data(), s3.data(), g.data(), H.data(), Tee.data(), out);
+  return true;
+}
+
+bool QuarterAngleSet::pieceThird(int group, int piece, const double* v, const double* dir, double* out) const {
+  const Eigen::VectorXd u = toBase(Eigen::Map<const Eigen::VectorXd>(v, n_));
+  std::vector<double> s1(n_, 1.0), s2(n_, 0.0), s3(n_, 0.0), e(n_);
+  for (int i = 0; i < n_; ++i)
+    if (charted_[i]) {
+      s1[i] = chart_.slope(v[i]);
+      s2[i] = chart_.curvature(v[i]);
+      s3[i] = chart_.third(v[i]);
+    }
+  for (int i = 0; i < n_; ++i) e[i] = s1[i] * dir[i];
+  std::vector<double> g(n_), H(n_ * n_), Tee(n_);
+  if (!base_->pieceThird(group, piece, u.data(), e.data(), Tee.data())) return false;
+  base_->pieceGradient(group, piece, u.data(), g.data());
+  base_->pieceHessian(group, piece, u.data(), H.data());
+  composeThird(n_, dir, s1.data(), s2.data(), s3.data(), g.data(), H.data(), Tee.data(), out);
+  return true;
 }
 
 // Plain boxes are bounded as mapped boxes of their own (identity map), so the

@@ -367,8 +367,8 @@ TEST(CspaceRoadmap, PrismFormThreeComponentsCertifiedAcrossNearlyVerticalChords)
 // and a rotated box, exact contacts. Values are the base set's at the
 // chart's image, derivatives agree with central differences, and every
 // enclosure over rotated boxes (the roadmap's mapped boxes, the centred forms
-// carried through the chart) holds the sampled values, gradients and
-// Hessians of every piece.
+// carried through the chart) holds the sampled values, gradients, Hessians
+// and third derivatives along a coordinate of every piece.
 TEST(QuarterAngleSet, ComposesTheBaseSetAndEnclosesOverRotatedBoxes) {
   auto c = problem("planar_3r", geometry::loadSceneString(R"(frame: world
 objects:
@@ -396,8 +396,10 @@ objects:
     for (int i = 0; i < n; ++i) x[i] = box[i].lo() + U(rng) * box[i].width();
     return x;
   };
-  // Points: values, gradients and Hessians against the base and differences.
+  // Points: values, gradients, Hessians and third derivatives along a
+  // direction against the base and differences.
   const double h = 1e-6;
+  ASSERT_TRUE(q->providesThirdBounds());
   for (int it = 0; it < 100; ++it) {
     const Eigen::VectorXd v = inBox(q->box());
     const Eigen::VectorXd u = q->toBase(v);
@@ -421,6 +423,22 @@ objects:
         EXPECT_NEAR(hess[j * n + i], hd, 1e-5 * (1 + std::fabs(hd))) << "Hessian " << i << "," << j;
       }
     }
+    Eigen::VectorXd d(n);
+    for (int i = 0; i < n; ++i) d[i] = U(rng) - 0.5;
+    std::vector<double> third(n), hp(n * n), hm(n * n);
+    ASSERT_TRUE(q->pieceThird(g, p, v.data(), d.data(), third.data()));
+    const double h3 = 1e-5;
+    for (int i = 0; i < n; ++i) {
+      Eigen::VectorXd a = v, b = v;
+      a[i] += h3;
+      b[i] -= h3;
+      q->pieceHessian(g, p, a.data(), hp.data());
+      q->pieceHessian(g, p, b.data(), hm.data());
+      double diff = 0.0;
+      for (int r = 0; r < n; ++r)
+        for (int s = 0; s < n; ++s) diff += (hp[r * n + s] - hm[r * n + s]) / (2 * h3) * d[r] * d[s];
+      EXPECT_NEAR(third[i], diff, 1e-4 * (1 + std::fabs(diff))) << "third " << i;
+    }
   }
   // Rotated boxes: every enclosure of the rotated quarter-angle set holds
   // the samples.
@@ -436,9 +454,12 @@ objects:
     for (int g = 0; g < pf->numGroups(); ++g) {
       for (int p = 0; p < pf->numPieces(g); ++p) {
         const algebra::Interval B = rs.pieceBound(g, p, Y.data());
-        std::vector<algebra::Interval> G(n), H(n * n);
+        std::vector<algebra::Interval> G(n), H(n * n), T(n), D(n);
         rs.pieceGradientBound(g, p, Y.data(), G.data());
         rs.pieceHessianBound(g, p, Y.data(), H.data());
+        const int j = (g + p) % n;  // the second derivative along a coordinate, as in a fold system
+        for (int i = 0; i < n; ++i) D[i] = algebra::Interval(i == j ? 1.0 : 0.0);
+        ASSERT_TRUE(rs.pieceThirdBound(g, p, Y.data(), D.data(), T.data()));
         for (int s = 0; s < 4; ++s) {
           const Eigen::VectorXd y = inBox(Y);
           const double val = rs.pieceValue(g, p, y.data());
@@ -448,6 +469,23 @@ objects:
           rs.pieceHessian(g, p, y.data(), hess.data());
           for (int i = 0; i < n; ++i) ASSERT_TRUE(G[i].contains(grad[i])) << g << " " << p << " gradient " << i;
           for (int i = 0; i < n * n; ++i) ASSERT_TRUE(H[i].contains(hess[i])) << g << " " << p << " Hessian " << i;
+          std::vector<double> e(n, 0.0), third(n);
+          e[j] = 1.0;
+          ASSERT_TRUE(rs.pieceThird(g, p, y.data(), e.data(), third.data()));
+          for (int i = 0; i < n; ++i) ASSERT_TRUE(T[i].contains(third[i])) << g << " " << p << " third " << i;
+          if (s == 0) {  // the rotated point form against differences of the rotated Hessians
+            const double h3 = 1e-5;
+            std::vector<double> hp(n * n), hm(n * n);
+            for (int i = 0; i < n; ++i) {
+              Eigen::VectorXd a = y, b = y;
+              a[i] += h3;
+              b[i] -= h3;
+              rs.pieceHessian(g, p, a.data(), hp.data());
+              rs.pieceHessian(g, p, b.data(), hm.data());
+              const double diff = (hp[j * n + j] - hm[j * n + j]) / (2 * h3);
+              EXPECT_NEAR(third[i], diff, 1e-4 * (1 + std::fabs(diff))) << g << " " << p << " third " << i;
+            }
+          }
           ++checked;
         }
       }
@@ -472,16 +510,19 @@ TEST(QuarterChart, ContinuesPastTheKnotAndEncloses) {
   std::uniform_real_distribution<double> U(-1.6, 1.6), W(0, 0.4), S(0, 1);
   for (int it = 0; it < 2000; ++it) {
     const double lo = U(rng), hi = lo + W(rng);
-    const algebra::Interval V(lo, hi), val = c.value(V), sl = c.slope(V), cu = c.curvature(V);
+    const algebra::Interval V(lo, hi), val = c.value(V), sl = c.slope(V), cu = c.curvature(V), th = c.third(V);
     for (int s = 0; s < 5; ++s) {
       const double v = lo + S(rng) * (hi - lo);
       ASSERT_TRUE(val.contains(c.value(v))) << v;
       ASSERT_TRUE(sl.contains(c.slope(v))) << v;
       ASSERT_TRUE(cu.contains(c.curvature(v))) << v;
+      ASSERT_TRUE(th.contains(c.third(v))) << v;
       // The derivatives are those of the values (central differences).
       const double h = 1e-6;
       EXPECT_NEAR(c.slope(v), (c.value(v + h) - c.value(v - h)) / (2 * h), 1e-5 * (1 + c.slope(v)));
       EXPECT_NEAR(c.curvature(v), (c.slope(v + h) - c.slope(v - h)) / (2 * h), 1e-4 * (1 + std::fabs(c.curvature(v))));
+      if (std::fabs(std::fabs(v) - k) > 2 * h)  // the third derivative jumps to 0 at the knot
+        EXPECT_NEAR(c.third(v), (c.curvature(v + h) - c.curvature(v - h)) / (2 * h), 1e-3 * (1 + c.third(v)));
     }
   }
 }

@@ -268,6 +268,82 @@ TEST(CurveTracer, CrossingBesideAFoldIsFoundWithPatience) {
   EXPECT_FALSE(correctAtFixedX1(ev, curve, x, 1e-3));  // its first step moves 2e-3
 }
 
+namespace {
+// G = y3^3 + y1 y3 + y2 (the Whitney cusp), G >= 0 on a box around the origin.
+// Its silhouette {G = 0, d3 G = 3 y3^2 + y1 = 0} is (-3 s^2, 2 s^3, s): the
+// tangent is vertical at s = 0 (d33 G = 6 y3 = 0), a fold, where pi1 on the
+// silhouette turns back. With `rotated`, the set is G(Q x) for the roadmap's
+// generic rotation Q (y = Q x), so that the build sees the cusp itself. The
+// box is not symmetric, so no bisection splits at the fold.
+template <class Set>
+std::shared_ptr<Set> cuspSet(bool rotated) {
+  const Eigen::MatrixXd Q = rotated ? genericRotation(3, BuildOptions().seed) : Eigen::MatrixXd::Identity(3, 3);
+  std::vector<Polynomial> y;
+  for (int i = 0; i < 3; ++i) {
+    Polynomial yi = Polynomial::constant(3, 0.0);
+    for (int k = 0; k < 3; ++k) yi = yi + Polynomial::coordinate(3, k) * Q(i, k);
+    y.push_back(yi);
+  }
+  return std::make_shared<Set>("cusp", std::vector<Interval>{Interval(-0.7, 0.6), Interval(-0.5, 0.55),
+                                                             Interval(-0.45, 0.5)},
+                               std::vector<std::vector<Polynomial>>{{y[2] * y[2] * y[2] + y[0] * y[2] + y[1]}});
+}
+
+// The same set, presented without third derivatives.
+class WithoutThird : public PolynomialSet {
+public:
+  using PolynomialSet::PolynomialSet;
+  bool providesThirdBounds() const override { return false; }
+};
+
+EventSpec foldSystem(const canny::constraints::MinMaxSet& set) {
+  for (const auto& e : eventSystems(3, {{LeafId{0, 0}}}, &set))
+    if (e.kind == EventKind::Fold) return e;
+  ADD_FAILURE() << "no fold system";
+  return {};
+}
+}  // namespace
+
+// The fold system's Jacobian holds third derivatives: with them its root is
+// proven (one box, at the origin); without them it can only be excluded.
+TEST(FoldEvents, TheCuspsFoldIsProvenWithThirdDerivatives) {
+  auto set = cuspSet<PolynomialSet>(false);
+  const EventSpec fold = foldSystem(*set);
+  EXPECT_FALSE(fold.exclusionOnly);
+  AtomEvaluator ev(*set);
+  KrawczykResult r = solveSquareSystem(ev.system(fold.atoms), set->box());
+  ASSERT_EQ(r.roots.size(), 1u);
+  EXPECT_TRUE(r.undecided.empty());
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(r.roots[0].box[i].contains(0.0)) << i;
+
+  auto bare = cuspSet<WithoutThird>(false);
+  const EventSpec blind = foldSystem(*bare);
+  EXPECT_TRUE(blind.exclusionOnly);
+  AtomEvaluator ev2(*bare);
+  KrawczykOptions ko;
+  ko.maxBoxes = 2000;
+  KrawczykResult r2 = solveSquareSystem(ev2.system(blind.atoms), bare->box(), ko);
+  EXPECT_TRUE(r2.roots.empty());
+  EXPECT_FALSE(r2.undecided.empty());
+}
+
+// The roadmap of the cusp's set, given in the frame the build rotates to:
+// its fold is a proven event, so the build is certified, with the flood
+// fill's one component; without third derivatives it is not.
+TEST(FoldEvents, TheCuspsRoadmapIsCertifiedThroughItsFold) {
+  auto set = cuspSet<PolynomialSet>(true);
+  auto rm = Roadmap::build(set);
+  EXPECT_TRUE(rm->certified()) << rm->stats().firstUndecided();
+  EXPECT_EQ(rm->numComponents(), floodFillComponents(*set, 30));
+  EXPECT_EQ(rm->numComponents(), 1);
+  int folds = 0;
+  for (const auto& nd : rm->graph().nodes()) folds += nd.label.rfind("fold:", 0) == 0 && nd.certainty == Certainty::Proven;
+  EXPECT_GE(folds, 1);
+  auto bare = Roadmap::build(cuspSet<WithoutThird>(true));
+  EXPECT_FALSE(bare->certified());
+  EXPECT_NE(bare->stats().firstUndecided().find("fold"), std::string::npos) << bare->stats().firstUndecided();
+}
+
 // A coordinate whose range reaches close to the chart's pole (a tan-half
 // joint limited to +-3.1415 rad: |u| = 21590) is refused at once, not
 // rounded outward step by step.

@@ -206,6 +206,12 @@ public:
   algebra::Interval pieceBound(int group, int piece, const algebra::Interval* box) const override;
   void pieceGradientBound(int group, int piece, const algebra::Interval* box, algebra::Interval* grad) const override;
   void pieceHessianBound(int group, int piece, const algebra::Interval* box, algebra::Interval* hess) const override;
+  /// Third derivatives along a direction, by forward differentiation of the
+  /// chain nested three times (two levels carry the direction, one the gradient).
+  bool providesThirdBounds() const override { return true; }
+  bool pieceThirdBound(int group, int piece, const algebra::Interval* box, const algebra::Interval* dir,
+                       algebra::Interval* out) const override;
+  bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const override;
   std::string pieceName(int group, int piece) const override;
   /// The primitive of a piece and the piece of a primitive (sign ignored).
   PrimitiveRef pieceRef(int group, int piece) const;
@@ -263,6 +269,9 @@ private:
   /// Gradient (and Hessian, if hess) of a type A or B piece from the joint
   /// twists (twist_derivatives.h) at a point or over a box whose transforms
   /// are X; false where they do not apply (no centred forms, type C, w != 1).
+  /// pieceThird / pieceThirdBound for double or interval scalars.
+  template <class T>
+  void pieceThirdAt(int group, int piece, const T* at, const T* dir, T* out) const;
   template <class S>
   bool twistPieceDerivatives(int group, int piece, const std::vector<cspace::HTransform<S>>& X, const S* x, S* grad,
                              S* hess) const;

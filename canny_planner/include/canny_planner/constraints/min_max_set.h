@@ -121,6 +121,21 @@ public:
     hessianBound(group, piece, box, hess);
   }
   virtual std::string pieceName(int group, int piece) const { return leafName(group, piece); }
+  /// True when pieceThirdBound() gives enclosures (the Jacobians of the
+  /// roadmap's fold systems, whose equations hold second derivatives).
+  virtual bool providesThirdBounds() const { return false; }
+  /// Enclosure over the box of the gradient of the piece's second derivative
+  /// along d, out[i] = sum_ab d^3 p / (dx_a dx_b dx_i) d_a d_b, valid for every
+  /// direction d in the interval vector dir. False (out untouched) when the
+  /// set gives none.
+  virtual bool pieceThirdBound(int group, int piece, const algebra::Interval* box, const algebra::Interval* dir,
+                               algebra::Interval* out) const {
+    return false;
+  }
+  /// The same at a point and a direction (for Newton steps). False when the set gives none.
+  virtual bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const {
+    return false;
+  }
   ///@}
 
   /// \name Bounds over a mapped box (MappedBox)

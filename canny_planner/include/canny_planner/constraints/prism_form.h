@@ -119,6 +119,10 @@ public:
   algebra::Interval pieceBound(int group, int piece, const algebra::Interval* box) const override;
   void pieceGradientBound(int group, int piece, const algebra::Interval* box, algebra::Interval* grad) const override;
   void pieceHessianBound(int group, int piece, const algebra::Interval* box, algebra::Interval* hess) const override;
+  bool providesThirdBounds() const override { return c_->providesThirdBounds(); }
+  bool pieceThirdBound(int group, int piece, const algebra::Interval* box, const algebra::Interval* dir,
+                       algebra::Interval* out) const override;
+  bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const override;
   std::string pieceName(int group, int piece) const override;
 
   double equalityValue(int k, const double* x) const override { return c_->equalityValue(k, x); }

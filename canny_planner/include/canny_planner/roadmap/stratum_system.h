@@ -64,10 +64,11 @@ public:
   /// Value and Jacobian of a curve's equations at a point.
   void curve(const CurveSpec& c, const double* x, Eigen::VectorXd& F, Eigen::MatrixXd& J) const;
   bool hasHessianBounds() const { return hess_; }
+  bool hasThirdBounds() const { return third_; }
 
 private:
   const constraints::MinMaxSet& set_;
-  bool hess_;
+  bool hess_, third_;
   int n_;
 };
 
@@ -84,7 +85,10 @@ void contactCovered(const constraints::MinMaxSet& set, int group, const std::vec
 /// contact curve's own pair (MinMaxSet::contactCurves) also gets, for every
 /// other piece vanishing on the curve, the points where that piece's
 /// silhouette meets the curve (its zero set contains the curve, so the
-/// curve's own equations and the piece's silhouette condition).
+/// curve's own equations and the piece's silhouette condition). Fold systems
+/// (m = 3: g = d3 g = d33 g = 0) get Jacobian enclosures, hence proofs, only
+/// when `set` provides third derivatives (MinMaxSet::providesThirdBounds);
+/// otherwise they are exclusion-only.
 std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>>& combos,
                                     const constraints::MinMaxSet* set = nullptr);
 

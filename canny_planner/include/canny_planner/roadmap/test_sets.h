@@ -43,7 +43,7 @@ private:
   std::vector<Term> terms_;
 };
 
-/// \brief MinMaxSet whose leaves are polynomials, with Hessian enclosures.
+/// \brief MinMaxSet whose leaves are polynomials, with Hessian and third-derivative enclosures.
 /// Leaf enclosures intersect the natural extension with the mean-value form.
 class PolynomialSet : public constraints::MinMaxSet {
 public:
@@ -64,13 +64,18 @@ public:
   bool providesHessianBounds() const override { return true; }
   void hessianBound(int group, int leaf, const algebra::Interval* box,
                     algebra::Interval* hess) const override;
+  bool providesThirdBounds() const override { return true; }
+  bool pieceThirdBound(int group, int piece, const algebra::Interval* box, const algebra::Interval* dir,
+                       algebra::Interval* out) const override;
+  bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const override;
   std::string leafName(int group, int leaf) const override;
 
 private:
   struct Leaf {
     Polynomial f;
     std::vector<Polynomial> grad;
-    std::vector<Polynomial> hess;  // row-major n x n
+    std::vector<Polynomial> hess;   // row-major n x n
+    std::vector<Polynomial> third;  // n x n x n, [(a n + b) n + i]
   };
   const Leaf& leafAt(int group, int leaf) const;
 

@@ -58,6 +58,10 @@ public:
   algebra::Interval pieceBound(int group, int piece, const algebra::Interval* box) const override;
   void pieceGradientBound(int group, int piece, const algebra::Interval* box, algebra::Interval* grad) const override;
   void pieceHessianBound(int group, int piece, const algebra::Interval* box, algebra::Interval* hess) const override;
+  bool providesThirdBounds() const override { return base_->providesThirdBounds(); }
+  bool pieceThirdBound(int group, int piece, const algebra::Interval* box, const algebra::Interval* dir,
+                       algebra::Interval* out) const override;
+  bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const override;
   std::string pieceName(int group, int piece) const override;
 
   /// True when the base set supplies Hessian enclosures.
@@ -127,6 +131,10 @@ public:
   algebra::Interval pieceBound(int group, int piece, const algebra::Interval* box) const override;
   void pieceGradientBound(int group, int piece, const algebra::Interval* box, algebra::Interval* grad) const override;
   void pieceHessianBound(int group, int piece, const algebra::Interval* box, algebra::Interval* hess) const override;
+  bool providesThirdBounds() const override { return parent_->providesThirdBounds(); }
+  bool pieceThirdBound(int group, int piece, const algebra::Interval* box, const algebra::Interval* dir,
+                       algebra::Interval* out) const override;
+  bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const override;
   std::string pieceName(int group, int piece) const override { return parent_->pieceName(group, piece); }
 
   double value() const { return c_; }
@@ -152,7 +160,7 @@ private:
 /// reach past the pole |v| = 1 stay finite (the roadmap's rotated boxes and
 /// slice lines do; their parts outside the set's box are excluded by its
 /// faces, whatever the chart gives there). Point values and certified
-/// enclosures of u, u' and u'' (value, slope, curvature).
+/// enclosures of u, u', u'' and u''' (value, slope, curvature, third).
 class QuarterChart {
 public:
   explicit QuarterChart(double knot = 0.99);
@@ -160,9 +168,13 @@ public:
   double value(double v) const;
   double slope(double v) const;
   double curvature(double v) const;
+  /// The third derivative: 0 beyond the knot, where the continuation is
+  /// quadratic; over an interval reaching the knot, both sides are enclosed.
+  double third(double v) const;
   algebra::Interval value(const algebra::Interval& v) const;
   algebra::Interval slope(const algebra::Interval& v) const;
   algebra::Interval curvature(const algebra::Interval& v) const;
+  algebra::Interval third(const algebra::Interval& v) const;
   /// v = u / (1 + sqrt(1 + u^2)), the inverse on (-1, 1) (|u| within the knot's image).
   static double inverse(double u) { return u / (1.0 + std::sqrt(1.0 + u * u)); }
 
@@ -231,6 +243,10 @@ public:
   algebra::Interval pieceBound(int group, int piece, const algebra::Interval* box) const override;
   void pieceGradientBound(int group, int piece, const algebra::Interval* box, algebra::Interval* grad) const override;
   void pieceHessianBound(int group, int piece, const algebra::Interval* box, algebra::Interval* hess) const override;
+  bool providesThirdBounds() const override { return base_->providesThirdBounds(); }
+  bool pieceThirdBound(int group, int piece, const algebra::Interval* box, const algebra::Interval* dir,
+                       algebra::Interval* out) const override;
+  bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const override;
   std::string pieceName(int group, int piece) const override { return base_->pieceName(group, piece); }
   void groupBoundsMapped(int group, const constraints::MappedBox& b, algebra::Interval* out) const override;
   algebra::Interval boundMapped(int group, int leaf, const constraints::MappedBox& b) const override;
