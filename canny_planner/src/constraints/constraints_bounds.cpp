@@ -510,7 +510,7 @@ double Constraints::pieceValue(int group, int piece, const double* x) const {
 
 template <class S>
 bool Constraints::twistPieceDerivatives(int group, int piece, const std::vector<HTransform<S>>& X, const S* x, S* grad,
-                                        S* hess) const {
+                                        S* hess, const S* dir, S* third) const {
   const PrimitiveRef ref = pieceRef(group, piece);
   if (!centred_ || ref.type == PrimitiveType::C) return false;
   for (const auto& T : X)
@@ -544,7 +544,10 @@ bool Constraints::twistPieceDerivatives(int group, int piece, const std::vector<
     cache.owner = instance_;
     cache.key = key;
   }
-  detail::twistDerivatives(N, V, a ? bP : bQ, a ? bQ : bP, cache.t, moves_.data(), dimension(), grad, hess);
+  if (third)
+    detail::twistThird(N, V, a ? bP : bQ, a ? bQ : bP, cache.t, moves_.data(), dimension(), dir, third);
+  else
+    detail::twistDerivatives(N, V, a ? bP : bQ, a ? bQ : bP, cache.t, moves_.data(), dimension(), grad, hess);
   return true;
 }
 
@@ -636,12 +639,16 @@ void Constraints::pieceThirdAt(int group, int piece, const T* at, const T* dir, 
 
 bool Constraints::pieceThirdBound(int group, int piece, const Interval* box, const Interval* dir,
                                   Interval* out) const {
-  pieceThirdAt(group, piece, box, dir, out);
+  if (!twistPieceDerivatives(group, piece, transformsAt<Interval>(space_, box, dimension(), seedValues<Interval>), box,
+                             static_cast<Interval*>(nullptr), static_cast<Interval*>(nullptr), dir, out))
+    pieceThirdAt(group, piece, box, dir, out);
   return true;
 }
 
 bool Constraints::pieceThird(int group, int piece, const double* x, const double* dir, double* out) const {
-  pieceThirdAt(group, piece, x, dir, out);
+  if (!twistPieceDerivatives(group, piece, transformsAt<double>(space_, x, dimension(), seedValues<double>), x,
+                             static_cast<double*>(nullptr), static_cast<double*>(nullptr), dir, out))
+    pieceThirdAt(group, piece, x, dir, out);
   return true;
 }
 

@@ -14,10 +14,18 @@
 // rigidly). Differentiating these expressions once more, with J_i, w_i and
 // e_i carried by the parent body of joint i, gives the second derivatives.
 // The chart maps them to the coordinates: theta = m + 2 atan(u), so
-// theta' = 2 / (1 + u^2) and theta'' = -4 u / (1 + u^2)^2.
+// theta' = 2 / (1 + u^2), theta'' = -4 u / (1 + u^2)^2 and
+// theta^(3) = (12 u^2 - 4) / (1 + u^2)^3.
+//
+// Third derivatives (twistThird) differentiate the Hessian's expression once
+// more: its inputs (N, X, the joint axes and origins, theta' and theta'') are
+// evaluated as duals that carry their rates under each coordinate, which
+// are the same rules again (w_k x v for a direction, w_k x (p - J_k) for a
+// point, on the bodies joint k moves).
 
 #include <vector>
 
+#include "canny_planner/algebra/dual.h"
 #include "canny_planner/cspace/configuration_space.h"
 #include "canny_planner/cspace/homogeneous_transform.h"
 
@@ -32,7 +40,7 @@ inline algebra::Interval square(const algebra::Interval& x) { return algebra::sq
 template <class S>
 struct Twists {
   std::vector<cspace::Vec3<S>> axis, origin;
-  std::vector<S> d1, d2;
+  std::vector<S> d1, d2, d3;
   std::vector<int> carrier;
   std::vector<char> revolute;
 };
@@ -46,6 +54,7 @@ void twistsAt(const cspace::ConfigurationSpace& space, const std::vector<cspace:
   t.origin.resize(n);
   t.d1.resize(n);
   t.d2.resize(n);
+  t.d3.resize(n);
   t.carrier.resize(n);
   t.revolute.resize(n);
   const cspace::RobotModel& robot = space.robot();
@@ -65,9 +74,11 @@ void twistsAt(const cspace::ConfigurationSpace& space, const std::vector<cspace:
       const S w = S(1.0) + square(u[i]);
       t.d1[i] = S(2.0) / w;
       t.d2[i] = S(-4.0) * u[i] / (w * w);
+      t.d3[i] = (S(12.0) * square(u[i]) - S(4.0)) / (w * w * w);
     } else {
       t.d1[i] = S(1.0);
       t.d2[i] = S(0.0);
+      t.d3[i] = S(0.0);
     }
   }
 }
@@ -115,6 +126,67 @@ void twistDerivatives(const cspace::Vec3<S>& N, const cspace::Vec3<S>& X, int F,
       }
       hess[i * n + j] = h;
     }
+  }
+}
+
+/// out[k] = sum_ab dir_a dir_b d^3 f / (du_a du_b du_k) for the piece of
+/// twistDerivatives (same arguments), from the derivative of its Hessian.
+template <class S>
+void twistThird(const cspace::Vec3<S>& N, const cspace::Vec3<S>& X, int F, int V, const Twists<S>& t,
+                const char* moves, int n, const S* dir, S* out) {
+  using D = algebra::Dual<S, Eigen::Dynamic>;
+  using V3 = cspace::Vec3<S>;
+  auto mv = [&](int body, int k) { return body >= 0 && moves[static_cast<size_t>(body) * n + k] != 0; };
+  // A vector of S with its rates (one vector per coordinate) as a vector of duals.
+  auto lift = [&](const V3& v, const std::vector<V3>& rate) {
+    cspace::Vec3<D> r;
+    for (int c = 0; c < 3; ++c) {
+      typename D::Vec g = D::Vec::Constant(n, S(0.0));
+      for (int k = 0; k < n; ++k) g[k] = rate[k][c];
+      r[c] = D(v[c], g);
+    }
+    return r;
+  };
+  const V3 zero{S(0.0), S(0.0), S(0.0)};
+  std::vector<V3> rate(n);
+  // A point (or direction) on `body` turns about (slides along) joint k when k moves the body.
+  auto pointRates = [&](const V3& p, int body) {
+    for (int k = 0; k < n; ++k)
+      rate[k] = !mv(body, k) ? zero
+                              : (t.revolute[k] ? cspace::scale(cspace::cross(t.axis[k], p - t.origin[k]), t.d1[k]) : t.axis[k]);
+  };
+  auto directionRates = [&](const V3& v, int body) {
+    for (int k = 0; k < n; ++k)
+      rate[k] = mv(body, k) && t.revolute[k] ? cspace::scale(cspace::cross(t.axis[k], v), t.d1[k]) : zero;
+  };
+  Twists<D> td;
+  td.axis.resize(n);
+  td.origin.resize(n);
+  td.d1.resize(n);
+  td.d2.resize(n);
+  td.carrier = t.carrier;
+  td.revolute = t.revolute;
+  for (int i = 0; i < n; ++i) {
+    directionRates(t.axis[i], t.carrier[i]);
+    td.axis[i] = lift(t.axis[i], rate);
+    pointRates(t.origin[i], t.carrier[i]);
+    td.origin[i] = lift(t.origin[i], rate);
+    td.d1[i] = D::variable(t.d1[i], i, n);  // d theta'_i / du_k = delta_ik theta''_i
+    td.d1[i].d[i] = t.d2[i];
+    td.d2[i] = D::variable(t.d2[i], i, n);
+    td.d2[i].d[i] = t.d3[i];
+  }
+  directionRates(N, F);
+  const cspace::Vec3<D> Nd = lift(N, rate);
+  pointRates(X, V);
+  const cspace::Vec3<D> Xd = lift(X, rate);
+  std::vector<D> g(n), h(static_cast<size_t>(n) * n);
+  twistDerivatives(Nd, Xd, F, V, td, moves, n, g.data(), h.data());
+  for (int k = 0; k < n; ++k) {
+    S s(0.0);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) s = s + h[a * n + b].grad(k) * dir[a] * dir[b];
+    out[k] = s;
   }
 }
 

@@ -19,8 +19,9 @@ class Pieces : public ::testing::TestWithParam<const char*> {};
 
 // At every sampled point of a random box the leaf's value is the value of one
 // of its candidate pieces over that box; piece bounds and gradient bounds
-// enclose the samples; piece gradients match central differences; the
-// piece numbering round-trips through pieceRef / pieceIndex.
+// enclose the samples; piece gradients, Hessians and third derivatives along
+// a direction match central differences; the piece numbering round-trips
+// through pieceRef / pieceIndex.
 TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
   const std::string name = GetParam();
   auto cs = fixtures::loadSpace(name);
@@ -49,7 +50,13 @@ TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
       for (int i = 0; i < n; ++i) y[i] = box[i].lo() + box[i].width() * U(rng);
       const double v = con->value(g, l, y.data());
       bool matched = false;
-      for (int p : cand) matched = matched || std::fabs(con->pieceValue(g, p, y.data()) - v) <= 1e-9 * (1 + std::fabs(v));
+      // A type C piece is the +C form; a leaf may take -C (the same function up to sign).
+      for (int p : cand) {
+        const double pv = con->pieceValue(g, p, y.data());
+        const bool typeC = con->pieceRef(g, p).type == PrimitiveType::C;
+        matched = matched || std::fabs(pv - v) <= 1e-9 * (1 + std::fabs(v)) ||
+                  (typeC && std::fabs(pv + v) <= 1e-9 * (1 + std::fabs(v)));
+      }
       // The critical primitive of the leaf is one of the candidates (or an exactly-zero piece left out).
       const int crit = con->pieceIndex(g, con->criticalPrimitive(g, l, y.data()));
       EXPECT_TRUE(matched || (degenerate && v == 0.0)) << name << " leaf value " << v << " is no candidate's";
@@ -91,6 +98,31 @@ TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
           const double fd2 = (gp[j] - gm[j]) / (2 * hh);
           EXPECT_NEAR(hy[i * n + j], fd2, 1e-4 * (1 + std::fabs(fd2))) << name << " Hessian " << i << "," << j;
         }
+      }
+      // Third derivatives along a random direction: the enclosure holds the
+      // point value, which matches central differences of the Hessian.
+      std::vector<double> d(n), ty(n), hp(n * n), hm(n * n);
+      std::vector<Interval> di(n), tb(n);
+      for (int i = 0; i < n; ++i) {
+        d[i] = 2 * U(rng) - 1;
+        di[i] = Interval(d[i]);
+      }
+      ASSERT_TRUE(con->providesThirdBounds());
+      ASSERT_TRUE(con->pieceThirdBound(g, p, box.data(), di.data(), tb.data()));
+      ASSERT_TRUE(con->pieceThird(g, p, y.data(), d.data(), ty.data()));
+      for (int k = 0; k < n; ++k) {
+        EXPECT_TRUE(tb[k].lo() - 1e-12 <= ty[k] && ty[k] <= tb[k].hi() + 1e-12)
+            << name << " third " << k << ": " << ty[k] << " outside [" << tb[k].lo() << ", " << tb[k].hi() << "]";
+        auto yp = y, ym = y;
+        const double h3 = 1e-5;
+        yp[k] += h3;
+        ym[k] -= h3;
+        con->pieceHessian(g, p, yp.data(), hp.data());
+        con->pieceHessian(g, p, ym.data(), hm.data());
+        double fd3 = 0.0;
+        for (int a = 0; a < n; ++a)
+          for (int b2 = 0; b2 < n; ++b2) fd3 += (hp[a * n + b2] - hm[a * n + b2]) / (2 * h3) * d[a] * d[b2];
+        EXPECT_NEAR(ty[k], fd3, 1e-4 * (1 + std::fabs(fd3))) << name << " third " << k;
       }
     }
   }

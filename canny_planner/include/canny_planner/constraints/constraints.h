@@ -266,15 +266,16 @@ private:
   /// Primitive r of a pair, given the body transforms (double, duals or intervals).
   template <class S>
   S primitiveAt(int group, const PrimitiveRef& r, const std::vector<cspace::HTransform<S>>& X) const;
-  /// Gradient (and Hessian, if hess) of a type A or B piece from the joint
-  /// twists (twist_derivatives.h) at a point or over a box whose transforms
-  /// are X; false where they do not apply (no centred forms, type C, w != 1).
-  /// pieceThird / pieceThirdBound for double or interval scalars.
+  /// pieceThird / pieceThirdBound for double or interval scalars, by nested duals.
   template <class T>
   void pieceThirdAt(int group, int piece, const T* at, const T* dir, T* out) const;
+  /// Gradient (and Hessian, if hess) of a type A or B piece from the joint
+  /// twists (twist_derivatives.h) at a point or over a box whose transforms
+  /// are X; with `third`, instead the third derivatives along `dir`
+  /// (twistThird). False where they do not apply (no centred forms, type C, w != 1).
   template <class S>
   bool twistPieceDerivatives(int group, int piece, const std::vector<cspace::HTransform<S>>& X, const S* x, S* grad,
-                             S* hess) const;
+                             S* hess, const S* dir = nullptr, S* third = nullptr) const;
 
   std::shared_ptr<const cspace::ConfigurationSpace> space_;
   std::vector<RobotPiece> robot_;
