@@ -135,6 +135,7 @@ TEST(RoadmapQuery, OutsidePointsAreRejected) {
   EXPECT_THROW(rm->query(Eigen::Vector2d(0, 0), Eigen::Vector3d(1, 0, 0)), canny::Error);
 }
 
+// The torus of figures 4.10-4.11: the four Morse points of the height, and its folds.
 TEST(RoadmapTorus, FourCriticalPointsOfHeight) {
   TestSet t = solidTorus();
   auto rm = Roadmap::build(t.set);
@@ -142,6 +143,12 @@ TEST(RoadmapTorus, FourCriticalPointsOfHeight) {
   for (const auto& n : rm->graph().nodes())
     if (n.kind == NodeKind::Critical && n.label.rfind("critical:", 0) == 0 && n.leaves.size() == 1 && n.leaves[0].group == 0) ++morse;
   EXPECT_EQ(morse, 4);
+  // In the generic rotation its silhouette has folds; with third derivatives
+  // they are proven events and the build is certified.
+  int folds = 0;
+  for (const auto& n : rm->graph().nodes()) folds += n.label.rfind("fold:", 0) == 0 && n.certainty == Certainty::Proven;
+  EXPECT_GE(folds, 1);
+  EXPECT_TRUE(rm->certified()) << rm->stats().firstUndecided();
 }
 
 // Localization's memory budget: a build that runs out of it stops searching
