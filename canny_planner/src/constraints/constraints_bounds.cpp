@@ -652,6 +652,18 @@ bool Constraints::pieceThird(int group, int piece, const double* x, const double
   return true;
 }
 
+bool Constraints::pieceFlatDirection(int group, int piece, Interval* dir) const {
+  const int n = dimension();
+  const PairShapes pair = pairShapes(group);
+  auto moves = [&](int body, int i) { return body >= 0 && moves_[static_cast<size_t>(body) * n + i] != 0; };
+  for (int k = 0; k < n; ++k)
+    if (moves(pair.bodyP, k) == moves(pair.bodyQ, k)) {
+      for (int i = 0; i < n; ++i) dir[i] = Interval(i == k ? 1.0 : 0.0);
+      return true;
+    }
+  return false;
+}
+
 std::string Constraints::pieceName(int group, int piece) const {
   return primitiveName(group, pieceRef(group, piece));
 }

@@ -23,10 +23,11 @@ double maxWidth(const Box& X, int* arg = nullptr) {
   return w;
 }
 
-enum class Step { Excluded, Proven, Shrunk, Split, NoJacobian };
+enum class Step { Excluded, Discarded, Proven, Shrunk, Split, NoJacobian };  // Discarded: by the caller
 
-// One Krawczyk step; on Shrunk, X is replaced by X ∩ K.
-Step krawczykStep(const SquareSystem& sys, Box& X, CertifiedRoot* root) {
+// One Krawczyk step; on Shrunk, X is replaced by X ∩ K. The caller's
+// exclusion, when given, is asked after the cheaper exclusion by F alone.
+Step krawczykStep(const SquareSystem& sys, Box& X, CertifiedRoot* root, const BoxExclusion* exclude = nullptr) {
   const int n = sys.n;
   Box F(n), J(n * n);
   if (sys.values) {  // exclusion by F alone first
@@ -34,6 +35,7 @@ Step krawczykStep(const SquareSystem& sys, Box& X, CertifiedRoot* root) {
     for (int i = 0; i < n; ++i)
       if (!F[i].containsZero()) return Step::Excluded;
   }
+  if (exclude && *exclude && (*exclude)(X.data())) return Step::Discarded;
   bool jac = sys.box(X.data(), F.data(), J.data());
   for (int i = 0; i < n; ++i)
     if (!F[i].containsZero()) return Step::Excluded;
@@ -154,10 +156,10 @@ KrawczykResult solveSquareSystem(const SquareSystem& sys, const std::vector<Inte
       res.undecided.push_back(X);
       continue;
     }
-    if (exclude && exclude(X.data())) continue;
-    ++res.boxesProcessed;
     CertifiedRoot root;
-    Step s = krawczykStep(sys, X, &root);
+    Step s = krawczykStep(sys, X, &root, &exclude);
+    if (s == Step::Discarded) continue;
+    ++res.boxesProcessed;
     if (s == Step::Excluded) continue;
     if (s == Step::Proven) {
       // Tighten the enclosure a little (Krawczyk on its own output).

@@ -500,6 +500,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   progress(0.05, "events");
   AtomEvaluator ev(set);
   std::vector<Event> events;
+  std::map<LeafId, FlatSilhouette> flat;
   for (const auto& spec : eventSystems(m, combos, &set)) {
     if (cancelled(opt)) {
       res.stats.cancelled = true;
@@ -513,6 +514,15 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     // Only where localization saw this combination can its stratum (hence
     // the event) lie: solve in each of those boxes (closed, so a root on a
     // shared face is found from both sides and kept once).
+    // A piece constant along a direction across the slices: its critical and
+    // fold systems are decided once, in one slice (flatSilhouette), instead
+    // of in every box where it may vanish.
+    if (m == 3 && spec.leaves.size() == 1 && (spec.kind == EventKind::Critical || spec.kind == EventKind::Fold) &&
+        flatAcrossSlices(set, spec.leaves[0])) {
+      auto it = flat.find(spec.leaves[0]);
+      if (it == flat.end()) it = flat.emplace(spec.leaves[0], flatSilhouette(setPtr, spec.leaves[0], ko)).first;
+      if (it->second.decided && (spec.kind == EventKind::Critical ? it->second.noCritical : it->second.noFold)) continue;
+    }
     const std::vector<int>& where = loc.combos.at(spec.combo);
     KrawczykResult kr;
     for (int wi : where) {

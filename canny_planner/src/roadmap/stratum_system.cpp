@@ -292,6 +292,41 @@ bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>
   return true;
 }
 
+bool flatAcrossSlices(const constraints::MinMaxSet& set, LeafId piece) {
+  if (set.dimension() != 3) return false;
+  std::vector<Interval> d(3);
+  return set.pieceFlatDirection(piece.group, piece.leaf, d.data()) && !d[0].containsZero();
+}
+
+FlatSilhouette flatSilhouette(const std::shared_ptr<const constraints::MinMaxSet>& set, LeafId piece,
+                              const KrawczykOptions& options) {
+  FlatSilhouette r;
+  std::vector<Interval> d(3);
+  if (set->dimension() != 3 || !set->pieceFlatDirection(piece.group, piece.leaf, d.data()) || d[0].containsZero())
+    return r;
+  const std::vector<Interval>& Y = set->box();
+  const double c = Y[0].mid();
+  // The box's shadow along d on y1 = c (for every direction in the enclosure d).
+  const Interval t = (Y[0] - Interval(c)) / d[0];
+  const std::vector<Interval> Z{Y[1] - t * d[1], Y[2] - t * d[2]};
+  auto slice = std::make_shared<SliceSet>(set, c);
+  AtomEvaluator ev(*slice);
+  const SquareSystem sys = ev.system({Atom{Atom::Value, piece, {}, 0}, Atom{Atom::Partial, piece, {}, 1}});
+  const KrawczykResult kr = solveSquareSystem(sys, Z, options);
+  r.roots = static_cast<int>(kr.roots.size());
+  if (!kr.undecided.empty()) return r;
+  r.decided = true;
+  r.noCritical = r.noFold = true;
+  std::vector<Interval> g(2), H(4);
+  for (const auto& root : kr.roots) {
+    slice->pieceGradientBound(piece.group, piece.leaf, root.box.data(), g.data());
+    slice->pieceHessianBound(piece.group, piece.leaf, root.box.data(), H.data());
+    if (g[0].containsZero()) r.noCritical = false;  // d2 g: the slice's first coordinate is y2
+    if (H[3].containsZero()) r.noFold = false;      // d33 g
+  }
+  return r;
+}
+
 Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const Interval* X) {
   // `zero` names pieces ({group, piece}) assumed to vanish at the point. It
   // lies on the boundary stratum of those pieces when every other group is

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <string>
 
 #include <Eigen/QR>
 
 #include "canny_planner/algebra/error.h"
+#include "canny_planner/cspace/homogeneous_transform.h"
 
 namespace canny::roadmap {
 
@@ -251,6 +253,25 @@ bool RotatedSet::pieceThird(int group, int piece, const double* y, const double*
   Eigen::VectorXd gx(n_);
   if (!base_->pieceThird(group, piece, x.data(), d.data(), gx.data())) return false;
   Eigen::Map<Eigen::VectorXd>(out, n_) = Q_ * gx;
+  return true;
+}
+
+bool RotatedSet::pieceFlatDirection(int group, int piece, Interval* dir) const {
+  if (isFace(group) || n_ != 3) return false;
+  std::vector<Interval> d(n_);
+  if (!base_->pieceFlatDirection(group, piece, d.data())) return false;
+  int k = -1;
+  for (int i = 0; i < n_; ++i) {
+    if (d[i].lo() == 0.0 && d[i].hi() == 0.0) continue;
+    if (k >= 0 || !(d[i].lo() == d[i].hi())) return false;  // not a coordinate direction
+    k = i;
+  }
+  if (k < 0) return false;
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  const cspace::Vec3<Interval> a{Interval(Q_(0, i)), Interval(Q_(1, i)), Interval(Q_(2, i))};
+  const cspace::Vec3<Interval> b{Interval(Q_(0, j)), Interval(Q_(1, j)), Interval(Q_(2, j))};
+  const cspace::Vec3<Interval> nrm = cspace::cross(a, b);
+  for (int c = 0; c < 3; ++c) dir[c] = nrm[c];
   return true;
 }
 
@@ -529,28 +550,53 @@ Interval QuarterChart::curvatureAt(double x) const {
 
 // u is increasing, u' is even and increasing in |v|, u'' is increasing (odd
 // within the knot, constant beyond): each is bounded by its ends.
-Interval QuarterChart::value(const Interval& v) const {
-  if (v.isEmpty() || !v.isFinite()) return Interval::entire();
-  return Interval(valueAt(v.lo()).lo(), valueAt(v.hi()).hi());
+Interval QuarterChart::value(const Interval& v) const { return remembered(0, v); }
+Interval QuarterChart::slope(const Interval& v) const { return remembered(1, v); }
+Interval QuarterChart::curvature(const Interval& v) const { return remembered(2, v); }
+Interval QuarterChart::third(const Interval& v) const { return remembered(3, v); }
+
+Interval QuarterChart::remembered(int what, const Interval& v) const {
+  // The roadmap bounds many pieces over one box in a row: the last few
+  // intervals' enclosures are kept per thread (direct-mapped on the endpoints;
+  // the knot is part of the key, and the enclosures depend on nothing else).
+  struct Slot {
+    double k = 0.0, lo = 0.0, hi = 0.0;
+    unsigned have = 0;
+    Interval r[4];
+  };
+  thread_local Slot slots[32];
+  std::uint64_t a = 0, b = 0;
+  const double lo = v.lo(), hi = v.hi();
+  std::memcpy(&a, &lo, sizeof a);
+  std::memcpy(&b, &hi, sizeof b);
+  Slot& s = slots[((a * 0x9E3779B97F4A7C15ull) ^ (b * 0xC2B2AE3D27D4EB4Full)) >> 59];
+  if (!(s.k == k_ && s.lo == lo && s.hi == hi)) {
+    s.k = k_;
+    s.lo = lo;
+    s.hi = hi;
+    s.have = 0;
+  }
+  if (!(s.have & (1u << what))) {
+    s.r[what] = enclose(what, v);
+    s.have |= 1u << what;
+  }
+  return s.r[what];
 }
 
-Interval QuarterChart::slope(const Interval& v) const {
+Interval QuarterChart::enclose(int what, const Interval& v) const {
   if (v.isEmpty() || !v.isFinite()) return Interval::entire();
-  return Interval(slopeAt(v.mig()).lo(), slopeAt(v.mag()).hi());
-}
-
-Interval QuarterChart::curvature(const Interval& v) const {
-  if (v.isEmpty() || !v.isFinite()) return Interval::entire();
-  return Interval(curvatureAt(v.lo()).lo(), curvatureAt(v.hi()).hi());
-}
-
-// u^(3) is even and increasing in |v| within the knot, and 0 beyond it.
-Interval QuarterChart::third(const Interval& v) const {
-  if (v.isEmpty() || !v.isFinite()) return Interval::entire();
-  const double a = v.mig(), b = v.mag();
-  if (a > k_) return Interval(0.0);
-  const Interval inner(thirdFormula(Interval(a)).lo(), thirdFormula(Interval(std::min(b, k_))).hi());
-  return b >= k_ ? algebra::hull(inner, Interval(0.0)) : inner;
+  switch (what) {
+    case 0: return Interval(valueAt(v.lo()).lo(), valueAt(v.hi()).hi());
+    case 1: return Interval(slopeAt(v.mig()).lo(), slopeAt(v.mag()).hi());
+    case 2: return Interval(curvatureAt(v.lo()).lo(), curvatureAt(v.hi()).hi());
+    default: {
+      // u^(3) is even and increasing in |v| within the knot, and 0 beyond it.
+      const double a = v.mig(), b = v.mag();
+      if (a > k_) return Interval(0.0);
+      const Interval inner(thirdFormula(Interval(a)).lo(), thirdFormula(Interval(std::min(b, k_))).hi());
+      return b >= k_ ? algebra::hull(inner, Interval(0.0)) : inner;
+    }
+  }
 }
 
 bool QuarterAngleSet::chartable(const Interval& range) {
@@ -824,6 +870,16 @@ bool QuarterAngleSet::pieceThird(int group, int piece, const double* v, const do
   base_->pieceGradient(group, piece, u.data(), g.data());
   base_->pieceHessian(group, piece, u.data(), H.data());
   composeThird(n_, dir, s1.data(), s2.data(), s3.data(), g.data(), H.data(), Tee.data(), out);
+  return true;
+}
+
+bool QuarterAngleSet::pieceFlatDirection(int group, int piece, Interval* dir) const {
+  if (!base_->pieceFlatDirection(group, piece, dir)) return false;
+  for (int i = 0; i < n_; ++i)  // a coordinate direction (only those survive a chart per coordinate)
+    if (charted_[i] && !(dir[i].lo() == 0.0 && dir[i].hi() == 0.0)) {
+      for (int k = 0; k < n_; ++k)
+        if (k != i && !(dir[k].lo() == 0.0 && dir[k].hi() == 0.0)) return false;
+    }
   return true;
 }
 

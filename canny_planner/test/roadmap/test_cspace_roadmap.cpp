@@ -21,6 +21,8 @@
 #include "canny_planner/cspace/robot_model.h"
 #include "canny_planner/geometry/scene_loader.h"
 #include "canny_planner/roadmap/roadmap.h"
+#include "canny_planner/roadmap/stratum_system.h"
+#include "canny_planner/roadmap/transformed_set.h"
 
 using namespace canny;
 
@@ -494,6 +496,55 @@ objects:
   EXPECT_GT(checked, 1000);
 }
 
+// Pieces of a pair that a joint moves together (link1 against link3 under
+// joint1, link1 against the block under joints 2 and 3) are constant along
+// that coordinate; through the chart and the generic rotation the direction
+// given is the normal (Q e_i) x (Q e_j). Values stay put along it, and every
+// gradient (of the piece and of its derivative in x3) is orthogonal to it.
+TEST(FlatPieces, ConstantAlongTheirDirectionThroughTheChartAndTheRotation) {
+  auto c = problem("planar_3r", geometry::loadSceneString(R"(frame: world
+objects:
+  - id: block
+    type: box
+    dimensions: [0.14, 0.14, 0.3]
+    position: [0.95, 0.4, 0.15]
+    orientation: [0, 0, 0.2474040, 0.9689124]
+)", "."));
+  constraints::PrismFormOptions po;
+  po.exactContacts = true;
+  auto pf = constraints::PrismForm::build(c, nullptr, po);
+  ASSERT_TRUE(pf);
+  const int n = 3;
+  auto q = std::make_shared<roadmap::QuarterAngleSet>(pf, std::vector<bool>(n, true));
+  roadmap::RotatedSet rs(q, roadmap::genericRotation(n, 1));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0, 1);
+  int flatPieces = 0;
+  for (int g = 0; g < pf->numGroups(); ++g)
+    for (int p = 0; p < pf->numPieces(g); ++p) {
+      std::vector<algebra::Interval> D(n);
+      if (!rs.pieceFlatDirection(g, p, D.data())) continue;
+      ++flatPieces;
+      EXPECT_TRUE(roadmap::flatAcrossSlices(rs, {g, p}));
+      Eigen::Vector3d d(D[0].mid(), D[1].mid(), D[2].mid());
+      for (int i = 0; i < n; ++i) EXPECT_LT(D[i].width(), 1e-14);
+      d.normalize();
+      for (int it = 0; it < 10; ++it) {
+        Eigen::Vector3d y;
+        for (int i = 0; i < n; ++i) y[i] = rs.box()[i].lo() + (0.1 + 0.8 * U(rng)) * rs.box()[i].width();
+        const Eigen::Vector3d z = y + 0.05 * (U(rng) - 0.5) * d;
+        EXPECT_NEAR(rs.pieceValue(g, p, y.data()), rs.pieceValue(g, p, z.data()), 1e-12) << rs.pieceName(g, p);
+        std::vector<double> grad(n), hess(n * n);
+        rs.pieceGradient(g, p, y.data(), grad.data());
+        rs.pieceHessian(g, p, y.data(), hess.data());
+        const Eigen::Vector3d gv(grad[0], grad[1], grad[2]), h3(hess[6], hess[7], hess[8]);
+        EXPECT_NEAR(gv.dot(d), 0.0, 1e-12 * (1 + gv.norm()));
+        EXPECT_NEAR(h3.dot(d), 0.0, 1e-12 * (1 + h3.norm()));
+      }
+    }
+  EXPECT_GT(flatPieces, 50);
+}
+
 // The chart's continuation past its knot is C^2 and its enclosures hold
 // point values on intervals within, across and beyond the knot (and past the
 // pole |v| = 1 of the formula).
@@ -521,8 +572,9 @@ TEST(QuarterChart, ContinuesPastTheKnotAndEncloses) {
       const double h = 1e-6;
       EXPECT_NEAR(c.slope(v), (c.value(v + h) - c.value(v - h)) / (2 * h), 1e-5 * (1 + c.slope(v)));
       EXPECT_NEAR(c.curvature(v), (c.slope(v + h) - c.slope(v - h)) / (2 * h), 1e-4 * (1 + std::fabs(c.curvature(v))));
-      if (std::fabs(std::fabs(v) - k) > 2 * h)  // the third derivative jumps to 0 at the knot
+      if (std::fabs(std::fabs(v) - k) > 2 * h) {  // the third derivative jumps to 0 at the knot
         EXPECT_NEAR(c.third(v), (c.curvature(v + h) - c.curvature(v - h)) / (2 * h), 1e-3 * (1 + c.third(v)));
+      }
     }
   }
 }

@@ -351,6 +351,62 @@ TEST(FoldEvents, TheCuspsRoadmapIsCertifiedThroughItsFold) {
   EXPECT_NE(bare->stats().firstUndecided().find("fold"), std::string::npos) << bare->stats().firstUndecided();
 }
 
+namespace {
+// A polynomial set whose leaves do not depend on x1, and which says so.
+class FlatInX1 : public PolynomialSet {
+public:
+  using PolynomialSet::PolynomialSet;
+  bool pieceFlatDirection(int, int, Interval* dir) const override {
+    dir[0] = Interval(1.0);
+    dir[1] = dir[2] = Interval(0.0);
+    return true;
+  }
+};
+
+template <class Set>
+std::shared_ptr<Set> cylinderOver(const Polynomial& g) {
+  return std::make_shared<Set>("cylinder", std::vector<Interval>{Interval(-1, 1), Interval(-0.9, 1.1), Interval(-1.05, 0.95)},
+                               std::vector<std::vector<Polynomial>>{{g}});
+}
+}  // namespace
+
+// A piece constant along a direction across the slices: its critical and
+// fold systems are decided in one slice. Over the curve x2 = x3^3 + x3^2 - 0.1
+// the silhouette (d3 g = 0) has two points per slice, neither an inflection
+// nor a critical point: no solution of either system. Over x2 = x3^3 the
+// silhouette point is the curve's inflection (a line of fold solutions, with a
+// singular slice system): not decided, so the builder solves as before.
+TEST(FlatPieces, SilhouetteDecidedInOneSlice) {
+  const Polynomial x2 = Polynomial::coordinate(3, 1), x3 = Polynomial::coordinate(3, 2);
+  KrawczykOptions ko;
+  auto generic = std::make_shared<RotatedSet>(cylinderOver<FlatInX1>(x2 - x3 * x3 * x3 - x3 * x3 + Polynomial::constant(3, 0.1)),
+                                              Eigen::MatrixXd::Identity(3, 3));
+  ASSERT_TRUE(flatAcrossSlices(*generic, {0, 0}));
+  const FlatSilhouette a = flatSilhouette(generic, {0, 0}, ko);
+  EXPECT_TRUE(a.decided);
+  EXPECT_TRUE(a.noCritical);
+  EXPECT_TRUE(a.noFold);
+  EXPECT_EQ(a.roots, 2);
+  auto inflected = std::make_shared<RotatedSet>(cylinderOver<FlatInX1>(x2 - x3 * x3 * x3), Eigen::MatrixXd::Identity(3, 3));
+  const FlatSilhouette b = flatSilhouette(inflected, {0, 0}, ko);
+  EXPECT_FALSE(b.decided && b.noFold);
+}
+
+// The build decides those systems in one slice and gives the same graph as
+// the build that solves them box by box.
+TEST(FlatPieces, BuildIsTheSameWithTheSliceDecision) {
+  const Polynomial x2 = Polynomial::coordinate(3, 1), x3 = Polynomial::coordinate(3, 2);
+  const Polynomial g = x2 - x3 * x3 * x3 - x3 * x3 + Polynomial::constant(3, 0.1);
+  auto withFlat = Roadmap::build(cylinderOver<FlatInX1>(g));
+  auto without = Roadmap::build(cylinderOver<PolynomialSet>(g));
+  EXPECT_TRUE(withFlat->certified()) << withFlat->stats().firstUndecided();
+  EXPECT_TRUE(without->certified()) << without->stats().firstUndecided();
+  EXPECT_EQ(withFlat->numComponents(), 1);
+  EXPECT_EQ(withFlat->numComponents(), floodFillComponents(*cylinderOver<PolynomialSet>(g), 30));
+  EXPECT_EQ(withFlat->graph().nodes().size(), without->graph().nodes().size());
+  EXPECT_EQ(withFlat->graph().edges().size(), without->graph().edges().size());
+}
+
 // A coordinate whose range reaches close to the chart's pole (a tan-half
 // joint limited to +-3.1415 rad: |u| = 21590) is refused at once, not
 // rounded outward step by step.

@@ -136,6 +136,11 @@ public:
   virtual bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const {
     return false;
   }
+  /// An enclosure (dimension() intervals) of a nonzero multiple of a
+  /// direction along which the piece is constant everywhere (so every
+  /// gradient of the piece and of its derivatives is orthogonal to it), or
+  /// false when none is known.
+  virtual bool pieceFlatDirection(int group, int piece, algebra::Interval* dir) const { return false; }
   ///@}
 
   /// \name Bounds over a mapped box (MappedBox)

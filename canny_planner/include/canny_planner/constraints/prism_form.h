@@ -123,6 +123,9 @@ public:
   bool pieceThirdBound(int group, int piece, const algebra::Interval* box, const algebra::Interval* dir,
                        algebra::Interval* out) const override;
   bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const override;
+  bool pieceFlatDirection(int group, int piece, algebra::Interval* dir) const override {
+    return c_->pieceFlatDirection(pairs_.at(group).group, sourceIndex(group, piece), dir);
+  }
   std::string pieceName(int group, int piece) const override;
 
   double equalityValue(int k, const double* x) const override { return c_->equalityValue(k, x); }

@@ -9,6 +9,7 @@
 /// vertices, critical points of π1 on curves, and the points where a
 /// silhouette curve meets another leaf's zero set.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -106,6 +107,28 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
 /// contact curve of two zero pieces is no leaf's value that may be its group's
 /// maximum there): the event solver's exclusion of sub-boxes.
 bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const algebra::Interval* X);
+
+/// \brief Silhouettes of a piece constant along a direction across the slices.
+///
+/// For a 3-D set and a piece g constant along a direction d with d1 != 0
+/// (MinMaxSet::pieceFlatDirection; e.g. a pair that the first joint moves
+/// together), g, its derivatives and so every equation of its critical system
+/// {g, d2 g, d3 g} and fold system {g, d3 g, d33 g} are constant along d. So
+/// their solutions are lines along d, and each crosses the slice y1 = c
+/// inside the shadow of the set's box along d. There it is a root of the
+/// slice's square system {g, d3 g}. flatSilhouette() solves that system
+/// (Krawczyk) and checks d2 g (critical) and d33 g (fold) over every root
+/// box: where one excludes 0 at every root and nothing is left undecided,
+/// that system has no solution in the set's box.
+bool flatAcrossSlices(const constraints::MinMaxSet& set, LeafId piece);
+struct FlatSilhouette {
+  bool decided = false;     ///< the slice's system was solved without undecided boxes
+  bool noCritical = false;  ///< the critical system has no solution in the box
+  bool noFold = false;      ///< the fold system has no solution in the box
+  int roots = 0;            ///< silhouette points in the slice
+};
+FlatSilhouette flatSilhouette(const std::shared_ptr<const constraints::MinMaxSet>& set, LeafId piece,
+                              const KrawczykOptions& options);
 
 /// Unit tangent of a curve from its Jacobian ((m-1) x m), sign by the generalized cross product.
 Eigen::VectorXd curveTangent(const Eigen::MatrixXd& J);

@@ -62,6 +62,10 @@ public:
   bool pieceThirdBound(int group, int piece, const algebra::Interval* box, const algebra::Interval* dir,
                        algebra::Interval* out) const override;
   bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const override;
+  /// In dimension 3, for a base direction along a coordinate k: the normal
+  /// (Q e_i) x (Q e_j) of the image of the other two coordinates, which holds
+  /// every gradient (y = Q x, gradients in y are Q times those in x).
+  bool pieceFlatDirection(int group, int piece, algebra::Interval* dir) const override;
   std::string pieceName(int group, int piece) const override;
 
   /// True when the base set supplies Hessian enclosures.
@@ -183,6 +187,9 @@ private:
   algebra::Interval valueAt(double x) const;
   algebra::Interval slopeAt(double x) const;
   algebra::Interval curvatureAt(double x) const;
+  /// Enclosure number `what` (value, slope, curvature, third) over v, and the same remembered.
+  algebra::Interval enclose(int what, const algebra::Interval& v) const;
+  algebra::Interval remembered(int what, const algebra::Interval& v) const;
   double k_;
   double P_, D_, C_;                 ///< u, u', u'' at the knot (rounded)
   algebra::Interval Pi_, Di_, Ci_;   ///< their enclosures
@@ -247,6 +254,8 @@ public:
   bool pieceThirdBound(int group, int piece, const algebra::Interval* box, const algebra::Interval* dir,
                        algebra::Interval* out) const override;
   bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const override;
+  /// The chart acts per coordinate: a coordinate direction stays one.
+  bool pieceFlatDirection(int group, int piece, algebra::Interval* dir) const override;
   std::string pieceName(int group, int piece) const override { return base_->pieceName(group, piece); }
   void groupBoundsMapped(int group, const constraints::MappedBox& b, algebra::Interval* out) const override;
   algebra::Interval boundMapped(int group, int leaf, const constraints::MappedBox& b) const override;
