@@ -365,13 +365,9 @@ TEST(CspaceRoadmap, PrismFormThreeComponentsCertifiedAcrossNearlyVerticalChords)
   EXPECT_EQ(across.status, roadmap::QueryStatus::ProvenNoPath) << across.reason;
 }
 
-// The quarter-angle chart over a real C-space: planar_3r (limits +-3 rad)
-// and a rotated box, exact contacts. Values are the base set's at the
-// chart's image, derivatives agree with central differences, and every
-// enclosure over rotated boxes (the roadmap's mapped boxes, the centred forms
-// carried through the chart) holds the sampled values, gradients, Hessians
-// and third derivatives along a coordinate of every piece.
-TEST(QuarterAngleSet, ComposesTheBaseSetAndEnclosesOverRotatedBoxes) {
+namespace {
+// planar_3r (limits +-3 rad) and a rotated block, in the prism form with exact contacts.
+std::shared_ptr<const constraints::PrismForm> planar3RAndARotatedBlock() {
   auto c = problem("planar_3r", geometry::loadSceneString(R"(frame: world
 objects:
   - id: block
@@ -382,7 +378,18 @@ objects:
 )", "."));
   constraints::PrismFormOptions po;
   po.exactContacts = true;
-  auto pf = constraints::PrismForm::build(c, nullptr, po);
+  return constraints::PrismForm::build(c, nullptr, po);
+}
+}  // namespace
+
+// The quarter-angle chart over a real C-space: planar_3r (limits +-3 rad)
+// and a rotated box, exact contacts. Values are the base set's at the
+// chart's image, derivatives agree with central differences, and every
+// enclosure over rotated boxes (the roadmap's mapped boxes, the centred forms
+// carried through the chart) holds the sampled values, gradients, Hessians
+// and third derivatives along a coordinate of every piece.
+TEST(QuarterAngleSet, ComposesTheBaseSetAndEnclosesOverRotatedBoxes) {
+  auto pf = planar3RAndARotatedBlock();
   ASSERT_TRUE(pf);
   const int n = pf->dimension();
   auto q = std::make_shared<roadmap::QuarterAngleSet>(pf, std::vector<bool>(n, true));
@@ -502,17 +509,7 @@ objects:
 // given is the normal (Q e_i) x (Q e_j). Values stay put along it, and every
 // gradient (of the piece and of its derivative in x3) is orthogonal to it.
 TEST(FlatPieces, ConstantAlongTheirDirectionThroughTheChartAndTheRotation) {
-  auto c = problem("planar_3r", geometry::loadSceneString(R"(frame: world
-objects:
-  - id: block
-    type: box
-    dimensions: [0.14, 0.14, 0.3]
-    position: [0.95, 0.4, 0.15]
-    orientation: [0, 0, 0.2474040, 0.9689124]
-)", "."));
-  constraints::PrismFormOptions po;
-  po.exactContacts = true;
-  auto pf = constraints::PrismForm::build(c, nullptr, po);
+  auto pf = planar3RAndARotatedBlock();
   ASSERT_TRUE(pf);
   const int n = 3;
   auto q = std::make_shared<roadmap::QuarterAngleSet>(pf, std::vector<bool>(n, true));
