@@ -653,6 +653,10 @@ bool Constraints::pieceThird(int group, int piece, const double* x, const double
 }
 
 bool Constraints::pieceFlatDirection(int group, int piece, Interval* dir) const {
+  // moves_ says which coordinates move a body along its chain; a mimic joint
+  // (driven by a coordinate from elsewhere) or a chart other than tan-half
+  // and linear is not in it (the same condition as the twist forms').
+  if (!centred_) return false;
   const int n = dimension();
   const PairShapes pair = pairShapes(group);
   auto moves = [&](int body, int i) { return body >= 0 && moves_[static_cast<size_t>(body) * n + i] != 0; };

@@ -196,15 +196,29 @@ KrawczykResult solveSquareSystem(const SquareSystem& sys, const std::vector<Inte
     stack.push_back(std::move(a));
     stack.push_back(std::move(b));
   }
-  // A solution on the common face of two proven boxes would be counted twice:
-  // drop a root whose point lies in another root's box (that box holds one solution).
+  // A solution on the common face of two proven boxes would be counted twice.
+  // A root whose point lies in another root's box is dropped when Krawczyk
+  // proves a single solution in (a slightly inflated) hull of both boxes (then
+  // both boxes hold that one); otherwise both are kept, so every solution
+  // stays in a kept box.
   std::vector<CertifiedRoot> unique;
   for (auto& r : res.roots) {
     bool dup = false;
     for (const auto& u : unique) {
       bool in = true;
-      for (int i = 0; i < sys.n; ++i) in = in && u.box[i].contains(r.x[i]);
-      if (in) dup = true;
+      for (int i = 0; i < sys.n && in; ++i) in = u.box[i].contains(r.x[i]);
+      if (!in) continue;
+      Box h(sys.n);  // the hull, a little inflated (as for a contracting box)
+      for (int i = 0; i < sys.n; ++i) {
+        const Interval b = algebra::hull(u.box[i], r.box[i]);
+        const double w = 0.2 * b.width() + 4e-16 * (1.0 + std::abs(b.mid()));
+        h[i] = Interval(b.lo() - w, b.hi() + w);
+      }
+      CertifiedRoot same;
+      if (krawczykStep(sys, h, &same) == Step::Proven) {
+        dup = true;
+        break;
+      }
     }
     if (!dup) unique.push_back(std::move(r));
   }

@@ -24,6 +24,7 @@ void BuildStats::merge(const BuildStats& o) {
   criticalPoints += o.criticalPoints;
   slices += o.slices;
   undecided += o.undecided;
+  flatSystems += o.flatSystems;
   freeBoxes += o.freeBoxes;
   blockedBoxes += o.blockedBoxes;
   boundaryBoxes += o.boundaryBoxes;
@@ -521,7 +522,10 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
         flatAcrossSlices(set, spec.leaves[0])) {
       auto it = flat.find(spec.leaves[0]);
       if (it == flat.end()) it = flat.emplace(spec.leaves[0], flatSilhouette(setPtr, spec.leaves[0], ko)).first;
-      if (it->second.decided && (spec.kind == EventKind::Critical ? it->second.noCritical : it->second.noFold)) continue;
+      if (it->second.decided && (spec.kind == EventKind::Critical ? it->second.noCritical : it->second.noFold)) {
+        ++res.stats.flatSystems;
+        continue;
+      }
     }
     const std::vector<int>& where = loc.combos.at(spec.combo);
     KrawczykResult kr;

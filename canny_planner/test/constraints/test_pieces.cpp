@@ -7,7 +7,11 @@
 #include <random>
 
 #include "canny_planner/constraints/constraints.h"
+#include "canny_planner/cspace/configuration_space.h"
+#include "canny_planner/cspace/group_spec.h"
+#include "canny_planner/cspace/robot_model.h"
 #include "canny_planner/geometry/polyhedron_ops.h"
+#include "canny_planner/geometry/scene_loader.h"
 #include "canny_planner/geometry/shapes.h"
 #include "oracle_scene.h"
 
@@ -247,5 +251,70 @@ TEST(InsetTurned, StaysInsideTheOriginalAndKeepsTopology) {
       most = std::max(most, a);
     }
     EXPECT_GE(most, 0.5 * angle);
+  }
+}
+
+namespace {
+// Two fingers on a base, each turned by its own joint, or the second
+// mimicking the first; a block beside them.
+std::shared_ptr<const Constraints> fingers(bool mimic) {
+  auto finger = [mimic](const std::string& name, double y) {
+    return "<link name=\"" + name + "\"><collision><origin xyz=\"0.3 0 0\"/><geometry><box size=\"0.6 0.1 0.1\"/>"
+           "</geometry></collision></link>"
+           "<joint name=\"j_" + name + "\" type=\"revolute\"><parent link=\"base\"/><child link=\"" + name +
+           "\"/><origin xyz=\"0 " + std::to_string(y) + " 0\"/><axis xyz=\"0 0 1\"/>"
+           "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>" +
+           (mimic && name == "f2" ? "<mimic joint=\"j_f1\" multiplier=\"-1\"/>" : "") + "</joint>";
+  };
+  const std::string xml = "<robot name=\"fingers\"><link name=\"base\"/>" + finger("f1", 0.3) + finger("f2", -0.3) +
+                          "</robot>";
+  auto model = std::make_shared<const cspace::RobotModel>(cspace::RobotModel::fromUrdfString(xml));
+  auto space = std::make_shared<const cspace::ConfigurationSpace>(model, cspace::GroupSpec{});
+  return Constraints::build(space, geometry::loadSceneString(R"(frame: world
+objects:
+  - id: block
+    type: box
+    dimensions: [0.2, 0.2, 0.2]
+    position: [0.8, -0.6, 0]
+)", "."));
+}
+}  // namespace
+
+// A pair whose bodies a coordinate moves both or neither is flat along it:
+// the second finger against the block does not depend on the first finger's
+// joint. When the second finger mimics the first, the first joint's
+// coordinate turns it too, and no flat direction is claimed.
+TEST(Pieces, FlatDirectionOnlyWhereNoCoordinateMovesOneBodyOfThePair) {
+  for (bool mimic : {false, true}) {
+    auto con = fingers(mimic);
+    int checked = 0, movedByFirst = 0;
+    for (int g = 0; g < con->numGroups(); ++g) {
+      const std::string name = con->pieceName(g, 0);
+      if (name.find("f2") == std::string::npos || name.find("block") == std::string::npos) continue;
+      for (int p = 0; p < con->numPieces(g); ++p) {
+        std::vector<Interval> d(con->dimension());
+        const bool flat = con->pieceFlatDirection(g, p, d.data());
+        // Turning the first finger's coordinate (the only one, with the mimic)
+        // leaves the pair's pieces unchanged exactly when they are flat along it.
+        std::vector<double> x(con->dimension(), 0.1), y = x;
+        y[0] += 0.3;
+        const bool moved = std::fabs(con->pieceValue(g, p, x.data()) - con->pieceValue(g, p, y.data())) > 1e-12;
+        if (mimic) {
+          EXPECT_FALSE(flat) << name;
+        } else {
+          ASSERT_TRUE(flat) << name;
+          for (int i = 0; i < con->dimension(); ++i) EXPECT_TRUE(d[i] == Interval(0.0) || d[i] == Interval(1.0));
+          if (d[0] == Interval(1.0)) {
+            EXPECT_FALSE(moved) << name;
+          }
+        }
+        movedByFirst += moved;
+        ++checked;
+      }
+    }
+    EXPECT_GT(checked, 0) << mimic;
+    if (mimic) {
+      EXPECT_GT(movedByFirst, 0);  // the mimic turns the second finger with the first coordinate
+    }
   }
 }

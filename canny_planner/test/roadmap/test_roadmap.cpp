@@ -147,7 +147,7 @@ TEST(RoadmapTorus, FourCriticalPointsOfHeight) {
   // they are proven events and the build is certified.
   int folds = 0;
   for (const auto& n : rm->graph().nodes()) folds += n.label.rfind("fold:", 0) == 0 && n.certainty == Certainty::Proven;
-  EXPECT_GE(folds, 1);
+  EXPECT_EQ(folds, 4);
   EXPECT_TRUE(rm->certified()) << rm->stats().firstUndecided();
 }
 
@@ -392,8 +392,10 @@ TEST(FlatPieces, SilhouetteDecidedInOneSlice) {
   EXPECT_FALSE(b.decided && b.noFold);
 }
 
-// The build decides those systems in one slice and gives the same graph as
-// the build that solves them box by box.
+// The build decides those systems in one slice (counted) and gives a graph
+// of the same size as the build that solves them box by box. (A flat piece's
+// systems have solutions only in degenerate cases, such as the inflection
+// above, which the slice decision leaves to the box-by-box solve.)
 TEST(FlatPieces, BuildIsTheSameWithTheSliceDecision) {
   const Polynomial x2 = Polynomial::coordinate(3, 1), x3 = Polynomial::coordinate(3, 2);
   const Polynomial g = x2 - x3 * x3 * x3 - x3 * x3 + Polynomial::constant(3, 0.1);
@@ -405,6 +407,8 @@ TEST(FlatPieces, BuildIsTheSameWithTheSliceDecision) {
   EXPECT_EQ(withFlat->numComponents(), floodFillComponents(*cylinderOver<PolynomialSet>(g), 30));
   EXPECT_EQ(withFlat->graph().nodes().size(), without->graph().nodes().size());
   EXPECT_EQ(withFlat->graph().edges().size(), without->graph().edges().size());
+  EXPECT_EQ(withFlat->stats().flatSystems, 2);  // its piece's critical and fold systems
+  EXPECT_EQ(without->stats().flatSystems, 0);
 }
 
 // A coordinate whose range reaches close to the chart's pole (a tan-half

@@ -213,7 +213,8 @@ public:
                        algebra::Interval* out) const override;
   bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const override;
   /// A coordinate that moves both bodies of the pair or neither: every
-  /// primitive of the pair depends on their relative placement only.
+  /// primitive of the pair depends on their relative placement only. None
+  /// with mimic joints or charts other than tan-half and linear.
   bool pieceFlatDirection(int group, int piece, algebra::Interval* dir) const override;
   std::string pieceName(int group, int piece) const override;
   /// The primitive of a piece and the piece of a primitive (sign ignored).

@@ -54,6 +54,7 @@ struct BuildStats {
   int criticalPoints = 0;     ///< events and critical points (all levels)
   int slices = 0;             ///< slice roadmaps built (all levels)
   int undecided = 0;          ///< decisions not certified
+  int flatSystems = 0;        ///< critical and fold systems of flat pieces decided in one slice (all levels)
   int freeBoxes = 0, blockedBoxes = 0, boundaryBoxes = 0;
   bool cancelled = false;
   std::vector<std::string> notes;  ///< why something is undecided (and remarks, kRemarkPrefix)
