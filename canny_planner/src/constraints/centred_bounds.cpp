@@ -6,6 +6,7 @@
 
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/constraints/primitive_forms.h"
+#include "transform_cache.h"
 #include "twist_derivatives.h"
 
 namespace canny::constraints {
@@ -40,8 +41,12 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
   if (d.owner != instance_ || d.key != key) {
     d.owner = instance_;
     d.key = key;
-    space_->bodyTransformsAt(b.hull, d.hull);
-    space_->bodyTransformsAt(b.centre, d.centre);
+    // The hull's chain is shared with the piece evaluations over the same box
+    // (the event solver asks for gradients there next); a point box (the
+    // solver's centre) has one chain.
+    d.hull = detail::transformsAt<Interval>(space_, b.hull, n, detail::seedValues<Interval>);
+    if (std::equal(b.hull, b.hull + n, b.centre)) d.centre = d.hull;
+    else space_->bodyTransformsAt(b.centre, d.centre);
     d.usable = centred_ && unitDenominators(d.hull) && unitDenominators(d.centre);
     if (d.usable) detail::twistsAt(*space_, d.hull, b.hull, d.twist);
   }

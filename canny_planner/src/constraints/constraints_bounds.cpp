@@ -7,6 +7,7 @@
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/constraints/primitive_forms.h"
+#include "transform_cache.h"
 #include "twist_derivatives.h"
 
 namespace canny::constraints {
@@ -429,59 +430,12 @@ S Constraints::primitiveAt(int group, const PrimitiveRef& r, const std::vector<H
   return primitiveFraction(r, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
 }
 
-namespace {
+using detail::appendKey;
+using detail::seedGradient;
+using detail::seedHessian;
+using detail::seedValues;
+using detail::transformsAt;
 
-/// Body transforms of the last point or box a thread asked about, per scalar
-/// type. The roadmap asks for many pieces (primitives) over the same point or
-/// box in a row; the kinematic chain is then evaluated once. The key is the
-/// exact input (doubles, or interval endpoints), and the configuration space
-/// is held, so a key cannot match a different space at a reused address.
-template <class S>
-struct TransformCache {
-  std::shared_ptr<const cspace::ConfigurationSpace> space;
-  std::vector<double> key;
-  std::vector<HTransform<S>> X;
-};
-
-inline void appendKey(std::vector<double>& key, double v) { key.push_back(v); }
-inline void appendKey(std::vector<double>& key, const Interval& v) {
-  key.push_back(v.lo());
-  key.push_back(v.hi());
-}
-
-/// The transforms at `at` (a point or a box of n coordinates), seeded into
-/// scalar type S by `seed` (variables for derivatives) when not cached.
-template <class S, class T, class Seed>
-const std::vector<HTransform<S>>& transformsAt(const std::shared_ptr<const cspace::ConfigurationSpace>& space,
-                                               const T* at, int n, Seed seed) {
-  thread_local TransformCache<S> cache;
-  thread_local std::vector<double> key;
-  key.clear();
-  for (int i = 0; i < n; ++i) appendKey(key, at[i]);
-  if (cache.space != space || cache.key != key) {
-    std::vector<S> xs(n);
-    seed(at, n, xs.data());
-    space->bodyTransformsAt(xs.data(), cache.X);
-    cache.space = space;
-    cache.key = key;
-  }
-  return cache.X;
-}
-
-template <class T>
-void seedValues(const T* at, int n, T* out) {
-  std::copy(at, at + n, out);
-}
-template <class T>
-void seedGradient(const T* at, int n, algebra::Dual<T, Eigen::Dynamic>* out) {
-  for (int i = 0; i < n; ++i) out[i] = algebra::Dual<T, Eigen::Dynamic>::variable(at[i], i, n);
-}
-template <class T>
-void seedHessian(const T* at, int n, algebra::Dual<algebra::Dual<T, Eigen::Dynamic>, Eigen::Dynamic>* out) {
-  algebra::seedHessianVariables(at, n, out);
-}
-
-} // namespace
 
 void Constraints::candidatePieces(int group, int leaf, const Interval* box, std::vector<int>& out,
                                   bool* degenerate) const {
