@@ -833,20 +833,34 @@ void composeThird(int n, const T* d, const T* s1, const T* s2, const T* s3, cons
     out[c] = s1[c] * Tee[c] + T(2.0) * d[c] * s2[c] * He + s1[c] * Hw + d[c] * d[c] * s3[c] * g[c];
   }
 }
+
+/// The chart's slope, curvature and third derivative per coordinate at a
+/// point or over a box (1, 0, 0 where not charted), and e = slope * dir.
+template <class T>
+void chartRates(const QuarterChart& chart, const std::vector<bool>& charted, const T* at, const T* dir,
+                std::vector<T>& s1, std::vector<T>& s2, std::vector<T>& s3, std::vector<T>& e) {
+  const size_t n = charted.size();
+  s1.assign(n, T(1.0));
+  s2.assign(n, T(0.0));
+  s3.assign(n, T(0.0));
+  e.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (charted[i]) {
+      s1[i] = chart.slope(at[i]);
+      s2[i] = chart.curvature(at[i]);
+      s3[i] = chart.third(at[i]);
+    }
+    e[i] = s1[i] * dir[i];
+  }
+}
 }  // namespace
 
 bool QuarterAngleSet::pieceThirdBound(int group, int piece, const Interval* box, const Interval* dir,
                                       Interval* out) const {
   if (!base_->providesHessianBounds()) return false;
   const std::vector<Interval> U = baseBox(box);
-  std::vector<Interval> s1(n_, Interval(1.0)), s2(n_, Interval(0.0)), s3(n_, Interval(0.0)), e(n_);
-  for (int i = 0; i < n_; ++i)
-    if (charted_[i]) {
-      s1[i] = chart_.slope(box[i]);
-      s2[i] = chart_.curvature(box[i]);
-      s3[i] = chart_.third(box[i]);
-    }
-  for (int i = 0; i < n_; ++i) e[i] = s1[i] * dir[i];
+  std::vector<Interval> s1, s2, s3, e;
+  chartRates(chart_, charted_, box, dir, s1, s2, s3, e);
   std::vector<Interval> g(n_), H(n_ * n_), Tee(n_);
   if (!base_->pieceThirdBound(group, piece, U.data(), e.data(), Tee.data())) return false;
   base_->pieceGradientBound(group, piece, U.data(), g.data());
@@ -857,14 +871,8 @@ bool QuarterAngleSet::pieceThirdBound(int group, int piece, const Interval* box,
 
 bool QuarterAngleSet::pieceThird(int group, int piece, const double* v, const double* dir, double* out) const {
   const Eigen::VectorXd u = toBase(Eigen::Map<const Eigen::VectorXd>(v, n_));
-  std::vector<double> s1(n_, 1.0), s2(n_, 0.0), s3(n_, 0.0), e(n_);
-  for (int i = 0; i < n_; ++i)
-    if (charted_[i]) {
-      s1[i] = chart_.slope(v[i]);
-      s2[i] = chart_.curvature(v[i]);
-      s3[i] = chart_.third(v[i]);
-    }
-  for (int i = 0; i < n_; ++i) e[i] = s1[i] * dir[i];
+  std::vector<double> s1, s2, s3, e;
+  chartRates(chart_, charted_, v, dir, s1, s2, s3, e);
   std::vector<double> g(n_), H(n_ * n_), Tee(n_);
   if (!base_->pieceThird(group, piece, u.data(), e.data(), Tee.data())) return false;
   base_->pieceGradient(group, piece, u.data(), g.data());

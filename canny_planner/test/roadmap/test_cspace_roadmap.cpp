@@ -39,6 +39,13 @@ std::shared_ptr<const constraints::Constraints> problem(const std::string& robot
   return constraints::Constraints::build(space, scene, options);
 }
 
+/// The prism form with exact contacts (vertex on vertex, edge along edge as exact curves).
+std::shared_ptr<const constraints::PrismForm> exactPrismForm(const std::shared_ptr<const constraints::Constraints>& c) {
+  constraints::PrismFormOptions po;
+  po.exactContacts = true;
+  return constraints::PrismForm::build(c, nullptr, po);
+}
+
 constraints::ConstraintsOptions perturbed(double angle) {
   constraints::ConstraintsOptions o;
   o.perturbation = angle;
@@ -292,9 +299,7 @@ TEST(CspaceRoadmap, PrismFormWallProvesNoPathBetweenSides) {
 // to the box budget: the events were not done after 10 minutes).
 TEST(CspaceRoadmap, Planar3RAroundAPostCertifiedWithExactContacts) {
   auto c = planar3RAroundAPost({"lower=\"-0.3\" upper=\"0.3\"", "lower=\"-1.5\" upper=\"1.5\"", "lower=\"-1.5\" upper=\"1.5\""});
-  constraints::PrismFormOptions po;
-  po.exactContacts = true;
-  auto pf = constraints::PrismForm::build(c, nullptr, po);
+  auto pf = exactPrismForm(c);
   ASSERT_TRUE(pf);
   ASSERT_TRUE(pf->exactContacts());
   roadmap::BuildOptions opt;
@@ -315,9 +320,7 @@ TEST(CspaceRoadmap, Planar3RAroundAPostCertifiedWithExactContacts) {
 // chart (paths and queries in the problem's coordinates).
 TEST(CspaceRoadmap, Planar3RWideFirstJointCertifiedThroughTheQuarterAngleChart) {
   auto c = planar3RAroundAPost({"", "lower=\"-0.6\" upper=\"0.6\"", "lower=\"-0.6\" upper=\"0.6\""});
-  constraints::PrismFormOptions po;
-  po.exactContacts = true;
-  auto pf = constraints::PrismForm::build(c, nullptr, po);
+  auto pf = exactPrismForm(c);
   ASSERT_TRUE(pf);
   roadmap::BuildOptions opt;
   opt.threads = 1;
@@ -376,9 +379,7 @@ objects:
     position: [0.95, 0.4, 0.15]
     orientation: [0, 0, 0.2474040, 0.9689124]
 )", "."));
-  constraints::PrismFormOptions po;
-  po.exactContacts = true;
-  return constraints::PrismForm::build(c, nullptr, po);
+  return exactPrismForm(c);
 }
 }  // namespace
 
