@@ -41,9 +41,15 @@ bool correct(const AtomEvaluator& ev, const CurveSpec& c, const Eigen::VectorXd&
     A.row(m - 1) = t.transpose();
     Eigen::VectorXd d = A.fullPivLu().solve(G);
     if (!std::isfinite(d.norm())) return false;
-    y -= d;
     double dn = d.norm();
-    if (prev >= 0 && dn > pat.contraction * prev && dn > 1e-13) return false;
+    if (prev >= 0 && dn > pat.contraction * prev && dn > 1e-13) {
+      // Steps that stop shrinking at the rounding noise of a point already on
+      // the curve (a curve nearly parallel to the fixed direction, where the
+      // noise of F is divided by a small derivative): converged, not slow.
+      return dn < 1e-10 * (1 + y.norm()) && std::fabs(G[m - 1]) < 1e-10 * (1 + y.norm()) &&
+             F.norm() < kResidual * (1 + J.norm()) && (y - y0).norm() <= pat.maxMove;
+    }
+    y -= d;
     if ((y - y0).norm() > pat.maxMove) return false;
     prev = dn;
     if (dn < 1e-14 * (1 + y.norm())) {

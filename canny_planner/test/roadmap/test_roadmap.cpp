@@ -275,6 +275,39 @@ TEST(CurveTracer, CrossingBesideAFoldIsFoundWithPatience) {
   EXPECT_FALSE(correctAtFixedX1(ev, curve, x, 1e-3));  // its first step moves 2e-3
 }
 
+// A curve nearly parallel to the slice line (g = 3 x1^2 + 2 x1 - 0.87 +
+// 1e-5 x2, slope 1e-5 against x2): the rounding noise of g, divided by
+// dg/dx2 = 1e-5, keeps Newton's steps near 1e-11 without contracting. That
+// is convergence at the noise floor, not a sign of another branch: the
+// crossing is found, on the curve to the residual tolerance.
+TEST(CurveTracer, CrossingOfACurveNearlyParallelToTheSliceConvergesAtTheNoiseFloor) {
+  Polynomial g(2);
+  g.add(3.0, {2, 0});
+  g.add(2.0, {1, 0});
+  g.add(-0.87, {0, 0});
+  g.add(1e-5, {0, 1});
+  auto set = std::make_shared<PolynomialSet>("slanted", std::vector<canny::algebra::Interval>{{0.0, 1.0}, {0.0, 1.0}},
+                                             std::vector<std::vector<Polynomial>>{{g}});
+  AtomEvaluator ev(*set);
+  CurveSpec curve;
+  curve.kind = CurveKind::Boundary2D;
+  curve.leaves = {LeafId{0, 0}};
+  int found = 0;
+  for (int k = 0; k < 20; ++k) {
+    const double x2 = 0.05 + 0.045 * k;
+    // x1 on the curve at x2 (the positive root of 3 x1^2 + 2 x1 - (0.87 - 1e-5 x2)).
+    const double c = (-2.0 + std::sqrt(4.0 + 12.0 * (0.87 - 1e-5 * x2))) / 6.0;
+    Eigen::VectorXd x(2);
+    x << c, x2 + 0.01;
+    if (!correctAtFixedX1(ev, curve, x, 0.1)) continue;
+    ++found;
+    EXPECT_EQ(x[0], c);
+    EXPECT_NEAR(x[1], x2, 1e-6);
+    EXPECT_LT(std::fabs(set->value(0, 0, x.data())), 1e-12);
+  }
+  EXPECT_EQ(found, 20);
+}
+
 namespace {
 // G = y3^3 + y1 y3 + y2 (the Whitney cusp), G >= 0 on a box around the origin.
 // Its silhouette {G = 0, d3 G = 3 y3^2 + y1 = 0} is (-3 s^2, 2 s^3, s): the
