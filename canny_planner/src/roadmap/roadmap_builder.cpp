@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <future>
 #include <map>
@@ -718,14 +719,17 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   for (double v : values)
     if (uniq.empty() || v - uniq.back() > 1e-10 * scale) uniq.push_back(v);
     else if (v != uniq.back()) note(res.stats, "two critical values coincide within 1e-10 (not in general position)");
+  // One slice in every gap between consecutive critical values, at its
+  // middle, and one just outside the first and the last. All slices of a gap
+  // are alike (no critical value between them, and the silhouette curves
+  // cross the whole gap), so one serves for both of its ends, and the middle
+  // is the farthest from both: slices near a critical value hold nearly
+  // tangent curves, whose crossings no solver separates.
   std::vector<double> sliceAt;
-  for (size_t i = 0; i < uniq.size(); ++i) {
-    double gap = 1e300;
-    if (i > 0) gap = std::min(gap, uniq[i] - uniq[i - 1]);
-    if (i + 1 < uniq.size()) gap = std::min(gap, uniq[i + 1] - uniq[i]);
-    double delta = std::min(opt.sliceOffset * scale, 0.3 * gap);
-    sliceAt.push_back(uniq[i] - delta);
-    sliceAt.push_back(uniq[i] + delta);
+  if (!uniq.empty()) {
+    sliceAt.push_back(uniq.front() - opt.sliceOffset * scale);
+    for (size_t i = 0; i + 1 < uniq.size(); ++i) sliceAt.push_back(0.5 * (uniq[i] + uniq[i + 1]));
+    sliceAt.push_back(uniq.back() + opt.sliceOffset * scale);
   }
 
   // 5. Slices (and the slices through query points, Algorithm 4.5).
@@ -777,6 +781,14 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   progress(0.9, "merge");
   res.queryNodes.assign(queries.size(), -1);
   for (size_t j = 0; j < jobs.size(); ++j) {
+    // A slice's notes say where it is (the first coordinate of this level).
+    char where[64];
+    std::snprintf(where, sizeof where, "slice x1 = %.17g: ", jobs[j].c);
+    const std::string prefix = BuildStats::kRemarkPrefix;
+    for (auto& n : children[j].stats.notes) {
+      const size_t at = n.compare(0, prefix.size(), prefix) == 0 ? prefix.size() : 0;
+      n.insert(at, where);
+    }
     res.stats.merge(children[j].stats);
     ++res.stats.slices;
     std::vector<int> qn = mergeSlice(set, res.graph, jobs[j].c, children[j], res.stats);

@@ -24,7 +24,7 @@ namespace canny::roadmap {
 /// Tunable parameters (ranges in brackets).
 struct BuildOptions {
   std::uint64_t seed = 1;       ///< generic rotation seed [any]
-  double sliceOffset = 1e-3;    ///< slices at v +- delta, delta <= this * box scale [1e-6, 1e-2]
+  double sliceOffset = 1e-3;    ///< slices below the first and above the last critical value, at this * box scale [1e-6, 1e-2]
   int localizeDepth = 4;        ///< bisections per coordinate when localizing [1, 8]
   int threads = 2;              ///< slice builds in parallel at the top level [1, 2]
   /// Coordinates the roadmap is built in through the quarter-angle chart
