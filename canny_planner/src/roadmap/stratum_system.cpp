@@ -208,6 +208,28 @@ void contactCovered(const constraints::MinMaxSet& set, int group, const std::vec
         for (const auto& k : curves) covered.insert(covered.end(), k.pieces.begin(), k.pieces.end());
 }
 
+namespace {
+
+/// Adds to `vanishing` the pieces that vanish wherever two of `pieces` (one group) do.
+void contactVanishing(const constraints::MinMaxSet& set, int group, const std::vector<int>& pieces,
+                      std::vector<int>& vanishing) {
+  thread_local std::vector<constraints::MinMaxSet::ContactCurve> curves;
+  for (size_t a = 0; a < pieces.size(); ++a)
+    for (size_t b = a + 1; b < pieces.size(); ++b) {
+      if (!set.contactCurves(group, pieces[a], pieces[b], curves)) continue;
+      // The common zero set of the two is the union of the curves: a piece
+      // vanishes at each of its points when every curve holds it.
+      for (int r : curves[0].pieces) {
+        bool everywhere = true;
+        for (size_t k = 1; k < curves.size() && everywhere; ++k)
+          everywhere = std::find(curves[k].pieces.begin(), curves[k].pieces.end(), r) != curves[k].pieces.end();
+        if (everywhere && std::find(vanishing.begin(), vanishing.end(), r) == vanishing.end()) vanishing.push_back(r);
+      }
+    }
+}
+
+}  // namespace
+
 std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>>& combos,
                                     const constraints::MinMaxSet* set) {
   std::vector<EventSpec> out;
@@ -218,9 +240,24 @@ std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>
     if (m == 2) {
       if (c.size() == 1)
         out.push_back({EventKind::Critical, c, {V(c[0]), P(c[0], 1)}, {{CurveKind::Boundary2D, c}}, true, false, {}});
-      if (c.size() == 2)
-        out.push_back({EventKind::Vertex, c, {V(c[0]), V(c[1])},
-                       {{CurveKind::Boundary2D, {c[0]}}, {CurveKind::Boundary2D, {c[1]}}}, false, false, {}});
+      if (c.size() == 2) {
+        // Where the two pieces vanish together only on contact curves (of
+        // which they are not the own pair), their common zeros are those of
+        // each curve's own pair. Those systems are solved instead: a mixed
+        // pair's two curves cross, and a slice near the crossing holds two
+        // nearly tangent zero sets of the pair, whose two close roots no
+        // solver separates, while each own pair meets transversally.
+        const int g = c[0].group;
+        if (set && c[1].group == g && set->contactCurves(g, c[0].leaf, c[1].leaf, contact) &&
+            !ownPair(contact, c[0].leaf, c[1].leaf)) {
+          for (const auto& k : contact)
+            out.push_back({EventKind::Vertex, c, {V({g, k.p}), V({g, k.q})},
+                           {{CurveKind::Boundary2D, {c[0]}}, {CurveKind::Boundary2D, {c[1]}}}, false, false, {}});
+        } else {
+          out.push_back({EventKind::Vertex, c, {V(c[0]), V(c[1])},
+                         {{CurveKind::Boundary2D, {c[0]}}, {CurveKind::Boundary2D, {c[1]}}}, false, false, {}});
+        }
+      }
     } else if (m == 3) {
       if (c.size() == 1) {
         out.push_back({EventKind::Critical, c, {V(c[0]), P(c[0], 1), P(c[0], 2)}, {{CurveKind::Silhouette3D, c}},
@@ -357,6 +394,10 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
     std::vector<int> zeroHere, active;  // the group's zero pieces; those that are a leaf's value
     for (const auto& z : zero)
       if (z.group == g) zeroHere.push_back(z.leaf);
+    // Where two zero pieces vanish together only on contact curves, the
+    // pieces every one of those curves holds vanish at the point too (exactly).
+    std::vector<int> vanishing = zeroHere;
+    contactVanishing(set, g, zeroHere, vanishing);
     for (int j = 0; j < set.numLeaves(g); ++j) {
       // A leaf that can only be one of the zero pieces vanishes at the point,
       // whatever the rounding of a point found by Newton's method gives it.
@@ -370,7 +411,7 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
           if (std::find(zeroHere.begin(), zeroHere.end(), p) != zeroHere.end()) active.push_back(p);
       }
       bool allZero = !cand.empty() && !degenerate;
-      for (int p : cand) allZero = allZero && std::find(zeroHere.begin(), zeroHere.end(), p) != zeroHere.end();
+      for (int p : cand) allZero = allZero && std::find(vanishing.begin(), vanishing.end(), p) != vanishing.end();
       if (allZero) {
         anyZeroLeaf = true;
         continue;

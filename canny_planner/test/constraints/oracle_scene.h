@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include <Eigen/QR>
 #include <fcl/fcl.h>
 #include <octomap/OcTree.h>
 
@@ -127,6 +128,29 @@ inline fcl::Transform3d toFclPose(const cspace::HTransform<double>& X) {
     for (int j = 0; j < 3; ++j) T.linear()(i, j) = X.m[3 * i + j];
   T.translation() = fcl::Vector3d(X.t.x, X.t.y, X.t.z);
   return T;
+}
+
+/// Minimum-norm Newton steps from x onto the common zero set of pieces p and
+/// q of a group: true when both vanish to 1e-14 within 40 steps, every step
+/// staying inside the set's box.
+inline bool newtonOntoPieces(const constraints::MinMaxSet& set, int g, int p, int q, std::vector<double>& x) {
+  const int n = set.dimension();
+  for (int it = 0; it < 40; ++it) {
+    Eigen::Vector2d F(set.pieceValue(g, p, x.data()), set.pieceValue(g, q, x.data()));
+    if (F.norm() < 1e-14) return true;
+    Eigen::MatrixXd J(2, n);
+    std::vector<double> grad(n);
+    set.pieceGradient(g, p, x.data(), grad.data());
+    for (int i = 0; i < n; ++i) J(0, i) = grad[i];
+    set.pieceGradient(g, q, x.data(), grad.data());
+    for (int i = 0; i < n; ++i) J(1, i) = grad[i];
+    const Eigen::VectorXd dx = J.completeOrthogonalDecomposition().solve(F);
+    for (int i = 0; i < n; ++i) {
+      x[i] -= dx[i];
+      if (!set.box()[i].contains(x[i])) return false;
+    }
+  }
+  return false;
 }
 
 /// Uniform random coordinates of a group (quaternions uniform on S^3).

@@ -340,25 +340,6 @@ TEST(PrismForm, ExactContactsPutSidesThroughTheirVerticesAndFourPiecesOnEachCurv
 
   // Newton's method (minimum-norm steps) on pieces p and q from random starts.
   std::mt19937 rng(4);
-  const int n = pf->dimension();
-  auto onPair = [&](int g, int p, int q, std::vector<double>& x) {
-    for (int it = 0; it < 40; ++it) {
-      Eigen::Vector2d F(pf->pieceValue(g, p, x.data()), pf->pieceValue(g, q, x.data()));
-      if (F.norm() < 1e-14) return true;
-      Eigen::MatrixXd J(2, n);
-      std::vector<double> grad(n);
-      pf->pieceGradient(g, p, x.data(), grad.data());
-      for (int i = 0; i < n; ++i) J(0, i) = grad[i];
-      pf->pieceGradient(g, q, x.data(), grad.data());
-      for (int i = 0; i < n; ++i) J(1, i) = grad[i];
-      const Eigen::VectorXd dx = J.completeOrthogonalDecomposition().solve(F);
-      for (int i = 0; i < n; ++i) {
-        x[i] -= dx[i];
-        if (!pf->box()[i].contains(x[i])) return false;
-      }
-    }
-    return false;
-  };
   auto vanish = [&](int g, const MinMaxSet::ContactCurve& k, const std::vector<double>& x) {
     for (int r : k.pieces)
       if (std::abs(pf->pieceValue(g, r, x.data())) > 1e-11) return false;
@@ -376,7 +357,7 @@ TEST(PrismForm, ExactContactsPutSidesThroughTheirVerticesAndFourPiecesOnEachCurv
         }
         for (int trial = 0; trial < 3; ++trial) {
           std::vector<double> x = fixtures::randomCoordinates(*cs, rng);
-          if (!onPair(g, p, q, x)) continue;
+          if (!fixtures::newtonOntoPieces(*pf, g, p, q, x)) continue;
           if (curves.size() == 1) {
             ++own;
             EXPECT_TRUE(vanish(g, curves[0], x)) << pf->pieceName(g, p) << " | " << pf->pieceName(g, q);

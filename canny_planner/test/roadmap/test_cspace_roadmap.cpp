@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "../constraints/oracle_scene.h"
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/constraints/prism_form.h"
 #include "canny_planner/cspace/configuration_space.h"
@@ -575,4 +576,132 @@ TEST(QuarterChart, ContinuesPastTheKnotAndEncloses) {
       }
     }
   }
+}
+
+// On a contact curve (exact contacts) all four pieces of the curve vanish, so
+// a leaf whose only candidates are among them is 0 there, whatever rounding
+// gives its enclosure at a point that Newton's method left 1e-14 off the
+// curve. A point put on a curve's own pair is decided by that rule, neither
+// refuted by a leaf of the curve's other pieces enclosed just above 0 nor
+// left undecided where only those leaves bound (a right-angled link corner
+// on a hexagon's 120 degree corner, where neither side of the link
+// separates the two). Oracle: the leaves' values in floating point, where
+// they are far from 0. Without the rule, points on edge-along-edge curves of
+// link 1 and link 3 are refuted (mutation checked).
+TEST(StratumMembership, DecidedOnContactCurvesThroughTheirOtherPieces) {
+  auto pf = exactPrismForm(problem("planar_3r", geometry::loadSceneString(R"(frame: world
+objects:
+  - id: post
+    type: cylinder
+    dimensions: [0.3, 0.12]
+    facets: 6
+    position: [0.8, 0.3, 0.15]
+)", ".")));
+  ASSERT_TRUE(pf);
+  ASSERT_TRUE(pf->exactContacts());
+  const int n = pf->dimension();
+  std::mt19937 rng(11);
+  std::vector<constraints::MinMaxSet::ContactCurve> curves;
+  auto groupValue = [&](int g, const std::vector<double>& x) {
+    double v = -1e300;
+    for (int j = 0; j < pf->numLeaves(g); ++j) v = std::max(v, pf->value(g, j, x.data()));
+    return v;
+  };
+  int proven = 0, refuted = 0, otherPieces = 0;
+  for (int g = 0; g < pf->numGroups(); ++g)
+    for (int p = 0; p < pf->numPieces(g); ++p)
+      for (int q = p + 1; q < pf->numPieces(g); ++q) {
+        if (!pf->contactCurves(g, p, q, curves) || curves.size() != 1) continue;
+        for (int trial = 0; trial < 80; ++trial) {
+          std::vector<double> x(n);
+          for (int i = 0; i < n; ++i)
+            x[i] = std::uniform_real_distribution<double>(pf->box()[i].lo(), pf->box()[i].hi())(rng);
+          if (!fixtures::newtonOntoPieces(*pf, g, p, q, x)) continue;
+          // Expected: refuted where some group is clearly negative, proven where
+          // this pair touches (its value 0 to rounding) and the others are clear.
+          bool otherNegative = false, othersClear = true;
+          for (int h = 0; h < pf->numGroups(); ++h) {
+            if (h == g) continue;
+            const double v = groupValue(h, x);
+            otherNegative = otherNegative || v < -1e-9;
+            othersClear = othersClear && std::fabs(v) > 1e-9;
+          }
+          const double own = groupValue(g, x);
+          std::vector<algebra::Interval> X(n);
+          for (int i = 0; i < n; ++i) X[i] = algebra::Interval(x[i]);
+          const roadmap::Certainty c = roadmap::stratumMembership(*pf, {{g, p}, {g, q}}, X.data());
+          if (otherNegative || own < -1e-9) {
+            EXPECT_EQ(c, roadmap::Certainty::Refuted) << pf->pieceName(g, p) << " | " << pf->pieceName(g, q);
+            ++refuted;
+          } else if (othersClear && std::fabs(own) < 1e-12) {
+            EXPECT_EQ(c, roadmap::Certainty::Proven) << pf->pieceName(g, p) << " | " << pf->pieceName(g, q);
+            ++proven;
+            // A leaf at 0 that is only the curve's other pieces: its sign
+            // comes from the curve, not from rounding (which may put it
+            // either side of 0 at a point Newton's method left 1e-14 off).
+            bool others = false;
+            std::vector<int> cand;
+            for (int j = 0; j < pf->numLeaves(g); ++j) {
+              if (std::fabs(pf->value(g, j, x.data())) > 1e-9) continue;
+              pf->candidatePieces(g, j, X.data(), cand);
+              bool none = !cand.empty();
+              for (int r : cand) none = none && r != p && r != q;
+              others = others || none;
+            }
+            if (others) ++otherPieces;
+          }
+        }
+      }
+  EXPECT_GT(proven, 20);
+  EXPECT_GT(refuted, 20);
+  EXPECT_GE(otherPieces, 10);
+  std::printf("points on contact curves: %d proven (%d with a leaf at 0 that is the curve's other pieces), %d refuted\n",
+              proven, otherPieces, refuted);
+}
+
+// In a two-dimensional set a mixed pair (a side of one polygon with a vertex
+// of the other, and the other way round) vanishes together at the points of
+// its two contact curves (points here: a vertex on a vertex and an edge along
+// an edge). Its vertex systems are those curves' own pairs, and their roots
+// are the pair's own roots: every root of either system is a common zero of
+// the pair, and every root of the pair's system is a root of one of them.
+TEST(EventSystems, AMixedPairInThePlaneIsSolvedAsItsCurvesOwnPairs) {
+  auto pf = exactPrismForm(problem("planar_2r", pillarScene()));
+  ASSERT_TRUE(pf);
+  ASSERT_TRUE(pf->exactContacts());
+  roadmap::AtomEvaluator ev(*pf);
+  std::vector<constraints::MinMaxSet::ContactCurve> curves;
+  int mixed = 0, roots = 0;
+  for (int g = 0; g < pf->numGroups(); ++g)
+    for (int p = 0; p < pf->numPieces(g); ++p)
+      for (int q = p + 1; q < pf->numPieces(g); ++q) {
+        if (!pf->contactCurves(g, p, q, curves) || curves.size() != 2) continue;
+        ++mixed;
+        const std::vector<roadmap::LeafId> pair{{g, p}, {g, q}};
+        const auto specs = roadmap::eventSystems(2, {pair}, pf.get());
+        ASSERT_EQ(specs.size(), 2u);
+        std::vector<Eigen::VectorXd> own;
+        for (size_t k = 0; k < 2; ++k) {
+          EXPECT_EQ(specs[k].kind, roadmap::EventKind::Vertex);
+          EXPECT_EQ(specs[k].leaves, pair);
+          EXPECT_EQ(std::minmax(specs[k].atoms[0].a.leaf, specs[k].atoms[1].a.leaf), std::minmax(curves[k].p, curves[k].q));
+          for (const auto& r : roadmap::solveSquareSystem(ev.system(specs[k].atoms), pf->box()).roots) {
+            EXPECT_LT(std::fabs(pf->pieceValue(g, p, r.x.data())), 1e-12);
+            EXPECT_LT(std::fabs(pf->pieceValue(g, q, r.x.data())), 1e-12);
+            own.push_back(r.x);
+          }
+        }
+        const roadmap::KrawczykResult direct = roadmap::solveSquareSystem(
+            ev.system({roadmap::Atom{roadmap::Atom::Value, pair[0], {}, 0}, roadmap::Atom{roadmap::Atom::Value, pair[1], {}, 0}}),
+            pf->box());
+        for (const auto& r : direct.roots) {
+          ++roots;
+          bool found = false;
+          for (const auto& o : own) found = found || (o - r.x).norm() < 1e-9;
+          EXPECT_TRUE(found) << pf->pieceName(g, p) << " | " << pf->pieceName(g, q);
+        }
+      }
+  EXPECT_GT(mixed, 10);
+  EXPECT_GT(roots, 5);
+  std::printf("mixed pairs %d, their roots %d\n", mixed, roots);
 }
