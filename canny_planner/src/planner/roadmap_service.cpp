@@ -26,8 +26,9 @@ constexpr const char* kCellMagic = "canny_cells 1";
 namespace magic {
 /// Joins every cache key; raise it when the same problem builds a different
 /// structure (2: interval chains with cos/sin enclosures of tan-half joints;
-/// 3: merged affine duplicate pieces of the planar form).
-constexpr int kBuildVersion = 3;
+/// 3: merged affine duplicate pieces of the planar form; 4: one slice per
+/// gap between critical values, contact curves deciding membership).
+constexpr int kBuildVersion = 4;
 } // namespace magic
 
 std::string hex(std::uint64_t v) {

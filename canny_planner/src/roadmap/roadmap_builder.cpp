@@ -503,75 +503,96 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   AtomEvaluator ev(set);
   std::vector<Event> events;
   std::map<LeafId, FlatSilhouette> flat;
-  for (const auto& spec : eventSystems(m, combos, &set)) {
+  // The systems of one candidate stratum are solved together, box by box,
+  // so that their first steps on a box find its kinematic chain and piece
+  // enclosures still cached (planar_3r within +-1.5 rad near a block: the
+  // whole build 30.4 -> 28.0 s).
+  const std::vector<EventSpec> specs = eventSystems(m, combos, &set);
+  struct Pending {
+    const EventSpec* spec;
+    SquareSystem sys;
+    KrawczykOptions ko;
+    KrawczykResult kr;
+  };
+  for (size_t s0 = 0, s1; s0 < specs.size(); s0 = s1) {
+    for (s1 = s0; s1 < specs.size() && specs[s1].combo == specs[s0].combo; ++s1) {
+    }
     if (cancelled(opt)) {
       res.stats.cancelled = true;
       return res;
     }
-    SquareSystem sys = ev.system(spec.atoms);
-    KrawczykOptions ko = opt.solver;
-    ko.minWidth = std::max(ko.minWidth, 1e-9 * scale);
-    ko.noJacobianWidth *= scale;
-    if (spec.exclusionOnly) ko.maxBoxes = std::min(ko.maxBoxes, 20000);
+    std::vector<Pending> todo;
+    for (size_t si = s0; si < s1; ++si) {
+      const EventSpec& spec = specs[si];
+      KrawczykOptions ko = opt.solver;
+      ko.minWidth = std::max(ko.minWidth, 1e-9 * scale);
+      ko.noJacobianWidth *= scale;
+      if (spec.exclusionOnly) ko.maxBoxes = std::min(ko.maxBoxes, 20000);
+      // A piece constant along a direction across the slices: its critical and
+      // fold systems are decided once, in one slice (flatSilhouette), instead
+      // of in every box where it may vanish.
+      if (m == 3 && spec.leaves.size() == 1 && (spec.kind == EventKind::Critical || spec.kind == EventKind::Fold) &&
+          flatAcrossSlices(set, spec.leaves[0])) {
+        auto it = flat.find(spec.leaves[0]);
+        if (it == flat.end()) it = flat.emplace(spec.leaves[0], flatSilhouette(setPtr, spec.leaves[0], ko)).first;
+        if (it->second.decided && (spec.kind == EventKind::Critical ? it->second.noCritical : it->second.noFold)) {
+          ++res.stats.flatSystems;
+          continue;
+        }
+      }
+      todo.push_back({&spec, ev.system(spec.atoms), ko, {}});
+    }
     // Only where localization saw this combination can its stratum (hence
     // the event) lie: solve in each of those boxes (closed, so a root on a
     // shared face is found from both sides and kept once).
-    // A piece constant along a direction across the slices: its critical and
-    // fold systems are decided once, in one slice (flatSilhouette), instead
-    // of in every box where it may vanish.
-    if (m == 3 && spec.leaves.size() == 1 && (spec.kind == EventKind::Critical || spec.kind == EventKind::Fold) &&
-        flatAcrossSlices(set, spec.leaves[0])) {
-      auto it = flat.find(spec.leaves[0]);
-      if (it == flat.end()) it = flat.emplace(spec.leaves[0], flatSilhouette(setPtr, spec.leaves[0], ko)).first;
-      if (it->second.decided && (spec.kind == EventKind::Critical ? it->second.noCritical : it->second.noFold)) {
-        ++res.stats.flatSystems;
-        continue;
-      }
-    }
-    const std::vector<int>& where = loc.combos.at(spec.combo);
-    KrawczykResult kr;
-    for (int wi : where) {
+    for (int wi : loc.combos.at(specs[s0].combo)) {
+      if (todo.empty()) break;
       const Box& w = loc.boxes[wi];
       if (cancelled(opt)) {
         res.stats.cancelled = true;
         return res;
       }
-      // A cancel drops the remaining boxes at once (the build then returns cancelled).
-      // Sub-boxes where the stratum cannot lie hold no event of it (a root
-      // there would be refuted by its membership). The test costs about a
-      // solver step, so it starts once a box has needed a few (kHoldAfter).
-      int calls = 0;
-      KrawczykResult part = solveSquareSystem(sys, w, ko, [&](const Interval* sub) {
-        return cancelled(opt) || (++calls > kHoldAfter && !mayHoldStratum(set, spec.leaves, sub));
-      });
-      for (auto& r : part.roots) {
-        bool seen = false;
-        for (const auto& q : kr.roots) seen = seen || meets(q.box, r.box.data());
-        if (!seen) kr.roots.push_back(std::move(r));
+      for (Pending& p : todo) {
+        // Sub-boxes where the stratum cannot lie hold no event of it (a root
+        // there would be refuted by its membership). The test costs about a
+        // solver step, so it starts once a box has needed a few (kHoldAfter).
+        // A cancel drops the remaining boxes at once (the build then returns cancelled).
+        int calls = 0;
+        KrawczykResult part = solveSquareSystem(p.sys, w, p.ko, [&](const Interval* sub) {
+          return cancelled(opt) || (++calls > kHoldAfter && !mayHoldStratum(set, p.spec->leaves, sub));
+        });
+        for (auto& r : part.roots) {
+          bool seen = false;
+          for (const auto& q : p.kr.roots) seen = seen || meets(q.box, r.box.data());
+          if (!seen) p.kr.roots.push_back(std::move(r));
+        }
+        for (auto& u : part.undecided) p.kr.undecided.push_back(std::move(u));
+        p.kr.boxesProcessed += part.boxesProcessed;
       }
-      for (auto& u : part.undecided) kr.undecided.push_back(std::move(u));
-      kr.boxesProcessed += part.boxesProcessed;
     }
     if (cancelled(opt)) {
       res.stats.cancelled = true;
       return res;
     }
-    for (auto& r : kr.roots) {
-      Certainty c = stratumMembership(set, spec.leaves, r.box.data());
-      if (c == Certainty::Refuted) continue;
-      if (spec.needsHessianBounds && !ev.hasHessianBounds()) c = Certainty::Undecided;
-      events.push_back({spec, r.x, r.box, c});
-    }
-    if (!kr.undecided.empty()) {
-      // Boxes neither excluded nor proven: keep those that may touch S as undecided.
-      int kept = 0;
-      for (const auto& ub : kr.undecided) {
-        if (stratumMembership(set, spec.leaves, ub.data()) == Certainty::Refuted) continue;
-        ++kept;
+    for (Pending& p : todo) {
+      const EventSpec& spec = *p.spec;
+      for (auto& r : p.kr.roots) {
+        Certainty c = stratumMembership(set, spec.leaves, r.box.data());
+        if (c == Certainty::Refuted) continue;
+        if (spec.needsHessianBounds && !ev.hasHessianBounds()) c = Certainty::Undecided;
+        events.push_back({spec, r.x, r.box, c});
       }
-      if (kept > 0)
-        note(res.stats, spec.key() + ": " + std::to_string(kept) + " box(es) not decided" +
-                            (spec.exclusionOnly ? " (fold: no third-order bounds; located by tracing)" : ""));
+      if (!p.kr.undecided.empty()) {
+        // Boxes neither excluded nor proven: keep those that may touch S as undecided.
+        int kept = 0;
+        for (const auto& ub : p.kr.undecided) {
+          if (stratumMembership(set, spec.leaves, ub.data()) == Certainty::Refuted) continue;
+          ++kept;
+        }
+        if (kept > 0)
+          note(res.stats, spec.key() + ": " + std::to_string(kept) + " box(es) not decided" +
+                              (spec.exclusionOnly ? " (fold: no third-order bounds; located by tracing)" : ""));
+      }
     }
   }
   for (const auto& e : events)

@@ -1,6 +1,7 @@
 #include "canny_planner/roadmap/stratum_system.h"
 
 #include <algorithm>
+#include <memory>
 #include <set>
 
 #include <Eigen/Geometry>
@@ -130,22 +131,139 @@ bool AtomEvaluator::box(const Atom& t, const Interval* X, Interval& v, Interval*
   return false;
 }
 
+namespace {
+
+/// The enclosures of a system's pieces over the last box, each computed once
+/// however many atoms use it (a critical system {a, b, cross(a, b)} uses
+/// each gradient three times) and shared between the value test and the
+/// Jacobian of one solver step on the same box. One system, one thread.
+class PieceMemo {
+public:
+  PieceMemo(const constraints::MinMaxSet& set, const std::vector<Atom>& atoms) : set_(set), n_(set.dimension()) {
+    auto index = [&](LeafId id) {
+      for (size_t k = 0; k < pieces_.size(); ++k)
+        if (pieces_[k].id == id) return static_cast<int>(k);
+      pieces_.emplace_back();
+      pieces_.back().id = id;
+      return static_cast<int>(pieces_.size()) - 1;
+    };
+    for (const auto& t : atoms) {
+      slots_.push_back({index(t.a), t.kind == Atom::Cross ? index(t.b) : -1});
+    }
+    for (auto& pc : pieces_) {
+      pc.grad.resize(n_);
+      pc.hess.resize(static_cast<size_t>(n_) * n_);
+    }
+  }
+  /// Starts a new box (forgets the enclosures unless X is the last box).
+  void at(const Interval* X) {
+    bool same = static_cast<int>(X_.size()) == n_;
+    for (int i = 0; same && i < n_; ++i) same = X_[i].lo() == X[i].lo() && X_[i].hi() == X[i].hi();
+    if (same) return;
+    X_.assign(X, X + n_);
+    for (auto& pc : pieces_) pc.bound = pc.gradient = pc.hessian = false;
+  }
+  const Interval& bound(int k) {
+    Piece& pc = pieces_[k];
+    if (!pc.bound) pc.v = set_.pieceBound(pc.id.group, pc.id.leaf, X_.data());
+    pc.bound = true;
+    return pc.v;
+  }
+  const Interval* gradient(int k) {
+    Piece& pc = pieces_[k];
+    if (!pc.gradient) set_.pieceGradientBound(pc.id.group, pc.id.leaf, X_.data(), pc.grad.data());
+    pc.gradient = true;
+    return pc.grad.data();
+  }
+  const Interval* hessian(int k) {
+    Piece& pc = pieces_[k];
+    if (!pc.hessian) set_.pieceHessianBound(pc.id.group, pc.id.leaf, X_.data(), pc.hess.data());
+    pc.hessian = true;
+    return pc.hess.data();
+  }
+  const std::pair<int, int>& slot(int i) const { return slots_[i]; }
+  const Interval* box() const { return X_.data(); }
+
+private:
+  struct Piece {
+    LeafId id;
+    bool bound = false, gradient = false, hessian = false;
+    Interval v;
+    std::vector<Interval> grad, hess;
+  };
+  const constraints::MinMaxSet& set_;
+  int n_;
+  std::vector<Piece> pieces_;
+  std::vector<std::pair<int, int>> slots_;  // per atom: its pieces (a, b or -1)
+  std::vector<Interval> X_;
+};
+
+}  // namespace
+
 SquareSystem AtomEvaluator::system(const std::vector<Atom>& atoms) const {
   if (static_cast<int>(atoms.size()) != n_)
     throw Error("AtomEvaluator::system: " + std::to_string(atoms.size()) + " equations in " + std::to_string(n_) +
                 " unknowns");
   SquareSystem s;
   s.n = n_;
+  auto memo = std::make_shared<PieceMemo>(set_, atoms);
   s.point = [this, atoms](const double* x, double* F, double* J) {
     for (int i = 0; i < n_; ++i) point(atoms[i], x, F[i], J + i * n_);
   };
-  s.box = [this, atoms](const Interval* X, Interval* F, Interval* J) {
+  s.box = [this, atoms, memo](const Interval* X, Interval* F, Interval* J) {
+    memo->at(X);
+    const int n = n_;
     bool ok = true;
-    for (int i = 0; i < n_; ++i) ok = box(atoms[i], X, F[i], J + i * n_) && ok;
+    for (int i = 0; i < n; ++i) {
+      const Atom& t = atoms[i];
+      const auto [a, b] = memo->slot(i);
+      Interval* grad = J + i * n;
+      switch (t.kind) {
+        case Atom::Value: {
+          F[i] = memo->bound(a);
+          const Interval* g = memo->gradient(a);
+          std::copy(g, g + n, grad);
+          break;
+        }
+        case Atom::Partial: {
+          F[i] = memo->gradient(a)[t.j];
+          const Interval* H = memo->hessian(a);
+          std::copy(H + t.j * n, H + (t.j + 1) * n, grad);
+          ok = ok && hess_;
+          break;
+        }
+        case Atom::Cross: {
+          const Interval *g = memo->gradient(a), *gb = memo->gradient(b);
+          const Interval *H = memo->hessian(a), *Hb = memo->hessian(b);
+          F[i] = g[1] * gb[2] - g[2] * gb[1];
+          for (int k = 0; k < n; ++k)
+            grad[k] = H[n + k] * gb[2] + g[1] * Hb[2 * n + k] - H[2 * n + k] * gb[1] - g[2] * Hb[n + k];
+          ok = ok && hess_;
+          break;
+        }
+        case Atom::SecondPartial:
+          ok = box(t, X, F[i], grad) && ok;
+          break;
+      }
+    }
     return ok;
   };
-  s.values = [this, atoms](const Interval* X, Interval* F) {
-    for (int i = 0; i < n_; ++i) F[i] = boxValue(atoms[i], X);
+  s.values = [this, atoms, memo](const Interval* X, Interval* F) {
+    memo->at(X);
+    for (int i = 0; i < n_; ++i) {
+      const Atom& t = atoms[i];
+      const auto [a, b] = memo->slot(i);
+      switch (t.kind) {
+        case Atom::Value: F[i] = memo->bound(a); break;
+        case Atom::Partial: F[i] = memo->gradient(a)[t.j]; break;
+        case Atom::Cross: {
+          const Interval *g = memo->gradient(a), *gb = memo->gradient(b);
+          F[i] = g[1] * gb[2] - g[2] * gb[1];
+          break;
+        }
+        case Atom::SecondPartial: F[i] = memo->hessian(a)[t.j * n_ + t.j]; break;
+      }
+    }
   };
   return s;
 }

@@ -384,6 +384,49 @@ objects:
 }
 }  // namespace
 
+// planar_3r over its full joint ranges (+-3 rad, all three joints in the
+// quarter-angle chart, as the planner builds them) beside a rotated block:
+// certified, with the flood fill's single component (uniform in angle at 60
+// cells per axis; 90 and 120 find the same). Decided only since slices sit
+// in the middle of their gaps, crossings converge at the noise floor, and
+// contact curves decide their pieces (docs/roadmap.md, "Wide joint ranges").
+// Two threads, as the node builds; several minutes.
+TEST(CspaceRoadmap, Planar3RFullRangesNearABlockCertifiedWithTheFloodFillsComponent) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "several minutes in Release; too long under the sanitizers (make sanitize)";
+#endif
+  auto c = problem("planar_3r", geometry::loadSceneString(R"(frame: world
+objects:
+  - id: block
+    type: box
+    dimensions: [0.14, 0.14, 0.3]
+    position: [0.95, 0.4, 0.15]
+    orientation: [0, 0, 0.2474040, 0.9689124]
+)", "."));
+  auto pf = exactPrismForm(c);
+  ASSERT_TRUE(pf);
+  roadmap::BuildOptions opt;
+  opt.threads = 2;
+  opt.quarterAngle = {true, true, true};  // what the planner's roadmapBuildOptions gives these ranges
+  auto rm = roadmap::Roadmap::build(pf, opt);
+  EXPECT_TRUE(rm->certified()) << rm->stats().firstUndecided();
+  EXPECT_EQ(rm->stats().undecided, 0);
+  const int flood = floodFill(*c, 60, nullptr, true);
+  EXPECT_EQ(flood, 1);
+  EXPECT_EQ(rm->numComponents(), flood);
+  // From folded one way to folded the other, past the block: a path in the
+  // problem's coordinates between the two (its pieces along silhouette curves
+  // lie on the boundary of S, so they are not checked here; the planner
+  // certifies the trajectory it returns).
+  const Eigen::VectorXd from = coords(*c, {-2.5, 2.0, -2.0}), to = coords(*c, {2.5, -2.0, 2.0});
+  roadmap::QueryResult q = rm->query(from, to, false);
+  ASSERT_EQ(q.status, roadmap::QueryStatus::PathFound) << q.reason;
+  EXPECT_NEAR((q.path.front() - from).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((q.path.back() - to).norm(), 0.0, 1e-12);
+  std::printf("planar_3r +-3 rad near a block: %.0f s, %zu nodes, %zu edges, %d slices\n", rm->buildSeconds(),
+              rm->graph().nodes().size(), rm->graph().edges().size(), rm->stats().slices);
+}
+
 // The quarter-angle chart over a real C-space: planar_3r (limits +-3 rad)
 // and a rotated box, exact contacts. Values are the base set's at the
 // chart's image, derivatives agree with central differences, and every
@@ -585,9 +628,11 @@ TEST(QuarterChart, ContinuesPastTheKnotAndEncloses) {
 // refuted by a leaf of the curve's other pieces enclosed just above 0 nor
 // left undecided where only those leaves bound (a right-angled link corner
 // on a hexagon's 120 degree corner, where neither side of the link
-// separates the two). Oracle: the leaves' values in floating point, where
-// they are far from 0. Without the rule, points on edge-along-edge curves of
-// link 1 and link 3 are refuted (mutation checked).
+// separates the two). A point on a mixed pair (two curves) counts only the
+// pieces both curves hold; it must be refuted where a group is clearly
+// negative. Oracle: the leaves' values in floating point, where they are far
+// from 0. Without the rule, points on edge-along-edge curves of link 1 and
+// link 3 are refuted (mutation checked).
 TEST(StratumMembership, DecidedOnContactCurvesThroughTheirOtherPieces) {
   auto pf = exactPrismForm(problem("planar_3r", geometry::loadSceneString(R"(frame: world
 objects:
@@ -611,7 +656,9 @@ objects:
   for (int g = 0; g < pf->numGroups(); ++g)
     for (int p = 0; p < pf->numPieces(g); ++p)
       for (int q = p + 1; q < pf->numPieces(g); ++q) {
-        if (!pf->contactCurves(g, p, q, curves) || curves.size() != 1) continue;
+        // Own pairs (one curve) and mixed pairs (two: only what both curves
+        // hold vanishes at a common zero of the pair).
+        if (!pf->contactCurves(g, p, q, curves)) continue;
         for (int trial = 0; trial < 80; ++trial) {
           std::vector<double> x(n);
           for (int i = 0; i < n; ++i)
@@ -634,6 +681,10 @@ objects:
             EXPECT_EQ(c, roadmap::Certainty::Refuted) << pf->pieceName(g, p) << " | " << pf->pieceName(g, q);
             ++refuted;
           } else if (othersClear && std::fabs(own) < 1e-12) {
+            // On a mixed pair the point's own curve is not known, and a leaf of
+            // its other pieces may keep the sign of the 1e-14 by which Newton's
+            // point misses the curve: only own pairs must be proven there.
+            if (curves.size() != 1) continue;
             EXPECT_EQ(c, roadmap::Certainty::Proven) << pf->pieceName(g, p) << " | " << pf->pieceName(g, q);
             ++proven;
             // A leaf at 0 that is only the curve's other pieces: its sign

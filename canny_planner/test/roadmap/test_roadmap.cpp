@@ -306,6 +306,10 @@ TEST(CurveTracer, CrossingOfACurveNearlyParallelToTheSliceConvergesAtTheNoiseFlo
     EXPECT_LT(std::fabs(set->value(0, 0, x.data())), 1e-12);
   }
   EXPECT_EQ(found, 20);
+  // Off by 1e-3 in x1, the crossing is about 400 away in x2: refused.
+  Eigen::VectorXd far(2);
+  far << (-2.0 + std::sqrt(4.0 + 12.0 * 0.87)) / 6.0 + 1e-3, 0.5;
+  EXPECT_FALSE(correctAtFixedX1(ev, curve, far, 0.1));
 }
 
 namespace {

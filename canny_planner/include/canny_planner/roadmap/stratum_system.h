@@ -60,7 +60,9 @@ public:
   bool box(const Atom& t, const algebra::Interval* X, algebra::Interval& v, algebra::Interval* grad) const;
   /// The value enclosure alone (one derivative order less than box()).
   algebra::Interval boxValue(const Atom& t, const algebra::Interval* X) const;
-  /// A square system of atoms (atoms.size() == dimension()).
+  /// A square system of atoms (atoms.size() == dimension()). It remembers the
+  /// pieces' enclosures over the last box it was asked about (its copies share
+  /// that memory), so one system serves one thread at a time.
   SquareSystem system(const std::vector<Atom>& atoms) const;
   /// Value and Jacobian of a curve's equations at a point.
   void curve(const CurveSpec& c, const double* x, Eigen::VectorXd& F, Eigen::MatrixXd& J) const;
