@@ -370,9 +370,9 @@ TEST(CspaceRoadmap, PrismFormThreeComponentsCertifiedAcrossNearlyVerticalChords)
 }
 
 namespace {
-// planar_3r (limits +-3 rad) and a rotated block, in the prism form with exact contacts.
-std::shared_ptr<const constraints::PrismForm> planar3RAndARotatedBlock() {
-  auto c = problem("planar_3r", geometry::loadSceneString(R"(frame: world
+// planar_3r (limits +-3 rad) and a rotated block.
+std::shared_ptr<const constraints::Constraints> planar3RBesideARotatedBlock() {
+  return problem("planar_3r", geometry::loadSceneString(R"(frame: world
 objects:
   - id: block
     type: box
@@ -380,7 +380,10 @@ objects:
     position: [0.95, 0.4, 0.15]
     orientation: [0, 0, 0.2474040, 0.9689124]
 )", "."));
-  return exactPrismForm(c);
+}
+// The same in the prism form with exact contacts.
+std::shared_ptr<const constraints::PrismForm> planar3RAndARotatedBlock() {
+  return exactPrismForm(planar3RBesideARotatedBlock());
 }
 }  // namespace
 
@@ -395,14 +398,7 @@ TEST(CspaceRoadmap, Planar3RFullRangesNearABlockCertifiedWithTheFloodFillsCompon
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "several minutes in Release; too long under the sanitizers (make sanitize)";
 #endif
-  auto c = problem("planar_3r", geometry::loadSceneString(R"(frame: world
-objects:
-  - id: block
-    type: box
-    dimensions: [0.14, 0.14, 0.3]
-    position: [0.95, 0.4, 0.15]
-    orientation: [0, 0, 0.2474040, 0.9689124]
-)", "."));
+  auto c = planar3RBesideARotatedBlock();
   auto pf = exactPrismForm(c);
   ASSERT_TRUE(pf);
   roadmap::BuildOptions opt;
