@@ -506,7 +506,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   // The systems of one candidate stratum are solved together, box by box,
   // so that their first steps on a box find its kinematic chain and piece
   // enclosures still cached (planar_3r within +-1.5 rad near a block: the
-  // whole build 30.4 -> 28.0 s).
+  // whole build 30.4 -> 27.8 s).
   const std::vector<EventSpec> specs = eventSystems(m, combos, &set);
   struct Pending {
     const EventSpec* spec;

@@ -89,48 +89,6 @@ void AtomEvaluator::point(const Atom& t, const double* x, double& v, double* gra
   }
 }
 
-bool AtomEvaluator::box(const Atom& t, const Interval* X, Interval& v, Interval* grad) const {
-  const int n = n_;
-  std::vector<Interval> g(n), H(n * n);
-  auto hessB = [&](LeafId id, Interval* out) {
-    set_.pieceHessianBound(id.group, id.leaf, X, out);
-    return hess_;
-  };
-  switch (t.kind) {
-    case Atom::Value:
-      v = set_.pieceBound(t.a.group, t.a.leaf, X);
-      set_.pieceGradientBound(t.a.group, t.a.leaf, X, grad);
-      return true;
-    case Atom::Partial: {
-      set_.pieceGradientBound(t.a.group, t.a.leaf, X, g.data());
-      bool ok = hessB(t.a, H.data());
-      v = g[t.j];
-      for (int i = 0; i < n; ++i) grad[i] = H[t.j * n + i];
-      return ok;
-    }
-    case Atom::Cross: {
-      std::vector<Interval> gb(n), Hb(n * n);
-      set_.pieceGradientBound(t.a.group, t.a.leaf, X, g.data());
-      set_.pieceGradientBound(t.b.group, t.b.leaf, X, gb.data());
-      bool ok = hessB(t.a, H.data()) && hessB(t.b, Hb.data());
-      v = g[1] * gb[2] - g[2] * gb[1];
-      for (int i = 0; i < n; ++i)
-        grad[i] = H[n + i] * gb[2] + g[1] * Hb[2 * n + i] - H[2 * n + i] * gb[1] - g[2] * Hb[n + i];
-      return ok;
-    }
-    case Atom::SecondPartial: {
-      bool ok = hessB(t.a, H.data());
-      v = H[t.j * n + t.j];
-      std::vector<Interval> e(n, Interval(0.0));
-      e[t.j] = Interval(1.0);
-      if (third_ && set_.pieceThirdBound(t.a.group, t.a.leaf, X, e.data(), grad)) return ok;
-      for (int i = 0; i < n; ++i) grad[i] = Interval::entire();
-      return false;
-    }
-  }
-  return false;
-}
-
 namespace {
 
 /// The enclosures of a system's pieces over the last box, each computed once
@@ -182,7 +140,6 @@ public:
     return pc.hess.data();
   }
   const std::pair<int, int>& slot(int i) const { return slots_[i]; }
-  const Interval* box() const { return X_.data(); }
 
 private:
   struct Piece {
@@ -198,7 +155,65 @@ private:
   std::vector<Interval> X_;
 };
 
+
+// An atom's enclosure over the memo's box (and its gradient, atomBox):
+// the formulas of every atom kind, once.
+Interval atomValue(PieceMemo& memo, int i, const Atom& t, int n) {
+  const auto [a, b] = memo.slot(i);
+  switch (t.kind) {
+    case Atom::Value: return memo.bound(a);
+    case Atom::Partial: return memo.gradient(a)[t.j];
+    case Atom::Cross: {
+      const Interval *g = memo.gradient(a), *gb = memo.gradient(b);
+      return g[1] * gb[2] - g[2] * gb[1];
+    }
+    case Atom::SecondPartial: return memo.hessian(a)[t.j * n + t.j];
+  }
+  return Interval::entire();
+}
+
+/// False when no gradient enclosure is available (no Hessian or third bounds).
+bool atomBox(PieceMemo& memo, const constraints::MinMaxSet& set, bool hess, bool third, int i, const Atom& t,
+             const Interval* X, Interval& v, Interval* grad) {
+  const int n = set.dimension();
+  const auto [a, b] = memo.slot(i);
+  v = atomValue(memo, i, t, n);
+  switch (t.kind) {
+    case Atom::Value: {
+      const Interval* g = memo.gradient(a);
+      std::copy(g, g + n, grad);
+      return true;
+    }
+    case Atom::Partial: {
+      const Interval* H = memo.hessian(a);
+      std::copy(H + t.j * n, H + (t.j + 1) * n, grad);
+      return hess;
+    }
+    case Atom::Cross: {  // the gradient of d1 a d2 b - d2 a d1 b
+      const Interval *g = memo.gradient(a), *gb = memo.gradient(b);
+      const Interval *H = memo.hessian(a), *Hb = memo.hessian(b);
+      for (int k = 0; k < n; ++k)
+        grad[k] = H[n + k] * gb[2] + g[1] * Hb[2 * n + k] - H[2 * n + k] * gb[1] - g[2] * Hb[n + k];
+      return hess;
+    }
+    case Atom::SecondPartial: {
+      std::vector<Interval> e(n, Interval(0.0));
+      e[t.j] = Interval(1.0);
+      if (third && set.pieceThirdBound(t.a.group, t.a.leaf, X, e.data(), grad)) return hess;
+      std::fill(grad, grad + n, Interval::entire());
+      return false;
+    }
+  }
+  return false;
+}
+
 }  // namespace
+
+bool AtomEvaluator::box(const Atom& t, const Interval* X, Interval& v, Interval* grad) const {
+  PieceMemo memo(set_, {t});
+  memo.at(X);
+  return atomBox(memo, set_, hess_, third_, 0, t, X, v, grad);
+}
 
 SquareSystem AtomEvaluator::system(const std::vector<Atom>& atoms) const {
   if (static_cast<int>(atoms.size()) != n_)
@@ -212,81 +227,21 @@ SquareSystem AtomEvaluator::system(const std::vector<Atom>& atoms) const {
   };
   s.box = [this, atoms, memo](const Interval* X, Interval* F, Interval* J) {
     memo->at(X);
-    const int n = n_;
     bool ok = true;
-    for (int i = 0; i < n; ++i) {
-      const Atom& t = atoms[i];
-      const auto [a, b] = memo->slot(i);
-      Interval* grad = J + i * n;
-      switch (t.kind) {
-        case Atom::Value: {
-          F[i] = memo->bound(a);
-          const Interval* g = memo->gradient(a);
-          std::copy(g, g + n, grad);
-          break;
-        }
-        case Atom::Partial: {
-          F[i] = memo->gradient(a)[t.j];
-          const Interval* H = memo->hessian(a);
-          std::copy(H + t.j * n, H + (t.j + 1) * n, grad);
-          ok = ok && hess_;
-          break;
-        }
-        case Atom::Cross: {
-          const Interval *g = memo->gradient(a), *gb = memo->gradient(b);
-          const Interval *H = memo->hessian(a), *Hb = memo->hessian(b);
-          F[i] = g[1] * gb[2] - g[2] * gb[1];
-          for (int k = 0; k < n; ++k)
-            grad[k] = H[n + k] * gb[2] + g[1] * Hb[2 * n + k] - H[2 * n + k] * gb[1] - g[2] * Hb[n + k];
-          ok = ok && hess_;
-          break;
-        }
-        case Atom::SecondPartial:
-          ok = box(t, X, F[i], grad) && ok;
-          break;
-      }
-    }
+    for (int i = 0; i < n_; ++i) ok = atomBox(*memo, set_, hess_, third_, i, atoms[i], X, F[i], J + i * n_) && ok;
     return ok;
   };
   s.values = [this, atoms, memo](const Interval* X, Interval* F) {
     memo->at(X);
-    for (int i = 0; i < n_; ++i) {
-      const Atom& t = atoms[i];
-      const auto [a, b] = memo->slot(i);
-      switch (t.kind) {
-        case Atom::Value: F[i] = memo->bound(a); break;
-        case Atom::Partial: F[i] = memo->gradient(a)[t.j]; break;
-        case Atom::Cross: {
-          const Interval *g = memo->gradient(a), *gb = memo->gradient(b);
-          F[i] = g[1] * gb[2] - g[2] * gb[1];
-          break;
-        }
-        case Atom::SecondPartial: F[i] = memo->hessian(a)[t.j * n_ + t.j]; break;
-      }
-    }
+    for (int i = 0; i < n_; ++i) F[i] = atomValue(*memo, i, atoms[i], n_);
   };
   return s;
 }
 
 Interval AtomEvaluator::boxValue(const Atom& t, const Interval* X) const {
-  const int n = n_;
-  std::vector<Interval> g(n), gb(n);
-  switch (t.kind) {
-    case Atom::Value: return set_.pieceBound(t.a.group, t.a.leaf, X);
-    case Atom::Partial:
-      set_.pieceGradientBound(t.a.group, t.a.leaf, X, g.data());
-      return g[t.j];
-    case Atom::Cross:
-      set_.pieceGradientBound(t.a.group, t.a.leaf, X, g.data());
-      set_.pieceGradientBound(t.b.group, t.b.leaf, X, gb.data());
-      return g[1] * gb[2] - g[2] * gb[1];
-    case Atom::SecondPartial: {
-      std::vector<Interval> H(n * n);
-      set_.pieceHessianBound(t.a.group, t.a.leaf, X, H.data());
-      return H[t.j * n + t.j];
-    }
-  }
-  return Interval::entire();
+  PieceMemo memo(set_, {t});
+  memo.at(X);
+  return atomValue(memo, 0, t, n_);
 }
 
 void AtomEvaluator::curve(const CurveSpec& c, const double* x, Eigen::VectorXd& F, Eigen::MatrixXd& J) const {

@@ -395,9 +395,6 @@ std::shared_ptr<const constraints::PrismForm> planar3RAndARotatedBlock() {
 // contact curves decide their pieces (docs/roadmap.md, "Wide joint ranges").
 // Two threads, as the node builds; several minutes.
 TEST(CspaceRoadmap, Planar3RFullRangesNearABlockCertifiedWithTheFloodFillsComponent) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "several minutes in Release; too long under the sanitizers (make sanitize)";
-#endif
   auto c = planar3RBesideARotatedBlock();
   auto pf = exactPrismForm(c);
   ASSERT_TRUE(pf);
