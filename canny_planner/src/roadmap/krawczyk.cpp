@@ -30,7 +30,9 @@ enum class Step { Excluded, Discarded, Proven, Shrunk, Split, NoJacobian };  // 
 Step krawczykStep(const SquareSystem& sys, Box& X, CertifiedRoot* root, const BoxExclusion* exclude = nullptr) {
   const int n = sys.n;
   Box F(n), J(n * n);
-  if (sys.values) {  // exclusion by F alone first
+  if (sys.excludes) {  // exclusion by F alone first
+    if (sys.excludes(X.data())) return Step::Excluded;
+  } else if (sys.values) {
     sys.values(X.data(), F.data());
     for (int i = 0; i < n; ++i)
       if (!F[i].containsZero()) return Step::Excluded;

@@ -4,9 +4,11 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <functional>
 #include <future>
 #include <map>
+#include <mutex>
 #include <set>
 
 #include "canny_planner/algebra/error.h"
@@ -66,6 +68,34 @@ void remark(BuildStats& st, const std::string& s) {
   if (st.notes.size() < 20) st.notes.push_back(BuildStats::kRemarkPrefix + s);
 }
 
+/// body(k, main) for k = 0 .. count-1, taken in order by `threads` threads
+/// (1 or 2; main: the calling thread, the one that may report progress).
+/// A cancel stops taking work; an exception on one thread stops the other
+/// from taking more and is rethrown here.
+void parallelFor(size_t count, int threads, const std::atomic<bool>* cancel,
+                 const std::function<void(size_t, bool)>& body) {
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  auto worker = [&](bool main) {
+    try {
+      for (size_t k; !failed && !(cancel && cancel->load()) && (k = next++) < count;) body(k, main);
+    } catch (...) {
+      failed = true;
+      throw;
+    }
+  };
+  if (threads < 2 || count < 2) return worker(true);
+  auto f = std::async(std::launch::async, worker, false);
+  std::exception_ptr mine;
+  try {
+    worker(true);
+  } catch (...) {
+    mine = std::current_exception();
+  }
+  f.get();  // rethrows the other thread's exception
+  if (mine) std::rethrow_exception(mine);
+}
+
 // ------------------------------------------------------------ dim 1
 LevelResult buildLine(const constraints::MinMaxSet& set, const std::vector<Eigen::VectorXd>& queries) {
   LevelResult res;
@@ -120,6 +150,16 @@ LevelResult buildLine(const constraints::MinMaxSet& set, const std::vector<Eigen
 }
 
 // ------------------------------------------------------------ localize (DESIGN §5 step 1)
+/// A group that is neither positive nor excluded in a box, with the leaves
+/// that may be its maximum there. A sub-box inherits the list: a group proven
+/// positive on a box is positive on its parts, and a leaf that is below
+/// another throughout a box is never the maximum on its parts, so the maximum
+/// over the kept leaves is the group's value everywhere in the sub-box.
+struct OpenGroup {
+  int group;
+  std::vector<int> leaves;
+};
+
 struct Localized {
   /// Candidate strata (combinations of pieces) with the boundary boxes they
   /// were seen in: outside those boxes some piece of the combination cannot
@@ -134,6 +174,20 @@ struct Localized {
   int crowded = 0;  ///< boxes with more possibly decisive pieces than combinations kept
   bool degenerate = false;  ///< some leaf has a piece that is identically zero on a box
   const std::atomic<bool>* cancel = nullptr;  ///< stops the recursion when set
+  /// With `deferred`: boxes at depth `deferDepth`, and boundary boxes above
+  /// it, are not searched but appended there, in the order the recursion
+  /// meets them, to be searched on their own (localizeInParallel).
+  struct Task;
+  std::vector<Task>* deferred = nullptr;
+  int deferDepth = 0;
+};
+
+/// \brief A box of the localization left for later, with the groups it inherits.
+struct Localized::Task {
+  Box box;
+  int depth;
+  bool inherits;
+  std::vector<OpenGroup> open;
 };
 
 /// Most possibly decisive pieces per localization box whose combinations are taken.
@@ -150,15 +204,6 @@ constexpr size_t kSplitDecisive = 6;
 /// nothing there and prunes the 3R systems that split far.
 constexpr int kHoldAfter = 32;
 
-/// A group that is neither positive nor excluded in a box, with the leaves
-/// that may be its maximum there. A sub-box inherits the list: a group proven
-/// positive on a box is positive on its parts, and a leaf that is below
-/// another throughout a box is never the maximum on its parts, so the maximum
-/// over the kept leaves is the group's value everywhere in the sub-box.
-struct OpenGroup {
-  int group;
-  std::vector<int> leaves;
-};
 
 /// Dimension 3: the candidate strata that a combination of pieces stands for,
 /// given the contact curves of its pairs (MinMaxSet::contactCurves). A pair
@@ -212,6 +257,10 @@ void contactStrata(const constraints::MinMaxSet& set, const std::vector<LeafId>&
 void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int maxDepth, Localized& out,
               const std::vector<OpenGroup>* inherited = nullptr) {
   if (out.cancel && out.cancel->load()) return;
+  if (out.deferred && depth >= out.deferDepth) {
+    out.deferred->push_back({X, depth, inherited != nullptr, inherited ? *inherited : std::vector<OpenGroup>{}});
+    return;
+  }
   if (out.bytes >= out.maxBytes) {  // memory budget spent: what is left is not searched
     out.truncated = true;
     return;
@@ -290,6 +339,10 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
     localize(set, b, depth + 1, maxDepth, out, &open);
     return;
   }
+  if (out.deferred) {  // searched again as a task, so that its index follows the recursion's order
+    out.deferred->push_back({X, depth, inherited != nullptr, *inherited});
+    return;
+  }
   ++out.boundaryBoxes;
   if (decisive.size() > kMaxDecisive) {  // crowded box: strata of the pieces left out would be missed
     decisive.resize(kMaxDecisive);
@@ -334,6 +387,69 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
     }
   };
   extend(0);
+}
+
+/// Estimated memory of a localization's boxes and candidate strata, as
+/// localize() counts it while it stores them.
+long localizedBytes(const Localized& l) {
+  long bytes = 0;
+  for (const Box& X : l.boxes) bytes += static_cast<long>(sizeof(Box) + X.size() * sizeof(Interval) + 16);
+  for (const auto& kv : l.combos)
+    bytes += static_cast<long>(64 + kv.first.size() * sizeof(LeafId) + 2 * sizeof(std::vector<int>) +
+                               kv.second.size() * sizeof(int));
+  return bytes;
+}
+
+/// localize() on two threads: the recursion down to a depth of 2m
+/// bisections is run first, its deeper boxes (and boundary boxes above) are
+/// searched as tasks, and their results are joined in the recursion's order,
+/// so the boxes, their indices and every combination's list are those of
+/// the one-thread recursion. That recursion stops at the memory budget; if
+/// the joined result reaches it (or a task stopped there), the one-thread
+/// recursion is run instead, so the result is the same in every case.
+void localizeInParallel(const constraints::MinMaxSet& set, const Box& X, int maxDepth, Localized& out) {
+  std::vector<Localized::Task> tasks;
+  Localized first;
+  first.cancel = out.cancel;
+  first.maxBytes = out.maxBytes;
+  first.deferred = &tasks;
+  first.deferDepth = 2 * set.dimension();
+  localize(set, X, 0, maxDepth, first);
+  std::vector<Localized> parts(tasks.size());
+  std::atomic<long> spent{0};
+  parallelFor(tasks.size(), 2, out.cancel, [&](size_t t, bool) {
+    Localized& part = parts[t];
+    part.cancel = out.cancel;
+    part.maxBytes = out.maxBytes - spent.load();
+    const Localized::Task& task = tasks[t];
+    localize(set, task.box, task.depth, maxDepth, part, task.inherits ? &task.open : nullptr);
+    spent += part.bytes;
+  });
+  Localized& joined = first;
+  joined.deferred = nullptr;
+  for (Localized& part : parts) {
+    const int offset = static_cast<int>(joined.boxes.size());
+    for (auto& b : part.boxes) joined.boxes.push_back(std::move(b));
+    for (auto& kv : part.combos) {
+      std::vector<int>& to = joined.combos[kv.first];
+      for (int i : kv.second) to.push_back(i + offset);
+    }
+    joined.truncated = joined.truncated || part.truncated;
+    joined.freeBoxes += part.freeBoxes;
+    joined.blockedBoxes += part.blockedBoxes;
+    joined.boundaryBoxes += part.boundaryBoxes;
+    joined.crowded += part.crowded;
+    joined.degenerate = joined.degenerate || part.degenerate;
+    part = Localized{};
+  }
+  joined.bytes = localizedBytes(joined);
+  if (joined.truncated || joined.bytes >= out.maxBytes) {
+    joined = Localized{};
+    joined.cancel = out.cancel;
+    joined.maxBytes = out.maxBytes;
+    localize(set, X, 0, maxDepth, joined);
+  }
+  out = std::move(joined);
 }
 
 bool meets(const Box& a, const Interval* b) {
@@ -477,7 +593,8 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   Localized loc;
   loc.cancel = opt.cancel;
   loc.maxBytes = opt.maxLocalizeBytes;
-  localize(set, box, 0, opt.localizeDepth, loc);
+  if (depth == 0 && opt.threads > 1) localizeInParallel(set, box, opt.localizeDepth, loc);
+  else localize(set, box, 0, opt.localizeDepth, loc);
   if (cancelled(opt)) {
     res.stats.cancelled = true;
     return res;
@@ -502,7 +619,21 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   progress(0.05, "events");
   AtomEvaluator ev(set);
   std::vector<Event> events;
+  // Flat pieces' slice systems, decided once per piece (shared by the threads).
   std::map<LeafId, FlatSilhouette> flat;
+  std::mutex flatMutex;
+  auto flatOf = [&](LeafId leaf, const KrawczykOptions& ko) {
+    {
+      std::lock_guard<std::mutex> lock(flatMutex);
+      auto it = flat.find(leaf);
+      if (it != flat.end()) return it->second;
+    }
+    // A piece's combination {piece} is one stratum, so one thread asks (its
+    // critical system first); the lock only guards the map.
+    const FlatSilhouette f = flatSilhouette(setPtr, leaf, ko);
+    std::lock_guard<std::mutex> lock(flatMutex);
+    return flat.emplace(leaf, f).first->second;
+  };
   // The systems of one candidate stratum are solved together, box by box,
   // so that their first steps on a box find its kinematic chain and piece
   // enclosures still cached (planar_3r within +-1.5 rad near a block: the
@@ -514,15 +645,21 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     KrawczykOptions ko;
     KrawczykResult kr;
   };
+  // One candidate stratum: specs [first, last), all built on the same combination.
+  struct Group {
+    size_t first, last;
+    std::vector<Event> events;
+    BuildStats stats;  // undecided decisions (notes) and flat systems
+  };
+  std::vector<Group> groups;
   for (size_t s0 = 0, s1; s0 < specs.size(); s0 = s1) {
     for (s1 = s0; s1 < specs.size() && specs[s1].combo == specs[s0].combo; ++s1) {
     }
-    if (cancelled(opt)) {
-      res.stats.cancelled = true;
-      return res;
-    }
+    groups.push_back({s0, s1, {}, {}});
+  }
+  auto solveGroup = [&](Group& grp) {
     std::vector<Pending> todo;
-    for (size_t si = s0; si < s1; ++si) {
+    for (size_t si = grp.first; si < grp.last; ++si) {
       const EventSpec& spec = specs[si];
       KrawczykOptions ko = opt.solver;
       ko.minWidth = std::max(ko.minWidth, 1e-9 * scale);
@@ -533,10 +670,9 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
       // of in every box where it may vanish.
       if (m == 3 && spec.leaves.size() == 1 && (spec.kind == EventKind::Critical || spec.kind == EventKind::Fold) &&
           flatAcrossSlices(set, spec.leaves[0])) {
-        auto it = flat.find(spec.leaves[0]);
-        if (it == flat.end()) it = flat.emplace(spec.leaves[0], flatSilhouette(setPtr, spec.leaves[0], ko)).first;
-        if (it->second.decided && (spec.kind == EventKind::Critical ? it->second.noCritical : it->second.noFold)) {
-          ++res.stats.flatSystems;
+        const FlatSilhouette f = flatOf(spec.leaves[0], ko);
+        if (f.decided && (spec.kind == EventKind::Critical ? f.noCritical : f.noFold)) {
+          ++grp.stats.flatSystems;
           continue;
         }
       }
@@ -545,13 +681,9 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     // Only where localization saw this combination can its stratum (hence
     // the event) lie: solve in each of those boxes (closed, so a root on a
     // shared face is found from both sides and kept once).
-    for (int wi : loc.combos.at(specs[s0].combo)) {
-      if (todo.empty()) break;
+    for (int wi : loc.combos.at(specs[grp.first].combo)) {
+      if (todo.empty() || cancelled(opt)) break;
       const Box& w = loc.boxes[wi];
-      if (cancelled(opt)) {
-        res.stats.cancelled = true;
-        return res;
-      }
       for (Pending& p : todo) {
         // Sub-boxes where the stratum cannot lie hold no event of it (a root
         // there would be refuted by its membership). The test costs about a
@@ -570,17 +702,14 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
         p.kr.boxesProcessed += part.boxesProcessed;
       }
     }
-    if (cancelled(opt)) {
-      res.stats.cancelled = true;
-      return res;
-    }
+    if (cancelled(opt)) return;
     for (Pending& p : todo) {
       const EventSpec& spec = *p.spec;
       for (auto& r : p.kr.roots) {
         Certainty c = stratumMembership(set, spec.leaves, r.box.data());
         if (c == Certainty::Refuted) continue;
         if (spec.needsHessianBounds && !ev.hasHessianBounds()) c = Certainty::Undecided;
-        events.push_back({spec, r.x, r.box, c});
+        grp.events.push_back({spec, r.x, r.box, c});
       }
       if (!p.kr.undecided.empty()) {
         // Boxes neither excluded nor proven: keep those that may touch S as undecided.
@@ -590,10 +719,32 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
           ++kept;
         }
         if (kept > 0)
-          note(res.stats, spec.key() + ": " + std::to_string(kept) + " box(es) not decided" +
+          note(grp.stats, spec.key() + ": " + std::to_string(kept) + " box(es) not decided" +
                               (spec.exclusionOnly ? " (fold: no third-order bounds; located by tracing)" : ""));
       }
     }
+  };
+  // The strata are independent: at the top level two threads take them, the
+  // most localization boxes first (the long ones do not end up last), and
+  // their results are joined in stratum order, so the graph does not depend
+  // on the threads.
+  std::vector<size_t> order(groups.size());
+  for (size_t g = 0; g < order.size(); ++g) order[g] = g;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return loc.combos.at(specs[groups[a].first].combo).size() > loc.combos.at(specs[groups[b].first].combo).size();
+  });
+  parallelFor(order.size(), depth == 0 ? opt.threads : 1, opt.cancel, [&](size_t k, bool main) {
+    solveGroup(groups[order[k]]);
+    const size_t pct = (k + 1) * 100 / order.size();
+    if (main && pct != k * 100 / order.size()) progress(0.05 + 0.001 * static_cast<double>(pct), "events");
+  });
+  if (cancelled(opt)) {
+    res.stats.cancelled = true;
+    return res;
+  }
+  for (Group& grp : groups) {
+    for (auto& e : grp.events) events.push_back(std::move(e));
+    res.stats.merge(grp.stats);
   }
   for (const auto& e : events)
     if (e.certainty == Certainty::Undecided) {
@@ -777,24 +928,10 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     auto slice = std::make_shared<SliceSet>(setPtr, jobs[j].c);
     return buildLevel(slice, jobs[j].q, opt, depth + 1);
   };
-  if (depth == 0 && opt.threads > 1 && jobs.size() > 1) {
-    std::atomic<size_t> next{0};
-    auto worker = [&]() {
-      for (size_t j; (j = next++) < jobs.size();) {
-        if (cancelled(opt)) return;
-        children[j] = runJob(j);
-      }
-    };
-    auto f = std::async(std::launch::async, worker);
-    worker();
-    f.get();
-  } else {
-    for (size_t j = 0; j < jobs.size(); ++j) {
-      if (cancelled(opt)) break;
-      children[j] = runJob(j);
-      progress(0.3 + 0.6 * (j + 1) / jobs.size(), "slices");
-    }
-  }
+  parallelFor(jobs.size(), depth == 0 ? opt.threads : 1, opt.cancel, [&](size_t j, bool main) {
+    children[j] = runJob(j);
+    if (main) progress(0.3 + 0.6 * static_cast<double>(j + 1) / jobs.size(), "slices");
+  });
   if (cancelled(opt)) {
     res.stats.cancelled = true;
     return res;

@@ -235,6 +235,17 @@ SquareSystem AtomEvaluator::system(const std::vector<Atom>& atoms) const {
     memo->at(X);
     for (int i = 0; i < n_; ++i) F[i] = atomValue(*memo, i, atoms[i], n_);
   };
+  // The cheapest enclosures first (values, then first and second
+  // derivatives): a box that a piece's value excludes needs no gradient.
+  std::vector<int> order(atoms.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return atoms[a].kind < atoms[b].kind; });
+  s.excludes = [this, atoms, memo, order](const Interval* X) {
+    memo->at(X);
+    for (int i : order)
+      if (!atomValue(*memo, i, atoms[i], n_).containsZero()) return true;
+    return false;
+  };
   return s;
 }
 

@@ -229,10 +229,13 @@ TEST(CspaceRoadmap, DISABLED_Planar2RPillarOneComponent) {
 
 // A cancel reaches a robot build that is busy in its event systems: the build
 // returns, marked cancelled, instead of running to its end.
-TEST(CspaceRoadmap, CancelStopsABusyBuild) {
+class CancelStopsABusyBuild : public ::testing::TestWithParam<int> {};
+
+TEST_P(CancelStopsABusyBuild, OnOneOrTwoThreads) {
   auto c = problem("planar_2r", pillarScene(), perturbed(1e-2));
   std::atomic<bool> stop{false};
   roadmap::BuildOptions opt = oneThread(5);
+  opt.threads = GetParam();
   opt.cancel = &stop;
   std::atomic<bool> inEvents{false};
   opt.progress = [&](double, const std::string& stage) {
@@ -248,6 +251,8 @@ TEST(CspaceRoadmap, CancelStopsABusyBuild) {
   EXPECT_TRUE(rm->stats().cancelled);
   EXPECT_FALSE(rm->certified());
 }
+
+INSTANTIATE_TEST_SUITE_P(Threads, CancelStopsABusyBuild, ::testing::Values(1, 2));
 
 // The roadmap on the exact planar (prism) form of the 2R arm: no
 // perturbation, every decision certified, components as the flood fill.
@@ -298,7 +303,9 @@ TEST(CspaceRoadmap, PrismFormWallProvesNoPathBetweenSides) {
 // is the stratum of its own pair and the combinations holding a third piece of
 // it are no event systems (without, their solver runs subdivided those curves
 // to the box budget: the events were not done after 10 minutes).
-TEST(CspaceRoadmap, Planar3RAroundAPostCertifiedWithExactContacts) {
+// Built on one thread and on two (localization and events split between
+// them), the roadmap is the same, to the last bit.
+TEST(CspaceRoadmap, Planar3RAroundAPostCertifiedWithExactContactsOnOneOrTwoThreads) {
   auto c = planar3RAroundAPost({"lower=\"-0.3\" upper=\"0.3\"", "lower=\"-1.5\" upper=\"1.5\"", "lower=\"-1.5\" upper=\"1.5\""});
   auto pf = exactPrismForm(c);
   ASSERT_TRUE(pf);
@@ -313,6 +320,21 @@ TEST(CspaceRoadmap, Planar3RAroundAPostCertifiedWithExactContacts) {
   EXPECT_EQ(across.status, roadmap::QueryStatus::ProvenNoPath) << across.reason;
   roadmap::QueryResult within = rm->query(coords(*c, {0.0, 0.8, 0.0}), coords(*c, {0.2, 1.2, -0.5}), false);
   EXPECT_EQ(within.status, roadmap::QueryStatus::PathFound) << within.reason;
+  opt.threads = 2;
+  auto two = roadmap::Roadmap::build(pf, opt);
+  EXPECT_EQ(two->graph().serialize(), rm->graph().serialize());
+  EXPECT_EQ(two->stats().strata, rm->stats().strata);
+  EXPECT_EQ(two->stats().boundaryBoxes, rm->stats().boundaryBoxes);
+  EXPECT_EQ(two->stats().freeBoxes, rm->stats().freeBoxes);
+  EXPECT_EQ(two->stats().blockedBoxes, rm->stats().blockedBoxes);
+  EXPECT_EQ(two->stats().criticalPoints, rm->stats().criticalPoints);
+  EXPECT_EQ(two->stats().notes, rm->stats().notes);
+  EXPECT_EQ(two->stats().undecided, rm->stats().undecided);
+  EXPECT_EQ(two->stats().silhouetteCurves, rm->stats().silhouetteCurves);
+  EXPECT_EQ(two->stats().slices, rm->stats().slices);
+  EXPECT_EQ(two->stats().flatSystems, rm->stats().flatSystems);
+  EXPECT_EQ(two->certified(), rm->certified());
+  EXPECT_GT(rm->stats().strata, 1);  // more than one stratum for the threads to share
 }
 
 // planar_3r with joint1 over its full +-3 rad (built in the quarter-angle

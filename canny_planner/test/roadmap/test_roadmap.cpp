@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <functional>
 
 #include "canny_planner/roadmap/curve_tracer.h"
 #include "canny_planner/roadmap/line_check.h"
 #include "canny_planner/roadmap/roadmap.h"
+#include "canny_planner/roadmap/stratum_system.h"
 #include "canny_planner/roadmap/test_sets.h"
 
 using namespace canny::roadmap;
@@ -248,6 +250,43 @@ TEST(Krawczyk, CertifiesCircleLineIntersections) {
   ASSERT_EQ(r.roots.size(), 2u);
   EXPECT_TRUE(r.undecided.empty());
   for (const auto& root : r.roots) EXPECT_TRUE(root.box[0].contains(std::sqrt(0.5)) || root.box[0].contains(-std::sqrt(0.5)));
+}
+
+// A system's early exclusion (SquareSystem::excludes, which stops at the
+// first equation whose enclosure excludes 0, values before derivatives) says
+// "excluded" exactly where one of the full value enclosures excludes 0, so
+// the solver's decisions do not change.
+TEST(Krawczyk, EarlyExclusionAgreesWithTheValueEnclosures) {
+  TestSet t = figure41Solid();
+  AtomEvaluator ev(*t.set);
+  const LeafId e{0, 0}, h{1, 0};  // the ellipsoid and the hole
+  // Derivatives before values, so that the test order differs from the atoms' order.
+  const std::vector<Atom> atoms{Atom{Atom::Partial, e, {}, 2}, Atom{Atom::Value, h, {}, 0}, Atom{Atom::Value, e, {}, 0}};
+  const auto& B = t.set->box();
+  std::srand(7);
+  auto uniform = [] { return static_cast<double>(std::rand()) / RAND_MAX; };
+  int excluded = 0, kept = 0, byDerivative = 0;
+  for (int k = 0; k < 4000; ++k) {
+    std::vector<Interval> X(3);
+    const double w = std::pow(10.0, -3.0 * uniform());
+    for (int i = 0; i < 3; ++i) {
+      const double lo = B[i].lo() + uniform() * B[i].width() * (1 - w);
+      X[i] = Interval(lo, lo + w * B[i].width());
+    }
+    // Separate systems: neither finds the other's enclosures in its memory.
+    const SquareSystem early = ev.system(atoms), full = ev.system(atoms);
+    ASSERT_TRUE(early.excludes);
+    const bool says = early.excludes(X.data());
+    std::vector<Interval> F(3);
+    full.values(X.data(), F.data());
+    const bool any = !F[0].containsZero() || !F[1].containsZero() || !F[2].containsZero();
+    ASSERT_EQ(says, any) << k;
+    (any ? excluded : kept) += 1;
+    byDerivative += !F[0].containsZero() && F[1].containsZero() && F[2].containsZero();
+  }
+  EXPECT_GT(excluded, 100);
+  EXPECT_GT(kept, 100);
+  EXPECT_GT(byDerivative, 10);  // boxes only the derivative excludes (the last one tested)
 }
 
 // Where a slice passes just beside a fold of a curve (the leftmost point of

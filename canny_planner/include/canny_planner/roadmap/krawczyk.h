@@ -24,6 +24,10 @@ struct SquareSystem {
   /// Enclosures of F alone over a box (optional): a cheaper first test, since
   /// most boxes are excluded by F before a Jacobian enclosure is needed.
   std::function<void(const algebra::Interval* X, algebra::Interval* F)> values;
+  /// True when the enclosure of some equation over X excludes 0 (optional;
+  /// the first test instead of `values` when given): it may stop at the
+  /// first such equation and so skip the enclosures the others need.
+  std::function<bool(const algebra::Interval* X)> excludes;
 };
 
 struct KrawczykOptions {
