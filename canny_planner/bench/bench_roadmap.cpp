@@ -1,11 +1,13 @@
 // Roadmap build and query on the known-topology sets, and the growth of the
 // build time with the obstacle count (the silhouette roadmap on a square with
-// k discs; the cell decomposition of the 2R arm among k boxes); prints JSON.
+// k discs, of the 2R arm among k boxes and of a 3R arm among k posts; the cell
+// decomposition of the 2R arm among k boxes); prints JSON.
 // Usage: bench_roadmap [seed]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <sstream>
@@ -62,6 +64,49 @@ std::string ringScene(int k) {
        << 0.75 * std::cos(a) << ", " << 0.75 * std::sin(a) << ", 0.2]\n    orientation: [0, 0, " << s << ", " << c
        << "]\n";
   }
+  return os.str();
+}
+
+/// planar_3r with joint1 over its full +-3 rad and joints 2 and 3 within
+/// +-0.6 rad among k upright posts on a ring of radius 0.75 m, which link 2
+/// cannot pass (its tip is always farther out, joint 2 always nearer): k
+/// components.
+std::string planar3RNarrowElbows(const std::string& src) {
+  std::ifstream in(src + "/config/robots/planar_3r.urdf");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string urdf = text.str();
+  const std::string wide = "lower=\"-3.0\" upper=\"3.0\"", narrow = "lower=\"-0.6\" upper=\"0.6\"";
+  const size_t first = urdf.find(wide);
+  for (size_t at = urdf.find(wide, first + wide.size()); at != std::string::npos; at = urdf.find(wide, at))
+    urdf.replace(at, wide.size(), narrow);
+  return urdf;
+}
+
+std::string postRing(int k) {
+  std::ostringstream os;
+  os << "frame: world\nobjects:\n";
+  for (int i = 0; i < k; ++i) {
+    const double a = M_PI + 2 * M_PI * i / k, c = std::cos(a / 2), s = std::sin(a / 2);
+    os << "  - id: p" << i << "\n    type: box\n    dimensions: [0.1, 0.1, 0.3]\n    position: [" << 0.75 * std::cos(a)
+       << ", " << 0.75 * std::sin(a) << ", 0.15]\n    orientation: [0, 0, " << s << ", " << c << "]\n";
+  }
+  return os.str();
+}
+
+/// The silhouette roadmap of a robot among a scene, as the planner builds it
+/// (roadmapSet, roadmapBuildOptions, two threads): one build, timed.
+std::string robotRoadmapRow(const canny::planner::ProblemSpec& spec, double& seconds) {
+  auto P = canny::planner::buildProblem(spec);
+  const auto set = canny::planner::roadmapSet(P, "roadmap");
+  BuildOptions o = canny::planner::roadmapBuildOptions(*P, BuildOptions{});
+  const auto t0 = std::chrono::steady_clock::now();
+  auto rm = Roadmap::build(set, o);
+  seconds = since(t0);
+  std::ostringstream os;
+  os << "{\"build_s\": " << seconds << ", \"components\": " << rm->numComponents() << ", \"certified\": "
+     << (rm->certified() ? "true" : "false") << ", \"nodes\": " << rm->graph().nodes().size()
+     << ", \"slices\": " << rm->stats().slices << "}";
   return os.str();
 }
 
@@ -142,9 +187,31 @@ int main(int argc, char** argv) {
     std::cout << (i ? ", " : "") << "{\"build_s\": " << tCells.back() << ", \"free\": " << cd->stats().freeCells
               << ", \"blocked\": " << cd->stats().blockedCells << "}";
   }
+  std::vector<double> tRing, tPosts;
+  std::cout << "], \"roadmap_planar_2r_ring\": [";
+  for (size_t i = 0; i < counts.size(); ++i) {
+    canny::planner::ProblemSpec spec = canny::planner::loadProblemFiles(src + "/config/robots/planar_2r.urdf", "");
+    spec.scene = canny::geometry::loadSceneString(ringScene(counts[i]), src + "/config/scenes", "ring");
+    tRing.emplace_back();
+    std::cout << (i ? ", " : "") << robotRoadmapRow(spec, tRing.back());
+  }
+  const std::vector<int> posts{1, 2, 4, 8};
+  std::cout << "], \"posts\": [1, 2, 4, 8], \"roadmap_planar_3r_posts\": [";
+  for (size_t i = 0; i < posts.size(); ++i) {
+    canny::planner::ProblemSpec spec = canny::planner::loadProblemFiles(src + "/config/robots/planar_3r.urdf", "");
+    spec.urdfXml = planar3RNarrowElbows(src);
+    spec.scene = canny::geometry::loadSceneString(postRing(posts[i]), src + "/config/scenes", "posts");
+    tPosts.emplace_back();
+    std::cout << (i ? ", " : "") << robotRoadmapRow(spec, tPosts.back()) << std::flush;
+  }
   std::cout << "], \"exponent_roadmap_discs\": " << growthExponent(counts, tRoadmap)
             << ", \"exponent_cells_planar_2r_ring\": " << growthExponent(counts, tCells)
+            << ", \"exponent_roadmap_planar_2r_ring\": " << growthExponent(counts, tRing)
+            << ", \"exponent_roadmap_planar_3r_posts\": " << growthExponent(posts, tPosts)
             << ", \"note\": \"build time (best of 3) ~ k^exponent, least squares over log-log; roadmap: silhouette roadmap of the "
                "unit square minus k discs; cells: cell decomposition (depth 8, prism form) of the 2R arm among k "
-               "boxes on a ring\"}}\n";
+               "boxes on a ring; roadmap_planar_2r_ring: the silhouette roadmap of that arm and scene (one build, "
+               "two threads); roadmap_planar_3r_posts: planar_3r (joint1 +-3 rad, joints 2 and 3 +-0.6 rad) among "
+               "k posts on a ring of 0.75 m (k components; one build, two threads); the thesis predicts "
+               "O(n^r log n) for r = 2 and 3\"}}\n";
 }

@@ -85,8 +85,18 @@ def growth_table(g):
            '| obstacles | ' + ' | '.join(str(k) for k in g['obstacles']) + ' | exponent |',
            '|---|' + '---|' * (len(g['obstacles']) + 1)]
     for key, label in (('roadmap_discs', 'silhouette roadmap, square minus discs (s)'),
+                       ('roadmap_planar_2r_ring', 'silhouette roadmap, 2R arm among boxes (s)'),
                        ('cells_planar_2r_ring', 'cells, 2R arm among boxes (s)')):
-        out.append('| %s | %s | **%s** |' % (label, ' | '.join(fmt(x['build_s']) for x in g[key]),
-                                             fmt(g.get('exponent_' + key), '%.2f')))
+        if key in g:
+            out.append('| %s | %s | **%s** |' % (label, ' | '.join(fmt(x['build_s']) for x in g[key]),
+                                                 fmt(g.get('exponent_' + key), '%.2f')))
+    if 'roadmap_planar_3r_posts' in g:
+        rows = g['roadmap_planar_3r_posts']
+        out += ['', '| posts | ' + ' | '.join(str(k) for k in g['posts']) + ' | exponent |',
+                '|---|' + '---|' * (len(g['posts']) + 1),
+                '| silhouette roadmap, 3R arm among posts (s) | %s | **%s** |' % (
+                    ' | '.join(fmt(x['build_s']) for x in rows), fmt(g.get('exponent_roadmap_planar_3r_posts'), '%.2f')),
+                '| components, certified | %s | |' % ' | '.join(
+                    '%s, %s' % (x['components'], 'yes' if x['certified'] else 'no') for x in rows)]
     out.append('')
     return out
