@@ -121,10 +121,15 @@ private:
         bool proven = false;
         for (int it = 0; it < 60; ++it) {
           double m = R.mid();
-          Interval N = Interval(m) - f(leaf, Interval(m)) / D;
+          const Interval Fm = f(leaf, Interval(m));
+          Interval N = Interval(m) - Fm / D;
           Interval Rn = algebra::intersect(R, N);
-          if (Rn.isEmpty()) {  // no root in T: constant sign, resolve by bisection
-            R = Interval::empty();
+          if (Rn.isEmpty()) {
+            // No root in T, so the leaf keeps one sign on T (continuous, and
+            // monotone there): the sign at a point of T, where it is certain.
+            if (Fm.certainlyPositive()) return push(T.lo(), T.hi(), 1, leaf);
+            if (Fm.certainlyNegative()) return push(T.lo(), T.hi(), -1, leaf);
+            R = Interval::empty();  // else resolve by bisection
             break;
           }
           if (R.interiorContains(N)) proven = true;
