@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <iostream>
 #include <sstream>
@@ -67,22 +66,8 @@ std::string ringScene(int k) {
   return os.str();
 }
 
-/// planar_3r with joint1 over its full +-3 rad and joints 2 and 3 within
-/// +-0.6 rad among k upright posts on a ring of radius 0.75 m, which link 2
-/// cannot pass (its tip is always farther out, joint 2 always nearer): k
-/// components.
-std::string planar3RNarrowElbows(const std::string& src) {
-  std::ifstream in(src + "/config/robots/planar_3r.urdf");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string urdf = text.str();
-  const std::string wide = "lower=\"-3.0\" upper=\"3.0\"", narrow = "lower=\"-0.6\" upper=\"0.6\"";
-  const size_t first = urdf.find(wide);
-  for (size_t at = urdf.find(wide, first + wide.size()); at != std::string::npos; at = urdf.find(wide, at))
-    urdf.replace(at, wide.size(), narrow);
-  return urdf;
-}
-
+/// k upright posts on a ring of radius 0.75 m, which link 2 of
+/// config/robots/planar_3r_elbows.urdf cannot pass: k components.
 std::string postRing(int k) {
   std::ostringstream os;
   os << "frame: world\nobjects:\n";
@@ -94,15 +79,16 @@ std::string postRing(int k) {
   return os.str();
 }
 
-/// The silhouette roadmap of a robot among a scene, as the planner builds it
-/// (roadmapSet, roadmapBuildOptions, two threads): one build, timed.
+/// The silhouette roadmap of a robot among a scene, as the planner obtains it
+/// (planner::obtainRoadmap, no cache, two threads): one build, timed.
 std::string robotRoadmapRow(const canny::planner::ProblemSpec& spec, double& seconds) {
-  auto P = canny::planner::buildProblem(spec);
-  const auto set = canny::planner::roadmapSet(P, "roadmap");
-  BuildOptions o = canny::planner::roadmapBuildOptions(*P, BuildOptions{});
+  canny::planner::RoadmapServiceOptions o;
+  o.cacheDir = "";
+  o.planner = "roadmap";
   const auto t0 = std::chrono::steady_clock::now();
-  auto rm = Roadmap::build(set, o);
+  const canny::planner::RoadmapHandle h = canny::planner::obtainRoadmap(canny::planner::buildProblem(spec), o);
   seconds = since(t0);
+  const auto& rm = h.roadmap;
   std::ostringstream os;
   os << "{\"build_s\": " << seconds << ", \"components\": " << rm->numComponents() << ", \"certified\": "
      << (rm->certified() ? "true" : "false") << ", \"nodes\": " << rm->graph().nodes().size()
@@ -198,8 +184,7 @@ int main(int argc, char** argv) {
   const std::vector<int> posts{1, 2, 4, 8};
   std::cout << "], \"posts\": [1, 2, 4, 8], \"roadmap_planar_3r_posts\": [";
   for (size_t i = 0; i < posts.size(); ++i) {
-    canny::planner::ProblemSpec spec = canny::planner::loadProblemFiles(src + "/config/robots/planar_3r.urdf", "");
-    spec.urdfXml = planar3RNarrowElbows(src);
+    canny::planner::ProblemSpec spec = canny::planner::loadProblemFiles(src + "/config/robots/planar_3r_elbows.urdf", "");
     spec.scene = canny::geometry::loadSceneString(postRing(posts[i]), src + "/config/scenes", "posts");
     tPosts.emplace_back();
     std::cout << (i ? ", " : "") << robotRoadmapRow(spec, tPosts.back()) << std::flush;

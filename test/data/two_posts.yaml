@@ -1,5 +1,5 @@
 # Two upright posts on the x axis, 0.75 m either side of the base of
-# test/data/planar_3r_elbows.urdf: link 2 passes neither, so free space has two
+# config/robots/planar_3r_elbows.urdf: link 2 passes neither, so free space has two
 # components (joint1 > 0 and joint1 < 0 up to the limits +-3.0).
 frame: world
 objects:

@@ -48,10 +48,9 @@ class NodeRoadmap3R(unittest.TestCase):
         self.assertIn('silhouette roadmap', res.message)
         pts = res.trajectory.points
         self.assertGreaterEqual(len(pts), 2)
-        for j, (a, b) in enumerate(zip(pts[0].positions, EAST_ROOM)):
-            self.assertAlmostEqual(a, b, places=9, msg=JOINTS[j])
-        for j, (a, b) in enumerate(zip(pts[-1].positions, EAST_ROOM2)):
-            self.assertAlmostEqual(a, b, places=9, msg=JOINTS[j])
+        for point, request in ((pts[0], EAST_ROOM), (pts[-1], EAST_ROOM2)):
+            for j, (a, b) in enumerate(zip(point.positions, request)):
+                self.assertAlmostEqual(a, b, places=9, msg=JOINTS[j])
         rep = self.check_path(trajectory=res.trajectory)
         self.assertFalse(rep.colliding, rep.message)
         self.assertTrue(rep.certified, rep.message)

@@ -1,8 +1,9 @@
 <?xml version="1.0"?>
-<!-- config/robots/planar_3r.urdf with joints 2 and 3 limited to +-0.6 rad
-     (joint1 keeps +-3.0): link 2 cannot pass an upright post at 0.75 m from
-     the base (its tip is always farther out, joint 2 always nearer), so the
-     silhouette roadmap of the rostest node_roadmap_3r builds in seconds. -->
+<!-- planar_3r.urdf with joints 2 and 3 limited to +-0.6 rad (joint1 keeps
+     +-3.0): link 2 cannot pass an upright post at 0.75 m from the base (its
+     tip is always farther out, joint 2 always nearer), so posts there split
+     free space, and its silhouette roadmap builds in seconds (bench_roadmap's
+     growth rows, test/node_roadmap_3r.test). -->
 <robot name="planar_3r">
   <link name="base_link">
     <visual>
