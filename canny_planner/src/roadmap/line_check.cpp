@@ -28,9 +28,18 @@ public:
               const LineOptions& opt)
       : set_(set), g_(group), p0_(p0), d_(d), opt_(opt), n_(set.dimension()), bs_(set.numLeaves(group)) {}
 
-  std::vector<Piece> analyze() {
+  /// Pieces covering [0, 1]; only the parameter runs in `alive` (sorted,
+  /// disjoint) are analysed, the rest is given sign +1, which leaves the
+  /// minimum over groups to the group that proved it negative.
+  std::vector<Piece> analyze(const std::vector<std::pair<double, double>>& alive) {
     pieces_.clear();
-    run(Interval(0.0, 1.0), 0, -1);
+    double at = 0.0;
+    for (const auto& [lo, hi] : alive) {
+      if (lo > at) push(at, lo, 1, -1);
+      run(Interval(lo, hi), 0, -1);
+      at = hi;
+    }
+    if (at < 1.0) push(at, 1.0, 1, -1);
     return pieces_;
   }
 
@@ -163,6 +172,23 @@ private:
   long evaluations_ = 0;  // budget: a leaf vanishing along the whole segment ends undecided
 };
 
+/// The runs of `alive` outside the pieces of sign -1 (both sorted).
+std::vector<std::pair<double, double>> withoutNegative(const std::vector<std::pair<double, double>>& alive,
+                                                       const std::vector<Piece>& ps) {
+  std::vector<std::pair<double, double>> out;
+  size_t k = 0;
+  for (auto [lo, hi] : alive) {
+    while (k < ps.size() && ps[k].hi <= lo) ++k;
+    for (size_t j = k; j < ps.size() && ps[j].lo < hi && lo < hi; ++j) {
+      if (ps[j].sign != -1) continue;
+      if (ps[j].lo > lo) out.push_back({lo, std::min(hi, ps[j].lo)});
+      lo = std::max(lo, ps[j].hi);
+    }
+    if (lo < hi) out.push_back({lo, hi});
+  }
+  return out;
+}
+
 int signAt(const std::vector<Piece>& ps, double lo, double hi, size_t& cursor) {
   while (cursor + 1 < ps.size() && ps[cursor].hi <= lo) ++cursor;
   // The elementary interval [lo, hi] lies inside one piece (breakpoints are shared).
@@ -200,13 +226,19 @@ LineResult analyzeLine(const constraints::MinMaxSet& set, const Eigen::VectorXd&
 
   std::vector<std::vector<Piece>> pieces;
   std::vector<double> cuts{0.0, 1.0};
+  // rho is the minimum over groups: where one group is proven negative the
+  // segment is blocked whatever the others do, so the groups after it are
+  // analysed only on the runs still alive.
+  std::vector<std::pair<double, double>> alive{{0.0, 1.0}};
   for (int g : groups) {
+    if (alive.empty()) break;
     GroupOnLine gol(set, g, p0, d, opt);
-    pieces.push_back(gol.analyze());
+    pieces.push_back(gol.analyze(alive));
     for (const auto& p : pieces.back()) {
       cuts.push_back(p.lo);
       cuts.push_back(p.hi);
     }
+    alive = withoutNegative(alive, pieces.back());
   }
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());

@@ -232,6 +232,46 @@ TEST(LineCheck, GroupRunsAreNamedByTheLeafThatIsTheMaximum) {
   EXPECT_EQ(w.free[0].leaf1.group, 0);
 }
 
+// Many groups along one segment: overlapping discs, each its own group. The
+// groups after one that proves a run negative are analysed only where the
+// segment is still alive; the runs must still be exactly where rho says, on
+// random segments, checked by dense sampling (a run left out of the later
+// groups' analysis without being blocked would show up here as a free run
+// through a disc).
+TEST(LineCheck, RunsAgreeWithDenseSamplingAmongOverlappingGroups) {
+  TestSet t = squareWithDiscs({Eigen::Vector3d(0.3, 0.5, 0.15), Eigen::Vector3d(0.42, 0.5, 0.12),
+                               Eigen::Vector3d(0.55, 0.45, 0.1), Eigen::Vector3d(0.7, 0.6, 0.15),
+                               Eigen::Vector3d(0.2, 0.3, 0.1), Eigen::Vector3d(0.8, 0.25, 0.12)},
+                              1);
+  std::srand(7);
+  auto uniform = [] { return std::rand() / static_cast<double>(RAND_MAX); };
+  int blockedRuns = 0, freeRuns = 0;
+  for (int line = 0; line < 60; ++line) {
+    const Eigen::Vector2d p0(uniform(), uniform()), p1(uniform(), uniform());
+    LineResult r = analyzeLine(*t.set, p0, p1);
+    for (const auto& u : r.undecided) EXPECT_LT(u.second - u.first, 1e-6) << "line " << line;  // root enclosures only
+    blockedRuns += static_cast<int>(r.blocked.size());
+    freeRuns += static_cast<int>(r.free.size());
+    for (int k = 0; k <= 4000; ++k) {
+      const double s = k / 4000.0;
+      const Eigen::VectorXd x = p0 + s * (p1 - p0);
+      const double rho = rhoAt(*t.set, x);
+      bool inFree = false, inBlocked = false, nearEnd = false;
+      for (const auto& f : r.free) {
+        inFree = inFree || (s >= f.t0 && s <= f.t1);
+        nearEnd = nearEnd || std::abs(s - f.t0) < 1e-9 || std::abs(s - f.t1) < 1e-9;
+      }
+      for (const auto& b : r.blocked) inBlocked = inBlocked || (s >= b.first && s <= b.second);
+      if (nearEnd || std::abs(rho) < 1e-9) continue;
+      EXPECT_EQ(inFree, rho > 0) << "line " << line << " s = " << s << " rho = " << rho;
+      EXPECT_EQ(inBlocked, rho < 0) << "line " << line << " s = " << s << " rho = " << rho;
+    }
+  }
+  // The segments cross discs and their overlaps, and free space.
+  EXPECT_GT(blockedRuns, 20);
+  EXPECT_GT(freeRuns, 40);
+}
+
 TEST(Krawczyk, CertifiesCircleLineIntersections) {
   SquareSystem s;
   s.n = 2;
