@@ -216,7 +216,7 @@ Interval rhoBound(const constraints::MinMaxSet& set, const Interval* box) {
 }
 
 LineResult analyzeLine(const constraints::MinMaxSet& set, const Eigen::VectorXd& p0, const Eigen::VectorXd& p1,
-                       const LineOptions& opt) {
+                       const LineOptions& opt, const std::vector<KnownRun>& known) {
   const int n = set.dimension();
   Eigen::VectorXd d = p1 - p0;
   std::vector<Interval> hullBox(n);
@@ -229,7 +229,34 @@ LineResult analyzeLine(const constraints::MinMaxSet& set, const Eigen::VectorXd&
   // rho is the minimum over groups: where one group is proven negative the
   // segment is blocked whatever the others do, so the groups after it are
   // analysed only on the runs still alive.
-  std::vector<std::pair<double, double>> alive{{0.0, 1.0}};
+  // The known runs: a pseudo group carries their signs (+1 elsewhere), and
+  // the groups are analysed only between them.
+  std::vector<std::pair<double, double>> alive;
+  {
+    std::vector<Piece> given;
+    double at = 0.0;
+    for (const KnownRun& k : known) {
+      const double lo = std::max(k.t0, at), hi = std::min(k.t1, 1.0);
+      if (hi <= lo || (k.sign != 1 && k.sign != -1)) continue;
+      if (lo > at) {
+        alive.push_back({at, lo});
+        given.push_back({at, lo, 1, {}});
+      }
+      given.push_back({lo, hi, k.sign, {}});
+      at = hi;
+    }
+    if (at < 1.0) {
+      alive.push_back({at, 1.0});
+      given.push_back({at, 1.0, 1, {}});
+    }
+    if (!known.empty()) {
+      for (const auto& p : given) {
+        cuts.push_back(p.lo);
+        cuts.push_back(p.hi);
+      }
+      pieces.push_back(std::move(given));
+    }
+  }
   for (int g : groups) {
     if (alive.empty()) break;
     GroupOnLine gol(set, g, p0, d, opt);

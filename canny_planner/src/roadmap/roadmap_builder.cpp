@@ -97,12 +97,27 @@ void parallelFor(size_t count, int threads, const std::atomic<bool>* cancel,
 }
 
 // ------------------------------------------------------------ dim 1
-LevelResult buildLine(const constraints::MinMaxSet& set, const std::vector<Eigen::VectorXd>& queries) {
+/// A run of the line's coordinate already proven inside (+1) or outside (-1)
+/// the set, by the localization of the plane the line lies in.
+struct SignedRun {
+  double lo, hi;
+  int sign;
+};
+
+LevelResult buildLine(const constraints::MinMaxSet& set, const std::vector<Eigen::VectorXd>& queries,
+                      const std::vector<SignedRun>& known = {}) {
   LevelResult res;
   Eigen::VectorXd p0(1), p1(1);
   p0[0] = set.box()[0].lo();
   p1[0] = set.box()[0].hi();
-  LineResult line = analyzeLine(set, p0, p1);
+  // Known runs as parameter runs, rounded inward (t = (x - p0) / (p1 - p0)).
+  std::vector<KnownRun> runs;
+  const Interval P0(p0[0]), D = Interval(p1[0]) - P0;
+  for (const SignedRun& k : known) {
+    const double t0 = ((Interval(k.lo) - P0) / D).hi(), t1 = ((Interval(k.hi) - P0) / D).lo();
+    if (t0 < t1) runs.push_back({t0, t1, k.sign});
+  }
+  LineResult line = analyzeLine(set, p0, p1, {}, runs);
   for (size_t i = 0; i < line.undecided.size(); ++i)
     if (line.undecidedRho[i].lo() < -1e-9 && line.undecidedRho[i].hi() >= 0)
       note(res.stats, "line: undecided piece of width " + std::to_string(line.undecided[i].second - line.undecided[i].first));
@@ -171,6 +186,10 @@ struct Localized {
   long maxBytes = 0;                                        ///< budget on bytes
   bool truncated = false;                                   ///< the budget stopped the recursion
   int freeBoxes = 0, blockedBoxes = 0, boundaryBoxes = 0;
+  /// With keepSigned (dimension 2): the free and blocked boxes themselves, so
+  /// that the lines of the level need not decide them again.
+  bool keepSigned = false;
+  std::vector<Box> freeList, blockedList;
   int crowded = 0;  ///< boxes with more possibly decisive pieces than combinations kept
   bool degenerate = false;  ///< some leaf has a piece that is identically zero on a box
   const std::atomic<bool>* cancel = nullptr;  ///< stops the recursion when set
@@ -254,6 +273,13 @@ void contactStrata(const constraints::MinMaxSet& set, const std::vector<LeafId>&
   out.push_back(c);
 }
 
+long boxBytes(const Box& X) { return static_cast<long>(sizeof(Box) + X.size() * sizeof(Interval) + 16); }  // vector + heap block
+
+void keepSignedBox(Localized& out, std::vector<Box>& list, const Box& X) {
+  list.push_back(X);
+  out.bytes += boxBytes(X);
+}
+
 void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int maxDepth, Localized& out,
               const std::vector<OpenGroup>* inherited = nullptr) {
   if (out.cancel && out.cancel->load()) return;
@@ -319,10 +345,12 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
   decisive.erase(std::unique(decisive.begin(), decisive.end()), decisive.end());
   if (blocked) {
     ++out.blockedBoxes;
+    if (out.keepSigned) keepSignedBox(out, out.blockedList, X);
     return;
   }
   if (!anyOpen) {
     ++out.freeBoxes;
+    if (out.keepSigned) keepSignedBox(out, out.freeList, X);
     return;
   }
   // Boxes with many pieces split on past the depth limit, up to eight more
@@ -351,7 +379,7 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
   const int n = static_cast<int>(decisive.size());
   const int index = static_cast<int>(out.boxes.size());
   out.boxes.push_back(X);
-  out.bytes += static_cast<long>(sizeof(Box) + X.size() * sizeof(Interval) + 16);  // vector + heap block
+  out.bytes += boxBytes(X);
   // Every combination of at most m of them, in increasing index order (the
   // pieces are sorted, so each key is sorted).
   std::vector<int> pick;
@@ -393,7 +421,8 @@ void localize(const constraints::MinMaxSet& set, const Box& X, int depth, int ma
 /// localize() counts it while it stores them.
 long localizedBytes(const Localized& l) {
   long bytes = 0;
-  for (const Box& X : l.boxes) bytes += static_cast<long>(sizeof(Box) + X.size() * sizeof(Interval) + 16);
+  for (const auto* list : {&l.boxes, &l.freeList, &l.blockedList})
+    for (const Box& X : *list) bytes += boxBytes(X);
   for (const auto& kv : l.combos)
     bytes += static_cast<long>(64 + kv.first.size() * sizeof(LeafId) + 2 * sizeof(std::vector<int>) +
                                kv.second.size() * sizeof(int));
@@ -414,6 +443,7 @@ void localizeInParallel(const constraints::MinMaxSet& set, const Box& X, int max
   first.maxBytes = out.maxBytes;
   first.deferred = &tasks;
   first.deferDepth = 2 * set.dimension();
+  first.keepSigned = out.keepSigned;
   localize(set, X, 0, maxDepth, first);
   std::vector<Localized> parts(tasks.size());
   std::atomic<long> spent{0};
@@ -421,6 +451,7 @@ void localizeInParallel(const constraints::MinMaxSet& set, const Box& X, int max
     Localized& part = parts[t];
     part.cancel = out.cancel;
     part.maxBytes = out.maxBytes - spent.load();
+    part.keepSigned = out.keepSigned;
     const Localized::Task& task = tasks[t];
     localize(set, task.box, task.depth, maxDepth, part, task.inherits ? &task.open : nullptr);
     spent += part.bytes;
@@ -430,6 +461,8 @@ void localizeInParallel(const constraints::MinMaxSet& set, const Box& X, int max
   for (Localized& part : parts) {
     const int offset = static_cast<int>(joined.boxes.size());
     for (auto& b : part.boxes) joined.boxes.push_back(std::move(b));
+    for (auto& b : part.freeList) joined.freeList.push_back(std::move(b));
+    for (auto& b : part.blockedList) joined.blockedList.push_back(std::move(b));
     for (auto& kv : part.combos) {
       std::vector<int>& to = joined.combos[kv.first];
       for (int i : kv.second) to.push_back(i + offset);
@@ -447,6 +480,7 @@ void localizeInParallel(const constraints::MinMaxSet& set, const Box& X, int max
     joined = Localized{};
     joined.cancel = out.cancel;
     joined.maxBytes = out.maxBytes;
+    joined.keepSigned = out.keepSigned;
     localize(set, X, 0, maxDepth, joined);
   }
   out = std::move(joined);
@@ -572,6 +606,31 @@ std::vector<int> mergeSlice(const constraints::MinMaxSet& set, RoadmapGraph& par
   return queries;
 }
 
+/// The runs of the line x0 = c (in x1) that the free and blocked boxes of a
+/// two-dimensional localization decide: the boxes are closed and their signs
+/// hold on them, so on the line too. Boxes that meet end to end with the same
+/// sign are joined (they share their bisection point exactly), so the line
+/// is not cut into slivers at their joints.
+std::vector<SignedRun> signedRunsOn(const Localized& loc, double c) {
+  std::vector<SignedRun> runs;
+  for (int sign : {1, -1})
+    for (const Box& X : sign > 0 ? loc.freeList : loc.blockedList)
+      if (X[0].lo() <= c && c <= X[0].hi()) runs.push_back({X[1].lo(), X[1].hi(), sign});
+  std::sort(runs.begin(), runs.end(), [](const SignedRun& a, const SignedRun& b) { return a.lo < b.lo; });
+  std::vector<SignedRun> joined;
+  for (const SignedRun& r : runs) {
+    if (!joined.empty() && r.lo < joined.back().hi) {  // boxes on both sides of x0 = c overlap
+      if (r.hi <= joined.back().hi) continue;
+      if (r.sign != joined.back().sign) continue;  // cannot happen: a point is not in and out of S
+      joined.back().hi = r.hi;
+      continue;
+    }
+    if (!joined.empty() && r.lo == joined.back().hi && r.sign == joined.back().sign) joined.back().hi = r.hi;
+    else joined.push_back(r);
+  }
+  return joined;
+}
+
 // ------------------------------------------------------------ one level
 LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, const std::vector<Eigen::VectorXd>& queries,
                        const BuildOptions& opt, int depth) {
@@ -593,6 +652,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   Localized loc;
   loc.cancel = opt.cancel;
   loc.maxBytes = opt.maxLocalizeBytes;
+  loc.keepSigned = m == 2;
   if (depth == 0 && opt.threads > 1) localizeInParallel(set, box, opt.localizeDepth, loc);
   else localize(set, box, 0, opt.localizeDepth, loc);
   if (cancelled(opt)) {
@@ -926,6 +986,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   std::vector<LevelResult> children(jobs.size());
   auto runJob = [&](size_t j) {
     auto slice = std::make_shared<SliceSet>(setPtr, jobs[j].c);
+    if (m == 2) return buildLine(*slice, jobs[j].q, signedRunsOn(loc, jobs[j].c));
     return buildLevel(slice, jobs[j].q, opt, depth + 1);
   };
   parallelFor(jobs.size(), depth == 0 ? opt.threads : 1, opt.cancel, [&](size_t j, bool main) {

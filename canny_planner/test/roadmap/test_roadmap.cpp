@@ -272,6 +272,36 @@ TEST(LineCheck, RunsAgreeWithDenseSamplingAmongOverlappingGroups) {
   EXPECT_GT(freeRuns, 40);
 }
 
+// Runs that are known already (a plane's localization decided them) are not
+// analysed again: with the inner parts of the blocked and free runs given,
+// the line's runs are the same as without them, and a known sign that
+// contradicts the set shows (the given runs are trusted, not re-derived).
+TEST(LineCheck, KnownRunsAreTakenAsGivenAndTheRestIsAnalysed) {
+  TestSet t = squareWithDiscs({Eigen::Vector3d(0.3, 0.5, 0.15), Eigen::Vector3d(0.42, 0.5, 0.12),
+                               Eigen::Vector3d(0.75, 0.5, 0.1)},
+                              1);
+  const Eigen::Vector2d p0(0.0, 0.5), p1(1.0, 0.5);
+  LineResult plain = analyzeLine(*t.set, p0, p1);
+  ASSERT_EQ(plain.free.size(), 3u);  // [0, 0.15], [0.54, 0.65], [0.85, 1]
+  std::vector<KnownRun> known;
+  for (const auto& f : plain.free) known.push_back({f.t0 + 0.02, f.t1 - 0.02, 1});
+  for (const auto& b : plain.blocked) known.push_back({b.first + 0.02, b.second - 0.02, -1});
+  std::sort(known.begin(), known.end(), [](const KnownRun& a, const KnownRun& b) { return a.t0 < b.t0; });
+  LineResult given = analyzeLine(*t.set, p0, p1, {}, known);
+  ASSERT_EQ(given.free.size(), plain.free.size());
+  for (size_t i = 0; i < plain.free.size(); ++i) {
+    EXPECT_NEAR(given.free[i].t0, plain.free[i].t0, 1e-12);
+    EXPECT_NEAR(given.free[i].t1, plain.free[i].t1, 1e-12);
+    EXPECT_EQ(given.free[i].leaf0, plain.free[i].leaf0);
+    EXPECT_EQ(given.free[i].leaf1, plain.free[i].leaf1);
+  }
+  // A run inside the first disc given as free is taken as free.
+  LineResult wrong = analyzeLine(*t.set, p0, p1, {}, {{0.25, 0.35, 1}});
+  bool taken = false;
+  for (const auto& f : wrong.free) taken = taken || (f.t0 <= 0.25 && f.t1 >= 0.35);
+  EXPECT_TRUE(taken);
+}
+
 TEST(Krawczyk, CertifiesCircleLineIntersections) {
   SquareSystem s;
   s.n = 2;

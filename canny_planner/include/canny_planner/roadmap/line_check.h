@@ -37,9 +37,19 @@ struct LineResult {
   std::vector<algebra::Interval> undecidedRho;
 };
 
-/// Decomposes the segment p0 -> p1 (dimension() entries each).
+/// A parameter interval [t0, t1] of the segment already proven inside S
+/// (sign +1) or outside it (-1), e.g. by the localization of a set that the
+/// segment lies in. Runs are sorted and do not overlap.
+struct KnownRun {
+  double t0 = 0, t1 = 0;
+  int sign = 0;
+};
+
+/// Decomposes the segment p0 -> p1 (dimension() entries each). No group is
+/// analysed on the `known` runs; they enter the result with their signs.
 LineResult analyzeLine(const constraints::MinMaxSet& set, const Eigen::VectorXd& p0,
-                       const Eigen::VectorXd& p1, const LineOptions& opt = {});
+                       const Eigen::VectorXd& p1, const LineOptions& opt = {},
+                       const std::vector<KnownRun>& known = {});
 
 /// Proven: the closed segment lies in S up to tolerance (rho >= -tol on every
 /// undecided piece, proven rho >= 0 elsewhere); Refuted: some point is proven
