@@ -104,16 +104,30 @@ struct SignedRun {
   int sign;
 };
 
+/// The runs of a line, and how many places its plane's boxes contradicted
+/// each other there (a free and a blocked box overlapping: an unsound bound).
+struct SignedRuns {
+  std::vector<SignedRun> runs;
+  int conflicts = 0;
+};
+
 LevelResult buildLine(const constraints::MinMaxSet& set, const std::vector<Eigen::VectorXd>& queries,
-                      const std::vector<SignedRun>& known = {}) {
+                      const SignedRuns& known = {}) {
   LevelResult res;
+  if (known.conflicts > 0) {
+    res.stats.undecided += known.conflicts;
+    note(res.stats, "line: " + std::to_string(known.conflicts) +
+                        " place(s) where a free and a blocked box of the plane overlap (an unsound bound)");
+  }
   Eigen::VectorXd p0(1), p1(1);
   p0[0] = set.box()[0].lo();
   p1[0] = set.box()[0].hi();
-  // Known runs as parameter runs, rounded inward (t = (x - p0) / (p1 - p0)).
+  // Known runs as parameter runs, rounded inward. The analysis stands for the
+  // points p0 + t d with d the double p1 - p0 (its boxes are p0 + T d), so
+  // the runs are converted with that same d: t = (x - p0) / d.
   std::vector<KnownRun> runs;
-  const Interval P0(p0[0]), D = Interval(p1[0]) - P0;
-  for (const SignedRun& k : known) {
+  const Interval P0(p0[0]), D(p1[0] - p0[0]);
+  for (const SignedRun& k : known.runs) {
     const double t0 = ((Interval(k.lo) - P0) / D).hi(), t1 = ((Interval(k.hi) - P0) / D).lo();
     if (t0 < t1) runs.push_back({t0, t1, k.sign});
   }
@@ -435,7 +449,9 @@ long localizedBytes(const Localized& l) {
 /// so the boxes, their indices and every combination's list are those of
 /// the one-thread recursion. That recursion stops at the memory budget; if
 /// the joined result reaches it (or a task stopped there), the one-thread
-/// recursion is run instead, so the result is the same in every case.
+/// recursion is run instead, so the result is the same in every case (the
+/// kept free and blocked boxes may come in another order; their users sort
+/// them).
 void localizeInParallel(const constraints::MinMaxSet& set, const Box& X, int maxDepth, Localized& out) {
   std::vector<Localized::Task> tasks;
   Localized first;
@@ -611,24 +627,31 @@ std::vector<int> mergeSlice(const constraints::MinMaxSet& set, RoadmapGraph& par
 /// hold on them, so on the line too. Boxes that meet end to end with the same
 /// sign are joined (they share their bisection point exactly), so the line
 /// is not cut into slivers at their joints.
-std::vector<SignedRun> signedRunsOn(const Localized& loc, double c) {
+SignedRuns signedRunsOn(const Localized& loc, double c) {
   std::vector<SignedRun> runs;
   for (int sign : {1, -1})
     for (const Box& X : sign > 0 ? loc.freeList : loc.blockedList)
       if (X[0].lo() <= c && c <= X[0].hi()) runs.push_back({X[1].lo(), X[1].hi(), sign});
   std::sort(runs.begin(), runs.end(), [](const SignedRun& a, const SignedRun& b) { return a.lo < b.lo; });
-  std::vector<SignedRun> joined;
+  SignedRuns out;
+  std::vector<SignedRun>& joined = out.runs;
   for (const SignedRun& r : runs) {
     if (!joined.empty() && r.lo < joined.back().hi) {  // boxes on both sides of x0 = c overlap
-      if (r.hi <= joined.back().hi) continue;
-      if (r.sign != joined.back().sign) continue;  // cannot happen: a point is not in and out of S
+      if (r.sign != joined.back().sign) {  // a point in and out of S: some bound is wrong
+        ++out.conflicts;
+        continue;
+      }
+      joined.back().hi = std::max(joined.back().hi, r.hi);
+      continue;
+    }
+    if (!joined.empty() && r.lo == joined.back().hi && r.sign == joined.back().sign) {
       joined.back().hi = r.hi;
       continue;
     }
-    if (!joined.empty() && r.lo == joined.back().hi && r.sign == joined.back().sign) joined.back().hi = r.hi;
-    else joined.push_back(r);
+    if (!joined.empty() && r.lo == joined.back().hi) ++out.conflicts;  // a free and a blocked box touch
+    joined.push_back(r);
   }
-  return joined;
+  return out;
 }
 
 // ------------------------------------------------------------ one level

@@ -295,6 +295,12 @@ TEST(LineCheck, KnownRunsAreTakenAsGivenAndTheRestIsAnalysed) {
     EXPECT_EQ(given.free[i].leaf0, plain.free[i].leaf0);
     EXPECT_EQ(given.free[i].leaf1, plain.free[i].leaf1);
   }
+  // A known blocked run wins over groups that are positive there.
+  LineResult closed = analyzeLine(*t.set, p0, p1, {}, {{0.02, 0.1, -1}});
+  bool inside = false;
+  for (const auto& b : closed.blocked) inside = inside || (b.first <= 0.02 && b.second >= 0.1);
+  EXPECT_TRUE(inside);
+  for (const auto& f : closed.free) EXPECT_TRUE(f.t1 <= 0.02 || f.t0 >= 0.1) << f.t0 << " " << f.t1;
   // A run inside the first disc given as free is taken as free.
   LineResult wrong = analyzeLine(*t.set, p0, p1, {}, {{0.25, 0.35, 1}});
   bool taken = false;

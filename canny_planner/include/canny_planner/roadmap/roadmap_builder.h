@@ -32,8 +32,9 @@ struct BuildOptions {
   /// coordinate of the set, or empty for none. Used by Roadmap::build and
   /// Roadmap::restore (which must be given the same flags).
   std::vector<bool> quarterAngle;
-  /// Localization keeps its boundary boxes and, per box, every combination
-  /// of the box's possibly decisive pieces. Beyond this estimate of their
+  /// Localization keeps its boundary boxes (on a two-dimensional level also
+  /// its free and blocked boxes, which the level's lines take as decided)
+  /// and, per box, every combination of the box's possibly decisive pieces. Beyond this estimate of their
   /// memory the recursion stops and the build is not certified (a noted
   /// undecided decision). Per level of the recursion, so a build holds at most
   /// a few times this [1 KiB, 16 GiB].
