@@ -40,12 +40,17 @@ class NodeRoadmap3R(unittest.TestCase):
         self.assertEqual(st.stats.components, 2)
         self.assertGreater(st.stats.slices, 0)
 
-    def test_b_feasible_request_gets_a_certified_roadmap_path(self):
-        res = self.plan(PlanPathRequest(start=js(EAST_ROOM), goal=js(EAST_ROOM2), planner='roadmap',
+    def plan_by_roadmap(self, start, goal, code):
+        """A plan_path request answered by the silhouette roadmap with `code`, certified."""
+        res = self.plan(PlanPathRequest(start=js(start), goal=js(goal), planner='roadmap',
                                         allowed_planning_time=120))
-        self.assertEqual(res.error_code, res.SUCCESS, res.message)
+        self.assertEqual(res.error_code, getattr(res, code), res.message)
         self.assertTrue(res.certified, res.message)
         self.assertIn('silhouette roadmap', res.message)
+        return res
+
+    def test_b_feasible_request_gets_a_certified_roadmap_path(self):
+        res = self.plan_by_roadmap(EAST_ROOM, EAST_ROOM2, 'SUCCESS')
         pts = res.trajectory.points
         self.assertGreaterEqual(len(pts), 2)
         for point, request in ((pts[0], EAST_ROOM), (pts[-1], EAST_ROOM2)):
@@ -56,11 +61,7 @@ class NodeRoadmap3R(unittest.TestCase):
         self.assertTrue(rep.certified, rep.message)
 
     def test_c_request_across_a_post_is_a_certified_no_path(self):
-        res = self.plan(PlanPathRequest(start=js(EAST_ROOM), goal=js(WEST_ROOM), planner='roadmap',
-                                        allowed_planning_time=120))
-        self.assertEqual(res.error_code, res.NO_PATH_EXISTS, res.message)
-        self.assertTrue(res.certified, res.message)
-        self.assertIn('silhouette roadmap', res.message)
+        res = self.plan_by_roadmap(EAST_ROOM, WEST_ROOM, 'NO_PATH_EXISTS')
         self.assertIn('different components', res.message)
         self.assertEqual(len(res.trajectory.points), 0)
 
