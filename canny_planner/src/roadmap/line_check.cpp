@@ -123,42 +123,104 @@ private:
         evaluations_ > 40 * opt_.maxPiecesPerLeaf)
       return push(T.lo(), T.hi(), 2, name);
     if (leaf >= 0) {
-      Interval D = df(leaf, T);
-      if (!D.containsZero() && D.isFinite()) {
-        // Monotone: interval Newton isolates the unique root, if any.
-        Interval R = T;
-        bool proven = false;
-        for (int it = 0; it < 60; ++it) {
-          double m = R.mid();
-          const Interval Fm = f(leaf, Interval(m));
-          Interval N = Interval(m) - Fm / D;
-          Interval Rn = algebra::intersect(R, N);
-          if (Rn.isEmpty()) {
-            // No root in T, so the leaf keeps one sign on T (continuous, and
-            // monotone there): the sign at a point of T, where it is certain.
-            if (Fm.certainlyPositive()) return push(T.lo(), T.hi(), 1, leaf);
-            if (Fm.certainlyNegative()) return push(T.lo(), T.hi(), -1, leaf);
-            R = Interval::empty();  // else resolve by bisection
-            break;
-          }
-          if (R.interiorContains(N)) proven = true;
-          bool progress = Rn.width() < 0.5 * R.width();
-          R = Rn;
-          if (R.width() <= opt_.minWidth * 0.5 || !progress) break;
-        }
-        if (!R.isEmpty() && proven && R.width() <= opt_.minWidth) {
-          if (R.lo() > T.lo()) run(Interval(T.lo(), R.lo()), depth + 1, leaf);
-          push(R.lo(), R.hi(), 0, leaf);
-          if (R.hi() < T.hi()) run(Interval(R.hi(), T.hi()), depth + 1, leaf);
-          return;
-        }
-      }
+      const Interval D = df(leaf, T);
+      if (!D.containsZero() && D.isFinite()) return monotone(T, depth, leaf, D);
     }
     if (T.width() < opt_.minWidth) return push(T.lo(), T.hi(), 2, name);
     double c = T.mid();
     // A dominant leaf stays dominant on the halves (enclosures only shrink).
     run(Interval(T.lo(), c), depth + 1, leaf);
     run(Interval(c, T.hi()), depth + 1, leaf);
+  }
+
+  /// Proven sign of the leaf at the point t: +1, -1, or 0 where its
+  /// enclosure there holds zero.
+  int signAtPoint(int leaf, double t) {
+    const Interval F = f(leaf, Interval(t));
+    return F.certainlyPositive() ? 1 : (F.certainlyNegative() ? -1 : 0);
+  }
+  /// The leaf, the group's maximum on T, is strictly monotone there (its
+  /// derivative bound D excludes zero): it has at most one root on T, one
+  /// sign before it and the other after. Interval Newton narrows the place of
+  /// the root; then a bisection on proven point signs narrows it to where the
+  /// arithmetic can no longer tell. Each side then takes its sign from a
+  /// proven point (monotonicity carries it to the whole side), and the place
+  /// between is one root enclosure, or undecided where no root is proven.
+  /// Bisecting such a place as if nothing were known would instead leave
+  /// proven pieces of one sign between undecided ones, each a separate run.
+  void monotone(const Interval& T, int depth, int leaf, const Interval& D) {
+    const int before = D.hi() < 0 ? 1 : -1, after = -before;
+    Interval R = T;
+    bool proven = false;
+    for (int it = 0; it < 60; ++it) {
+      const double m = R.mid();
+      const Interval Fm = f(leaf, Interval(m));
+      const Interval Rn = algebra::intersect(R, Interval(m) - Fm / D);
+      if (Rn.isEmpty()) {
+        R = Interval::empty();  // no root on T: one sign
+        break;
+      }
+      if (R.interiorContains(Interval(m) - Fm / D)) proven = true;
+      const bool progress = Rn.width() < 0.5 * R.width();
+      R = Rn;
+      if (R.width() <= opt_.minWidth * 0.5 || !progress) break;
+    }
+    if (R.isEmpty()) {
+      // One sign on T; monotone, so |leaf| is largest at an end.
+      int s = signAtPoint(leaf, T.lo());
+      if (s == 0) s = signAtPoint(leaf, T.hi());
+      if (s == 0) s = signAtPoint(leaf, T.mid());
+      return push(T.lo(), T.hi(), s == 0 ? 2 : s, leaf);
+    }
+    double lo = R.lo(), hi = R.hi();
+    int sLo = signAtPoint(leaf, lo), sHi = signAtPoint(leaf, hi);
+    if (sLo == after || sHi == before) {
+      // The root is not inside R: T has one sign (no root outside R either).
+      return push(T.lo(), T.hi(), sLo == after ? after : before, leaf);
+    }
+    // Bisection on point signs. Points whose sign is not proven form a zone
+    // [zLo, zHi]; the ends then move on towards it alone, each as far as a
+    // sign is proven.
+    bool zone = false;
+    double zLo = 0, zHi = 0;
+    for (int it = 0; it < 400; ++it) {
+      const double gapL = zone ? zLo - lo : hi - lo, gapR = zone ? hi - zHi : 0.0;
+      if (std::max(gapL, gapR) <= opt_.minWidth) break;
+      const double m = !zone ? 0.5 * (lo + hi) : (gapL >= gapR ? 0.5 * (lo + zLo) : 0.5 * (zHi + hi));
+      if (!(m > lo && m < hi)) break;
+      const int s = signAtPoint(leaf, m);
+      if (s == before) {
+        lo = m;
+        sLo = before;
+      } else if (s == after) {
+        hi = m;
+        sHi = after;
+      } else {
+        zLo = zone ? std::min(zLo, m) : m;
+        zHi = zone ? std::max(zHi, m) : m;
+        zone = true;
+      }
+      if (zone) {
+        zLo = std::max(zLo, lo);
+        zHi = std::min(zHi, hi);
+        zone = zLo <= zHi;
+      }
+    }
+    // Outside [lo, hi] no root: one sign on each side. At a proven end it is
+    // that end's (monotone); else it is still to be found.
+    auto side = [&](double a, double b, int sEnd) {
+      if (b <= a) return;
+      if (sEnd != 0) return push(a, b, sEnd, leaf);
+      int s = signAtPoint(leaf, a == T.lo() ? a : b);
+      if (s == 0) s = signAtPoint(leaf, 0.5 * (a + b));
+      if (s != 0) return push(a, b, s, leaf);
+      if (depth < 200) return run(Interval(a, b), depth + 1, leaf);
+      push(a, b, 2, leaf);
+    };
+    side(T.lo(), lo, sLo);
+    const bool root = proven || (sLo == before && sHi == after);
+    push(lo, hi, root ? 0 : 2, leaf);
+    side(hi, T.hi(), sHi);
   }
 
   const constraints::MinMaxSet& set_;

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <cstdlib>
 #include <functional>
 
@@ -270,6 +272,54 @@ TEST(LineCheck, RunsAgreeWithDenseSamplingAmongOverlappingGroups) {
   // The segments cross discs and their overlaps, and free space.
   EXPECT_GT(blockedRuns, 20);
   EXPECT_GT(freeRuns, 40);
+}
+
+// Enclosures that are valid but irregular, as the C-space constraints' are
+// near a contact: a point's is 1e-14 wider than it need be, and so is half
+// of the boxes' (by a hash of the box).
+class IrregularSet : public PolynomialSet {
+public:
+  using PolynomialSet::PolynomialSet;
+  Interval bound(int group, int leaf, const Interval* box) const override {
+    const Interval b = PolynomialSet::bound(group, leaf, box);
+    const double lo = box[0].lo(), hi = box[0].hi();
+    std::uint64_t u, v;
+    std::memcpy(&u, &lo, sizeof u);
+    std::memcpy(&v, &hi, sizeof v);
+    std::uint64_t h = (u * 0x9E3779B97F4A7C15ull) ^ (v * 0xC2B2AE3D27D4EB4Full);
+    h ^= h >> 29;
+    return (lo == hi || h % 2 == 0) ? Interval(b.lo() - 1e-14, b.hi() + 1e-14) : b;
+  }
+};
+
+// A monotone leaf, slope -1e-6, whose sign no enclosure proves within 1e-8
+// of its root, and some do there. Bisecting that zone gives proven pieces of
+// one sign between undecided ones; each was a separate free run, a fragment
+// of the roadmap. The leaf is monotone, so a proven sign holds on the whole
+// side of the root it is on: the line is one free run, one root enclosure
+// and one blocked run.
+TEST(LineCheck, RootOfAMonotoneLeafEndsOneRunWhateverTheEnclosures) {
+  const double y = 0.3, c = 0.6180339887;
+  Polynomial X = Polynomial::coordinate(2, 0);
+  Polynomial f = (Polynomial::constant(2, c) - X) * 1e-6;
+  auto set = std::make_shared<IrregularSet>("irregular", std::vector<Interval>{Interval(0, 1), Interval(0, 1)},
+                                            std::vector<std::vector<Polynomial>>{{f}});
+  LineResult r = analyzeLine(*set, Eigen::Vector2d(0.0, y), Eigen::Vector2d(1.0, y));
+  ASSERT_EQ(r.free.size(), 1u);
+  ASSERT_EQ(r.blocked.size(), 1u);
+  ASSERT_EQ(r.undecided.size(), 1u);
+  EXPECT_EQ(r.free[0].t0, 0.0);
+  EXPECT_EQ(r.free[0].t1, r.undecided[0].first);
+  EXPECT_EQ(r.undecided[0].second, r.blocked[0].first);
+  EXPECT_EQ(r.blocked[0].second, 1.0);
+  EXPECT_LE(r.undecided[0].first, c);  // the enclosure holds the root
+  EXPECT_GE(r.undecided[0].second, c);
+  EXPECT_LT(r.undecided[0].second - r.undecided[0].first, 1e-7);
+  EXPECT_EQ(r.free[0].leaf1, (LeafId{0, 0}));
+  // The same leaf through the analysis' other entry: the segment up to the
+  // root is proven, across it refuted.
+  EXPECT_EQ(segmentInSet(*set, Eigen::Vector2d(0.1, y), Eigen::Vector2d(c - 1e-6, y)), Certainty::Proven);
+  EXPECT_EQ(segmentInSet(*set, Eigen::Vector2d(0.1, y), Eigen::Vector2d(0.9, y)), Certainty::Refuted);
 }
 
 // Runs that are known already (a plane's localization decided them) are not
