@@ -27,8 +27,10 @@ namespace magic {
 /// Joins every cache key; raise it when the same problem builds a different
 /// structure (2: interval chains with cos/sin enclosures of tan-half joints;
 /// 3: merged affine duplicate pieces of the planar form; 4: one slice per
-/// gap between critical values, contact curves deciding membership).
-constexpr int kBuildVersion = 4;
+/// gap between critical values, contact curves deciding membership; 5: one
+/// root enclosure per monotone line piece, the edges through vertices on
+/// contact curves, leaves that are zero pieces active at any rounding).
+constexpr int kBuildVersion = 5;
 } // namespace magic
 
 std::string hex(std::uint64_t v) {

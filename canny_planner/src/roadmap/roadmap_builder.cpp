@@ -178,6 +178,23 @@ LevelResult buildLine(const constraints::MinMaxSet& set, const std::vector<Eigen
   return res;
 }
 
+/// Whether the point x lies on the stratum where the pieces `zero` vanish.
+Certainty pointOnStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const Eigen::VectorXd& x) {
+  Box b(x.size());
+  for (int i = 0; i < x.size(); ++i) b[i] = Interval(x[i]);
+  return stratumMembership(set, zero, b.data());
+}
+
+/// Whether an inner point of a traced polyline (corrected onto the curve) is
+/// proven to be on the stratum where `expected` says it is not, or the reverse.
+bool changesAlong(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero,
+                  const std::vector<Eigen::VectorXd>& pl, Certainty expected) {
+  const Certainty other = expected == Certainty::Proven ? Certainty::Refuted : Certainty::Proven;
+  for (size_t i = 1; i + 1 < pl.size(); ++i)
+    if (pointOnStratum(set, zero, pl[i]) == other) return true;
+  return false;
+}
+
 // ------------------------------------------------------------ localize (DESIGN §5 step 1)
 /// A group that is neither positive nor excluded in a box, with the leaves
 /// that may be its maximum there. A sub-box inherits the list: a group proven
@@ -887,11 +904,15 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
         done.insert({static_cast<int>(s), dir});
         TraceResult tr = traceCurve(ev, curve, box, pts, static_cast<int>(s), dir, to);
         if (tr.status == TraceResult::LeftBox && tr.polyline.size() >= 2) {
-          // Leaving the box is fine when the piece lies outside S (box faces are leaves).
+          // Leaving the box is fine when the piece lies outside S (box faces
+          // are leaves, so a piece in S meets one at an event). A point of it
+          // in S means an event on it was not found.
           Eigen::VectorXd mid = tr.polyline[tr.polyline.size() / 2];
-          Box mb(m);
-          for (int i = 0; i < m; ++i) mb[i] = Interval(mid[i]);
-          if (stratumMembership(set, curve.leaves, mb.data()) == Certainty::Refuted) continue;
+          if (pointOnStratum(set, curve.leaves, mid) == Certainty::Refuted) {
+            if (changesAlong(set, curve.leaves, tr.polyline, Certainty::Refuted))
+              note(res.stats, "trace of " + key + " left the box outside S but holds points of S: an event on it was not found");
+            continue;
+          }
         }
         if (tr.status != TraceResult::ReachedEvent || tr.polyline.size() < 2) {
           note(res.stats, "trace of " + key + " did not reach an event (status " + std::to_string(tr.status) + ")");
@@ -943,9 +964,11 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
             onCurve = chord.norm() > 0 && correctInHyperplane(ev, curve, chord / chord.norm(), mid) &&
                       (mid - guess).norm() <= 0.1 * chord.norm();
           }
-          Box mb(m);
-          for (int i = 0; i < m; ++i) mb[i] = Interval(mid[i]);
-          Certainty mc = onCurve ? stratumMembership(set, curve.leaves, mb.data()) : Certainty::Undecided;
+          Certainty mc = onCurve ? pointOnStratum(set, curve.leaves, mid) : Certainty::Undecided;
+          // Between events the piece is on the stratum throughout or nowhere;
+          // a polyline point that says otherwise means an event was missed.
+          if (mc != Certainty::Undecided && changesAlong(set, curve.leaves, pl, mc))
+            note(res.stats, "piece of " + key + " is on the stratum only in part: an event on it was not found");
           if (mc == Certainty::Proven) {
             res.graph.addEdge({prevNode, endNode, pl, EdgeKind::Silhouette, key});
             ++res.stats.silhouetteCurves;

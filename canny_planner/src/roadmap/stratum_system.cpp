@@ -370,11 +370,33 @@ std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>
                            {{CurveKind::Silhouette3D, {lr}}, {CurveKind::Edge3D, c}}, true, false, {}});
           }
       }
-      if (c.size() == 3)
-        out.push_back({EventKind::Vertex, c, {V(c[0]), V(c[1]), V(c[2])},
-                       {{CurveKind::Edge3D, {c[0], c[1]}}, {CurveKind::Edge3D, {c[0], c[2]}},
-                        {CurveKind::Edge3D, {c[1], c[2]}}},
-                       false, false, {}});
+      if (c.size() == 3) {
+        std::vector<CurveSpec> through{{CurveKind::Edge3D, {c[0], c[1]}}, {CurveKind::Edge3D, {c[0], c[2]}},
+                                       {CurveKind::Edge3D, {c[1], c[2]}}};
+        // Where two of the pieces are a contact curve's own pair, every piece
+        // of that curve vanishes at the event, so the edge of each of them
+        // with the third piece runs through it too (a wall's face meets the
+        // curve of a link's vertex on the wall's vertex: the edges of that
+        // face with each face at the vertex end there).
+        for (int i = 0; i < 3; ++i)
+          for (int j = i + 1; j < 3; ++j) {
+            const int g = c[i].group;
+            if (!set || c[j].group != g || !set->contactCurves(g, c[i].leaf, c[j].leaf, contact) ||
+                !ownPair(contact, c[i].leaf, c[j].leaf))
+              continue;
+            const LeafId t = c[3 - i - j];
+            const std::vector<int> pieces = contact[0].pieces;
+            for (int r : pieces) {
+              if (r == c[i].leaf || r == c[j].leaf) continue;
+              std::vector<constraints::MinMaxSet::ContactCurve> tr;
+              if (t.group == g && set->contactCurves(g, t.leaf, r, tr)) continue;  // their zeros are curves of their own
+              std::vector<LeafId> e{t, {g, r}};
+              std::sort(e.begin(), e.end());
+              through.push_back({CurveKind::Edge3D, e});
+            }
+          }
+        out.push_back({EventKind::Vertex, c, {V(c[0]), V(c[1]), V(c[2])}, std::move(through), false, false, {}});
+      }
     } else {
       throw Error("eventSystems: sets of dimension " + std::to_string(m) +
                   " need the Lagrange form of the silhouette, not implemented");
@@ -487,15 +509,17 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
       // whatever the rounding of a point found by Newton's method gives it.
       bool degenerate = false;
       set.candidatePieces(g, j, X, cand, &degenerate);
-      if (!bs[j].certainlyNegative()) {
+      bool allZero = !cand.empty() && !degenerate;
+      for (int p : cand) allZero = allZero && std::find(vanishing.begin(), vanishing.end(), p) != vanishing.end();
+      // Such a leaf is active too, though its bound at a point that Newton's
+      // method left 1e-16 off the stratum may be proven negative.
+      if (allZero || !bs[j].certainlyNegative()) {
         // A piece exactly 0 on the box is left out of the candidates
         // (degenerate): every zero piece may be that one.
         if (degenerate) active.insert(active.end(), zeroHere.begin(), zeroHere.end());
         for (int p : cand)
           if (std::find(zeroHere.begin(), zeroHere.end(), p) != zeroHere.end()) active.push_back(p);
       }
-      bool allZero = !cand.empty() && !degenerate;
-      for (int p : cand) allZero = allZero && std::find(vanishing.begin(), vanishing.end(), p) != vanishing.end();
       if (allZero) {
         anyZeroLeaf = true;
         continue;

@@ -725,6 +725,75 @@ objects:
               proven, otherPieces, refuted);
 }
 
+// A vertex where a third piece meets a contact curve (of a link's vertex on
+// the post's vertex, or an edge along an edge): every piece of the
+// curve vanishes there, so the edge of each of them with the third piece runs
+// through the event, and the event must be on each of those curves. Missing
+// one, a trace along that edge passed the event by, and its piece was judged
+// at a point beyond it (the default arm among two walls: a stratum's first
+// slice cut off from the rest of its component).
+TEST(EventSystems, AVertexOnAContactCurveIsOnTheEdgesOfAllItsPieces) {
+  auto c = planar3RAroundAPost({"lower=\"-0.3\" upper=\"0.3\"", "lower=\"-1.5\" upper=\"1.5\"", "lower=\"-1.5\" upper=\"1.5\""});
+  auto pf = exactPrismForm(c);
+  ASSERT_TRUE(pf);
+  ASSERT_TRUE(pf->exactContacts());
+  roadmap::AtomEvaluator ev(*pf);
+  const int n = pf->dimension();
+  std::mt19937 rng(5);
+  std::vector<constraints::MinMaxSet::ContactCurve> curves;
+  int vertices = 0, extra = 0, ownPairs = 0, systems = 0;
+  for (int g = 0; g < pf->numGroups(); ++g)
+    for (int p = 0; p < pf->numPieces(g); ++p)
+      for (int q = p + 1; q < pf->numPieces(g); ++q) {
+        if (!pf->contactCurves(g, p, q, curves) || !roadmap::ownPair(curves, p, q) || curves[0].pieces.size() < 3)
+          continue;
+        const std::vector<int> pieces = curves[0].pieces;
+        ++ownPairs;
+        // Points of the curve; the pieces of other groups small at one are
+        // solved with the pair near it.
+        for (int trial = 0; trial < 40 && vertices < 30; ++trial) {
+          std::vector<double> x(n);
+          for (int i = 0; i < n; ++i)
+            x[i] = std::uniform_real_distribution<double>(pf->box()[i].lo(), pf->box()[i].hi())(rng);
+          if (!fixtures::newtonOntoPieces(*pf, g, p, q, x)) continue;
+          bool inBox = true;
+          for (int i = 0; i < n; ++i) inBox = inBox && pf->box()[i].contains(x[i]);
+          if (!inBox) continue;
+          for (int h = 0; h < pf->numGroups(); ++h)
+            for (int t = 0; t < pf->numPieces(h); ++t) {
+              if (h == g || std::fabs(pf->pieceValue(h, t, x.data())) > 0.01) continue;
+              ++systems;
+              std::vector<roadmap::LeafId> combo{{g, p}, {g, q}, {h, t}};
+              std::sort(combo.begin(), combo.end());
+              const auto specs = roadmap::eventSystems(3, {combo}, pf.get());
+              ASSERT_EQ(specs.size(), 1u);
+              ASSERT_EQ(specs[0].kind, roadmap::EventKind::Vertex);
+              auto through = [&](const roadmap::LeafId& a, const roadmap::LeafId& b) {
+                std::vector<roadmap::LeafId> e{a, b};
+                std::sort(e.begin(), e.end());
+                for (const auto& k : specs[0].curves)
+                  if (k.kind == roadmap::CurveKind::Edge3D && k.leaves == e) return true;
+                return false;
+              };
+              for (int r : pieces) EXPECT_TRUE(through({h, t}, {g, r})) << pf->pieceName(g, r) << " with " << pf->pieceName(h, t);
+              std::vector<algebra::Interval> near(n);
+              for (int i = 0; i < n; ++i) near[i] = algebra::intersect(pf->box()[i], algebra::Interval(x[i] - 0.05, x[i] + 0.05));
+              for (const auto& root : roadmap::solveSquareSystem(ev.system(specs[0].atoms), near).roots) {
+                ++vertices;
+                extra += static_cast<int>(specs[0].curves.size()) - 3;
+                // Each curve named runs through the root: its pieces vanish there.
+                for (const auto& k : specs[0].curves)
+                  for (const auto& l : k.leaves) EXPECT_LT(std::fabs(pf->pieceValue(l.group, l.leaf, root.x.data())), 1e-9);
+              }
+            }
+        }
+      }
+  EXPECT_GT(vertices, 5);
+  EXPECT_GT(extra, 5);
+  std::printf("contact curves %d, systems %d, vertices on them %d, edges through those beyond the three of the pieces' pairs %d\n",
+              ownPairs, systems, vertices, extra);
+}
+
 // In a two-dimensional set a mixed pair (a side of one polygon with a vertex
 // of the other, and the other way round) vanishes together at the points of
 // its two contact curves (points here: a vertex on a vertex and an edge along
