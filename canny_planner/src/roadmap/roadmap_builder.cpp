@@ -187,11 +187,15 @@ Certainty pointOnStratum(const constraints::MinMaxSet& set, const std::vector<Le
 
 /// Whether an inner point of a traced polyline (corrected onto the curve) is
 /// proven to be on the stratum where `expected` says it is not, or the reverse.
+/// Points within `near` of an end (its event) are not asked: other pieces
+/// vanish there too, and the tracer may end a step just past the event.
 bool changesAlong(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero,
-                  const std::vector<Eigen::VectorXd>& pl, Certainty expected) {
+                  const std::vector<Eigen::VectorXd>& pl, Certainty expected, double near) {
   const Certainty other = expected == Certainty::Proven ? Certainty::Refuted : Certainty::Proven;
-  for (size_t i = 1; i + 1 < pl.size(); ++i)
+  for (size_t i = 1; i + 1 < pl.size(); ++i) {
+    if ((pl[i] - pl.front()).norm() <= near || (pl[i] - pl.back()).norm() <= near) continue;
     if (pointOnStratum(set, zero, pl[i]) == other) return true;
+  }
   return false;
 }
 
@@ -909,7 +913,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
           // in S means an event on it was not found.
           Eigen::VectorXd mid = tr.polyline[tr.polyline.size() / 2];
           if (pointOnStratum(set, curve.leaves, mid) == Certainty::Refuted) {
-            if (changesAlong(set, curve.leaves, tr.polyline, Certainty::Refuted))
+            if (changesAlong(set, curve.leaves, tr.polyline, Certainty::Refuted, 1e-9 * scale))
               note(res.stats, "trace of " + key + " left the box outside S but holds points of S: an event on it was not found");
             continue;
           }
@@ -967,7 +971,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
           Certainty mc = onCurve ? pointOnStratum(set, curve.leaves, mid) : Certainty::Undecided;
           // Between events the piece is on the stratum throughout or nowhere;
           // a polyline point that says otherwise means an event was missed.
-          if (mc != Certainty::Undecided && changesAlong(set, curve.leaves, pl, mc))
+          if (mc != Certainty::Undecided && changesAlong(set, curve.leaves, pl, mc, 1e-9 * scale))
             note(res.stats, "piece of " + key + " is on the stratum only in part: an event on it was not found");
           if (mc == Certainty::Proven) {
             res.graph.addEdge({prevNode, endNode, pl, EdgeKind::Silhouette, key});

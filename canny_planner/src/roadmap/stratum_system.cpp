@@ -11,6 +11,13 @@
 
 namespace canny::roadmap {
 
+namespace {
+/// How far below 0 a bound may be proven by rounding alone, at a point that
+/// Newton's method left off the stratum (about 1e-16 there; far below the
+/// scale of the leaves' values in every set here).
+constexpr double kRoundingMargin = 1e-12;
+}  // namespace
+
 using algebra::Interval;
 
 std::string leavesKey(const std::vector<LeafId>& leaves) {
@@ -386,10 +393,13 @@ std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>
               continue;
             const LeafId t = c[3 - i - j];
             const std::vector<int> pieces = contact[0].pieces;
+            std::vector<constraints::MinMaxSet::ContactCurve> tr;
             for (int r : pieces) {
-              if (r == c[i].leaf || r == c[j].leaf) continue;
-              std::vector<constraints::MinMaxSet::ContactCurve> tr;
-              if (t.group == g && set->contactCurves(g, t.leaf, r, tr)) continue;  // their zeros are curves of their own
+              if (r == c[i].leaf || r == c[j].leaf || (t.group == g && r == t.leaf)) continue;
+              // A pair whose common zeros are contact curves of its own is no
+              // edge; the vertex then lies on one of those curves, which the
+              // membership check along traces watches (roadmap_builder.cpp).
+              if (t.group == g && set->contactCurves(g, t.leaf, r, tr)) continue;
               std::vector<LeafId> e{t, {g, r}};
               std::sort(e.begin(), e.end());
               through.push_back({CurveKind::Edge3D, e});
@@ -511,9 +521,10 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
       set.candidatePieces(g, j, X, cand, &degenerate);
       bool allZero = !cand.empty() && !degenerate;
       for (int p : cand) allZero = allZero && std::find(vanishing.begin(), vanishing.end(), p) != vanishing.end();
-      // Such a leaf is active too, though its bound at a point that Newton's
-      // method left 1e-16 off the stratum may be proven negative.
-      if (allZero || !bs[j].certainlyNegative()) {
+      // Such a leaf is active too where its bound is proven negative only by
+      // rounding: at a point that Newton's method left 1e-16 off the stratum.
+      // Clearly negative (a box of the solver away from it), it is not.
+      if ((allZero && bs[j].hi() > -kRoundingMargin) || !bs[j].certainlyNegative()) {
         // A piece exactly 0 on the box is left out of the candidates
         // (degenerate): every zero piece may be that one.
         if (degenerate) active.insert(active.end(), zeroHere.begin(), zeroHere.end());

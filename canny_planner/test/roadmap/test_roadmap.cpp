@@ -320,6 +320,27 @@ TEST(LineCheck, RootOfAMonotoneLeafEndsOneRunWhateverTheEnclosures) {
   // root is proven, across it refuted.
   EXPECT_EQ(segmentInSet(*set, Eigen::Vector2d(0.1, y), Eigen::Vector2d(c - 1e-6, y)), Certainty::Proven);
   EXPECT_EQ(segmentInSet(*set, Eigen::Vector2d(0.1, y), Eigen::Vector2d(0.9, y)), Certainty::Refuted);
+  // The other slope: blocked, the root, free.
+  auto rising = std::make_shared<IrregularSet>("irregular_rising", std::vector<Interval>{Interval(0, 1), Interval(0, 1)},
+                                               std::vector<std::vector<Polynomial>>{{f * -1.0}});
+  LineResult u = analyzeLine(*rising, Eigen::Vector2d(0.0, y), Eigen::Vector2d(1.0, y));
+  ASSERT_EQ(u.blocked.size(), 1u);
+  ASSERT_EQ(u.undecided.size(), 1u);
+  ASSERT_EQ(u.free.size(), 1u);
+  EXPECT_EQ(u.blocked[0].first, 0.0);
+  EXPECT_EQ(u.blocked[0].second, u.undecided[0].first);
+  EXPECT_EQ(u.undecided[0].second, u.free[0].t0);
+  EXPECT_EQ(u.free[0].t1, 1.0);
+  EXPECT_LE(u.undecided[0].first, c);
+  EXPECT_GE(u.undecided[0].second, c);
+  EXPECT_EQ(u.free[0].leaf0, (LeafId{0, 0}));
+  // A segment that stops short of the root: one free run, nothing else.
+  LineResult none = analyzeLine(*set, Eigen::Vector2d(0.0, y), Eigen::Vector2d(0.6, y));
+  ASSERT_EQ(none.free.size(), 1u);
+  EXPECT_TRUE(none.blocked.empty());
+  EXPECT_TRUE(none.undecided.empty());
+  EXPECT_EQ(none.free[0].t0, 0.0);
+  EXPECT_EQ(none.free[0].t1, 1.0);
 }
 
 // Runs that are known already (a plane's localization decided them) are not
