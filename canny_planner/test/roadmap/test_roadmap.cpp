@@ -302,38 +302,34 @@ TEST(LineCheck, RootOfAMonotoneLeafEndsOneRunWhateverTheEnclosures) {
   const double y = 0.3, c = 0.6180339887;
   Polynomial X = Polynomial::coordinate(2, 0);
   Polynomial f = (Polynomial::constant(2, c) - X) * 1e-6;
-  auto set = std::make_shared<IrregularSet>("irregular", std::vector<Interval>{Interval(0, 1), Interval(0, 1)},
-                                            std::vector<std::vector<Polynomial>>{{f}});
-  LineResult r = analyzeLine(*set, Eigen::Vector2d(0.0, y), Eigen::Vector2d(1.0, y));
-  ASSERT_EQ(r.free.size(), 1u);
-  ASSERT_EQ(r.blocked.size(), 1u);
-  ASSERT_EQ(r.undecided.size(), 1u);
-  EXPECT_EQ(r.free[0].t0, 0.0);
-  EXPECT_EQ(r.free[0].t1, r.undecided[0].first);
-  EXPECT_EQ(r.undecided[0].second, r.blocked[0].first);
-  EXPECT_EQ(r.blocked[0].second, 1.0);
-  EXPECT_LE(r.undecided[0].first, c);  // the enclosure holds the root
-  EXPECT_GE(r.undecided[0].second, c);
-  EXPECT_LT(r.undecided[0].second - r.undecided[0].first, 1e-7);
-  EXPECT_EQ(r.free[0].leaf1, (LeafId{0, 0}));
+  auto irregular = [](const Polynomial& leaf) {
+    return std::make_shared<IrregularSet>("irregular", std::vector<Interval>{Interval(0, 1), Interval(0, 1)},
+                                          std::vector<std::vector<Polynomial>>{{leaf}});
+  };
+  // Falling (free, the root, blocked) and rising (blocked, the root, free):
+  // three runs that meet end to end, the root's enclosure about c.
+  for (const double slope : {1.0, -1.0}) {
+    auto set = irregular(f * slope);
+    LineResult r = analyzeLine(*set, Eigen::Vector2d(0.0, y), Eigen::Vector2d(1.0, y));
+    ASSERT_EQ(r.free.size(), 1u);
+    ASSERT_EQ(r.blocked.size(), 1u);
+    ASSERT_EQ(r.undecided.size(), 1u);
+    const std::pair<double, double> freeRun{r.free[0].t0, r.free[0].t1}, root = r.undecided[0];
+    const std::pair<double, double> first = slope > 0 ? freeRun : r.blocked[0], last = slope > 0 ? r.blocked[0] : freeRun;
+    EXPECT_EQ(first.first, 0.0);
+    EXPECT_EQ(first.second, root.first);
+    EXPECT_EQ(root.second, last.first);
+    EXPECT_EQ(last.second, 1.0);
+    EXPECT_LE(root.first, c);  // the enclosure holds the root
+    EXPECT_GE(root.second, c);
+    EXPECT_LT(root.second - root.first, 1e-7);
+    EXPECT_EQ(slope > 0 ? r.free[0].leaf1 : r.free[0].leaf0, (LeafId{0, 0}));
+  }
+  auto set = irregular(f);
   // The same leaf through the analysis' other entry: the segment up to the
   // root is proven, across it refuted.
   EXPECT_EQ(segmentInSet(*set, Eigen::Vector2d(0.1, y), Eigen::Vector2d(c - 1e-6, y)), Certainty::Proven);
   EXPECT_EQ(segmentInSet(*set, Eigen::Vector2d(0.1, y), Eigen::Vector2d(0.9, y)), Certainty::Refuted);
-  // The other slope: blocked, the root, free.
-  auto rising = std::make_shared<IrregularSet>("irregular_rising", std::vector<Interval>{Interval(0, 1), Interval(0, 1)},
-                                               std::vector<std::vector<Polynomial>>{{f * -1.0}});
-  LineResult u = analyzeLine(*rising, Eigen::Vector2d(0.0, y), Eigen::Vector2d(1.0, y));
-  ASSERT_EQ(u.blocked.size(), 1u);
-  ASSERT_EQ(u.undecided.size(), 1u);
-  ASSERT_EQ(u.free.size(), 1u);
-  EXPECT_EQ(u.blocked[0].first, 0.0);
-  EXPECT_EQ(u.blocked[0].second, u.undecided[0].first);
-  EXPECT_EQ(u.undecided[0].second, u.free[0].t0);
-  EXPECT_EQ(u.free[0].t1, 1.0);
-  EXPECT_LE(u.undecided[0].first, c);
-  EXPECT_GE(u.undecided[0].second, c);
-  EXPECT_EQ(u.free[0].leaf0, (LeafId{0, 0}));
   // A segment that stops short of the root: one free run, nothing else.
   LineResult none = analyzeLine(*set, Eigen::Vector2d(0.0, y), Eigen::Vector2d(0.6, y));
   ASSERT_EQ(none.free.size(), 1u);
