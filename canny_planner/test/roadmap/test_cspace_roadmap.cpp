@@ -741,7 +741,7 @@ TEST(EventSystems, AVertexOnAContactCurveIsOnTheEdgesOfAllItsPieces) {
   const int n = pf->dimension();
   std::mt19937 rng(5);
   std::vector<constraints::MinMaxSet::ContactCurve> curves;
-  int vertices = 0, extra = 0, ownPairs = 0, systems = 0;
+  int vertices = 0, extra = 0, ownPairs = 0, systems = 0, sameGroup = 0;
   for (int g = 0; g < pf->numGroups(); ++g)
     for (int p = 0; p < pf->numPieces(g); ++p)
       for (int q = p + 1; q < pf->numPieces(g); ++q) {
@@ -761,8 +761,11 @@ TEST(EventSystems, AVertexOnAContactCurveIsOnTheEdgesOfAllItsPieces) {
           if (!inBox) continue;
           for (int h = 0; h < pf->numGroups(); ++h)
             for (int t = 0; t < pf->numPieces(h); ++t) {
-              if (h == g || std::fabs(pf->pieceValue(h, t, x.data())) > 0.01) continue;
+              if (std::fabs(pf->pieceValue(h, t, x.data())) > 0.01) continue;
+              // A piece of the curve itself meets it nowhere in particular.
+              if (h == g && std::find(pieces.begin(), pieces.end(), t) != pieces.end()) continue;
               ++systems;
+              sameGroup += h == g;
               std::vector<roadmap::LeafId> combo{{g, p}, {g, q}, {h, t}};
               std::sort(combo.begin(), combo.end());
               const auto specs = roadmap::eventSystems(3, {combo}, pf.get());
@@ -775,7 +778,14 @@ TEST(EventSystems, AVertexOnAContactCurveIsOnTheEdgesOfAllItsPieces) {
                   if (k.kind == roadmap::CurveKind::Edge3D && k.leaves == e) return true;
                 return false;
               };
-              for (int r : pieces) EXPECT_TRUE(through({h, t}, {g, r})) << pf->pieceName(g, r) << " with " << pf->pieceName(h, t);
+              // Every piece of the curve makes an edge with the third one, but a
+              // piece of the same group whose zeros with it are contact curves
+              // of their own (no edge; only the pair's own three are kept).
+              for (int r : pieces) {
+                std::vector<constraints::MinMaxSet::ContactCurve> own;
+                const bool ownCurves = h == g && r != p && r != q && pf->contactCurves(g, t, r, own);
+                EXPECT_EQ(through({h, t}, {g, r}), !ownCurves) << pf->pieceName(g, r) << " with " << pf->pieceName(h, t);
+              }
               std::vector<algebra::Interval> near(n);
               for (int i = 0; i < n; ++i) near[i] = algebra::intersect(pf->box()[i], algebra::Interval(x[i] - 0.05, x[i] + 0.05));
               for (const auto& root : roadmap::solveSquareSystem(ev.system(specs[0].atoms), near).roots) {
@@ -790,8 +800,10 @@ TEST(EventSystems, AVertexOnAContactCurveIsOnTheEdgesOfAllItsPieces) {
       }
   EXPECT_GT(vertices, 5);
   EXPECT_GT(extra, 5);
-  std::printf("contact curves %d, systems %d, vertices on them %d, edges through those beyond the three of the pieces' pairs %d\n",
-              ownPairs, systems, vertices, extra);
+  EXPECT_GT(sameGroup, 5);
+  std::printf("contact curves %d, systems %d (%d with a third piece of the same group), vertices on them %d, "
+              "edges through those beyond the three of the pieces' pairs %d\n",
+              ownPairs, systems, sameGroup, vertices, extra);
 }
 
 // In a two-dimensional set a mixed pair (a side of one polygon with a vertex
