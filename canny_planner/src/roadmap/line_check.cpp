@@ -155,12 +155,13 @@ private:
     for (int it = 0; it < 60; ++it) {
       const double m = R.mid();
       const Interval Fm = f(leaf, Interval(m));
-      const Interval Rn = algebra::intersect(R, Interval(m) - Fm / D);
+      const Interval N = Interval(m) - Fm / D;
+      const Interval Rn = algebra::intersect(R, N);
       if (Rn.isEmpty()) {
         R = Interval::empty();  // no root on T: one sign
         break;
       }
-      if (R.interiorContains(Interval(m) - Fm / D)) proven = true;
+      if (R.interiorContains(N)) proven = true;
       const bool progress = Rn.width() < 0.5 * R.width();
       R = Rn;
       if (R.width() <= opt_.minWidth * 0.5 || !progress) break;

@@ -950,9 +950,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
         std::vector<int> cuts{0};
         for (int ci : tr.criticalAt) {
           // A sign change of the x1-tangent outside S bounds no piece of the roadmap.
-          Box cb(m);
-          for (int i = 0; i < m; ++i) cb[i] = Interval(tr.polyline[ci][i]);
-          if (stratumMembership(set, curve.leaves, cb.data()) != Certainty::Refuted) cuts.push_back(ci);
+          if (pointOnStratum(set, curve.leaves, tr.polyline[ci]) != Certainty::Refuted) cuts.push_back(ci);
         }
         cuts.push_back(static_cast<int>(tr.polyline.size()) - 1);
         int prevNode = nodeOf(idx[s]);
