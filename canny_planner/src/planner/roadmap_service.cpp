@@ -29,8 +29,9 @@ namespace magic {
 /// 3: merged affine duplicate pieces of the planar form; 4: one slice per
 /// gap between critical values, contact curves deciding membership; 5: one
 /// root enclosure per monotone line piece, the edges through vertices on
-/// contact curves, leaves that are zero pieces active at any rounding).
-constexpr int kBuildVersion = 5;
+/// contact curves, leaves that are zero pieces active at any rounding; 6: no
+/// critical values at joins of silhouette curves).
+constexpr int kBuildVersion = 6;
 } // namespace magic
 
 std::string hex(std::uint64_t v) {
@@ -45,7 +46,7 @@ std::string encode(const roadmap::Roadmap& rm, const std::string& key) {
   o.precision(17);
   o << kMagic << "\n"
     << "key " << key << "\n"
-    << "stats " << s.strata << " " << s.silhouetteCurves << " " << s.criticalPoints << " " << s.slices
+    << "stats " << s.strata << " " << s.silhouetteCurves << " " << s.criticalPoints << " " << s.joins << " " << s.slices
     << " " << s.undecided << " " << s.freeBoxes << " " << s.blockedBoxes << " " << s.boundaryBoxes << " "
     << (s.cancelled ? 1 : 0) << "\n"
     << "build_s " << rm.buildSeconds() << "\n"
@@ -101,7 +102,7 @@ std::shared_ptr<const roadmap::Roadmap> decode(const std::string& text, const st
   checkKey(in, expectedKey, source);
   roadmap::BuildStats st;
   int cancelled = 0;
-  in >> word >> st.strata >> st.silhouetteCurves >> st.criticalPoints >> st.slices >> st.undecided >>
+  in >> word >> st.strata >> st.silhouetteCurves >> st.criticalPoints >> st.joins >> st.slices >> st.undecided >>
       st.freeBoxes >> st.blockedBoxes >> st.boundaryBoxes >> cancelled;
   if (word != "stats" || !in) throw Error(source + ": malformed stats line");
   st.cancelled = cancelled != 0;

@@ -25,6 +25,7 @@ void BuildStats::merge(const BuildStats& o) {
   strata += o.strata;
   silhouetteCurves += o.silhouetteCurves;
   criticalPoints += o.criticalPoints;
+  joins += o.joins;
   slices += o.slices;
   undecided += o.undecided;
   flatSystems += o.flatSystems;
@@ -996,9 +997,50 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
       }
   }
 
-  // 4. Critical values: x1 of every node in S (events and critical points).
-  std::vector<double> values;
-  for (const auto& n : res.graph.nodes()) values.push_back(n.x[0]);
+  // 4. Critical values: x1 of every node in S (events and critical points),
+  // but for the joins, where curves meet and run on through and the slices
+  // keep their topology: a gap that holds joins behaves as one without them
+  // (docs/roadmap.md, "Joins are no critical values"). They only keep the
+  // slices away from them. A node is a join when
+  //  - only Meet events (a silhouette curve ending on an edge or a contact
+  //    curve: the boundary points B of (4.25)) or Vertex events lie there,
+  //    no critical point or fold;
+  //  - its edges leave it towards smaller and towards larger x1, so every
+  //    curve that reaches it goes on, whichever way a slice lies;
+  //  - S is proven to be one side of a graph across the slices around it
+  //    (graphAcrossSlices over its events' boxes): pi1 is locally trivial
+  //    on S there, so no slice component begins, ends, splits or merges.
+  const size_t nodes = res.graph.nodes().size();
+  std::vector<char> sides(nodes, 0), candidate(nodes, 0);  // sides: bit 1 towards smaller x1, bit 2 larger
+  std::vector<Box> around(nodes);
+  for (const RoadmapEdge& e : res.graph.edges()) {
+    const auto& pl = e.polyline;
+    const double da = pl[1][0] - pl[0][0], db = pl[pl.size() - 2][0] - pl.back()[0];
+    if (da != 0) sides[e.a] |= da < 0 ? 1 : 2;
+    if (db != 0) sides[e.b] |= db < 0 ? 1 : 2;
+  }
+  for (size_t i = 0; i < events.size(); ++i) {
+    const int n = events[same[i]].node;
+    if (n >= 0 && sides[n] == 3) candidate[n] = 1;
+  }
+  for (size_t i = 0; i < events.size(); ++i) {
+    const int n = events[same[i]].node;
+    if (n < 0 || !candidate[n]) continue;
+    const Event& e = events[i];
+    if ((e.spec.kind != EventKind::Meet && e.spec.kind != EventKind::Vertex) || e.certainty != Certainty::Proven) {
+      candidate[n] = 0;
+      continue;
+    }
+    if (around[n].empty()) around[n] = e.box;
+    else
+      for (int k = 0; k < m; ++k) around[n][k] = algebra::hull(around[n][k], e.box[k]);
+  }
+  std::vector<char> essential(nodes, 1);
+  for (size_t n = 0; n < nodes; ++n)
+    if (candidate[n] && graphAcrossSlices(set, around[n].data())) essential[n] = 0;
+  std::vector<double> values, joins;
+  for (size_t n = 0; n < res.graph.nodes().size(); ++n)
+    (essential[n] ? values : joins).push_back(res.graph.nodes()[n].x[0]);
   for (size_t i = 0; i < events.size(); ++i) {
     const Event& e = events[i];
     // An isolated critical point (no curve traced through it) still needs its slices.
@@ -1008,21 +1050,33 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     }
   }
   res.stats.criticalPoints = static_cast<int>(values.size());
+  res.stats.joins = static_cast<int>(joins.size());
   std::sort(values.begin(), values.end());
+  std::sort(joins.begin(), joins.end());
   std::vector<double> uniq;
   for (double v : values)
     if (uniq.empty() || v - uniq.back() > 1e-10 * scale) uniq.push_back(v);
     else if (v != uniq.back()) note(res.stats, "two critical values coincide within 1e-10 (not in general position)");
-  // One slice in every gap between consecutive critical values, at its
-  // middle, and one just outside the first and the last. All slices of a gap
-  // are alike (no critical value between them, and the silhouette curves
-  // cross the whole gap), so one serves for both of its ends, and the middle
-  // is the farthest from both: slices near a critical value hold nearly
-  // tangent curves, whose crossings no solver separates.
+  // One slice in every gap between consecutive critical values, and one just
+  // outside the first and the last. All slices of a gap are alike (no
+  // critical value between them, and the silhouette curves cross the whole
+  // gap or end on curves that do), so one serves for both of its ends. It is
+  // put where it is farthest from every node's x1: at the middle of the
+  // widest stretch of the gap between joins, as slices near a node hold
+  // nearly tangent curves or nearly coincident points, which no solver
+  // separates.
   std::vector<double> sliceAt;
   if (!uniq.empty()) {
     sliceAt.push_back(uniq.front() - opt.sliceOffset * scale);
-    for (size_t i = 0; i + 1 < uniq.size(); ++i) sliceAt.push_back(0.5 * (uniq[i] + uniq[i + 1]));
+    auto join = joins.begin();
+    for (size_t i = 0; i + 1 < uniq.size(); ++i) {
+      double lo = uniq[i], best = 0.5 * (uniq[i] + uniq[i + 1]), widest = 0;
+      while (join != joins.end() && *join <= uniq[i]) ++join;
+      for (; join != joins.end() && *join < uniq[i + 1]; lo = *join++)
+        if (*join - lo > widest) widest = *join - lo, best = 0.5 * (lo + *join);
+      if (uniq[i + 1] - lo > widest) best = 0.5 * (lo + uniq[i + 1]);
+      sliceAt.push_back(best);
+    }
     sliceAt.push_back(uniq.back() + opt.sliceOffset * scale);
   }
 

@@ -1,6 +1,7 @@
 #include "canny_planner/roadmap/stratum_system.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <set>
 
@@ -557,6 +558,54 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
     else return Certainty::Refuted;
   }
   return c;
+}
+
+bool graphAcrossSlices(const constraints::MinMaxSet& set, const Interval* X) {
+  const int n = set.dimension();
+  std::vector<int> groups, cand;
+  set.candidateGroups(X, groups);
+  std::vector<std::vector<Interval>> grads;
+  std::vector<Interval> lb, g(n);
+  for (int gr : groups) {
+    lb.resize(set.numLeaves(gr));
+    set.groupBounds(gr, X, lb.data());
+    if (std::any_of(lb.begin(), lb.end(), [](const Interval& b) { return b.certainlyPositive(); })) continue;
+    for (int l = 0; l < static_cast<int>(lb.size()); ++l) {
+      if (!lb[l].containsZero()) continue;  // a negative leaf is not the maximum where its group vanishes
+      bool degenerate = false;
+      set.candidatePieces(gr, l, X, cand, &degenerate);
+      if (degenerate) return false;
+      for (int p : cand) {
+        if (!set.pieceBound(gr, p, X).containsZero()) continue;  // a constant sign: no part of the boundary
+        set.pieceGradientBound(gr, p, X, g.data());
+        grads.push_back(g);
+      }
+    }
+  }
+  if (grads.empty()) return false;
+  // A direction from the midpoints: the middle of the smallest arc holding
+  // every gradient's (x2, x3) part, if that arc is shorter than pi.
+  std::vector<double> w(n, 0.0);
+  if (n == 2) {
+    w[1] = grads[0][1].mid() >= 0 ? 1.0 : -1.0;
+  } else {
+    std::vector<double> angle;
+    for (const auto& G : grads) angle.push_back(std::atan2(G[2].mid(), G[1].mid()));
+    std::sort(angle.begin(), angle.end());
+    double gap = angle.front() + 2 * M_PI - angle.back(), from = angle.back();
+    for (size_t k = 0; k + 1 < angle.size(); ++k)
+      if (angle[k + 1] - angle[k] > gap) gap = angle[k + 1] - angle[k], from = angle[k];
+    if (gap <= M_PI) return false;
+    const double middle = from + 0.5 * gap + M_PI;  // opposite the middle of the largest gap
+    w[1] = std::cos(middle);
+    w[2] = std::sin(middle);
+  }
+  for (const auto& G : grads) {
+    Interval d(0.0);
+    for (int i = 1; i < n; ++i) d = d + G[i] * Interval(w[i]);
+    if (!d.certainlyPositive()) return false;
+  }
+  return true;
 }
 
 } // namespace canny::roadmap

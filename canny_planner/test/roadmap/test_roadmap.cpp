@@ -1,16 +1,22 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <cstdlib>
 #include <functional>
+#include <map>
+#include <set>
+
+#include <Eigen/Geometry>
 
 #include "canny_planner/roadmap/curve_tracer.h"
 #include "canny_planner/roadmap/line_check.h"
 #include "canny_planner/roadmap/roadmap.h"
 #include "canny_planner/roadmap/stratum_system.h"
 #include "canny_planner/roadmap/test_sets.h"
+#include "canny_planner/roadmap/transformed_set.h"
 
 using namespace canny::roadmap;
 using canny::algebra::Interval;
@@ -153,6 +159,161 @@ TEST(RoadmapTorus, FourCriticalPointsOfHeight) {
   for (const auto& n : rm->graph().nodes()) folds += n.label.rfind("fold:", 0) == 0 && n.certainty == Certainty::Proven;
   EXPECT_EQ(folds, 4);
   EXPECT_TRUE(rm->certified()) << rm->stats().firstUndecided();
+}
+
+// Joins are no critical values: where curves meet and run on through, the
+// slices keep their topology, so no slice is built for them. Slices lie in
+// the gaps between the other nodes' x1 (vertices, critical points), one per
+// gap, and away from every join; each join has curves towards smaller and
+// larger x1. `isJoin` tells a join of the level by its label.
+static void expectJoinsAreNoCriticalValues(const Roadmap& rm, const std::function<bool(const RoadmapNode&)>& isJoin,
+                                    int expectedJoins) {
+  EXPECT_TRUE(rm.certified()) << rm.stats().firstUndecided();
+  const RoadmapGraph& g = rm.rotatedGraph();
+  std::set<double> slices, critical, joins;
+  for (const auto& n : g.nodes()) {
+    if (n.kind == NodeKind::Link) {
+      slices.insert(n.x[0]);
+    } else {
+      (isJoin(n) ? joins : critical).insert(n.x[0]);
+    }
+  }
+  EXPECT_EQ(static_cast<int>(joins.size()), expectedJoins);
+  // The end slices (outside the first and the last critical value) are empty.
+  EXPECT_EQ(slices.size(), critical.size() - 1);
+  for (double c : slices) {
+    auto above = critical.upper_bound(c);
+    ASSERT_TRUE(above != critical.end() && above != critical.begin()) << c;
+    const double margin = 1e-3 * (*above - *std::prev(above));
+    for (double j : joins) EXPECT_GT(std::abs(j - c), margin) << "slice " << c << " beside the join at " << j;
+  }
+  std::map<int, int> sides;
+  for (const auto& e : g.edges()) {
+    if (e.kind != EdgeKind::Silhouette) continue;
+    const auto& pl = e.polyline;
+    sides[e.a] |= pl[1][0] < pl[0][0] ? 1 : 2;
+    sides[e.b] |= pl[pl.size() - 2][0] < pl.back()[0] ? 1 : 2;
+  }
+  for (size_t i = 0; i < g.nodes().size(); ++i) {
+    if (g.nodes()[i].kind != NodeKind::Link && isJoin(g.nodes()[i])) {
+      EXPECT_EQ(sides[static_cast<int>(i)], 3) << g.nodes()[i].label;
+    }
+  }
+}
+
+// Figure 4.1: the two contour lines of the tilted hole (where its normal is
+// horizontal) end on the rim of the hole at both ends: four points where a
+// silhouette curve ends on an edge that runs on through (Theorem 4.5.4,
+// case (i)).
+TEST(RoadmapJoins, SilhouettesEndingOnTheRimOfTheHoleAreNoCriticalValues) {
+  TestSet t = figure41Solid();
+  auto rm = Roadmap::build(t.set);
+  EXPECT_EQ(rm->numComponents(), 1);
+  expectJoinsAreNoCriticalValues(*rm, [](const RoadmapNode& n) { return n.label.rfind("meet:", 0) == 0; }, 4);
+  EXPECT_GE(rm->stats().joins, 4);  // and corners of slices' boundaries
+}
+
+// A floor x3 >= -0.5 with a wedge cut out of it, {b < 0, c < 0}, whose edge
+// rises through p = (0, 0, -0.5) along (1, 0, 1). Opening upwards, the wedge
+// cuts the slices x1 < 0 in two (its edge is below the floor there) and only
+// notches those with x1 > 0: the slices merge at p, although the edges of p
+// leave to both sides (the wedge's edge to x1 > 0, its faces on the floor to
+// x1 < 0). No direction w with w1 = 0 has all three gradients positive, and
+// graphAcrossSlices says so. Opening downwards, the wedge only notches the
+// slices with x1 > 0, and S is a graph across the slices at p.
+TEST(GraphAcrossSlices, ProvenWhereTheSlicesStayAlikeNotAtASaddleVertex) {
+  const int n = 3;
+  const Eigen::Vector3d p(0, 0, -0.5), v1(0, 1, 0), v2 = Eigen::Vector3d(1, 0, -1).normalized();
+  auto linear = [&](const Eigen::Vector3d& nrm) {
+    Polynomial f = Polynomial::constant(n, -nrm.dot(p));
+    for (int i = 0; i < n; ++i) f = f + Polynomial::coordinate(n, i) * nrm[i];
+    return f;
+  };
+  const std::vector<Interval> box(3, Interval(-1.0, 1.0));
+  auto floorMinusWedge = [&](double opening) {  // +1: the wedge opens upwards, -1 downwards
+    const Polynomial floor = linear(Eigen::Vector3d(0, 0, 1));
+    const Polynomial b = linear(0.6 * v1 + 0.8 * opening * v2), c = linear(-0.6 * v1 + 0.8 * opening * v2);
+    return std::make_shared<PolynomialSet>("floor_minus_wedge", box, std::vector<std::vector<Polynomial>>{{floor}, {b, c}});
+  };
+  // Components of a slice x1 = t, by the flood fill on a fine grid.
+  auto sliceComponents = [](const std::shared_ptr<const PolynomialSet>& s, double t) {
+    return floodFillComponents(SliceSet(s, t), 200);
+  };
+  std::vector<Interval> atP(3);
+  for (int i = 0; i < 3; ++i) atP[i] = Interval(p[i] - 1e-9, p[i] + 1e-9);
+  const auto up = floorMinusWedge(1.0), down = floorMinusWedge(-1.0);
+  EXPECT_EQ(sliceComponents(up, -0.3), 2);
+  EXPECT_EQ(sliceComponents(up, 0.3), 1);
+  EXPECT_FALSE(graphAcrossSlices(*up, atP.data()));
+  EXPECT_EQ(sliceComponents(down, -0.3), 1);
+  EXPECT_EQ(sliceComponents(down, 0.3), 1);
+  EXPECT_TRUE(graphAcrossSlices(*down, atP.data()));
+  // On the floor alone, away from the wedge: a graph; where no piece may vanish: no claim.
+  std::vector<Interval> onFloor{Interval(-0.8, -0.79), Interval(0.5, 0.51), Interval(-0.5 - 1e-9, -0.5 + 1e-9)};
+  EXPECT_TRUE(graphAcrossSlices(*up, onFloor.data()));
+  std::vector<Interval> inside{Interval(-0.8, -0.79), Interval(0.5, 0.51), Interval(0.3, 0.31)};
+  EXPECT_FALSE(graphAcrossSlices(*up, inside.data()));
+}
+
+// A cube minus a smaller turned cube: 16 vertices, and no other event (plane
+// faces have no silhouette). Of each cube's vertices, the one with the least
+// and the one with the greatest x1 are critical values (there a slice gains
+// or loses the hole, or begins or ends); at the other six of each the edges
+// leave to both sides and the cube is a graph across the slices: twelve
+// joins, four critical values, three slices, and the slice through the hole
+// ties the small cube's edges to the big one's.
+TEST(RoadmapJoins, OnlyTheExtremeVerticesOfTwoCubesAreCriticalValues) {
+  const int n = 3;
+  const Eigen::Matrix3d turn = (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized()))
+                                   .toRotationMatrix();
+  std::vector<Polynomial> outside;  // max of the small cube's face functions: >= 0 outside it
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Vector3d nrm = turn.col(k / 2) * (k % 2 ? -1.0 : 1.0);
+    Polynomial f = Polynomial::constant(n, -0.2 - nrm.dot(Eigen::Vector3d(0.5, 0.5, 0.5)));
+    for (int i = 0; i < n; ++i) f = f + Polynomial::coordinate(n, i) * nrm[i];
+    outside.push_back(f);
+  }
+  auto set = std::make_shared<PolynomialSet>("cube_minus_cube", std::vector<Interval>(3, Interval(0.0, 1.0)),
+                                             std::vector<std::vector<Polynomial>>{outside});
+  auto rm = Roadmap::build(set);
+  EXPECT_EQ(rm->numComponents(), 1);
+  EXPECT_EQ(floodFillComponents(*set, 40), 1);
+  checkVerticesInSet(*rm, *set);
+  // The vertices of each cube by x1 (the small cube's have only leaves of group 0).
+  std::map<bool, std::vector<double>> byCube;
+  for (const auto& nd : rm->rotatedGraph().nodes())
+    if (nd.kind != NodeKind::Link && nd.label.rfind("vertex:", 0) == 0) byCube[nd.leaves[0].group == 0].push_back(nd.x[0]);
+  ASSERT_EQ(byCube[true].size(), 8u);
+  ASSERT_EQ(byCube[false].size(), 8u);
+  for (auto& [small, xs] : byCube) std::sort(xs.begin(), xs.end());
+  auto inner = [&](const RoadmapNode& nd) {
+    if (nd.label.rfind("vertex:", 0) != 0) return false;
+    const auto& xs = byCube[nd.leaves[0].group == 0];
+    return nd.x[0] != xs.front() && nd.x[0] != xs.back();
+  };
+  expectJoinsAreNoCriticalValues(*rm, inner, 12);
+}
+
+// In the plane: the square, generically rotated, has one corner with the least
+// and one with the greatest x1; at the other two the boundary runs on through
+// (one side towards each). With the disc's two critical points, four critical
+// values and three lines; the corners get none.
+TEST(RoadmapJoins, CornersOfTheSquareBetweenItsEndsAreNoCriticalValues) {
+  TestSet t = squareWithDiscs({Eigen::Vector3d(0.5, 0.5, 0.2)}, 1);
+  auto rm = Roadmap::build(t.set);
+  EXPECT_EQ(rm->numComponents(), 1);
+  std::vector<double> corners;
+  for (const auto& n : rm->rotatedGraph().nodes())
+    if (n.label.rfind("vertex:", 0) == 0) corners.push_back(n.x[0]);
+  ASSERT_EQ(corners.size(), 4u);
+  std::sort(corners.begin(), corners.end());
+  auto middle = [&](const RoadmapNode& n) {
+    return n.label.rfind("vertex:", 0) == 0 && n.x[0] != corners.front() && n.x[0] != corners.back();
+  };
+  expectJoinsAreNoCriticalValues(*rm, middle, 2);
+  EXPECT_EQ(rm->stats().joins, 2);
+  EXPECT_EQ(rm->stats().slices, 3);
 }
 
 // Localization's memory budget: a build that runs out of it stops searching

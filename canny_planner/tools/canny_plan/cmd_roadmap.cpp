@@ -48,7 +48,7 @@ std::string roadmapStatsJson(const planner::RoadmapHandle& h) {
   int components = 0;
   rm.graph().componentLabels(&components);
   o << "{\"planner\": \"roadmap\", \"nodes\": " << rm.graph().nodes().size() << ", \"edges\": " << rm.graph().edges().size()
-    << ", \"components\": " << components << ", \"critical_points\": " << st.criticalPoints
+    << ", \"components\": " << components << ", \"critical_points\": " << st.criticalPoints << ", \"joins\": " << st.joins
     << ", \"slices\": " << st.slices << ", \"strata\": " << st.strata
     << ", \"silhouette_curves\": " << st.silhouetteCurves << ", \"undecided\": " << st.undecided
     << ", \"build_s\": " << jsonNumber(rm.buildSeconds()) << ", \"certified\": "

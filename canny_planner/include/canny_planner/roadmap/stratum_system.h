@@ -110,6 +110,18 @@ Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector
 /// maximum there): the event solver's exclusion of sub-boxes.
 bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const algebra::Interval* X);
 
+/// Whether S is, over the box, the region on one side of a graph across the
+/// slices x1 = const: there is a direction w with w1 = 0 along which the
+/// gradient of every piece that may vanish in the box and decide S there is
+/// proven positive. Each such piece's zero set is then a graph t = h(y) over
+/// the plane normal to w, {piece >= 0} is {t >= h(y)}, and the min-max of
+/// such sets is {t >= H(y)} with H the max-min of the h; the map
+/// (y, t) -> (y, t - H(y)) makes S a half-space and keeps x1, so pi1 is
+/// locally trivial on S in the box (no component of a slice begins, ends,
+/// splits or merges there). False where that is not proven, or where no
+/// piece may vanish. Dimension 2 or 3.
+bool graphAcrossSlices(const constraints::MinMaxSet& set, const algebra::Interval* X);
+
 /// \brief Silhouettes of a piece constant along a direction across the slices.
 ///
 /// For a 3-D set and a piece g constant along a direction d with d1 != 0
