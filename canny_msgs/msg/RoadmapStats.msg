@@ -10,6 +10,9 @@ uint32 dimension
 uint32 strata
 uint32 silhouette_curves
 uint32 critical_points
+# Events whose x1 is no critical value: curves meet and run on through there
+# and the slices keep their topology (docs/roadmap.md), so no slice is built.
+uint32 joins
 uint32 slices
 uint32 nodes
 uint32 edges

@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
     double qt = std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count();
     std::cout << "  {\"name\": \"" << items[i].name << "\", \"dimension\": " << t.set->dimension()
               << ", \"build_s\": " << rm->buildSeconds() << ", \"strata\": " << s.strata
-              << ", \"silhouette_curves\": " << s.silhouetteCurves << ", \"critical_points\": " << s.criticalPoints
+              << ", \"silhouette_curves\": " << s.silhouetteCurves << ", \"critical_points\": " << s.criticalPoints << ", \"joins\": " << s.joins
               << ", \"slices\": " << s.slices << ", \"nodes\": " << rm->graph().nodes().size()
               << ", \"edges\": " << rm->graph().edges().size() << ", \"components\": " << rm->numComponents()
               << ", \"expected_components\": " << t.expectedComponents << ", \"certified\": "

@@ -9,6 +9,7 @@
 #include <future>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include "canny_planner/algebra/error.h"
@@ -808,9 +809,15 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
         // there would be refuted by its membership). The test costs about a
         // solver step, so it starts once a box has needed a few (kHoldAfter).
         // A cancel drops the remaining boxes at once (the build then returns cancelled).
+        // Its scope over w (the leaves that may be maximal there) is found
+        // once, and then only those leaves are bounded over each sub-box.
         int calls = 0;
+        std::optional<StratumScope> scope;
         KrawczykResult part = solveSquareSystem(p.sys, w, p.ko, [&](const Interval* sub) {
-          return cancelled(opt) || (++calls > kHoldAfter && !mayHoldStratum(set, p.spec->leaves, sub));
+          if (cancelled(opt)) return true;
+          if (++calls <= kHoldAfter) return false;
+          if (!scope) scope = stratumScope(set, p.spec->leaves, w.data());
+          return !mayHoldStratum(set, p.spec->leaves, sub, &*scope);
         });
         for (auto& r : part.roots) {
           bool seen = false;
@@ -950,8 +957,14 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
         // Split at inserted critical points; classify each piece at its middle.
         std::vector<int> cuts{0};
         for (int ci : tr.criticalAt) {
+          // A sign change of the x1-tangent at an end is that end's event
+          // (a trace that starts at a critical point, whose tangent has x1
+          // part zero up to rounding, may see one in its first step).
+          const Eigen::VectorXd& q = tr.polyline[ci];
+          if ((q - tr.polyline.front()).norm() <= 1e-9 * scale || (q - tr.polyline.back()).norm() <= 1e-9 * scale)
+            continue;
           // A sign change of the x1-tangent outside S bounds no piece of the roadmap.
-          if (pointOnStratum(set, curve.leaves, tr.polyline[ci]) != Certainty::Refuted) cuts.push_back(ci);
+          if (pointOnStratum(set, curve.leaves, q) != Certainty::Refuted) cuts.push_back(ci);
         }
         cuts.push_back(static_cast<int>(tr.polyline.size()) - 1);
         int prevNode = nodeOf(idx[s]);
@@ -1014,6 +1027,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   std::vector<char> sides(nodes, 0), candidate(nodes, 0);  // sides: bit 1 towards smaller x1, bit 2 larger
   std::vector<Box> around(nodes);
   for (const RoadmapEdge& e : res.graph.edges()) {
+    if (e.a == e.b) continue;  // a loop: its two ends are one side each of one node
     const auto& pl = e.polyline;
     const double da = pl[1][0] - pl[0][0], db = pl[pl.size() - 2][0] - pl.back()[0];
     if (da != 0) sides[e.a] |= da < 0 ? 1 : 2;
@@ -1037,7 +1051,10 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   }
   std::vector<char> essential(nodes, 1);
   for (size_t n = 0; n < nodes; ++n)
-    if (candidate[n] && graphAcrossSlices(set, around[n].data())) essential[n] = 0;
+    if (candidate[n] && graphAcrossSlices(set, around[n].data())) {
+      essential[n] = 0;
+      res.graph.mutableNodes()[n].kind = NodeKind::Join;
+    }
   std::vector<double> values, joins;
   for (size_t n = 0; n < res.graph.nodes().size(); ++n)
     (essential[n] ? values : joins).push_back(res.graph.nodes()[n].x[0]);

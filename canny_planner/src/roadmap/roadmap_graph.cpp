@@ -11,7 +11,7 @@
 namespace canny::roadmap {
 
 const char* toString(NodeKind k) {
-  const char* s[] = {"event", "critical", "link", "query"};
+  const char* s[] = {"event", "critical", "link", "query", "join"};
   return s[static_cast<int>(k)];
 }
 const char* toString(EdgeKind k) {
@@ -168,7 +168,8 @@ RoadmapGraph RoadmapGraph::deserialize(const std::string& text) {
     int kind, cert;
     size_t nl;
     is >> tag >> kind >> cert >> nl;
-    if (tag != "n" || !is) throw Error("roadmap file: node record " + std::to_string(i) + " malformed");
+    if (tag != "n" || !is || kind < 0 || kind > static_cast<int>(NodeKind::Join))
+      throw Error("roadmap file: node record " + std::to_string(i) + " malformed");
     RoadmapNode n;
     n.kind = static_cast<NodeKind>(kind);
     n.certainty = static_cast<Certainty>(cert);

@@ -417,14 +417,53 @@ std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>
   return out;
 }
 
-bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const Interval* X) {
+StratumScope stratumScope(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const Interval* W) {
+  StratumScope sc;
+  std::vector<Interval> bs;
+  for (size_t i = 0; i < zero.size(); ++i) {
+    const int g = zero[i].group;
+    if (i > 0 && zero[i - 1].group == g) continue;
+    StratumScope::Group sg;
+    sg.group = g;
+    bs.resize(set.numLeaves(g));
+    set.groupBounds(g, W, bs.data());
+    double top = bs[0].lo();
+    for (const auto& b : bs) top = std::max(top, b.lo());
+    // A leaf below another throughout W, or below zero, is never the
+    // maximum where the group vanishes in a sub-box.
+    for (int j = 0; j < static_cast<int>(bs.size()); ++j)
+      if (!bs[j].certainlyNegative() && bs[j].hi() >= top) sg.leaves.push_back(j);
+    if (sg.leaves.size() > 1) set.maximalLeaves(g, W, sg.leaves);
+    for (int j : sg.leaves) {
+      bool degenerate = false;
+      sg.candidates.emplace_back();
+      set.candidatePieces(g, j, W, sg.candidates.back(), &degenerate);
+      sg.degenerate.push_back(degenerate);
+    }
+    sc.groups.push_back(std::move(sg));
+  }
+  return sc;
+}
+
+bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const Interval* X,
+                    const StratumScope* scope) {
   thread_local std::vector<Interval> bs;
   thread_local std::vector<int> cand, covered, zeroHere;
+  size_t k = 0;  // the group's entry in scope
   for (size_t i = 0; i < zero.size(); ++i) {
     const int g = zero[i].group;
     if (i > 0 && zero[i - 1].group == g) continue;  // sorted: one pass per group
-    bs.resize(set.numLeaves(g));
-    set.groupBounds(g, X, bs.data());
+    const StratumScope::Group* sg = scope ? &scope->groups[k++] : nullptr;
+    // The leaves that may be the maximum: all, or those of the scope (each
+    // bounded alone, which costs only its own pieces).
+    if (sg) {
+      if (sg->leaves.empty()) return false;  // negative throughout
+      bs.resize(sg->leaves.size());
+      for (size_t a = 0; a < sg->leaves.size(); ++a) bs[a] = set.bound(g, sg->leaves[a], X);
+    } else {
+      bs.resize(set.numLeaves(g));
+      set.groupBounds(g, X, bs.data());
+    }
     Interval mx = bs[0];
     for (size_t j = 1; j < bs.size(); ++j) mx = algebra::max(mx, bs[j]);
     if (!mx.containsZero()) return false;  // the pair is apart or overlaps throughout
@@ -436,6 +475,11 @@ bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>
       bool value = false;
       for (size_t j = 0; j < bs.size() && !value; ++j) {
         if (bs[j].certainlyNegative() || bs[j].hi() < mx.lo()) continue;  // below 0 or below another leaf
+        if (sg) {  // the scope's candidates over W, a superset of those over X
+          const std::vector<int>& c = sg->candidates[j];
+          value = sg->degenerate[j] || std::find(c.begin(), c.end(), z) != c.end();
+          continue;
+        }
         bool degenerate = false;  // a piece exactly 0 on the box is left out of the candidates
         set.candidatePieces(g, static_cast<int>(j), X, cand, &degenerate);
         value = degenerate || std::find(cand.begin(), cand.end(), z) != cand.end();
@@ -570,6 +614,7 @@ bool graphAcrossSlices(const constraints::MinMaxSet& set, const Interval* X) {
     lb.resize(set.numLeaves(gr));
     set.groupBounds(gr, X, lb.data());
     if (std::any_of(lb.begin(), lb.end(), [](const Interval& b) { return b.certainlyPositive(); })) continue;
+    if (std::all_of(lb.begin(), lb.end(), [](const Interval& b) { return b.certainlyNegative(); })) return false;  // outside S
     for (int l = 0; l < static_cast<int>(lb.size()); ++l) {
       if (!lb[l].containsZero()) continue;  // a negative leaf is not the maximum where its group vanishes
       bool degenerate = false;

@@ -295,6 +295,7 @@ struct PlannerNode::Impl {
     s.strata = rm.stats().strata;
     s.silhouette_curves = rm.stats().silhouetteCurves;
     s.critical_points = rm.stats().criticalPoints;
+    s.joins = rm.stats().joins;
     s.slices = rm.stats().slices;
     s.nodes = rm.graph().nodes().size();
     s.edges = rm.graph().edges().size();

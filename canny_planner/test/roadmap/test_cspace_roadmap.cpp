@@ -2,6 +2,7 @@
 // leaves) against a brute-force flood fill of free space on a grid.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <fstream>
@@ -22,6 +23,7 @@
 #include "canny_planner/cspace/robot_model.h"
 #include "canny_planner/geometry/scene_loader.h"
 #include "canny_planner/roadmap/roadmap.h"
+#include "canny_planner/roadmap/roadmap_builder.h"
 #include "canny_planner/roadmap/stratum_system.h"
 #include "canny_planner/roadmap/transformed_set.h"
 
@@ -442,6 +444,33 @@ TEST(CspaceRoadmap, Planar3RFullRangesNearABlockCertifiedWithTheFloodFillsCompon
               rm->graph().nodes().size(), rm->graph().edges().size(), rm->stats().slices);
 }
 
+// A trace that starts at a critical point of pi1 on a curve (its tangent has
+// x1 part zero up to rounding) may see the x1 part change sign in its first
+// step; that is the start event, not a second critical point. One slice of the
+// default arm among the default scene (x1 = -0.43546 in the build's rotated,
+// charted coordinates) has such a start on the curve of link3's vertex on a
+// face of wall_southwest: before, a spurious "fold" node at the critical
+// point and an undecided piece between the two left the slice uncertified.
+TEST(CspaceRoadmap, ATraceFromACriticalPointIsNoSecondCriticalPoint) {
+  auto c = problem("default_arm", geometry::loadSceneFile(configFile("scenes/default.yaml")));
+  auto pf = exactPrismForm(c);
+  ASSERT_TRUE(pf);
+  roadmap::BuildOptions opt;
+  opt.threads = 1;
+  opt.quarterAngle = {true, true, true};  // what the planner's roadmapBuildOptions gives these ranges
+  auto rm = roadmap::Roadmap::restore(pf, opt, roadmap::RoadmapGraph(), roadmap::BuildStats(), 0.0);
+  const std::shared_ptr<const constraints::MinMaxSet> rotated(rm, &rm->rotatedSet());
+  const roadmap::LevelResult slice =
+      roadmap::buildLevel(std::make_shared<roadmap::SliceSet>(rotated, -0.435457631676474), {}, opt, 1);
+  EXPECT_EQ(slice.stats.undecided, 0) << slice.stats.firstUndecided();
+  int critical = 0;
+  for (const auto& n : slice.graph.nodes()) {
+    EXPECT_NE(n.label.rfind("fold:", 0), 0u) << n.label << " at " << n.x.transpose();
+    critical += n.label.rfind("critical:", 0) == 0;
+  }
+  EXPECT_GT(critical, 10);
+}
+
 // The quarter-angle chart over a real C-space: planar_3r (limits +-3 rad)
 // and a rotated box, exact contacts. Values are the base set's at the
 // chart's image, derivatives agree with central differences, and every
@@ -804,6 +833,60 @@ TEST(EventSystems, AVertexOnAContactCurveIsOnTheEdgesOfAllItsPieces) {
   std::printf("contact curves %d, systems %d (%d with a third piece of the same group), vertices on them %d, "
               "edges through those beyond the three of the pieces' pairs %d\n",
               ownPairs, systems, sameGroup, vertices, extra);
+}
+
+// The event solver's exclusion of sub-boxes with the scope of the box they lie
+// in (the leaves that may be maximal there, and their candidate pieces over
+// it) never excludes a box that holds a point of the stratum: at points where
+// a piece vanishes on the boundary of S (proven by stratumMembership), every
+// box around the point inside a larger box W is kept, with the scope of W as
+// without it. Boxes of W off the stratum are still excluded.
+TEST(StratumScope, ScopedExclusionKeepsEveryPointOfTheStratum) {
+  auto c = planar3RAroundAPost({"lower=\"-0.3\" upper=\"0.3\"", "lower=\"-1.5\" upper=\"1.5\"", "lower=\"-1.5\" upper=\"1.5\""});
+  auto pf = exactPrismForm(c);
+  ASSERT_TRUE(pf);
+  const int n = pf->dimension();
+  std::mt19937 rng(11);
+  auto around = [&](const std::vector<double>& x, double r) {
+    std::vector<algebra::Interval> b(n);
+    for (int i = 0; i < n; ++i) b[i] = algebra::intersect(pf->box()[i], algebra::Interval(x[i] - r, x[i] + r));
+    return b;
+  };
+  int onStratum = 0, excluded = 0, excludedWithout = 0;
+  std::vector<double> grad(n);
+  for (int trial = 0; trial < 30000 && onStratum < 60; ++trial) {
+    const int g = std::uniform_int_distribution<int>(0, pf->numGroups() - 1)(rng);
+    const int p = std::uniform_int_distribution<int>(0, pf->numPieces(g) - 1)(rng);
+    std::vector<double> x(n);
+    for (int i = 0; i < n; ++i) x[i] = std::uniform_real_distribution<double>(pf->box()[i].lo(), pf->box()[i].hi())(rng);
+    for (int it = 0; it < 30; ++it) {  // Newton onto the piece's zero set
+      const double f = pf->pieceValue(g, p, x.data());
+      pf->pieceGradient(g, p, x.data(), grad.data());
+      double gg = 0;
+      for (double v : grad) gg += v * v;
+      if (!(gg > 0) || !std::isfinite(f)) break;
+      for (int i = 0; i < n; ++i) x[i] = std::clamp(x[i] - f * grad[i] / gg, pf->box()[i].lo(), pf->box()[i].hi());
+    }
+    if (!(std::fabs(pf->pieceValue(g, p, x.data())) <= 1e-12)) continue;
+    const std::vector<roadmap::LeafId> zero{{g, p}};
+    if (roadmap::stratumMembership(*pf, zero, around(x, 1e-12).data()) != roadmap::Certainty::Proven) continue;
+    ++onStratum;
+    const auto W = around(x, 0.2);
+    const roadmap::StratumScope scope = roadmap::stratumScope(*pf, zero, W.data());
+    for (double r : {0.1, 0.02, 1e-4}) {
+      const auto X = around(x, r);
+      EXPECT_TRUE(roadmap::mayHoldStratum(*pf, zero, X.data(), &scope)) << pf->pieceName(g, p) << " r " << r;
+      EXPECT_TRUE(roadmap::mayHoldStratum(*pf, zero, X.data()));
+      const auto off = around({x[0] + 0.15, x[1] - 0.1, x[2] + 0.12}, r * 0.5);  // inside W
+      if (std::any_of(off.begin(), off.end(), [](const algebra::Interval& b) { return b.isEmpty(); })) continue;
+      excluded += !roadmap::mayHoldStratum(*pf, zero, off.data(), &scope);
+      excludedWithout += !roadmap::mayHoldStratum(*pf, zero, off.data());
+    }
+  }
+  EXPECT_GE(onStratum, 60);
+  EXPECT_GT(excluded, 0);
+  std::printf("points on the stratum %d; boxes off it excluded with the scope %d, without %d\n", onStratum, excluded,
+              excludedWithout);
 }
 
 // In a two-dimensional set a mixed pair (a side of one polygon with a vertex

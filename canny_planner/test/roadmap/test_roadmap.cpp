@@ -162,21 +162,23 @@ TEST(RoadmapTorus, FourCriticalPointsOfHeight) {
 }
 
 // Joins are no critical values: where curves meet and run on through, the
-// slices keep their topology, so no slice is built for them. Slices lie in
-// the gaps between the other nodes' x1 (vertices, critical points), one per
-// gap, and away from every join; each join has curves towards smaller and
-// larger x1. `isJoin` tells a join of the level by its label.
+// slices keep their topology, so no slice is built for them. The builder marks
+// them (NodeKind::Join) exactly where `isJoin` says; the slices lie one per gap
+// between the other nodes' x1 (vertices, critical points), each at the middle
+// of the widest stretch of its gap between joins; each join has curves
+// towards smaller and larger x1.
 static void expectJoinsAreNoCriticalValues(const Roadmap& rm, const std::function<bool(const RoadmapNode&)>& isJoin,
-                                    int expectedJoins) {
+                                           int expectedJoins) {
   EXPECT_TRUE(rm.certified()) << rm.stats().firstUndecided();
   const RoadmapGraph& g = rm.rotatedGraph();
   std::set<double> slices, critical, joins;
   for (const auto& n : g.nodes()) {
     if (n.kind == NodeKind::Link) {
       slices.insert(n.x[0]);
-    } else {
-      (isJoin(n) ? joins : critical).insert(n.x[0]);
+      continue;
     }
+    EXPECT_EQ(n.kind == NodeKind::Join, isJoin(n)) << n.label << " at x1 = " << n.x[0];
+    (isJoin(n) ? joins : critical).insert(n.x[0]);
   }
   EXPECT_EQ(static_cast<int>(joins.size()), expectedJoins);
   // The end slices (outside the first and the last critical value) are empty.
@@ -184,8 +186,11 @@ static void expectJoinsAreNoCriticalValues(const Roadmap& rm, const std::functio
   for (double c : slices) {
     auto above = critical.upper_bound(c);
     ASSERT_TRUE(above != critical.end() && above != critical.begin()) << c;
-    const double margin = 1e-3 * (*above - *std::prev(above));
-    for (double j : joins) EXPECT_GT(std::abs(j - c), margin) << "slice " << c << " beside the join at " << j;
+    double lo = *std::prev(above), best = 0.5 * (lo + *above), widest = 0;
+    for (auto j = joins.upper_bound(lo); j != joins.end() && *j < *above; lo = *j++)
+      if (*j - lo > widest) widest = *j - lo, best = 0.5 * (lo + *j);
+    if (*above - lo > widest) best = 0.5 * (lo + *above);
+    EXPECT_DOUBLE_EQ(c, best) << "slice between " << *std::prev(above) << " and " << *above;
   }
   std::map<int, int> sides;
   for (const auto& e : g.edges()) {
@@ -195,7 +200,7 @@ static void expectJoinsAreNoCriticalValues(const Roadmap& rm, const std::functio
     sides[e.b] |= pl[pl.size() - 2][0] < pl.back()[0] ? 1 : 2;
   }
   for (size_t i = 0; i < g.nodes().size(); ++i) {
-    if (g.nodes()[i].kind != NodeKind::Link && isJoin(g.nodes()[i])) {
+    if (g.nodes()[i].kind == NodeKind::Join) {
       EXPECT_EQ(sides[static_cast<int>(i)], 3) << g.nodes()[i].label;
     }
   }
@@ -248,11 +253,75 @@ TEST(GraphAcrossSlices, ProvenWhereTheSlicesStayAlikeNotAtASaddleVertex) {
   EXPECT_EQ(sliceComponents(down, -0.3), 1);
   EXPECT_EQ(sliceComponents(down, 0.3), 1);
   EXPECT_TRUE(graphAcrossSlices(*down, atP.data()));
-  // On the floor alone, away from the wedge: a graph; where no piece may vanish: no claim.
-  std::vector<Interval> onFloor{Interval(-0.8, -0.79), Interval(0.5, 0.51), Interval(-0.5 - 1e-9, -0.5 + 1e-9)};
+  // On the floor beside the wedge (b > 0 there): a graph; inside S where no
+  // piece may vanish, and in the wedge (outside S): no claim.
+  std::vector<Interval> onFloor{Interval(0.79, 0.8), Interval(0.5, 0.51), Interval(-0.5 - 1e-9, -0.5 + 1e-9)};
   EXPECT_TRUE(graphAcrossSlices(*up, onFloor.data()));
-  std::vector<Interval> inside{Interval(-0.8, -0.79), Interval(0.5, 0.51), Interval(0.3, 0.31)};
+  std::vector<Interval> inside{Interval(0.79, 0.8), Interval(0.5, 0.51), Interval(0.3, 0.31)};
   EXPECT_FALSE(graphAcrossSlices(*up, inside.data()));
+  std::vector<Interval> inWedge{Interval(-0.8, -0.79), Interval(0.0, 0.01), Interval(-0.5 - 1e-9, -0.5 + 1e-9)};
+  EXPECT_FALSE(graphAcrossSlices(*up, inWedge.data()));
+}
+
+// The floor minus a wedge of the GraphAcrossSlices test, built: the set is
+// given in coordinates that the build's generic rotation turns back, so the
+// builder sees the wedge's edge rise along (1, 0, 1) as designed. Opening
+// upwards (the saddle: slices merge at p, with edges on both sides) and
+// opening downwards (S a graph at p, but all three edges leave towards
+// x1 > 0) the vertex p stays a critical value; the builder's other vertices
+// (where the faces meet the faces of the box) are what they are.
+TEST(RoadmapJoins, TheWedgesVertexIsACriticalValueWhenEitherConditionFails) {
+  const int n = 3;
+  const Eigen::MatrixXd Q = genericRotation(3, BuildOptions().seed);
+  std::vector<Polynomial> y;  // the builder's coordinates as polynomials of the set's
+  for (int i = 0; i < n; ++i) {
+    Polynomial yi = Polynomial::constant(n, 0.0);
+    for (int k = 0; k < n; ++k) yi = yi + Polynomial::coordinate(n, k) * Q(i, k);
+    y.push_back(yi);
+  }
+  const Eigen::Vector3d p(0, 0, -0.5), v1(0, 1, 0), v2 = Eigen::Vector3d(1, 0, -1).normalized();
+  auto linear = [&](const Eigen::Vector3d& nrm) {
+    Polynomial f = Polynomial::constant(n, -nrm.dot(p));
+    for (int i = 0; i < n; ++i) f = f + y[i] * nrm[i];
+    return f;
+  };
+  for (double opening : {1.0, -1.0}) {
+    const Polynomial floor = linear(Eigen::Vector3d(0, 0, 1));
+    const Polynomial b = linear(0.6 * v1 + 0.8 * opening * v2), c = linear(-0.6 * v1 + 0.8 * opening * v2);
+    auto set = std::make_shared<PolynomialSet>("floor_minus_wedge", std::vector<Interval>(3, Interval(-1.0, 1.0)),
+                                               std::vector<std::vector<Polynomial>>{{floor}, {b, c}});
+    auto rm = Roadmap::build(set);
+    EXPECT_TRUE(rm->certified()) << rm->stats().firstUndecided();
+    EXPECT_EQ(rm->numComponents(), 1);
+    EXPECT_EQ(floodFillComponents(*set, 40), 1);
+    const RoadmapGraph& g = rm->rotatedGraph();
+    int atP = -1;
+    for (size_t i = 0; i < g.nodes().size(); ++i)
+      if (g.nodes()[i].kind != NodeKind::Link && (g.nodes()[i].x - p).norm() < 1e-9) atP = static_cast<int>(i);
+    ASSERT_GE(atP, 0) << "opening " << opening;
+    EXPECT_NE(g.nodes()[atP].kind, NodeKind::Join) << "opening " << opening;
+    // The reason: both sides (saddle) or one side only (a graph at p).
+    int sides = 0;
+    for (const auto& e : g.edges()) {
+      if (e.kind != EdgeKind::Silhouette) continue;
+      if (e.a == atP) sides |= e.polyline[1][0] < e.polyline[0][0] ? 1 : 2;
+      if (e.b == atP) sides |= e.polyline[e.polyline.size() - 2][0] < e.polyline.back()[0] ? 1 : 2;
+    }
+    EXPECT_EQ(sides, opening > 0 ? 3 : 2) << "opening " << opening;
+    // A slice lies on each side of p between it and the nearest other critical value.
+    const double at = g.nodes()[atP].x[0];
+    std::set<double> slices, critical;
+    for (size_t i = 0; i < g.nodes().size(); ++i) {
+      const auto& nd = g.nodes()[i];
+      if (nd.kind == NodeKind::Link) slices.insert(nd.x[0]);
+      else if (nd.kind != NodeKind::Join && static_cast<int>(i) != atP) critical.insert(nd.x[0]);
+    }
+    auto next = critical.upper_bound(at);
+    ASSERT_TRUE(next != critical.end() && next != critical.begin());
+    const auto below = slices.upper_bound(*std::prev(next)), above = slices.upper_bound(at);
+    EXPECT_TRUE(below != slices.end() && *below < at) << "opening " << opening;
+    EXPECT_TRUE(above != slices.end() && *above < *next) << "opening " << opening;
+  }
 }
 
 // A cube minus a smaller turned cube: 16 vertices, and no other event (plane

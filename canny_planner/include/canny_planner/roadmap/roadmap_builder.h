@@ -53,7 +53,7 @@ struct BuildStats {
   int strata = 0;             ///< leaf combinations that may carry a stratum (after localizing)
   int silhouetteCurves = 0;   ///< traced curve pieces inside S
   int criticalPoints = 0;     ///< events and critical points whose x1 are critical values (all levels)
-  int joins = 0;              ///< silhouette curves ending on curves that run on through (no critical values; all levels)
+  int joins = 0;              ///< events whose x1 is no critical value (NodeKind::Join; all levels)
   int slices = 0;             ///< slice roadmaps built (all levels)
   int undecided = 0;          ///< decisions not certified
   int flatSystems = 0;        ///< critical and fold systems of flat pieces decided in one slice (all levels)

@@ -13,7 +13,9 @@
 
 namespace canny::roadmap {
 
-enum class NodeKind { Event, Critical, Link, Query };
+/// Join: an event whose x1 is no critical value (curves meet and run on
+/// through there; docs/roadmap.md, "Joins are no critical values").
+enum class NodeKind { Event, Critical, Link, Query, Join };
 enum class EdgeKind { Silhouette, Slice, Link };
 
 const char* toString(NodeKind k);

@@ -104,11 +104,30 @@ std::vector<EventSpec> eventSystems(int m, const std::vector<std::vector<LeafId>
 Certainty stratumMembership(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero,
                             const algebra::Interval* X);
 
+/// What mayHoldStratum needs of the groups of `zero` over a box W, for the
+/// sub-boxes of W: per group (in the order of `zero`), the leaves that may be
+/// its maximum somewhere in W where it vanishes (the others lie below one of
+/// them throughout W, or below zero), and the pieces that may be each one's
+/// value in W (candidatePieces over W: a superset on every sub-box).
+struct StratumScope {
+  struct Group {
+    int group = -1;
+    std::vector<int> leaves;
+    std::vector<std::vector<int>> candidates;  ///< per leaf of `leaves`
+    std::vector<char> degenerate;              ///< per leaf: a piece exactly zero on W
+  };
+  std::vector<Group> groups;
+};
+StratumScope stratumScope(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const algebra::Interval* W);
+
 /// False only when no point of the box lies on the boundary stratum of `zero`
 /// (the pieces' groups cannot vanish there, or a zero piece that is on no
 /// contact curve of two zero pieces is no leaf's value that may be its group's
-/// maximum there): the event solver's exclusion of sub-boxes.
-bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const algebra::Interval* X);
+/// maximum there): the event solver's exclusion of sub-boxes. With the scope
+/// of a box that holds X, only the scope's leaves are bounded over X (each
+/// alone, at the cost of its own pieces) and the scope's candidates are taken.
+bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>& zero, const algebra::Interval* X,
+                    const StratumScope* scope = nullptr);
 
 /// Whether S is, over the box, the region on one side of a graph across the
 /// slices x1 = const: there is a direction w with w1 = 0 along which the
