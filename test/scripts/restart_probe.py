@@ -127,6 +127,9 @@ class Restart(unittest.TestCase):
         # finishes before the probe sees it under way, its cache file is
         # removed and the build is forced again (a race of the probe, not of
         # the node).
+        # The kill can also land just after the build finished (between the
+        # probe's look and the signal): then its file must be whole (written
+        # to a temporary file and renamed), and the probe tries again.
         caught = False
         for attempt in range(20):
             res = self.build(planner='cells', wait=False, force=True)
@@ -138,16 +141,23 @@ class Restart(unittest.TestCase):
                 time.sleep(0.005)
                 st = self.get(planner='cells')
             if st.state == 'building':
-                caught = True
-                break
+                key = st.stats.key
+                progress = st.progress
+                self.stop_node(signal.SIGKILL)
+                files = self.cache_files()
+                if not files:
+                    caught = True
+                    break
+                self.assertEqual(files, [key + '.roadmap'], 'a killed build left a cache file')
+                with open(os.path.join(self.cache, files[0]), 'rb') as f:
+                    self.assertTrue(valid_cache_file(f.read()), 'a killed build left a partial cache file')
+                os.remove(os.path.join(self.cache, files[0]))
+                self.start_node(build_on_start=False)
+                continue
             self.wait_ready()
             for f in self.cache_files():
                 os.remove(os.path.join(self.cache, f))
         self.assertTrue(caught, 'the build finished before the probe could kill it, 20 times')
-        key = st.stats.key
-        progress = st.progress
-        self.stop_node(signal.SIGKILL)
-        self.assertEqual(self.cache_files(), [], 'a killed build left a cache file')
         outcomes.append('killed during the build at %.0f%%: no cache file; restart rebuilt' % (100 * progress))
         self.start_node()
         st = self.wait_ready()
