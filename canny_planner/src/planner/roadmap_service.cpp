@@ -30,8 +30,9 @@ namespace magic {
 /// gap between critical values, contact curves deciding membership; 5: one
 /// root enclosure per monotone line piece, the edges through vertices on
 /// contact curves, leaves that are zero pieces active at any rounding; 6: no
-/// critical values at joins of silhouette curves).
-constexpr int kBuildVersion = 6;
+/// critical values at joins of silhouette curves; 7: joins marked as such, no
+/// second critical point at a trace's end event).
+constexpr int kBuildVersion = 7;
 } // namespace magic
 
 std::string hex(std::uint64_t v) {

@@ -903,6 +903,10 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
         break;
       }
   }
+  // Points where a Critical or Fold event lies (by their first event).
+  std::vector<char> turns(events.size(), 0);
+  for (size_t i = 0; i < events.size(); ++i)
+    if (events[i].spec.kind == EventKind::Critical || events[i].spec.kind == EventKind::Fold) turns[same[i]] = 1;
   auto nodeOf = [&](int ei) {
     Event& e = events[same[ei]];
     if (e.node < 0)
@@ -957,11 +961,13 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
         // Split at inserted critical points; classify each piece at its middle.
         std::vector<int> cuts{0};
         for (int ci : tr.criticalAt) {
-          // A sign change of the x1-tangent at an end is that end's event
-          // (a trace that starts at a critical point, whose tangent has x1
-          // part zero up to rounding, may see one in its first step).
+          // A sign change of the x1-tangent at an end that is a critical
+          // point or a fold is that end's event (a trace that starts at a
+          // critical point, whose tangent has x1 part zero up to rounding,
+          // may see one in its first step).
           const Eigen::VectorXd& q = tr.polyline[ci];
-          if ((q - tr.polyline.front()).norm() <= 1e-9 * scale || (q - tr.polyline.back()).norm() <= 1e-9 * scale)
+          if (((q - tr.polyline.front()).norm() <= 1e-9 * scale && turns[same[idx[s]]]) ||
+              ((q - tr.polyline.back()).norm() <= 1e-9 * scale && turns[same[idx[tr.endEvent]]]))
             continue;
           // A sign change of the x1-tangent outside S bounds no piece of the roadmap.
           if (pointOnStratum(set, curve.leaves, q) != Certainty::Refuted) cuts.push_back(ci);
@@ -1027,7 +1033,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   std::vector<char> sides(nodes, 0), candidate(nodes, 0);  // sides: bit 1 towards smaller x1, bit 2 larger
   std::vector<Box> around(nodes);
   for (const RoadmapEdge& e : res.graph.edges()) {
-    if (e.a == e.b) continue;  // a loop: its two ends are one side each of one node
+    if (e.a == e.b) continue;  // a loop is not counted (fewer joins: conservative)
     const auto& pl = e.polyline;
     const double da = pl[1][0] - pl[0][0], db = pl[pl.size() - 2][0] - pl.back()[0];
     if (da != 0) sides[e.a] |= da < 0 ? 1 : 2;

@@ -453,7 +453,8 @@ bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>
   for (size_t i = 0; i < zero.size(); ++i) {
     const int g = zero[i].group;
     if (i > 0 && zero[i - 1].group == g) continue;  // sorted: one pass per group
-    const StratumScope::Group* sg = scope ? &scope->groups[k++] : nullptr;
+    const StratumScope::Group* sg = scope ? &scope->groups.at(k++) : nullptr;
+    if (sg && sg->group != g) throw Error("mayHoldStratum: a scope of other pieces (group " + std::to_string(sg->group) + ", not " + std::to_string(g) + ")");
     // The leaves that may be the maximum: all, or those of the scope (each
     // bounded alone, which costs only its own pieces).
     if (sg) {

@@ -137,8 +137,9 @@ bool mayHoldStratum(const constraints::MinMaxSet& set, const std::vector<LeafId>
 /// such sets is {t >= H(y)} with H the max-min of the h; the map
 /// (y, t) -> (y, t - H(y)) makes S a half-space and keeps x1, so pi1 is
 /// locally trivial on S in the box (no component of a slice begins, ends,
-/// splits or merges there). False where that is not proven, or where no
-/// piece may vanish. Dimension 2 or 3.
+/// splits or merges there). False where that is not proven, where no piece
+/// may vanish, or where a group is negative throughout (outside S).
+/// Dimension 2 or 3.
 bool graphAcrossSlices(const constraints::MinMaxSet& set, const algebra::Interval* X);
 
 /// \brief Silhouettes of a piece constant along a direction across the slices.
