@@ -161,6 +161,19 @@ TEST(RoadmapTorus, FourCriticalPointsOfHeight) {
   EXPECT_TRUE(rm->certified()) << rm->stats().firstUndecided();
 }
 
+// Per node, the sides in x1 its silhouette edges leave it towards (bit 1
+// smaller, bit 2 larger).
+static std::map<int, int> edgeSides(const RoadmapGraph& g) {
+  std::map<int, int> sides;
+  for (const auto& e : g.edges()) {
+    if (e.kind != EdgeKind::Silhouette) continue;
+    const auto& pl = e.polyline;
+    sides[e.a] |= pl[1][0] < pl[0][0] ? 1 : 2;
+    sides[e.b] |= pl[pl.size() - 2][0] < pl.back()[0] ? 1 : 2;
+  }
+  return sides;
+}
+
 // Joins are no critical values: where curves meet and run on through, the
 // slices keep their topology, so no slice is built for them. The builder marks
 // them (NodeKind::Join) exactly where `isJoin` says; the slices lie one per gap
@@ -192,13 +205,7 @@ static void expectJoinsAreNoCriticalValues(const Roadmap& rm, const std::functio
     if (*above - lo > widest) best = 0.5 * (lo + *above);
     EXPECT_DOUBLE_EQ(c, best) << "slice between " << *std::prev(above) << " and " << *above;
   }
-  std::map<int, int> sides;
-  for (const auto& e : g.edges()) {
-    if (e.kind != EdgeKind::Silhouette) continue;
-    const auto& pl = e.polyline;
-    sides[e.a] |= pl[1][0] < pl[0][0] ? 1 : 2;
-    sides[e.b] |= pl[pl.size() - 2][0] < pl.back()[0] ? 1 : 2;
-  }
+  std::map<int, int> sides = edgeSides(g);
   for (size_t i = 0; i < g.nodes().size(); ++i) {
     if (g.nodes()[i].kind == NodeKind::Join) {
       EXPECT_EQ(sides[static_cast<int>(i)], 3) << g.nodes()[i].label;
@@ -301,13 +308,7 @@ TEST(RoadmapJoins, TheWedgesVertexIsACriticalValueWhenEitherConditionFails) {
     ASSERT_GE(atP, 0) << "opening " << opening;
     EXPECT_NE(g.nodes()[atP].kind, NodeKind::Join) << "opening " << opening;
     // The reason: both sides (saddle) or one side only (a graph at p).
-    int sides = 0;
-    for (const auto& e : g.edges()) {
-      if (e.kind != EdgeKind::Silhouette) continue;
-      if (e.a == atP) sides |= e.polyline[1][0] < e.polyline[0][0] ? 1 : 2;
-      if (e.b == atP) sides |= e.polyline[e.polyline.size() - 2][0] < e.polyline.back()[0] ? 1 : 2;
-    }
-    EXPECT_EQ(sides, opening > 0 ? 3 : 2) << "opening " << opening;
+    EXPECT_EQ(edgeSides(g)[atP], opening > 0 ? 3 : 2) << "opening " << opening;
     // A slice lies on each side of p between it and the nearest other critical value.
     const double at = g.nodes()[atP].x[0];
     std::set<double> slices, critical;
