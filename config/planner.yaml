@@ -1,5 +1,5 @@
 # Parameters of canny_planner_node (loaded by launch/planner.launch).
-default_planner: cells          # cells | roadmap | voronoi (see README)
+default_planner: roadmap        # roadmap | cells | voronoi | freeways (docs/node.md)
 default_planning_time: 30.0     # s, when a request gives 0
 velocity_scale: 1.0             # fraction of the URDF velocity limits used for timing
 build_on_start: true            # build (or load) the roadmap when the node starts

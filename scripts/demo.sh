@@ -8,10 +8,13 @@ cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 URDF=${URDF:-$ROOT/config/robots/default_arm.urdf}
 SCENE=${SCENE:-$ROOT/config/scenes/default.yaml}
-# Joint values (radians) of the two queries, in the group's joint order.
-FEASIBLE_START=${FEASIBLE_START:-1.2,0.3,-0.4}
-FEASIBLE_GOAL=${FEASIBLE_GOAL:-0.8,0.6,-0.6}
-INFEASIBLE_START=${INFEASIBLE_START:-1.2,0.3,-0.4}
+# Joint values (radians) of the two queries, in the group's joint order. The
+# feasible one stays in the east room; the straight line between its ends runs
+# link2 into pillar_east, so the roadmap's path folds the arm around it. The
+# infeasible one asks to cross into the west room (joint1 < 0).
+FEASIBLE_START=${FEASIBLE_START:-0.5,-1.1,0.2}
+FEASIBLE_GOAL=${FEASIBLE_GOAL:-0.75,0.1,0.0}
+INFEASIBLE_START=${INFEASIBLE_START:-0.5,-1.1,0.2}
 INFEASIBLE_GOAL=${INFEASIBLE_GOAL:--1.57,0.0,0.0}
 CACHE=${CACHE:-$ROOT/build/cache}
 mkdir -p "$CACHE" "$ROOT/build/logs"

@@ -49,7 +49,7 @@ def main():
     for kind in ('feasible', 'infeasible'):
         ap.add_argument('--%s-start' % kind)
         ap.add_argument('--%s-goal' % kind)
-    ap.add_argument('--planner', default='cells')
+    ap.add_argument('--planner', default='', help="planner name; '' (the default) is the node's default_planner")
     ap.add_argument('--strict', action='store_true')
     args, _ = ap.parse_known_args(rospy.myargv()[1:])
     args.feasible = (args.feasible_start, args.feasible_goal) if args.feasible_start else None
@@ -65,26 +65,32 @@ def main():
 
     print('canny_planner demo: joints %s' % ', '.join(names))
     build(planner=args.planner, wait=False, force=False)
-    last = -1.0
-    deadline = time.time() + 600
+    # Progress: a line when the state changes, every 5 % and at least every
+    # 15 s (a build from scratch of the default scene takes minutes; from the
+    # cache, a moment).
+    last, last_t, t0 = None, 0.0, time.time()
+    deadline = t0 + 1800
     while not rospy.is_shutdown() and time.time() < deadline:
         st = get_rm(planner=args.planner, include_graph=False)
-        if st.progress != last:
-            print('  roadmap %-9s %5.1f%%' % (st.state, 100.0 * st.progress))
-            last = st.progress
+        now = time.time()
+        step = (st.state, int(20.0 * st.progress))
+        if step != last or now - last_t >= 15.0:
+            stage = st.message if st.state == 'building' else ''
+            print('  %-7s %-9s %5.1f%%  %5.0f s  %s' % (st.stats.planner or args.planner, st.state,
+                                                        100.0 * st.progress, now - t0, stage), flush=True)
+            last, last_t = step, now
         if st.state in ('ready', 'failed'):
             break
         time.sleep(0.2)
     s = st.stats
-    source = ' (from cache)' if s.loaded_from_cache else ''
+    built = 'loaded from the cache' if s.loaded_from_cache else 'built in %.2f s' % s.build_time
     if s.planner == 'cells':
         print('  cell decomposition: %d free, %d blocked, %d undecided cells, %d components of the '
-              'non-blocked cells, built in %.2f s%s' % (s.free_cells, s.blocked_cells, s.undecided_cells,
-                                                       s.components, s.build_time, source))
+              'non-blocked cells, %s' % (s.free_cells, s.blocked_cells, s.undecided_cells, s.components, built))
     else:
         print('  roadmap: %d nodes, %d edges, %d components, %d critical points, %d slices, '
-              'built in %.2f s%s, certified=%s' % (s.nodes, s.edges, s.components, s.critical_points,
-                                                    s.slices, s.build_time, source, s.certified))
+              '%s, certified=%s' % (s.nodes, s.edges, s.components, s.critical_points, s.slices, built,
+                                    s.certified))
     served = st.state == 'ready'
     ok = served
     if args.feasible:

@@ -25,6 +25,15 @@ JOINTS = ['joint1', 'joint2']
 FREE = [math.pi / 2, 0.0]        # arm along +y
 HIT = [0.0, 0.0]                 # arm along +x, through the box
 FREE2 = [2.0, 0.3]
+# The planner whose answers these checks read: the node's default, the
+# silhouette roadmap. The cell decomposition has its own check (test_f2).
+PLANNER = 'roadmap'
+# A thin post between FREE and FREE2 (joint1 = 1.785 rad, 0.45 m out): link1
+# passes through it for every joint1 near 1.785, while neither state touches
+# it. joint1 cannot go round the other way (the block at +x, limits +-3.0), so
+# with the post in place FREE and FREE2 lie in different components.
+SEPARATOR = (-0.0957, 0.4397, 0.15)
+SEPARATOR_SIZE = (0.05, 0.05, 0.3)
 
 
 def js(values, names=JOINTS):
@@ -133,6 +142,43 @@ class NodeServices(unittest.TestCase):
         time.sleep(1.5)
         self.assertTrue(self.check_state(state=js(FREE)).free)
 
+    def plan_answer(self, start, goal):
+        return self.plan(PlanPathRequest(start=js(start), goal=js(goal), planner=PLANNER,
+                                         allowed_planning_time=120))
+
+    def wait_plan(self, start, goal, code, timeout=60.0):
+        """Plan until the answer has `code` (the scene update reaches the node
+        asynchronously); the last answer."""
+        deadline = time.time() + timeout
+        res = self.plan_answer(start, goal)
+        while res.error_code != code and time.time() < deadline:
+            time.sleep(0.2)
+            res = self.plan_answer(start, goal)
+        return res
+
+    def test_d1_scene_updates_change_the_plan(self):
+        res = self.plan_answer(FREE, FREE2)
+        self.assertEqual(res.error_code, res.SUCCESS, res.message)
+        # ADD the post between the two states: a certified NO_PATH_EXISTS.
+        self.objects.publish(box_object('separator', SEPARATOR, size=SEPARATOR_SIZE))
+        res = self.wait_plan(FREE, FREE2, res.NO_PATH_EXISTS)
+        self.assertEqual(res.error_code, res.NO_PATH_EXISTS, 'ADD did not cut the path: ' + res.message)
+        self.assertTrue(res.certified, res.message)
+        self.assertIn('different components', res.message)
+        # MOVE it out of reach: a path again, that replays free.
+        self.objects.publish(box_object('separator', (5.0, 5.0, 0.15), op=CollisionObject.MOVE))
+        res = self.wait_plan(FREE, FREE2, res.SUCCESS)
+        self.assertEqual(res.error_code, res.SUCCESS, 'MOVE did not open the path: ' + res.message)
+        self.assertFalse(self.check_path(trajectory=res.trajectory).colliding)
+        # MOVE it back, then REMOVE it.
+        self.objects.publish(box_object('separator', SEPARATOR, op=CollisionObject.MOVE))
+        res = self.wait_plan(FREE, FREE2, res.NO_PATH_EXISTS)
+        self.assertEqual(res.error_code, res.NO_PATH_EXISTS, 'MOVE back did not cut the path: ' + res.message)
+        self.objects.publish(box_object('separator', (0, 0, 0), op=CollisionObject.REMOVE))
+        res = self.wait_plan(FREE, FREE2, res.SUCCESS)
+        self.assertEqual(res.error_code, res.SUCCESS, 'REMOVE did not open the path: ' + res.message)
+        self.assertTrue(res.certified, res.message)
+
     def test_d2_huge_mesh_is_refused(self):
         # 250,000 triangles (beyond the node's 200,000): refused with a reason,
         # the scene stays as it was and the node keeps answering.
@@ -160,7 +206,7 @@ class NodeServices(unittest.TestCase):
         self.assertTrue(any('huge_mesh' in m and 'at most 200000 triangles' in m for m in logs),
                         'no rejection naming the mesh and the limit in the log')
         self.assertTrue(self.check_state(state=js(FREE)).free, 'the huge mesh was not refused')
-        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='cells', allowed_planning_time=60))
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner=PLANNER, allowed_planning_time=60))
         self.assertEqual(res.error_code, res.SUCCESS, res.message)
 
     def test_e_octomap_blocks(self):
@@ -206,7 +252,7 @@ class NodeServices(unittest.TestCase):
         self.assertTrue(self.wait_free(FREE, True).free, 'an empty point cloud did not clear it')
 
     def test_f_plan_requests(self):
-        req = PlanPathRequest(start=js(HIT), goal=js(FREE), planner='cells', allowed_planning_time=5)
+        req = PlanPathRequest(start=js(HIT), goal=js(FREE), planner=PLANNER, allowed_planning_time=5)
         res = self.plan(req)
         self.assertEqual(res.error_code, res.START_STATE_IN_COLLISION, res.message)
         self.assertIn('block', res.message)
@@ -217,10 +263,10 @@ class NodeServices(unittest.TestCase):
         res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='bogus'))
         self.assertNotEqual(res.error_code, res.SUCCESS)
         self.assertIn('bogus', res.message)
-        # Timed out: a forced rebuild of the silhouette roadmap (tens of seconds
-        # on this scene) cannot finish within a millisecond.
-        self.build(planner='roadmap', wait=False, force=True)
-        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='roadmap',
+        # Timed out: a forced rebuild of the silhouette roadmap (a tenth of a
+        # second on this scene) cannot finish within a millisecond.
+        self.build(planner=PLANNER, wait=False, force=True)
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner=PLANNER,
                                         allowed_planning_time=0.001))
         self.assertEqual(res.error_code, res.TIMED_OUT, res.message)
         # Other services keep answering during the build.
@@ -233,7 +279,7 @@ class NodeServices(unittest.TestCase):
             w.join(30)
         self.assertEqual(answers, [True] * 4)
         # Feasible: wait for the roadmap, plan, replay through the exact checker.
-        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='cells',
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner=PLANNER,
                                         allowed_planning_time=300))
         self.assertEqual(res.error_code, res.SUCCESS, res.message)
         self.assertTrue(res.certified)
@@ -249,26 +295,28 @@ class NodeServices(unittest.TestCase):
         rep = self.check_path(trajectory=res.trajectory)
         self.assertFalse(rep.colliding, rep.message)
         self.assertTrue(rep.certified)
-        st = self.get_roadmap(planner='cells', include_graph=False)
+        self.assertIn('silhouette roadmap', res.message)
+        st = self.get_roadmap(planner=PLANNER, include_graph=False)
         self.assertEqual(st.state, 'ready')
-        self.assertGreater(st.stats.free_cells, 0)
-        self.assertTrue(st.stats.certified)
+        self.assertEqual(st.stats.planner, PLANNER)
+        self.assertGreater(st.stats.slices, 0)
+        self.assertTrue(st.stats.certified, st.message)
         # Infeasible: at joint1 = 0 link1 overlaps the block whatever joint2 does,
         # and joint1 cannot wrap (limits +-3.0), so the arm cannot get from +y
-        # to -y. A certified NO_PATH_EXISTS that names its certificate: the
-        # refined cells that separate start and goal, or the separating slice.
-        res = self.plan(PlanPathRequest(start=js(FREE), goal=js([-math.pi / 2, 0.0]), planner='cells',
+        # to -y: start and goal lie in the roadmap's two components.
+        self.assertEqual(st.stats.components, 2)
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js([-math.pi / 2, 0.0]), planner=PLANNER,
                                         allowed_planning_time=60))
         self.assertEqual(res.error_code, res.NO_PATH_EXISTS, res.message)
         self.assertTrue(res.certified, res.message)
-        self.assertTrue('non-blocked cells' in res.message or 'joint1' in res.message, res.message)
+        self.assertIn('different components', res.message)
         self.assertEqual(len(res.trajectory.points), 0)
         # The node still answers the next request.
-        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='cells', allowed_planning_time=60))
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner=PLANNER, allowed_planning_time=60))
         self.assertEqual(res.error_code, res.SUCCESS, res.message)
 
     def test_g_markers(self):
-        self.build(planner='cells', wait=True, force=False)
+        self.build(planner=PLANNER, wait=True, force=False)
         msg = rospy.wait_for_message(NODE + '/roadmap_markers', MarkerArray, timeout=60)
         self.assertEqual(msg.markers[0].action, Marker.DELETEALL)
         seen = set()
@@ -279,32 +327,60 @@ class NodeServices(unittest.TestCase):
                 self.assertEqual(len(m.points) % 2, 0, m.ns)
                 self.assertGreater(len(m.points), 0, m.ns)
         namespaces = {m.ns for m in msg.markers[1:]}
-        self.assertIn('bounds', namespaces)
-        self.assertIn('cobstacle', namespaces)
-        self.assertIn('free_cells', namespaces)
+        for ns in ('bounds', 'cobstacle', 'silhouette', 'slice', 'critical'):
+            self.assertIn(ns, namespaces)
+        # The workspace view: each roadmap curve traced by the last link's origin.
+        msg = rospy.wait_for_message(NODE + '/workspace_markers', MarkerArray, timeout=60)
+        self.assertEqual(msg.markers[0].action, Marker.DELETEALL)
+        traces = [m for m in msg.markers[1:] if m.ns in ('silhouette_trace', 'slice_trace')]
+        self.assertTrue(traces, [m.ns for m in msg.markers])
+        for m in traces:
+            self.assertEqual(m.type, Marker.LINE_LIST)
+            self.assertGreater(len(m.points), 0, m.ns)
+            self.assertEqual(len(m.points) % 2, 0, m.ns)
+
+    def test_f2_cells_planner(self):
+        # The cell decomposition answers when a request names it: a certified
+        # path that replays free, and a certified NO_PATH_EXISTS that names its
+        # certificate (the refined cells that separate start and goal, or the
+        # separating slice).
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='cells',
+                                        allowed_planning_time=120))
+        self.assertEqual(res.error_code, res.SUCCESS, res.message)
+        self.assertTrue(res.certified)
+        rep = self.check_path(trajectory=res.trajectory)
+        self.assertFalse(rep.colliding, rep.message)
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js([-math.pi / 2, 0.0]), planner='cells',
+                                        allowed_planning_time=60))
+        self.assertEqual(res.error_code, res.NO_PATH_EXISTS, res.message)
+        self.assertTrue(res.certified, res.message)
+        self.assertTrue('non-blocked cells' in res.message or 'joint1' in res.message, res.message)
+        st = self.get_roadmap(planner='cells', include_graph=False)
+        self.assertEqual(st.state, 'ready')
+        self.assertGreater(st.stats.free_cells, 0)
 
 
     def test_h_cache_rebuilds_only_when_the_scene_changes(self):
-        first = self.build(planner='cells', wait=True, force=False)
+        first = self.build(planner=PLANNER, wait=True, force=False)
         self.assertEqual(first.error_code, first.SUCCESS, first.message)
-        again = self.build(planner='cells', wait=True, force=False)
+        again = self.build(planner=PLANNER, wait=True, force=False)
         self.assertEqual(again.stats.key, first.stats.key)
         self.assertEqual(again.stats.build_time, first.stats.build_time, 'rebuilt without a scene change')
         # A new object (far from the arm) is a new scene: a new key and a build.
         self.objects.publish(box_object('far_box', (5.0, 5.0, 0.15)))
         deadline = time.time() + 10
-        changed = self.build(planner='cells', wait=True, force=False)
+        changed = self.build(planner=PLANNER, wait=True, force=False)
         while changed.stats.key == first.stats.key and time.time() < deadline:
             time.sleep(0.2)
-            changed = self.build(planner='cells', wait=True, force=False)
+            changed = self.build(planner=PLANNER, wait=True, force=False)
         self.assertNotEqual(changed.stats.key, first.stats.key)
         # Back to the first scene: the first roadmap again, not a new build.
         self.objects.publish(box_object('far_box', (0, 0, 0), op=CollisionObject.REMOVE))
         deadline = time.time() + 10
-        back = self.build(planner='cells', wait=True, force=False)
+        back = self.build(planner=PLANNER, wait=True, force=False)
         while back.stats.key != first.stats.key and time.time() < deadline:
             time.sleep(0.2)
-            back = self.build(planner='cells', wait=True, force=False)
+            back = self.build(planner=PLANNER, wait=True, force=False)
         self.assertEqual(back.stats.key, first.stats.key)
         self.assertTrue(back.stats.loaded_from_cache or back.stats.build_time == first.stats.build_time,
                         'the first scene was built again: %s' % back.stats.message)

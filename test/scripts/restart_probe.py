@@ -30,6 +30,7 @@ from sensor_msgs.msg import JointState
 NAME = '/canny_restart'
 JOINTS = ['joint1', 'joint2']
 FREE, FREE2 = [math.pi / 2, 0.0], [2.0, 0.3]
+PLANNER = 'roadmap'  # the node's default: the silhouette roadmap
 
 
 def js(q):
@@ -58,7 +59,7 @@ class Restart(unittest.TestCase):
         cmd = ['rosrun', 'canny_planner', 'canny_planner_node', '__name:=' + NAME.strip('/'),
                '_robot_file:=' + os.path.join(cls.robots, 'planar_2r.urdf'),
                '_scene_file:=' + cls.scene, '_cache_dir:=' + cls.cache,
-               '_default_planner:=cells', '_build_on_start:=' + ('true' if build_on_start else 'false')]
+               '_default_planner:=' + PLANNER, '_build_on_start:=' + ('true' if build_on_start else 'false')]
         # rosrun execs the node: the pid is the node's.
         cls.proc = subprocess.Popen(cmd, stdout=cls.log, stderr=subprocess.STDOUT)
         for s in ('get_roadmap', 'plan_path', 'check_path', 'build_roadmap'):
@@ -88,7 +89,7 @@ class Restart(unittest.TestCase):
             except rospy.ROSException:
                 break
             try:
-                rospy.ServiceProxy(NAME + '/get_roadmap', GetRoadmap)(planner='cells')
+                rospy.ServiceProxy(NAME + '/get_roadmap', GetRoadmap)(planner=PLANNER)
             except (rospy.ServiceException, rospy.ROSException):
                 break
             time.sleep(0.1)
@@ -96,7 +97,7 @@ class Restart(unittest.TestCase):
     def wait_ready(self, timeout=120):
         deadline = time.time() + timeout
         while True:
-            st = self.get(planner='cells', include_graph=False)
+            st = self.get(planner=PLANNER, include_graph=False)
             if st.state in ('ready', 'failed'):
                 return st
             self.assertLess(time.time(), deadline, 'roadmap not ready: %s %s' % (st.state, st.message))
@@ -106,7 +107,7 @@ class Restart(unittest.TestCase):
         return sorted(f for f in os.listdir(self.cache) if f.endswith('.roadmap'))
 
     def plans_and_replays(self):
-        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='cells',
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner=PLANNER,
                                         allowed_planning_time=60))
         self.assertEqual(res.error_code, res.SUCCESS, res.message)
         rep = self.check(trajectory=res.trajectory)
@@ -115,7 +116,7 @@ class Restart(unittest.TestCase):
 
     def stats_of(self, st):
         s = st.stats
-        return (s.key, s.free_cells, s.blocked_cells, s.undecided_cells, s.components, s.certified)
+        return (s.key, s.nodes, s.edges, s.slices, s.joins, s.components, s.certified)
 
     # ------------------------------------------------------------ the sequence
     def test_restarts(self):
@@ -123,7 +124,7 @@ class Restart(unittest.TestCase):
         # race lets it finish first).
         outcomes = []
         self.start_node(build_on_start=False)
-        # The cells build of this scene takes a fraction of a second: when it
+        # The roadmap build of this scene takes a fraction of a second: when it
         # finishes before the probe sees it under way, its cache file is
         # removed and the build is forced again (a race of the probe, not of
         # the node).
@@ -132,14 +133,14 @@ class Restart(unittest.TestCase):
         # to a temporary file and renamed), and the probe tries again.
         caught = False
         for attempt in range(20):
-            res = self.build(planner='cells', wait=False, force=True)
+            res = self.build(planner=PLANNER, wait=False, force=True)
             self.assertEqual(res.error_code, res.SUCCESS, res.message)
             deadline = time.time() + 30
-            st = self.get(planner='cells')
+            st = self.get(planner=PLANNER)
             while st.state == 'building' and st.progress <= 0.0:
                 self.assertLess(time.time(), deadline)
                 time.sleep(0.005)
-                st = self.get(planner='cells')
+                st = self.get(planner=PLANNER)
             if st.state == 'building':
                 key = st.stats.key
                 progress = st.progress
@@ -185,7 +186,7 @@ class Restart(unittest.TestCase):
         self.start_node(build_on_start=False)
         fifo = path + '.tmp.%d' % self.proc.pid
         os.mkfifo(fifo)
-        res = self.build(planner='cells', wait=False, force=True)
+        res = self.build(planner=PLANNER, wait=False, force=True)
         self.assertEqual(res.error_code, res.SUCCESS, res.message)
         deadline = time.time() + 60
         while not self.writer_blocked():
@@ -245,11 +246,11 @@ class Restart(unittest.TestCase):
             if 'wait_for_partner' in w or 'fifo' in w:
                 self.blocked_how = 'wchan ' + w.strip()
                 return True
-        st = self.get(planner='cells')
+        st = self.get(planner=PLANNER)
         if st.state != 'building' or st.progress < 1.0:
             return False
         time.sleep(1.0)
-        st = self.get(planner='cells')
+        st = self.get(planner=PLANNER)
         self.blocked_how = 'a finished build that stays running'
         return st.state == 'building' and st.progress >= 1.0
 

@@ -39,6 +39,7 @@ from shape_msgs.msg import SolidPrimitive
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 NODE = '/canny_planner'
+PLANNER = 'roadmap'  # the node's default: the silhouette roadmap
 JOINTS = ['joint1', 'joint2']
 LIMITS = [(-3.0, 3.0), (-2.9, 2.9)]
 VELOCITY = 1.5                       # rad/s, the URDF limit (velocity_scale 1)
@@ -100,6 +101,19 @@ def node_pid(name):
     if code != 1:
         raise RuntimeError('getPid failed for ' + name)
     return pid
+
+
+def retried(proxy, attempts=3):
+    """The service proxy `proxy`, asked again when a call loses its connection."""
+    def call(*args, **kwargs):
+        for k in range(attempts):
+            try:
+                return proxy(*args, **kwargs)
+            except rospy.ServiceException:
+                if k + 1 == attempts:
+                    raise
+                time.sleep(0.05)
+    return call
 
 
 class Soak(unittest.TestCase):
@@ -172,26 +186,35 @@ class Soak(unittest.TestCase):
         while not stop.is_set():
             kind = rng.random()
             ts = time.time()
-            if kind < 0.5:
-                pair = rng.randrange(len(self.pairs))
-                s, g = self.pairs[pair]
-                res = plan(PlanPathRequest(start=js(self.configs[s]), goal=js(self.configs[g]),
-                                           planner='cells', allowed_planning_time=3.0))
-                rec = {'kind': 'plan', 'item': pair, 'code': res.error_code, 'msg': res.message,
-                       'certified': res.certified}
-                if res.error_code == res.SUCCESS:
-                    rec['points'] = tuple(tuple(p.positions) for p in res.trajectory.points)
-                    rec['times'] = [p.time_from_start.to_sec() for p in res.trajectory.points]
-            elif kind < 0.8:
-                item = rng.randrange(len(self.configs))
-                res = check_state(state=js(self.configs[item]))
-                rec = {'kind': 'state', 'item': item, 'code': res.error_code, 'free': res.free}
-            else:
-                item = rng.randrange(len(self.paths))
-                res = check_path(trajectory=traj([self.configs[k] for k in self.paths[item]]))
-                rec = {'kind': 'path', 'item': item, 'code': res.error_code, 'colliding': res.colliding}
+            try:
+                rec = self.one_request(kind, rng, check_state, check_path, plan)
+            except rospy.ServiceException as e:
+                self.transport_errors.append((ts - self.t_load, time.time() - self.t_load, str(e)))
+                continue
             rec['ts'], rec['tr'] = ts, time.time()
             records.append(rec)
+
+    def one_request(self, kind, rng, check_state, check_path, plan):
+        """One random request of a client: a plan, a state check or a path check."""
+        if kind < 0.5:
+            pair = rng.randrange(len(self.pairs))
+            s, g = self.pairs[pair]
+            res = plan(PlanPathRequest(start=js(self.configs[s]), goal=js(self.configs[g]),
+                                       planner=PLANNER, allowed_planning_time=3.0))
+            rec = {'kind': 'plan', 'item': pair, 'code': res.error_code, 'msg': res.message,
+                   'certified': res.certified}
+            if res.error_code == res.SUCCESS:
+                rec['points'] = tuple(tuple(p.positions) for p in res.trajectory.points)
+                rec['times'] = [p.time_from_start.to_sec() for p in res.trajectory.points]
+        elif kind < 0.8:
+            item = rng.randrange(len(self.configs))
+            res = check_state(state=js(self.configs[item]))
+            rec = {'kind': 'state', 'item': item, 'code': res.error_code, 'free': res.free}
+        else:
+            item = rng.randrange(len(self.paths))
+            res = check_path(trajectory=traj([self.configs[k] for k in self.paths[item]]))
+            rec = {'kind': 'path', 'item': item, 'code': res.error_code, 'colliding': res.colliding}
+        return rec
 
     def sample_rss(self, stop, samples):
         t0 = time.time()
@@ -213,7 +236,9 @@ class Soak(unittest.TestCase):
                 self.assertLessEqual(abs(b[j] - a[j]) / (tb - ta), VELOCITY * (1 + 1e-6))
 
     def test_soak(self):
-        check_state, check_path, plan = self.proxies()
+        # The probe's own calls (updates, ground truth) ask again after a lost
+        # connection (see transport_errors below); the load's clients count it.
+        check_state, check_path, plan = (retried(p) for p in self.proxies())
         self.state = (None, None)
         self.timeline = [[self.state, 0.0, float('inf')]]
         self.updates = {CollisionObject.ADD: 0, CollisionObject.MOVE: 0, CollisionObject.REMOVE: 0}
@@ -221,6 +246,7 @@ class Soak(unittest.TestCase):
         rss0 = node_rss_kb(self.pid)
         stop = threading.Event()
         records, samples = [], []
+        self.transport_errors, self.t_load = [], time.time()
         threads = [threading.Thread(target=self.client, args=(k, stop, records)) for k in range(self.clients)]
         threads.append(threading.Thread(target=self.sample_rss, args=(stop, samples)))
         for t in threads:
@@ -250,14 +276,14 @@ class Soak(unittest.TestCase):
             r['cands'] = self.candidates(r['ts'], r['tr'])
             for s in r['cands']:
                 needed.setdefault(s, []).append(r)
-        getr = rospy.ServiceProxy(NODE + '/get_roadmap', GetRoadmap)
+        getr = retried(rospy.ServiceProxy(NODE + '/get_roadmap', GetRoadmap))
         for s in sorted(needed, key=str):
             self.move_to(s, check_state)
             # The structure of this state first, so that no plan times out.
             res = plan(PlanPathRequest(start=js(self.configs[0]), goal=js(self.configs[0]),
-                                       planner='cells', allowed_planning_time=120.0))
+                                       planner=PLANNER, allowed_planning_time=120.0))
             self.assertNotEqual(res.error_code, res.TIMED_OUT)
-            self.assertEqual(getr(planner='cells').state, 'ready')
+            self.assertEqual(getr(planner=PLANNER).state, 'ready')
 
             def state_free(k):
                 if (s, k) not in truth_state:
@@ -274,7 +300,7 @@ class Soak(unittest.TestCase):
                     state_free(a), state_free(b)
                     if (s, r['item']) not in truth_plan:
                         res = plan(PlanPathRequest(start=js(self.configs[a]), goal=js(self.configs[b]),
-                                                   planner='cells', allowed_planning_time=60.0))
+                                                   planner=PLANNER, allowed_planning_time=60.0))
                         truth_plan[(s, r['item'])] = res.error_code
                     if r['code'] == PLAN.SUCCESS and (s, r['points']) not in replay:
                         rep = check_path(trajectory=traj(r['points']))
@@ -325,6 +351,8 @@ class Soak(unittest.TestCase):
             'rss_growth_after_warmup_mb': round(growth_mb, 1),
             'rss_growth_bound_mb': self.rss_bound_mb,
             'inconsistent_answers': len(bad),
+            'transport_errors': len(self.transport_errors),
+            'first_transport_errors': [(round(a, 2), round(b, 2), m[-80:]) for a, b, m in self.transport_errors[:5]],
             'verification_calls': len(truth_state) + len(truth_path) + len(truth_plan) + len(replay),
         }
         rospy.loginfo('soak figures: %s', json.dumps(figures, sort_keys=True))
@@ -335,6 +363,12 @@ class Soak(unittest.TestCase):
         self.assertFalse(bad, 'answers consistent with no candidate scene: %s' % [
             {k: v for k, v in r.items() if k not in ('points', 'times')} for r in bad[:5]])
         self.assertGreater(len(records), 200 * self.duration / 45.0, 'too few requests were served')
+        # roscpp now and then closes a non-persistent service connection on the
+        # client's hang-up before it writes the reply (ros_comm issue 1976): the
+        # client sees "unable to receive data from sender" and asks again. A
+        # few in ten thousand; more would be the node's own failure.
+        self.assertLess(len(self.transport_errors), 0.002 * max(1, len(records)) + 2,
+                        'service calls lost: %s' % self.transport_errors[:5])
         self.assertGreater(sum(self.updates.values()), self.duration / (self.update_period + 1.0) / 2)
         self.assertGreater(counts.get('plan/SUCCESS', 0), 0, counts)
         self.assertLess(growth_mb, self.rss_bound_mb, 'resident memory grew by %.1f MB' % growth_mb)

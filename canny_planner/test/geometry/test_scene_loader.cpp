@@ -18,7 +18,7 @@ const Obstacle& find(const Scene& s, const std::string& id) {
 }
 
 TEST(SceneLoader, ExampleScenesLoad) {
-  const Scene d = loadSceneFile(kScenes + "default.yaml");
+  const Scene d = loadSceneFile(kScenes + "six_obstacles.yaml");
   EXPECT_EQ(d.frame, "world");
   // Four obstacles around the arm plus the two walls beside the base that
   // split its free space into two rooms (as in two_rooms.yaml).
@@ -39,6 +39,14 @@ TEST(SceneLoader, ExampleScenesLoad) {
   EXPECT_EQ(find(d, "post_south").pieces[0].name, "post_south/cylinder");
 
   EXPECT_TRUE(loadSceneFile(kScenes + "empty.yaml").obstacles.empty());
+
+  // The default scene: the two walls and the east pillar of six_obstacles.yaml, unchanged.
+  const Scene def = loadSceneFile(kScenes + "default.yaml");
+  ASSERT_EQ(def.obstacles.size(), 3u);
+  for (const char* id : {"east_wall", "west_wall", "pillar_east"}) {
+    const Aabb a = boundingBox(find(def, id).pieces[0]), b = boundingBox(find(d, id).pieces[0]);
+    EXPECT_TRUE(a.min.isApprox(b.min, 1e-12) && a.max.isApprox(b.max, 1e-12)) << id;
+  }
 
   const Scene two = loadSceneFile(kScenes + "two_rooms.yaml");
   ASSERT_EQ(two.obstacles.size(), 2u);

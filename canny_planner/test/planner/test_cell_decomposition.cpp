@@ -119,7 +119,7 @@ TEST(CellDecomposition, DISABLED_DefaultArmTwoRoomsProvenNoPath) {
 
 // DISABLED: as above; the round trip is covered on the 2R arm below.
 TEST(CellDecomposition, DISABLED_DefaultArmDefaultScenePathAndRoundTrip) {
-  const auto P = loadProblem("default_arm.urdf", "default.yaml");
+  const auto P = loadProblem("default_arm.urdf", "six_obstacles.yaml");
   CellOptions opt;
   opt.maxDepth = 6;
   const auto cd = CellDecomposition::build(P, opt);

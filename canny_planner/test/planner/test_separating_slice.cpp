@@ -81,12 +81,12 @@ TEST(SeparatingSlice, Trapped2rOnlyBetweenFloodFillComponents) {
   EXPECT_EQ(found, apart);  // the east box blocks joint1 near 0 for every joint2
 }
 
-// The default robot among the default scene: the walls beside the base split
+// The default robot among six_obstacles.yaml: the walls beside the base split
 // joint1; the planner answers the demo's infeasible query with a certified
 // NO_PATH_EXISTS from the cell decomposition (too coarse to separate the
 // rooms itself) and the slice, and still finds the feasible one.
 TEST(SeparatingSlice, DefaultArmDemoQueriesThroughThePlanner) {
-  auto P = loadProblem("default_arm.urdf", "default.yaml");
+  auto P = loadProblem("default_arm.urdf", "six_obstacles.yaml");
   RoadmapServiceOptions o;
   o.planner = "cells";
   o.cacheDir.clear();

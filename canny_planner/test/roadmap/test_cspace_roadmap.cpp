@@ -447,12 +447,12 @@ TEST(CspaceRoadmap, Planar3RFullRangesNearABlockCertifiedWithTheFloodFillsCompon
 // A trace that starts at a critical point of pi1 on a curve (its tangent has
 // x1 part zero up to rounding) may see the x1 part change sign in its first
 // step; that is the start event, not a second critical point. One slice of the
-// default arm among the default scene (x1 = -0.43546 in the build's rotated,
+// default arm among six_obstacles.yaml (x1 = -0.43546 in the build's rotated,
 // charted coordinates) has such a start on the curve of link3's vertex on a
 // face of wall_southwest: before, a spurious "fold" node at the critical
 // point and an undecided piece between the two left the slice uncertified.
 TEST(CspaceRoadmap, ATraceFromACriticalPointIsNoSecondCriticalPoint) {
-  auto c = problem("default_arm", geometry::loadSceneFile(configFile("scenes/default.yaml")));
+  auto c = problem("default_arm", geometry::loadSceneFile(configFile("scenes/six_obstacles.yaml")));
   auto pf = exactPrismForm(c);
   ASSERT_TRUE(pf);
   roadmap::BuildOptions opt;

@@ -49,7 +49,7 @@ TEST(CliInfo, FloatingNeedsBoundsAndTakesThemFromFlags) {
 }
 
 TEST(CliCheck, FreeAndBlocked) {
-  const std::string scene = std::string(CANNY_SOURCE_DIR) + "/config/scenes/default.yaml";
+  const std::string scene = std::string(CANNY_SOURCE_DIR) + "/config/scenes/six_obstacles.yaml";
   const CliRun home = run("check --urdf " + kRobots + "default_arm.urdf --scene " + scene + " --joint-values=0,0,0");
   EXPECT_EQ(home.status, 0) << home.out;
   EXPECT_NE(home.out.find("\"free\""), std::string::npos);
@@ -62,7 +62,7 @@ TEST(CliCheck, FreeAndBlocked) {
 }
 
 TEST(CliCheck, BadInputIsAnErrorNamingTheElement) {
-  const std::string scene = std::string(CANNY_SOURCE_DIR) + "/config/scenes/default.yaml";
+  const std::string scene = std::string(CANNY_SOURCE_DIR) + "/config/scenes/six_obstacles.yaml";
   CliRun r = run("check --urdf " + kRobots + "default_arm.urdf --scene " + scene + " --joint-values=0,3.1,0");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("joint2"), std::string::npos) << r.out;
