@@ -66,6 +66,11 @@ geometry_msgs::Point linkOrigin(const constraints::Constraints& c, const std::st
   return p;
 }
 
+// Slice roadmaps of more segments than this are drawn translucent (addEdges).
+constexpr double kOpaqueSegments = 20000.0;
+constexpr double kMinAlpha = 0.08;
+constexpr double kDenseWidth = 0.25;  ///< their line width, as a fraction of the others'
+
 struct EdgeStyle {
   const char* ns;
   double r, g, b;
@@ -97,6 +102,16 @@ void addEdges(MarkerArray& out, const roadmap::RoadmapGraph& g, const std::strin
       m.points.push_back(point(e.polyline[k]));
       m.points.push_back(point(e.polyline[k + 1]));
     }
+  }
+  // Thousands of slices fill the view: their roadmaps (and links) are drawn
+  // thin and fade with their number of segments, so that the silhouette curves, the critical
+  // points and a planned path stay visible through them. A few slices (the
+  // planar arms) keep full colour.
+  for (int i : {1, 2}) {
+    const double segments = lines[i].points.size() / 2.0;
+    if (segments <= kOpaqueSegments) continue;
+    lines[i].color.a = std::max(kMinAlpha, kOpaqueSegments / segments);
+    lines[i].scale.x = width * kDenseWidth;
   }
   for (auto& m : lines)
     if (!m.points.empty()) out.markers.push_back(m);
@@ -288,9 +303,9 @@ MarkerArray pathMarkers(const constraints::Constraints& c, const std::vector<std
   out.markers.push_back(deleteAll());
   if (w.size() < 2) return out;
   Marker path = base(s.cspaceFrame, "path", Marker::LINE_STRIP, 1.0, 0.0, 1.0);
-  path.scale.x = 0.02;
+  path.scale.x = 0.03;
   Marker trace = base(s.worldFrame, "path_trace", Marker::LINE_STRIP, 1.0, 0.0, 1.0);
-  trace.scale.x = 0.01;
+  trace.scale.x = 0.015;
   const std::string link = traceLink(c, s);
   const bool traceOk = c.space().robot().bodyOfLink(link) >= 0;
   for (size_t i = 0; i + 1 < w.size(); ++i) {
