@@ -6,9 +6,12 @@ import threading
 import time
 import unittest
 
+import actionlib
 import rospy
 import rostest
-from canny_msgs.msg import CollisionObject, Octomap
+from actionlib_msgs.msg import GoalStatus
+from canny_msgs.msg import BuildRoadmapTaskAction, BuildRoadmapTaskGoal, CollisionObject, Octomap
+from diagnostic_msgs.msg import DiagnosticArray
 from canny_msgs.srv import (BuildRoadmap, CheckPath, CheckState, GetRoadmap, PlanPath,
                             PlanPathRequest)
 from geometry_msgs.msg import Point, Pose
@@ -384,6 +387,59 @@ class NodeServices(unittest.TestCase):
         self.assertEqual(back.stats.key, first.stats.key)
         self.assertTrue(back.stats.loaded_from_cache or back.stats.build_time == first.stats.build_time,
                         'the first scene was built again: %s' % back.stats.message)
+
+    def test_i_build_action_feedback_and_cancel(self):
+        client = actionlib.SimpleActionClient(NODE + '/build_roadmap_task', BuildRoadmapTaskAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(30)), 'no build_roadmap_task action server')
+        # A forced build of the default planner's roadmap: feedback, then success.
+        feedback = []
+        client.send_goal(BuildRoadmapTaskGoal(planner=PLANNER, force=True),
+                         feedback_cb=lambda fb: feedback.append((fb.progress, fb.stage)))
+        self.assertTrue(client.wait_for_result(rospy.Duration(120)))
+        self.assertEqual(client.get_state(), GoalStatus.SUCCEEDED, client.get_goal_status_text())
+        result = client.get_result()
+        self.assertEqual(result.error_code, 1, result.message)
+        self.assertEqual(result.stats.planner, PLANNER)
+        self.assertTrue(result.stats.certified, result.message)
+        self.assertFalse(result.stats.loaded_from_cache, 'a forced build loaded the cache')
+        self.assertTrue(feedback, 'no feedback')
+        self.assertTrue(all(0.0 <= f <= 1.0 for f, _ in feedback), feedback)
+        # Cancel: the Voronoi diagram of this scene takes seconds to build; the
+        # goal is preempted after its first feedback and the build stops.
+        feedback = []
+        client.send_goal(BuildRoadmapTaskGoal(planner='voronoi', force=True),
+                         feedback_cb=lambda fb: feedback.append((fb.progress, fb.stage)))
+        deadline = time.time() + 30
+        while not feedback and time.time() < deadline:
+            time.sleep(0.05)
+        self.assertTrue(feedback, 'no feedback before the cancel')
+        client.cancel_goal()
+        self.assertTrue(client.wait_for_result(rospy.Duration(60)))
+        self.assertEqual(client.get_state(), GoalStatus.PREEMPTED, client.get_goal_status_text())
+        self.assertEqual(client.get_result().message, 'cancelled')
+        st = self.get_roadmap(planner='voronoi', include_graph=False)
+        self.assertNotEqual(st.state, 'ready', 'the cancelled build finished: %s' % st.message)
+        self.assertNotEqual(st.state, 'building', 'the cancelled build still runs')
+        # The node still answers, from the roadmap.
+        res = self.plan_answer(FREE, FREE2)
+        self.assertEqual(res.error_code, res.SUCCESS, res.message)
+
+    def test_j_diagnostics(self):
+        self.build(planner=PLANNER, wait=True, force=False)
+        deadline = time.time() + 30
+        status = None
+        while status is None and time.time() < deadline:
+            msg = rospy.wait_for_message('/diagnostics', DiagnosticArray, timeout=10)
+            status = next((s for s in msg.status if 'canny_planner' in s.name and 'roadmap' in s.name), None)
+        self.assertIsNotNone(status, 'no roadmap status of canny_planner on /diagnostics')
+        values = {kv.key: kv.value for kv in status.values}
+        self.assertEqual(values.get('roadmap state'), 'ready', values)
+        for key in ('last build time [s]', 'cache hits', 'scene obstacles', 'progress'):
+            self.assertIn(key, values)
+        self.assertGreaterEqual(float(values['last build time [s]']), 0.0)
+        self.assertGreaterEqual(int(values['cache hits']), 0)
+        self.assertEqual(int(values['scene obstacles']), 1, values)  # the block of one_box.yaml
+        self.assertEqual(status.level, status.OK, status.message)
 
 
 if __name__ == '__main__':
