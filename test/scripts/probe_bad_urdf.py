@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest probe: the node survives a malformed URDF and says why."""
+"""rostest probe: the node survives a malformed or empty URDF and says why."""
 import unittest
 
 import rospy
@@ -16,6 +16,8 @@ class BadUrdf(unittest.TestCase):
         res = call(req)
         self.assertEqual(res.error_code, res.ROBOT_MODEL_NOT_LOADED)
         self.assertIn('robot_description', res.message)
+        # What is wrong with it (~reason: a part of the message the test expects).
+        self.assertIn(rospy.get_param('~reason', ''), res.message)
         # Still serving: a second call gets the same clear answer.
         self.assertEqual(call(req).error_code, res.ROBOT_MODEL_NOT_LOADED)
 
