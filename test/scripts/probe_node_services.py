@@ -112,6 +112,14 @@ class NodeServices(unittest.TestCase):
         res = self.check_state(state=js([10.0, 0.0]))
         self.assertEqual(res.error_code, res.INVALID_ROBOT_STATE)
         self.assertIn('joint1', res.message)
+        # A name the group does not have, in a state and in a plan request.
+        res = self.check_state(state=js([0.0, 0.0], names=['joint1', 'elbow']))
+        self.assertEqual(res.error_code, res.INVALID_ROBOT_STATE)
+        self.assertIn('elbow', res.message)
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2, names=['joint1', 'elbow']),
+                                        allowed_planning_time=5))
+        self.assertEqual(res.error_code, res.INVALID_ROBOT_STATE, res.message)
+        self.assertIn('elbow', res.message)
         # The node still answers.
         self.assertTrue(self.check_state(state=js(FREE)).free)
 

@@ -1,5 +1,6 @@
 #include "canny_planner/ros/conversions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -18,7 +19,14 @@ bool groupValues(const sensor_msgs::JointState& state, const std::vector<std::st
   for (const auto& j : groupJoints) {
     auto it = byName.find(j);
     if (it == byName.end()) {
-      error = "joint '" + j + "' of the planning group is missing from the joint state";
+      // Names outside the group are allowed (a full /joint_states), but when a
+      // group joint is missing they are likely what was meant: name them.
+      std::string others;
+      for (const auto& n : state.name)
+        if (std::find(groupJoints.begin(), groupJoints.end(), n) == groupJoints.end())
+          others += (others.empty() ? "" : ", ") + ("'" + n + "'");
+      error = "joint '" + j + "' of the planning group is missing from the joint state" +
+              (others.empty() ? std::string() : " (it names " + others + ", not in the group)");
       return false;
     }
     if (!std::isfinite(it->second)) {
