@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <chrono>
+#include <future>
 
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/roadmap/line_check.h"
@@ -129,14 +130,27 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
   BuildStats qs;
   int nodes[2];
   const Eigen::VectorXd* pts[2] = {&ys, &yg};
-  for (int k = 0; k < 2; ++k) {
+  // The two slices are independent (built in parallel when threads allow);
+  // they join the graph in order, so the graph does not depend on it.
+  LevelResult children[2];
+  auto sliceThrough = [&](int k) {
     auto slice = std::make_shared<SliceSet>(rotated_, (*pts[k])[0]);
     BuildOptions o = opt_;
     o.threads = 1;
     o.progress = nullptr;
-    LevelResult child = buildLevel(slice, {pts[k]->tail(n - 1)}, o, 1);
-    qs.merge(child.stats);
-    std::vector<int> qn = mergeSlice(*rotated_, g, (*pts[k])[0], child, qs);
+    children[k] = buildLevel(slice, {pts[k]->tail(n - 1)}, o, 1);
+  };
+  if (opt_.threads > 1) {
+    auto other = std::async(std::launch::async, sliceThrough, 1);
+    sliceThrough(0);
+    other.get();
+  } else {
+    sliceThrough(0);
+    sliceThrough(1);
+  }
+  for (int k = 0; k < 2; ++k) {
+    qs.merge(children[k].stats);
+    std::vector<int> qn = mergeSlice(*rotated_, g, (*pts[k])[0], children[k], qs);
     nodes[k] = qn.empty() ? -1 : qn[0];
   }
   bool certified = this->certified() && qs.undecided == 0;

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <thread>
 
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/roadmap/line_check.h"
@@ -21,6 +22,11 @@ namespace canny::roadmap {
 
 using algebra::Interval;
 using Box = std::vector<Interval>;
+
+int defaultThreads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : static_cast<int>(std::min(n, 256u));
+}
 
 void BuildStats::merge(const BuildStats& o) {
   strata += o.strata;
@@ -71,9 +77,9 @@ void remark(BuildStats& st, const std::string& s) {
 }
 
 /// body(k, main) for k = 0 .. count-1, taken in order by `threads` threads
-/// (1 or 2; main: the calling thread, the one that may report progress).
-/// A cancel stops taking work; an exception on one thread stops the other
-/// from taking more and is rethrown here.
+/// (main: the calling thread, the one that may report progress). A cancel
+/// stops taking work; an exception on one thread stops the others from
+/// taking more and is rethrown here (the calling thread's first).
 void parallelFor(size_t count, int threads, const std::atomic<bool>* cancel,
                  const std::function<void(size_t, bool)>& body) {
   std::atomic<size_t> next{0};
@@ -86,16 +92,24 @@ void parallelFor(size_t count, int threads, const std::atomic<bool>* cancel,
       throw;
     }
   };
-  if (threads < 2 || count < 2) return worker(true);
-  auto f = std::async(std::launch::async, worker, false);
-  std::exception_ptr mine;
+  const size_t workers = std::min(count, static_cast<size_t>(std::max(1, threads)));
+  if (workers < 2) return worker(true);
+  std::vector<std::future<void>> others;
+  for (size_t w = 1; w < workers; ++w) others.push_back(std::async(std::launch::async, worker, false));
+  std::exception_ptr first;
   try {
     worker(true);
   } catch (...) {
-    mine = std::current_exception();
+    first = std::current_exception();
   }
-  f.get();  // rethrows the other thread's exception
-  if (mine) std::rethrow_exception(mine);
+  for (auto& f : others) {
+    try {
+      f.get();
+    } catch (...) {
+      if (!first) first = std::current_exception();
+    }
+  }
+  if (first) std::rethrow_exception(first);
 }
 
 // ------------------------------------------------------------ dim 1
@@ -489,7 +503,7 @@ long localizedBytes(const Localized& l) {
 /// recursion is run instead, so the result is the same in every case (the
 /// kept free and blocked boxes may come in another order; their users sort
 /// them).
-void localizeInParallel(const constraints::MinMaxSet& set, const Box& X, int maxDepth, Localized& out) {
+void localizeInParallel(const constraints::MinMaxSet& set, const Box& X, int maxDepth, int threads, Localized& out) {
   std::vector<Localized::Task> tasks;
   Localized first;
   first.cancel = out.cancel;
@@ -500,7 +514,7 @@ void localizeInParallel(const constraints::MinMaxSet& set, const Box& X, int max
   localize(set, X, 0, maxDepth, first);
   std::vector<Localized> parts(tasks.size());
   std::atomic<long> spent{0};
-  parallelFor(tasks.size(), 2, out.cancel, [&](size_t t, bool) {
+  parallelFor(tasks.size(), threads, out.cancel, [&](size_t t, bool) {
     Localized& part = parts[t];
     part.cancel = out.cancel;
     part.maxBytes = out.maxBytes - spent.load();
@@ -713,7 +727,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   loc.cancel = opt.cancel;
   loc.maxBytes = opt.maxLocalizeBytes;
   loc.keepSigned = m == 2;
-  if (depth == 0 && opt.threads > 1) localizeInParallel(set, box, opt.localizeDepth, loc);
+  if (depth == 0 && opt.threads > 1) localizeInParallel(set, box, opt.localizeDepth, opt.threads, loc);
   else localize(set, box, 0, opt.localizeDepth, loc);
   if (cancelled(opt)) {
     res.stats.cancelled = true;
@@ -850,7 +864,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
       }
     }
   };
-  // The strata are independent: at the top level two threads take them, the
+  // The strata are independent: at the top level the threads take them, the
   // most localization boxes first (the long ones do not end up last), and
   // their results are joined in stratum order, so the graph does not depend
   // on the threads.

@@ -21,12 +21,17 @@
 
 namespace canny::roadmap {
 
+/// The machine's hardware threads (at least 1): BuildOptions' default.
+int defaultThreads();
+
 /// Tunable parameters (ranges in brackets).
 struct BuildOptions {
   std::uint64_t seed = 1;       ///< generic rotation seed [any]
   double sliceOffset = 1e-3;    ///< slices below the first and above the last critical value, at this * box scale [1e-6, 1e-2]
   int localizeDepth = 4;        ///< bisections per coordinate when localizing [1, 8]
-  int threads = 2;              ///< slice builds in parallel at the top level [1, 2]
+  /// Threads of the top level's localization, events and slices (and of a
+  /// query's two slices); the graph does not depend on them [1, 256].
+  int threads = defaultThreads();
   /// Coordinates the roadmap is built in through the quarter-angle chart
   /// (QuarterAngleSet, for tan-half joint coordinates): one flag per
   /// coordinate of the set, or empty for none. Used by Roadmap::build and
