@@ -18,4 +18,12 @@
   <test_depend>rosgraph_msgs</test_depend>
   <test_depend>trajectory_msgs</test_depend>
   <test_depend>visualization_msgs</test_depend>
+  <test_depend>geometry_msgs</test_depend>
+  <test_depend>shape_msgs</test_depend>
+  <test_depend>actionlib</test_depend>
+  <test_depend>actionlib_msgs</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
+  <test_depend>canny_rviz</test_depend>
+  <test_depend>rviz</test_depend>
+  <test_depend>robot_state_publisher</test_depend>
 </package>

@@ -4,10 +4,12 @@ asks for a feasible and an infeasible motion, and prints both answers.
 
 Usage: demo_client.py [--feasible-start=Q --feasible-goal=Q]
                       [--infeasible-start=Q --infeasible-goal=Q]
+                      [--planner=NAME] [--node=/canny_planner] [--strict]
 where Q is comma-separated joint values in the group's order (write
 --flag=-1.2,0.3 with '=' so that negative values are not read as flags).
 Prints whether each answer is the one the scene implies (a path; a certified
-NO_PATH_EXISTS). Exit status 0 when the node answered every request (with a
+NO_PATH_EXISTS). --planner defaults to '' (the node's default_planner).
+Exit status 0 when the node answered every request (with a
 path, a certified answer or an honest "not found"), 1 when a service failed
 or the node reported an internal error; --strict also requires the expected
 answers.

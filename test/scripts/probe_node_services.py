@@ -274,8 +274,8 @@ class NodeServices(unittest.TestCase):
         res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner='bogus'))
         self.assertNotEqual(res.error_code, res.SUCCESS)
         self.assertIn('bogus', res.message)
-        # Timed out: a forced rebuild of the silhouette roadmap (a tenth of a
-        # second on this scene) cannot finish within a millisecond.
+        # Timed out: a forced rebuild of the silhouette roadmap (about 0.2 s
+        # on this scene) cannot finish within a millisecond.
         self.build(planner=PLANNER, wait=False, force=True)
         res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner=PLANNER,
                                         allowed_planning_time=0.001))

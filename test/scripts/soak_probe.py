@@ -321,6 +321,9 @@ class Soak(unittest.TestCase):
                 return truth_state[(s, a)] and not truth_state[(s, b)]
             if code == PLAN.TIMED_OUT:     # a budget answer: the build of that scene was running
                 return truth_state[(s, a)] and truth_state[(s, b)]
+            if code == PLAN.PLANNING_FAILED and 'was cancelled' in r['msg']:
+                # the build of that scene was replaced by a newer scene's
+                return truth_state[(s, a)] and truth_state[(s, b)]
             return truth_plan[(s, r['item'])] == code
 
         counts, bad = {}, []

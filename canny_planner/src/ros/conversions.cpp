@@ -22,9 +22,11 @@ bool groupValues(const sensor_msgs::JointState& state, const std::vector<std::st
       // Names outside the group are allowed (a full /joint_states), but when a
       // group joint is missing they are likely what was meant: name them.
       std::string others;
+      int outside = 0;
       for (const auto& n : state.name)
-        if (std::find(groupJoints.begin(), groupJoints.end(), n) == groupJoints.end())
+        if (std::find(groupJoints.begin(), groupJoints.end(), n) == groupJoints.end() && ++outside <= 5)
           others += (others.empty() ? "" : ", ") + ("'" + n + "'");
+      if (outside > 5) others += " and " + std::to_string(outside - 5) + " more";
       error = "joint '" + j + "' of the planning group is missing from the joint state" +
               (others.empty() ? std::string() : " (it names " + others + ", not in the group)");
       return false;

@@ -416,6 +416,14 @@ struct PlannerNode::Impl {
                     "); the build continues in the background";
       return;
     }
+    if (st.state == BuildState::Cancelled) {
+      // Builds are cancelled when a newer scene's build replaces them (or by
+      // a build action's cancel): this request's scene is gone.
+      res.error_code = PlanRes::PLANNING_FAILED;
+      res.message = "the roadmap build for this request's scene was cancelled (the scene changed while it "
+                    "ran, or a build was cancelled); ask again";
+      return;
+    }
     if (st.state != BuildState::Ready) {
       res.error_code = PlanRes::PLANNING_FAILED;
       res.message = st.message.empty() ? "no roadmap" : st.message;

@@ -82,7 +82,7 @@ TEST(SeparatingSlice, Trapped2rOnlyBetweenFloodFillComponents) {
 }
 
 // The default robot among six_obstacles.yaml: the walls beside the base split
-// joint1; the planner answers the demo's infeasible query with a certified
+// joint1; the planner answers the former demo infeasible query with a certified
 // NO_PATH_EXISTS from the cell decomposition (too coarse to separate the
 // rooms itself) and the slice, and still finds the feasible one.
 TEST(SeparatingSlice, DefaultArmDemoQueriesThroughThePlanner) {
