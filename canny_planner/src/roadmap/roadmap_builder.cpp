@@ -80,6 +80,11 @@ void remark(BuildStats& st, const std::string& s) {
 /// (main: the calling thread, the one that may report progress). A cancel
 /// stops taking work; an exception on one thread stops the others from
 /// taking more and is rethrown here (the calling thread's first).
+// Where each stage of the top level starts in the reported progress, by
+// their share of typical builds (the default arm: localization about 12 %,
+// events 53 %, traces 2 %, slices 33 % of the time).
+constexpr double kEventsFrom = 0.10, kTraceFrom = 0.60, kSlicesFrom = 0.65, kMergeFrom = 0.97;
+
 void parallelFor(size_t count, int threads, const std::atomic<bool>* cancel,
                  const std::function<void(size_t, bool)>& body) {
   std::atomic<size_t> next{0};
@@ -750,7 +755,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
                     "at the depth limit (strata of the pieces left out not searched)");
 
   // 2. Events.
-  progress(0.05, "events");
+  progress(kEventsFrom, "events");
   AtomEvaluator ev(set);
   std::vector<Event> events;
   // Flat pieces' slice systems, decided once per piece (shared by the threads).
@@ -876,7 +881,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   parallelFor(order.size(), depth == 0 ? opt.threads : 1, opt.cancel, [&](size_t k, bool main) {
     solveGroup(groups[order[k]]);
     const size_t pct = (k + 1) * 100 / order.size();
-    if (main && pct != k * 100 / order.size()) progress(0.05 + 0.001 * static_cast<double>(pct), "events");
+    if (main && pct != k * 100 / order.size()) progress(kEventsFrom + (kTraceFrom - kEventsFrom) * 0.01 * static_cast<double>(pct), "events");
   });
   if (cancelled(opt)) {
     res.stats.cancelled = true;
@@ -898,7 +903,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
     }
 
   // 3. Trace every curve through its events.
-  progress(0.15, "trace");
+  progress(kTraceFrom, "trace");
   std::map<std::string, CurveSpec> curves;
   std::map<std::string, std::vector<int>> onCurve;  // event indices per curve
   for (size_t i = 0; i < events.size(); ++i)
@@ -1118,7 +1123,7 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   }
 
   // 5. Slices (and the slices through query points, Algorithm 4.5).
-  progress(0.3, "slices");
+  progress(kSlicesFrom, "slices");
   struct Job {
     double c;
     std::vector<Eigen::VectorXd> q;
@@ -1144,13 +1149,13 @@ LevelResult buildLevel(std::shared_ptr<const constraints::MinMaxSet> setPtr, con
   };
   parallelFor(jobs.size(), depth == 0 ? opt.threads : 1, opt.cancel, [&](size_t j, bool main) {
     children[j] = runJob(j);
-    if (main) progress(0.3 + 0.6 * static_cast<double>(j + 1) / jobs.size(), "slices");
+    if (main) progress(kSlicesFrom + (kMergeFrom - kSlicesFrom) * static_cast<double>(j + 1) / jobs.size(), "slices");
   });
   if (cancelled(opt)) {
     res.stats.cancelled = true;
     return res;
   }
-  progress(0.9, "merge");
+  progress(kMergeFrom, "merge");
   res.queryNodes.assign(queries.size(), -1);
   for (size_t j = 0; j < jobs.size(); ++j) {
     // A slice's notes say where it is (the first coordinate of this level).
