@@ -76,15 +76,15 @@ void remark(BuildStats& st, const std::string& s) {
   if (st.notes.size() < 20) st.notes.push_back(BuildStats::kRemarkPrefix + s);
 }
 
-/// body(k, main) for k = 0 .. count-1, taken in order by `threads` threads
-/// (main: the calling thread, the one that may report progress). A cancel
-/// stops taking work; an exception on one thread stops the others from
-/// taking more and is rethrown here (the calling thread's first).
 // Where each stage of the top level starts in the reported progress, by
 // their share of typical builds (the default arm: localization about 12 %,
 // events 53 %, traces 2 %, slices 33 % of the time).
 constexpr double kEventsFrom = 0.10, kTraceFrom = 0.60, kSlicesFrom = 0.65, kMergeFrom = 0.97;
 
+/// body(k, main) for k = 0 .. count-1, taken in order by `threads` threads
+/// (main: the calling thread, the one that may report progress). A cancel
+/// stops taking work; an exception on one thread stops the others from
+/// taking more and is rethrown here (the calling thread's first).
 void parallelFor(size_t count, int threads, const std::atomic<bool>* cancel,
                  const std::function<void(size_t, bool)>& body) {
   std::atomic<size_t> next{0};

@@ -104,9 +104,9 @@ void addEdges(MarkerArray& out, const roadmap::RoadmapGraph& g, const std::strin
     }
   }
   // Thousands of slices fill the view: their roadmaps (and links) are drawn
-  // thin and fade with their number of segments, so that the silhouette curves, the critical
-  // points and a planned path stay visible through them. A few slices (the
-  // planar arms) keep full colour.
+  // thin and fade with their number of segments, so that the silhouette
+  // curves, the critical points and a planned path stay visible through them.
+  // A few slices (the planar arms) keep full colour.
   for (int i : {1, 2}) {
     const double segments = lines[i].points.size() / 2.0;
     if (segments <= kOpaqueSegments) continue;
