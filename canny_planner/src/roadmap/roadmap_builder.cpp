@@ -522,7 +522,11 @@ void localizeInParallel(const constraints::MinMaxSet& set, const Box& X, int max
   parallelFor(tasks.size(), threads, out.cancel, [&](size_t t, bool) {
     Localized& part = parts[t];
     part.cancel = out.cancel;
-    part.maxBytes = out.maxBytes - spent.load();
+    // At most `threads` parts hold memory at once: each gets a share that
+    // keeps them within twice the budget together (two threads: all that is
+    // left, as before). A part that runs out truncates, and the whole
+    // localization is then redone in one thread with the full budget (below).
+    part.maxBytes = std::min(out.maxBytes - spent.load(), 2 * out.maxBytes / std::max(2, threads));
     part.keepSigned = out.keepSigned;
     const Localized::Task& task = tasks[t];
     localize(set, task.box, task.depth, maxDepth, part, task.inherits ? &task.open : nullptr);

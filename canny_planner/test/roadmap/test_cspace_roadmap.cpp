@@ -305,9 +305,9 @@ TEST(CspaceRoadmap, PrismFormWallProvesNoPathBetweenSides) {
 // is the stratum of its own pair and the combinations holding a third piece of
 // it are no event systems (without, their solver runs subdivided those curves
 // to the box budget: the events were not done after 10 minutes).
-// Built on one thread and on two (localization and events split between
-// them), the roadmap is the same, to the last bit.
-TEST(CspaceRoadmap, Planar3RAroundAPostCertifiedWithExactContactsOnOneOrTwoThreads) {
+// Built on one thread, on two and on five (localization, events and slices
+// split between them), the roadmap is the same, to the last bit.
+TEST(CspaceRoadmap, Planar3RAroundAPostCertifiedWithExactContactsOnOneOrSeveralThreads) {
   auto c = planar3RAroundAPost({"lower=\"-0.3\" upper=\"0.3\"", "lower=\"-1.5\" upper=\"1.5\"", "lower=\"-1.5\" upper=\"1.5\""});
   auto pf = exactPrismForm(c);
   ASSERT_TRUE(pf);
@@ -322,20 +322,30 @@ TEST(CspaceRoadmap, Planar3RAroundAPostCertifiedWithExactContactsOnOneOrTwoThrea
   EXPECT_EQ(across.status, roadmap::QueryStatus::ProvenNoPath) << across.reason;
   roadmap::QueryResult within = rm->query(coords(*c, {0.0, 0.8, 0.0}), coords(*c, {0.2, 1.2, -0.5}), false);
   EXPECT_EQ(within.status, roadmap::QueryStatus::PathFound) << within.reason;
-  opt.threads = 2;
-  auto two = roadmap::Roadmap::build(pf, opt);
-  EXPECT_EQ(two->graph().serialize(), rm->graph().serialize());
-  EXPECT_EQ(two->stats().strata, rm->stats().strata);
-  EXPECT_EQ(two->stats().boundaryBoxes, rm->stats().boundaryBoxes);
-  EXPECT_EQ(two->stats().freeBoxes, rm->stats().freeBoxes);
-  EXPECT_EQ(two->stats().blockedBoxes, rm->stats().blockedBoxes);
-  EXPECT_EQ(two->stats().criticalPoints, rm->stats().criticalPoints);
-  EXPECT_EQ(two->stats().notes, rm->stats().notes);
-  EXPECT_EQ(two->stats().undecided, rm->stats().undecided);
-  EXPECT_EQ(two->stats().silhouetteCurves, rm->stats().silhouetteCurves);
-  EXPECT_EQ(two->stats().slices, rm->stats().slices);
-  EXPECT_EQ(two->stats().flatSystems, rm->stats().flatSystems);
-  EXPECT_EQ(two->certified(), rm->certified());
+  // Two threads, as on this machine, and five (more workers than some stages
+  // have tasks; the localization's parts get a share of the memory budget).
+  for (int threads : {2, 5}) {
+    SCOPED_TRACE(threads);
+    opt.threads = threads;
+    auto two = roadmap::Roadmap::build(pf, opt);
+    EXPECT_EQ(two->graph().serialize(), rm->graph().serialize());
+    EXPECT_EQ(two->stats().strata, rm->stats().strata);
+    EXPECT_EQ(two->stats().boundaryBoxes, rm->stats().boundaryBoxes);
+    EXPECT_EQ(two->stats().freeBoxes, rm->stats().freeBoxes);
+    EXPECT_EQ(two->stats().blockedBoxes, rm->stats().blockedBoxes);
+    EXPECT_EQ(two->stats().criticalPoints, rm->stats().criticalPoints);
+    EXPECT_EQ(two->stats().notes, rm->stats().notes);
+    EXPECT_EQ(two->stats().undecided, rm->stats().undecided);
+    EXPECT_EQ(two->stats().silhouetteCurves, rm->stats().silhouetteCurves);
+    EXPECT_EQ(two->stats().slices, rm->stats().slices);
+    EXPECT_EQ(two->stats().flatSystems, rm->stats().flatSystems);
+    EXPECT_EQ(two->certified(), rm->certified());
+    // A query builds its two slices in parallel; the path is the same.
+    roadmap::QueryResult again = two->query(coords(*c, {0.0, 0.8, 0.0}), coords(*c, {0.2, 1.2, -0.5}), false);
+    EXPECT_EQ(again.status, within.status);
+    ASSERT_EQ(again.path.size(), within.path.size());
+    for (size_t k = 0; k < again.path.size(); ++k) EXPECT_EQ(again.path[k], within.path[k]);
+  }
   EXPECT_GT(rm->stats().strata, 1);  // more than one stratum for the threads to share
 }
 
