@@ -83,13 +83,19 @@ class NodeServices(unittest.TestCase):
                 and time.time() < deadline:
             time.sleep(0.1)
 
-    def wait_free(self, q, expected, timeout=10.0):
+    @staticmethod
+    def ask_until(ask, done, timeout, period):
+        """ask() again until done(answer) or `timeout` s (scene updates reach
+        the node asynchronously); the last answer."""
         deadline = time.time() + timeout
-        res = self.check_state(state=js(q))
-        while res.free != expected and time.time() < deadline:
-            time.sleep(0.1)
-            res = self.check_state(state=js(q))
+        res = ask()
+        while not done(res) and time.time() < deadline:
+            time.sleep(period)
+            res = ask()
         return res
+
+    def wait_free(self, q, expected, timeout=10.0):
+        return self.ask_until(lambda: self.check_state(state=js(q)), lambda r: r.free == expected, timeout, 0.1)
 
     def test_a_check_state_free_and_colliding(self):
         res = self.check_state(state=js(FREE))
@@ -158,14 +164,7 @@ class NodeServices(unittest.TestCase):
                                          allowed_planning_time=120))
 
     def wait_plan(self, start, goal, code, timeout=60.0):
-        """Plan until the answer has `code` (the scene update reaches the node
-        asynchronously); the last answer."""
-        deadline = time.time() + timeout
-        res = self.plan_answer(start, goal)
-        while res.error_code != code and time.time() < deadline:
-            time.sleep(0.2)
-            res = self.plan_answer(start, goal)
-        return res
+        return self.ask_until(lambda: self.plan_answer(start, goal), lambda r: r.error_code == code, timeout, 0.2)
 
     def test_d1_scene_updates_change_the_plan(self):
         res = self.plan_answer(FREE, FREE2)

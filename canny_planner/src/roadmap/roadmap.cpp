@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include <chrono>
-#include <future>
 
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/roadmap/line_check.h"
@@ -133,21 +132,13 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
   // The two slices are independent (built in parallel when threads allow);
   // they join the graph in order, so the graph does not depend on it.
   LevelResult children[2];
-  auto sliceThrough = [&](int k) {
+  parallelFor(2, opt_.threads, nullptr, [&](size_t k, bool) {
     auto slice = std::make_shared<SliceSet>(rotated_, (*pts[k])[0]);
     BuildOptions o = opt_;
     o.threads = 1;
     o.progress = nullptr;
     children[k] = buildLevel(slice, {pts[k]->tail(n - 1)}, o, 1);
-  };
-  if (opt_.threads > 1) {
-    auto other = std::async(std::launch::async, sliceThrough, 1);
-    sliceThrough(0);
-    other.get();
-  } else {
-    sliceThrough(0);
-    sliceThrough(1);
-  }
+  });
   for (int k = 0; k < 2; ++k) {
     qs.merge(children[k].stats);
     std::vector<int> qn = mergeSlice(*rotated_, g, (*pts[k])[0], children[k], qs);

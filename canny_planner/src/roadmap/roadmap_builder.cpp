@@ -81,10 +81,8 @@ void remark(BuildStats& st, const std::string& s) {
 // events 53 %, traces 2 %, slices 33 % of the time).
 constexpr double kEventsFrom = 0.10, kTraceFrom = 0.60, kSlicesFrom = 0.65, kMergeFrom = 0.97;
 
-/// body(k, main) for k = 0 .. count-1, taken in order by `threads` threads
-/// (main: the calling thread, the one that may report progress). A cancel
-/// stops taking work; an exception on one thread stops the others from
-/// taking more and is rethrown here (the calling thread's first).
+}  // namespace
+
 void parallelFor(size_t count, int threads, const std::atomic<bool>* cancel,
                  const std::function<void(size_t, bool)>& body) {
   std::atomic<size_t> next{0};
@@ -116,6 +114,8 @@ void parallelFor(size_t count, int threads, const std::atomic<bool>* cancel,
   }
   if (first) std::rethrow_exception(first);
 }
+
+namespace {
 
 // ------------------------------------------------------------ dim 1
 /// A run of the line's coordinate already proven inside (+1) or outside (-1)

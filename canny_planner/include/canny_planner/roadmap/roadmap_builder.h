@@ -78,6 +78,13 @@ struct LevelResult {
   BuildStats stats;
 };
 
+/// body(k, main) for k = 0 .. count-1, taken in order by `threads` threads
+/// (main: the calling thread, the one that may report progress). A cancel
+/// stops taking work; an exception on one thread stops the others from
+/// taking more and is rethrown here (the calling thread's first).
+void parallelFor(size_t count, int threads, const std::atomic<bool>* cancel,
+                 const std::function<void(size_t, bool)>& body);
+
 /// Builds the roadmap of `set` and links `queries` (points of the set, in its
 /// coordinates) by Algorithm 4.5 (the roadmap of the slice through each point).
 /// depth is the recursion level (0 at the top), used for threading and progress.
