@@ -43,6 +43,54 @@ double distance(const Joints& a, const Joints& b) {
 
 bool cancelled(const PlanOptions& o) { return o.cancel && o.cancel->load(); }
 
+/// Clearance samples along a segment are at most this far apart (rad, m).
+constexpr double kClearanceStep = 0.01;
+
+Joints lerp(const Joints& a, const Joints& b, double t) {
+  Joints q(a.size());
+  for (size_t j = 0; j < a.size(); ++j) q[j] = a[j] + t * (b[j] - a[j]);
+  return q;
+}
+
+/// rho at joint values through the fast path (every group's value, the chain
+/// evaluated once): the same number as Constraints::evaluate's, without its
+/// certification and critical leaves. One per thread.
+class RhoProbe {
+public:
+  explicit RhoProbe(const constraints::Constraints& c) : c_(c) {}
+  double operator()(const Joints& q) {
+    const std::vector<double> x = c_.space().toCoordinates(q);
+    c_.groupValues(x.data(), values_, ws_);
+    double rho = std::numeric_limits<double>::infinity();
+    for (double v : values_) rho = std::min(rho, v);
+    return rho;
+  }
+
+private:
+  const constraints::Constraints& c_;
+  constraints::EvaluationWorkspace ws_;
+  std::vector<double> values_;
+};
+
+/// The least rho at the points t = k / n, k = 0 .. n - 1 (and n when
+/// `withEnd`), of the joint-linear motion a-b, and the t where it is; n is at
+/// least `samples` and makes steps of at most kClearanceStep.
+struct LowPoint {
+  double rho = std::numeric_limits<double>::infinity();
+  double t = 0.0;
+};
+LowPoint lowestRho(RhoProbe& rhoAt, const Joints& a, const Joints& b, int samples, bool withEnd) {
+  LowPoint low;
+  const int n = std::max(samples, static_cast<int>(std::ceil(distance(a, b) / kClearanceStep)));
+  const int last = withEnd ? n : n - 1;
+  for (int k = 0; k <= last; ++k) {
+    const double t = static_cast<double>(k) / n;
+    const double rho = rhoAt(lerp(a, b, t));
+    if (rho < low.rho) low = {rho, t};
+  }
+  return low;
+}
+
 /// Turns planned configurations into executed ones: a segment whose
 /// joint-linear motion is not certified free is bisected in the algebraic
 /// coordinates (the roadmap's own straight segment), which makes the
@@ -154,16 +202,26 @@ public:
   }
 
   /// Greedy shortcuts: from each kept waypoint, jump to the farthest later one
-  /// whose joint-linear segment is certified free.
+  /// whose joint-linear segment is certified free and, with a clearance
+  /// target, keeps at least min(target, the least sampled rho of the
+  /// segments it replaces).
   std::vector<Joints> shorten(const std::vector<Joints>& w) {
     if (w.size() <= 2) return w;
+    const double target = opt_.clearanceTarget;
+    std::vector<double> low(w.size() - 1, std::numeric_limits<double>::infinity());
+    if (target > 0.0)
+      for (size_t k = 0; k + 1 < w.size(); ++k) low[k] = segmentLow(w[k], w[k + 1]).rho;
     std::vector<Joints> out{w.front()};
     size_t i = 0;
     int budget = opt_.maxShortcutChecks;
     while (i + 1 < w.size()) {
+      // floor[j]: what a shortcut i -> j must keep.
+      std::vector<double> floor(w.size(), target);
+      for (size_t j = i + 1, k = i; j < w.size(); ++j, ++k) floor[j] = std::min(k > i ? floor[j - 1] : target, low[k]);
       size_t next = i + 1;
       for (size_t j = w.size() - 1; j > i + 1 && budget > 0; --j) {
         if (cancelled(opt_)) break;
+        if (target > 0.0 && segmentLow(w[i], w[j]).rho < floor[j]) continue;
         --budget;
         if (certified(w[i], w[j])) {
           next = j;
@@ -176,8 +234,82 @@ public:
     return out;
   }
 
+  /// \brief The path with its clearance raised towards opt_.clearanceTarget.
+  /// Each segment's lowest sampled point is pushed up the gradient of rho:
+  /// the inner waypoint it sits on is moved, or a new waypoint is put there.
+  /// A change is kept only when the two segments it makes are certified as
+  /// executed and their least sampled rho is higher than before. Endpoints
+  /// stay; a few rounds, bounded by opt_.maxClearanceChecks.
+  std::vector<Joints> raise(std::vector<Joints> w) {
+    const double target = opt_.clearanceTarget;
+    if (target <= 0.0 || w.size() < 2) return w;
+    int budget = opt_.maxClearanceChecks;
+    const size_t maxPoints = 4 * w.size() + 16;
+    for (int round = 0; round < 6 && budget >= 2; ++round) {
+      bool changed = false;
+      for (size_t i = 0; i + 1 < w.size() && budget >= 2; ++i) {
+        if (cancelled(opt_)) return w;
+        const LowPoint m = segmentLow(w[i], w[i + 1]);
+        if (m.rho >= target) continue;
+        const bool atStart = m.t == 0.0, atEnd = m.t == 1.0;
+        if ((atStart && i == 0) || (atEnd && i + 2 == w.size())) continue;  // an endpoint of the path
+        if (atStart || atEnd) {
+          // Move the inner waypoint k between segments k - 1 and k.
+          const size_t k = atStart ? i : i + 1;
+          const double before = std::min(segmentLow(w[k - 1], w[k]).rho, m.rho);
+          const Joints q = pushed(w[k]);
+          if (q == w[k]) continue;
+          if (std::min(segmentLow(w[k - 1], q).rho, segmentLow(q, w[k + 1]).rho) <= before) continue;
+          budget -= 2;
+          if (!certified(w[k - 1], q) || !certified(q, w[k + 1])) continue;
+          w[k] = q;
+          changed = true;
+        } else if (w.size() < maxPoints) {
+          // A new waypoint at the lowest point inside segment i.
+          const Joints q = pushed(lerp(w[i], w[i + 1], m.t));
+          if (std::min(segmentLow(w[i], q).rho, segmentLow(q, w[i + 1]).rho) <= m.rho) continue;
+          budget -= 2;
+          if (!certified(w[i], q) || !certified(q, w[i + 1])) continue;
+          w.insert(w.begin() + static_cast<long>(i) + 1, q);
+          ++i;
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+    return w;
+  }
+
+  /// Shortened (when asked) and raised towards the clearance target, then
+  /// shortened again over the points the raising added.
+  std::vector<Joints> polish(std::vector<Joints> w) {
+    if (opt_.shorten) w = shorten(w);
+    if (opt_.clearanceTarget > 0.0) {
+      w = raise(std::move(w));
+      if (opt_.shorten) w = shorten(w);
+    }
+    return w;
+  }
+
 private:
+  LowPoint segmentLow(const Joints& a, const Joints& b) {
+    return lowestRho(rhoAt_, a, b, std::max(2, opt_.clearanceSamples), true);
+  }
+
+  /// Joint values q pushed up the gradient of rho to the clearance target,
+  /// each angle kept on the winding of q.
+  Joints pushed(const Joints& q) const {
+    const std::vector<double> x = space_.toCoordinates(q);
+    Joints p = space_.toJointValues(toStd(pushInside(toEigen(x), opt_.clearanceTarget)));
+    for (size_t j = 0; j < p.size(); ++j)
+      while (p[j] - q[j] > M_PI) p[j] -= 2 * M_PI;
+    for (size_t j = 0; j < p.size(); ++j)
+      while (q[j] - p[j] > M_PI) p[j] += 2 * M_PI;
+    return p;
+  }
+
   const constraints::Constraints& constraints_;
+  RhoProbe rhoAt_{constraints_};
   const cspace::ConfigurationSpace& space_;
   const collision::PathChecker& checker_;
   const PlanOptions& opt_;
@@ -187,22 +319,16 @@ private:
 void summarize(const constraints::Constraints& c, const PlanOptions& o, PlanResult& r) {
   r.length = 0.0;
   double minRho = std::numeric_limits<double>::infinity();
-  const auto& space = c.space();
+  RhoProbe rhoAt(c);
   for (size_t i = 0; i < r.waypoints.size(); ++i) {
     const Joints& a = r.waypoints[i];
     if (i + 1 == r.waypoints.size()) {
-      minRho = std::min(minRho, c.evaluate(space.toCoordinates(a)).rho);
+      minRho = std::min(minRho, rhoAt(a));
       break;
     }
     const Joints& b = r.waypoints[i + 1];
     r.length += distance(a, b);
-    const int n = std::max(1, o.clearanceSamples);
-    for (int k = 0; k < n; ++k) {
-      const double t = static_cast<double>(k) / n;
-      Joints q(a.size());
-      for (size_t j = 0; j < a.size(); ++j) q[j] = a[j] + t * (b[j] - a[j]);
-      minRho = std::min(minRho, c.evaluate(space.toCoordinates(q)).rho);
-    }
+    minRho = std::min(minRho, lowestRho(rhoAt, a, b, std::max(1, o.clearanceSamples), false).rho);
   }
   r.clearance = std::isfinite(minRho) ? minRho : 0.0;
 }
@@ -337,7 +463,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       // Its waypoints are joint values whose joint-linear segments were
       // certified as they were traced: kept as they are, then shortened.
       r.roadmapSegments = static_cast<int>(fr.path.size()) - 1;
-      succeed(opt.shorten ? exec.shorten(fr.path) : fr.path,
+      succeed(exec.polish(fr.path),
               "path found by the " + method + "; every segment certified collision-free as executed (joint-linear)" +
                   freewayStats);
       return finish(r);
@@ -389,7 +515,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       if (ok && w.size() >= 2 && distance(from, start) > 1e-12 && !exec.certified(start, w[1])) ok = false;
     }
     if (!ok) return false;
-    succeed(opt.shorten && !followDiagram ? exec.shorten(w) : w,
+    succeed(followDiagram ? w : exec.polish(w),
             "path found by the " + method + "; every segment certified collision-free as executed (joint-linear)");
     return true;
   };

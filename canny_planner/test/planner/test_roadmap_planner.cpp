@@ -4,6 +4,7 @@
 // independent exact path check and by dense sampling.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -91,6 +92,65 @@ TEST(RoadmapPlanner, Planar2RPillarPathsAreCertifiedAndRecheck) {
   // The roadmap answers most queries (a path along the pillar's boundary that
   // cannot be pushed 2 mm inside within the bisection budget is "not found").
   EXPECT_GE(found, 5);
+}
+
+// The roadmap's curves run along the C-obstacle boundary, and greedy
+// shortcuts end where a chord touches it, so unraised paths graze the
+// obstacles. With the clearance target the planner pushes the lowest points
+// of its path up the gradient of rho, keeping only moves whose segments
+// certify as executed. Measured here independently: rho densely sampled
+// along every executed segment (2,000 points each, the planner samples 33).
+TEST(RoadmapPlanner, Planar2RPillarPathsAreRaisedOffTheBoundary) {
+  auto P = pillar2r();
+  const RoadmapHandle h = certifiedRoadmap(P);
+  ASSERT_TRUE(h.roadmap);
+  collision::PathChecker checker(P);
+  constraints::EvaluationWorkspace ws;
+  std::vector<double> values;
+  auto denseClearance = [&](const std::vector<std::vector<double>>& w) {
+    double low = 1e9;
+    for (size_t i = 0; i + 1 < w.size(); ++i)
+      for (int s = 0; s <= 2000; ++s) {
+        const double t = s / 2000.0;
+        const std::vector<double> q{w[i][0] + t * (w[i + 1][0] - w[i][0]), w[i][1] + t * (w[i + 1][1] - w[i][1])};
+        const auto x = P->space().toCoordinates(q);
+        P->groupValues(x.data(), values, ws);
+        for (double v : values) low = std::min(low, v);
+      }
+    return low;
+  };
+  PlanOptions flat;
+  flat.clearanceTarget = 0.0;
+  const PlanOptions raised;  // the default target
+  ASSERT_GT(raised.clearanceTarget, 0.0);
+  const auto states = freeStates(*P, 40, 11);
+  int compared = 0, grazing = 0, cleared = 0;
+  for (size_t k = 0; k + 1 < states.size(); k += 2) {
+    SCOPED_TRACE("query " + std::to_string(k / 2));
+    const PlanResult a = plan(*P, h, checker, states[k], states[k + 1], flat);
+    const PlanResult b = plan(*P, h, checker, states[k], states[k + 1], raised);
+    ASSERT_EQ(a.status, b.status) << b.message;
+    if (b.status != PlanStatus::Success) continue;
+    EXPECT_TRUE(b.certified);
+    fixtures::expectExecutedSegmentsFree(checker, b.waypoints, "raised");
+    EXPECT_EQ(b.waypoints.front(), states[k]);
+    EXPECT_EQ(b.waypoints.back(), states[k + 1]);
+    const double ca = denseClearance(a.waypoints), cb = denseClearance(b.waypoints);
+    std::printf("query %zu: clearance %.3g -> %.3g (reported %.3g), length %.3f -> %.3f, %zu -> %zu waypoints\n", k / 2,
+                ca, cb, b.clearance, a.length, b.length, a.waypoints.size(), b.waypoints.size());
+    // The raising never lowers the clearance (to the sampling's resolution).
+    EXPECT_GE(cb, ca - 1e-4);
+    if (a.waypoints.size() == 2) continue;  // the direct segment: nothing to raise
+    ++compared;
+    if (ca < 1e-3) ++grazing;
+    // The states clear by 1 cm; the pillar leaves room for more.
+    if (cb >= 0.5 * std::min(0.01, raised.clearanceTarget)) ++cleared;
+  }
+  // Among the paths through the roadmap: without the target most graze; with
+  // it, most keep half a centimetre.
+  ASSERT_GE(compared, 6);
+  EXPECT_GE(grazing, compared / 2);
+  EXPECT_GE(cleared, compared - compared / 4);
 }
 
 // The translating triangle among five rotated boxes (config/scenes/polygons.yaml):

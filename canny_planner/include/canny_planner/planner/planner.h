@@ -35,11 +35,21 @@ struct PlanOptions {
   int maxShortcutChecks = 200;    ///< segment checks spent on shortcuts [0, 10000]
   int maxSubdivisionDepth = 12;   ///< bisections of a roadmap segment that does not
                                   ///< certify as executed [0, 30]
-  int clearanceSamples = 16;      ///< rho samples per returned segment [1, 1000]
+  /// rho samples per returned segment, at least one per 0.01 rad or m of
+  /// its length [1, 1000]
+  int clearanceSamples = 16;
   /// Roadmap curves of the free-space roadmap run along obstacle boundaries
   /// (rho = 0); their points are pushed up the gradient of rho to at least
   /// this generalized distance (m) before segments are certified [0, 0.05].
   double boundaryOffset = 2e-3;
+  /// The returned path's clearance is raised towards this generalized
+  /// distance (m): inner waypoints, and the lowest points of segments, are
+  /// pushed up the gradient of rho, and shortcuts may not lower the clearance
+  /// below min(target, the clearance of what they replace). Every kept
+  /// segment is certified as executed, so this trades checks for margin,
+  /// never safety; 0 turns it off [0, 0.2].
+  double clearanceTarget = 0.02;
+  int maxClearanceChecks = 120;   ///< segment checks spent on raising the clearance [0, 10000]
   /// When neither a path nor a certified "none" comes from the structure, look
   /// for a coordinate slice of C-obstacle between start and goal
   /// (separating_slice.h) [on/off].
@@ -71,7 +81,7 @@ struct PlanResult {
   std::vector<std::vector<double>> waypoints;
   /// Sum of Euclidean segment lengths in joint space (rad, m).
   double length = 0.0;
-  /// Minimum of rho over the waypoints and clearanceSamples points per segment
+  /// Minimum of rho over the waypoints and the clearance samples of each segment
   /// (a sampled figure for the report; safety comes from the exact checks).
   double clearance = 0.0;
   double seconds = 0.0;
