@@ -204,51 +204,52 @@ void Constraints::candidateGroups(const Interval* box, std::vector<int>& out) co
 
 namespace canny::constraints {
 
-// Every leaf of one pair over a box at once: the chain is evaluated once and
+// Every piece of one pair over a box at once: the chain is evaluated once and
 // each A/B/C primitive once (a leaf alone recomputes 2|V| + |E| of them). The
 // arithmetic is that of primitiveFraction() term by term, so the enclosures
-// equal those of bound().
-void Constraints::groupBounds(int group, const Interval* box, Interval* out) const {
-  std::vector<HTransform<Interval>> X;
-  space_->bodyTransformsAt(box, X);
+// equal those of pieceBound().
+void Constraints::pieceTable(int group, const std::vector<HTransform<Interval>>& X, Interval* out) const {
   const PairSpec& p = pairs_.at(group);
   const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
   const geometry::Polyhedron& Q = otherShape(p);
   HTransform<Interval> XP, XQ;
   pairTransforms(p, robot_, X, XP, XQ);
   using V3 = cspace::Vec3<Interval>;
-  // Vertex of the piece at Xv against face f of the piece at Xf.
+  // Vertex v of the piece at Xv against face f of the piece at Xf, written to
+  // out[v * vStride + f * fStride].
   auto vertexFaceTable = [](const geometry::Polyhedron& Vp, const HTransform<Interval>& Xv,
-                            const geometry::Polyhedron& Fp, const HTransform<Interval>& Xf) {
+                            const geometry::Polyhedron& Fp, const HTransform<Interval>& Xf, Interval* to,
+                            size_t vStride, size_t fStride) {
     const size_t nf = Fp.faces.size();
-    std::vector<V3> N(nf);
-    std::vector<Interval> Nt(nf);
-    for (size_t f = 0; f < nf; ++f) {
-      N[f] = Xf.rotate(Fp.faces[f].normal);
-      Nt[f] = dot(N[f], Xf.t);
-    }
+    thread_local std::vector<V3> N;
+    thread_local std::vector<Interval> off, tw;
+    N.resize(nf);
+    off.resize(nf);
+    tw.resize(nf);
     const Interval den = Xf.w * Xf.w * Xv.w;
     // The vertex-independent products once per face (the same operations, so
     // the same enclosures).
-    std::vector<Interval> off(nf), tw(nf);
     for (size_t f = 0; f < nf; ++f) {
+      N[f] = Xf.rotate(Fp.faces[f].normal);
       off[f] = den * Fp.faces[f].offset;
-      tw[f] = Xv.w * Nt[f];
+      tw[f] = Xv.w * dot(N[f], Xf.t);
     }
-    std::vector<Interval> tab(Vp.vertices.size() * nf);
     for (size_t v = 0; v < Vp.vertices.size(); ++v) {
       const V3 Xp = Xv.apply(Vp.vertices[v]);
       for (size_t f = 0; f < nf; ++f) {
         const Interval num = Xf.w * dot(N[f], Xp) - off[f] - tw[f];
-        tab[v * nf + f] = num / den;
+        to[v * vStride + f * fStride] = num / den;
       }
     }
-    return tab;
   };
-  const std::vector<Interval> aQP = vertexFaceTable(Q, XQ, P, XP);  // type A: face f of P, vertex v of Q
-  const std::vector<Interval> aPQ = vertexFaceTable(P, XP, Q, XQ);  // type B: vertex v of P, face f of Q
+  const size_t FP = P.faces.size(), FQ = Q.faces.size(), VQ = Q.vertices.size();
+  const size_t nA = FP * VQ, nB = P.vertices.size() * FQ;
+  vertexFaceTable(Q, XQ, P, XP, out, 1, VQ);       // type A: face f of P, vertex v of Q at f * |V_Q| + v
+  vertexFaceTable(P, XP, Q, XQ, out + nA, FQ, 1);  // type B: vertex v of P, face f of Q
+  Interval* cv = out + nA + nB;                    // type C: edge a of P, edge b of Q
   const size_t EP = P.edges.size(), EQ = Q.edges.size();
-  std::vector<V3> qP(EP), dP(EP), qQ(EQ), dQ(EQ);
+  thread_local std::vector<V3> qP, dP, qQ, dQ, sP, sQ, crossTab;
+  qP.resize(EP), dP.resize(EP), qQ.resize(EQ), dQ.resize(EQ), sP.resize(EP), sQ.resize(EQ);
   for (size_t e = 0; e < EP; ++e) {
     qP[e] = XP.apply(P.vertices[P.edges[e].v0]);
     dP[e] = XP.rotate(P.edges[e].direction);
@@ -264,7 +265,6 @@ void Constraints::groupBounds(int group, const Interval* box, Interval* out) con
   // has 3 directions among its 12 edges, and an opposite direction negates
   // every term exactly (directed rounding is symmetric under negation), so
   // the enclosures are bit for bit those of primitiveFraction().
-  std::vector<V3> sQ(EQ), sP(EP);
   for (size_t b = 0; b < EQ; ++b) sQ[b] = scale(qQ[b], XP.w);
   for (size_t a = 0; a < EP; ++a) sP[a] = scale(qP[a], XQ.w);
   int repP[64], repQ[64];
@@ -290,9 +290,9 @@ void Constraints::groupBounds(int group, const Interval* box, Interval* out) con
     classify(P, repP, sgnP);
     classify(Q, repQ, sgnQ);
   }
-  std::vector<V3> crossTab(dedupe ? EP * EQ : 0);
-  std::vector<char> haveCross(crossTab.size(), 0);
-  std::vector<Interval> cv(EP * EQ);
+  thread_local std::vector<char> haveCross;
+  crossTab.resize(dedupe ? EP * EQ : 0);
+  haveCross.assign(crossTab.size(), 0);
   for (size_t a = 0; a < EP; ++a)
     for (size_t b = 0; b < EQ; ++b) {
       const V3 diff = sQ[b] - sP[a];
@@ -308,27 +308,121 @@ void Constraints::groupBounds(int group, const Interval* box, Interval* out) con
       const Interval c = dot(diff, crossTab[k]) / cden;
       cv[a * EQ + b] = sgnP[a] * sgnQ[b] > 0.0 ? c : -c;
     }
-  const size_t FP = P.faces.size(), FQ = Q.faces.size();
-  for (size_t leaf = 0; leaf < EP + EQ; ++leaf) {
-    const bool inP = leaf < EP;
-    const geometry::Polyhedron& W = inP ? P : Q;
-    const geometry::Polyhedron& O = inP ? Q : P;
-    const size_t e = inP ? leaf : leaf - EP;
-    const geometry::Edge& we = W.edges[e];
-    const std::vector<Interval>& tab = inP ? aQP : aPQ;
-    const size_t nf = inP ? FP : FQ;
-    auto A = [&](int v, int f) { return tab[static_cast<size_t>(v) * nf + static_cast<size_t>(f)]; };
-    Interval best;
-    for (size_t g = 0; g < O.edges.size(); ++g) {
-      const int H = O.edges[g].v1, T = O.edges[g].v0;
-      const Interval hl = A(H, we.leftFace), hr = A(H, we.rightFace), tl = A(T, we.leftFace),
-                     tr = A(T, we.rightFace);
-      const Interval c = inP ? cv[e * EQ + g] : cv[g * EQ + e];
-      const Interval f = imin(imin(imax(hl, hr), imax(tl, tr)), imin(imax(imax(hl, tr), -c), imax(imax(hr, tl), c)));
-      best = g == 0 ? f : imin(best, f);
-    }
-    out[leaf] = best;
+}
+
+Interval Constraints::leafFromPieces(int group, int leaf, const Interval* pieces, std::vector<int>* candidates,
+                                     bool* degenerate) const {
+  const PairSpec& p = pairs_.at(group);
+  const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
+  const geometry::Polyhedron& Q = otherShape(p);
+  const size_t EP = P.edges.size(), EQ = Q.edges.size(), FQ = Q.faces.size(), VQ = Q.vertices.size();
+  const size_t nA = P.faces.size() * VQ, nB = P.vertices.size() * FQ;
+  const bool inP = static_cast<size_t>(leaf) < EP;
+  const geometry::Polyhedron& W = inP ? P : Q;
+  const geometry::Polyhedron& O = inP ? Q : P;
+  const size_t e = inP ? leaf : leaf - EP;
+  const geometry::Edge& we = W.edges.at(e);
+  // Vertex v of O against face f of W (type A when W is the first piece).
+  auto faceVertex = [&](int v, int f) { return inP ? static_cast<size_t>(f) * VQ + v : nA + v * FQ + f; };
+  auto cPiece = [&](size_t g) { return nA + nB + (inP ? e * EQ + g : g * EQ + e); };
+  Interval best;
+  for (size_t g = 0; g < O.edges.size(); ++g) {
+    const int H = O.edges[g].v1, T = O.edges[g].v0;
+    const Interval hl = pieces[faceVertex(H, we.leftFace)], hr = pieces[faceVertex(H, we.rightFace)],
+                   tl = pieces[faceVertex(T, we.leftFace)], tr = pieces[faceVertex(T, we.rightFace)];
+    const Interval c = pieces[cPiece(g)];
+    // Clause 3 takes -C and clause 4 +C (orientation note in wedge_form.cpp).
+    const Interval f = imin(imin(imax(hl, hr), imax(tl, tr)), imin(imax(imax(hl, tr), -c), imax(imax(hr, tl), c)));
+    best = g == 0 ? f : imin(best, f);
   }
+  if (!candidates) return best;
+  // The leaf's value is, at every point, one of its primitives' values; a
+  // primitive whose range misses the leaf's range is never that one.
+  candidates->clear();
+  if (degenerate) *degenerate = false;
+  auto consider = [&](size_t piece, bool bothSigns) {
+    const Interval& v = pieces[piece];
+    if (!algebra::overlaps(v, best) && !(bothSigns && algebra::overlaps(-v, best))) return;
+    if (v.lo() == 0.0 && v.hi() == 0.0) {
+      if (degenerate) *degenerate = true;
+      return;
+    }
+    candidates->push_back(static_cast<int>(piece));
+  };
+  for (size_t v = 0; v < O.vertices.size(); ++v) {
+    consider(faceVertex(static_cast<int>(v), we.leftFace), false);
+    consider(faceVertex(static_cast<int>(v), we.rightFace), false);
+  }
+  for (size_t g = 0; g < O.edges.size(); ++g) consider(cPiece(g), true);
+  std::sort(candidates->begin(), candidates->end());
+  candidates->erase(std::unique(candidates->begin(), candidates->end()), candidates->end());
+  return best;
+}
+
+void Constraints::groupBounds(int group, const Interval* box, Interval* out) const {
+  std::vector<HTransform<Interval>> X;
+  space_->bodyTransformsAt(box, X);
+  thread_local std::vector<Interval> pieces;
+  pieces.resize(numPieces(group));
+  pieceTable(group, X, pieces.data());
+  for (int leaf = 0; leaf < numLeaves(group); ++leaf) out[leaf] = leafFromPieces(group, leaf, pieces.data());
+}
+
+// ------------------------------------------------- bounds over a mapped box
+
+const Constraints::MappedPieces* Constraints::mappedPieces(int group, const MappedBox& b, bool compute) const {
+  thread_local MappedPieces memo;
+  const int np = numPieces(group);
+  if (memo.holds(instance_, group, b, dimension(), compute, np)) return &memo;
+  if (!compute) return nullptr;
+  pieceTable(group, detail::transformsAt<Interval>(space_, b.hull, dimension(), detail::seedValues<Interval>),
+             memo.bounds.data());
+  memo.centres = memo.bounds;
+  if (centred_) {
+    // Type A and B pieces come first (pieceIndex): their centred forms.
+    const PairSpec& p = pairs_.at(group);
+    const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
+    const geometry::Polyhedron& Q = otherShape(p);
+    const int nAB = static_cast<int>(P.faces.size() * Q.vertices.size() + P.vertices.size() * Q.faces.size());
+    thread_local std::vector<int> ab;
+    thread_local std::vector<Interval> centred;
+    ab.resize(nAB);
+    centred.resize(nAB);
+    for (int i = 0; i < nAB; ++i) ab[i] = i;
+    centredPieceBounds(group, ab.data(), nAB, b, centred.data(), memo.centres.data(), memo.slopes.data());
+    for (int i = 0; i < nAB; ++i) memo.bounds[i] = algebra::intersect(memo.bounds[i], centred[i]);
+  }
+  return &memo;
+}
+
+void Constraints::groupBoundsMapped(int group, const MappedBox& b, Interval* out) const {
+  const MappedPieces& mp = *mappedPieces(group, b, true);
+  for (int leaf = 0; leaf < numLeaves(group); ++leaf) out[leaf] = leafFromPieces(group, leaf, mp.bounds.data());
+}
+
+Interval Constraints::boundMapped(int group, int leaf, const MappedBox& b) const {
+  if (const MappedPieces* mp = mappedPieces(group, b, false)) return leafFromPieces(group, leaf, mp->bounds.data());
+  return bound(group, leaf, b.hull);
+}
+
+Interval Constraints::pieceBoundMapped(int group, int piece, const MappedBox& b) const {
+  if (const MappedPieces* mp = mappedPieces(group, b, false)) return mp->bounds.at(piece);
+  const Interval natural = pieceBound(group, piece, b.hull);
+  if (!centred_ || pieceRef(group, piece).type == PrimitiveType::C) return natural;
+  Interval centred;
+  centredPieceBounds(group, &piece, 1, b, &centred);
+  return algebra::intersect(natural, centred);
+}
+
+void Constraints::candidatePiecesMapped(int group, int leaf, const MappedBox& b, std::vector<int>& out,
+                                        bool* degenerate) const {
+  const MappedPieces& mp = *mappedPieces(group, b, true);
+  leafFromPieces(group, leaf, mp.bounds.data(), &out, degenerate);
+}
+
+bool Constraints::canVanishTogetherMapped(int group, int p, int q, const MappedBox& b) const {
+  const MappedPieces& mp = *mappedPieces(group, b, true);
+  return !mp.above(p, q) && !mp.above(q, p);
 }
 
 } // namespace canny::constraints

@@ -20,6 +20,30 @@ void MappedBox::key(int n, bool withMap, std::vector<double>& out) const {
   out.insert(out.end(), radius, radius + k);
 }
 
+bool MappedPieceTable::holds(std::uint64_t set, int g, const MappedBox& b, int n, bool claim, int pieces) {
+  thread_local std::vector<double> asked;
+  b.key(n, true, asked);
+  if (owner == set && group == g && key == asked) return true;
+  if (!claim) return false;
+  owner = set;
+  group = g;
+  key = asked;
+  k = b.k;
+  radius.assign(b.radius, b.radius + b.k);
+  bounds.resize(pieces);
+  centres.assign(pieces, algebra::Interval::entire());
+  slopes.assign(static_cast<size_t>(pieces) * b.k, algebra::Interval::entire());
+  return false;
+}
+
+bool MappedPieceTable::above(int p, int q) const {
+  if (bounds[p].lo() > bounds[q].hi()) return true;
+  algebra::Interval d = centres[p] - centres[q];
+  for (int j = 0; j < k; ++j)
+    d = d + (slopes[p * k + j] - slopes[q * k + j]) * algebra::Interval(-radius[j], radius[j]);
+  return d.certainlyPositive();
+}
+
 algebra::Interval MinMaxSet::equalityBound(int k, const algebra::Interval* box) const {
   return algebra::Interval(0.0);
 }

@@ -735,31 +735,13 @@ bool PrismForm::pieceThird(int group, int piece, const double* x, const double* 
   return c_->pieceThird(pairs_.at(group).group, sourceIndex(group, piece), x, dir, out);
 }
 
-bool PrismForm::MappedPieces::above(int p, int q) const {
-  if (bounds[p].lo() > bounds[q].hi()) return true;
-  Interval d = centres[p] - centres[q];
-  for (int j = 0; j < k; ++j)
-    d = d + (slopes[p * k + j] - slopes[q * k + j]) * Interval(-radius[j], radius[j]);
-  return d.certainlyPositive();
-}
-
 const PrismForm::MappedPieces* PrismForm::mappedPieces(int group, const MappedBox& b, bool compute) const {
   thread_local MappedPieces memo;
-  thread_local std::vector<double> key;
-  b.key(dimension(), true, key);
-  if (memo.owner == instance_ && memo.group == group && memo.key == key) return &memo;
-  if (!compute) return nullptr;
-  memo.owner = instance_;
-  memo.group = group;
-  memo.key = key;
-  memo.k = b.k;
-  memo.radius.assign(b.radius, b.radius + b.k);
   const int np = numPieces(group);
+  if (memo.holds(instance_, group, b, dimension(), compute, np)) return &memo;
+  if (!compute) return nullptr;
   memo.source.resize(np);
   for (int p = 0; p < np; ++p) memo.source[p] = sourceIndex(group, p);
-  memo.bounds.resize(np);
-  memo.centres.resize(np);
-  memo.slopes.resize(static_cast<size_t>(np) * b.k);
   c_->centredPieceBounds(pairs_[group].group, memo.source.data(), np, b, memo.bounds.data(), memo.centres.data(),
                          memo.slopes.data());
   for (auto& v : memo.bounds) v = lifted(v);

@@ -31,8 +31,9 @@ namespace magic {
 /// root enclosure per monotone line piece, the edges through vertices on
 /// contact curves, leaves that are zero pieces active at any rounding; 6: no
 /// critical values at joins of silhouette curves; 7: joins marked as such, no
-/// second critical point at a trace's end event).
-constexpr int kBuildVersion = 7;
+/// second critical point at a trace's end event; 8: centred forms of the
+/// wedge form's pieces over mapped boxes).
+constexpr int kBuildVersion = 8;
 } // namespace magic
 
 std::string hex(std::uint64_t v) {

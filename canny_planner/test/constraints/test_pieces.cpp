@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+
+#include <Eigen/Dense>
 
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/cspace/configuration_space.h"
@@ -130,6 +133,106 @@ TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
       }
     }
   }
+}
+
+// Over a rotated box (x = c + M y, M orthogonal, |y_k| <= r_k, as the
+// roadmap's generic rotation maps its boxes) the wedge form's bounds of every
+// piece and leaf enclose sampled values; each sampled leaf value is the value
+// of one of the leaf's candidates; pieces said not to vanish together keep
+// the sign of their difference; a piece bounded alone encloses its samples;
+// and groupBounds over a plain box equals the leaves bounded one by one.
+TEST_P(Pieces, MappedBoundsEncloseAndKeepTheCandidates) {
+  const std::string name = GetParam();
+  auto cs = fixtures::loadSpace(name);
+  auto con = Constraints::build(cs, fixtures::oracleScene(name, 7));
+  const int n = con->dimension();
+  std::mt19937 rng(23);
+  std::normal_distribution<double> Gauss(0, 1);
+  std::uniform_real_distribution<double> W(0.002, 0.03), U(-1, 1);
+  std::uniform_int_distribution<int> G(0, con->numGroups() - 1);
+  double widthMapped = 0, widthHull = 0;
+  int apart = 0;
+  for (int it = 0; it < 40; ++it) {
+    Eigen::MatrixXd A(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) A(i, j) = Gauss(rng);
+    const Eigen::MatrixXd M = Eigen::HouseholderQR<Eigen::MatrixXd>(A).householderQ();
+    std::vector<Interval> map(n * n), hull(n), centre(n);
+    std::vector<double> radius(n);
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < n; ++k) map[i * n + k] = Interval(M(i, k));
+    for (int k = 0; k < n; ++k) radius[k] = W(rng);
+    const auto c = fixtures::randomCoordinates(*cs, rng);
+    for (int i = 0; i < n; ++i) {
+      centre[i] = hull[i] = Interval(c[i]);
+      for (int k = 0; k < n; ++k) hull[i] = hull[i] + map[i * n + k] * Interval(-radius[k], radius[k]);
+    }
+    MappedBox b;
+    b.hull = hull.data(), b.centre = centre.data(), b.map = map.data(), b.radius = radius.data(), b.k = n;
+    std::vector<std::vector<double>> samples;
+    for (int s = 0; s < 8; ++s) {
+      Eigen::VectorXd y(n);
+      for (int k = 0; k < n; ++k) y[k] = U(rng) * radius[k];
+      const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(c.data(), n) + M * y;
+      samples.emplace_back(x.data(), x.data() + n);
+    }
+    const int g = G(rng);
+    // A piece alone (nothing kept for this group and box yet).
+    for (int p = it % 5; p < con->numPieces(g); p += 9) {
+      const Interval alone = con->pieceBoundMapped(g, p, b);
+      for (const auto& x : samples) {
+        const double v = con->pieceValue(g, p, x.data());
+        ASSERT_TRUE(v >= alone.lo() - 1e-12 && v <= alone.hi() + 1e-12) << name << " " << con->pieceName(g, p);
+      }
+    }
+    std::vector<Interval> leaves(con->numLeaves(g)), plain(con->numLeaves(g));
+    con->groupBoundsMapped(g, b, leaves.data());
+    con->groupBounds(g, hull.data(), plain.data());
+    for (int l = 0; l < con->numLeaves(g); ++l) {
+      // The plain group bounds are the leaves' own, to the bit.
+      const Interval one = con->bound(g, l, hull.data());
+      EXPECT_EQ(plain[l].lo(), one.lo());
+      EXPECT_EQ(plain[l].hi(), one.hi());
+      EXPECT_EQ(con->boundMapped(g, l, b).lo(), leaves[l].lo());
+      std::vector<int> cand;
+      con->candidatePiecesMapped(g, l, b, cand);
+      for (const auto& x : samples) {
+        const double v = con->value(g, l, x.data());
+        ASSERT_TRUE(v >= leaves[l].lo() - 1e-12 && v <= leaves[l].hi() + 1e-12) << name << " " << con->leafName(g, l);
+        // The leaf takes +C or -C of a type C piece.
+        const bool matched = std::any_of(cand.begin(), cand.end(), [&](int p) {
+          const double pv = con->pieceValue(g, p, x.data());
+          const bool typeC = con->pieceRef(g, p).type == PrimitiveType::C;
+          return std::fabs(pv - v) <= 1e-12 * (1 + std::fabs(v)) || (typeC && std::fabs(pv + v) <= 1e-12 * (1 + std::fabs(v)));
+        });
+        EXPECT_TRUE(matched) << name << " " << con->leafName(g, l);
+      }
+    }
+    for (int p = 0; p < con->numPieces(g); ++p) {
+      const Interval mapped = con->pieceBoundMapped(g, p, b);
+      widthMapped += std::min(mapped.width(), 1e3);
+      widthHull += std::min(con->pieceBound(g, p, hull.data()).width(), 1e3);
+      for (const auto& x : samples) {
+        const double v = con->pieceValue(g, p, x.data());
+        ASSERT_TRUE(v >= mapped.lo() - 1e-12 && v <= mapped.hi() + 1e-12) << name << " " << con->pieceName(g, p);
+      }
+    }
+    for (int p = 0; p < con->numPieces(g); p += 3)
+      for (int q = p + 1; q < con->numPieces(g); q += 7) {
+        if (con->canVanishTogetherMapped(g, p, q, b)) continue;
+        ++apart;
+        const double d0 = con->pieceValue(g, p, samples[0].data()) - con->pieceValue(g, q, samples[0].data());
+        for (const auto& x : samples) {
+          const double d = con->pieceValue(g, p, x.data()) - con->pieceValue(g, q, x.data());
+          ASSERT_GT(d * d0, 0.0) << name << " " << con->pieceName(g, p) << " / " << con->pieceName(g, q);
+        }
+      }
+  }
+  EXPECT_LE(widthMapped, widthHull * (1 + 1e-12)) << name;
+  if (con->hasCentredForms()) {
+    EXPECT_GT(apart, 0) << name;
+  }
+  std::printf("%s: mapped / hull width %.3f, pairs apart %d\n", name.c_str(), widthMapped / widthHull, apart);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, Pieces,

@@ -217,6 +217,21 @@ public:
   /// with mimic joints or charts other than tan-half and linear.
   bool pieceFlatDirection(int group, int piece, algebra::Interval* dir) const override;
   std::string pieceName(int group, int piece) const override;
+  /// \name Bounds over a mapped box
+  /// Every piece of the group over the box at once (its chain once, each face,
+  /// vertex and edge direction placed once), intersected with the centred
+  /// forms of the type A and B pieces (centredPieceBounds), and kept per
+  /// thread for that group and box: the leaves, candidates and pieces the
+  /// roadmap asks for next over the same box are read from it. A leaf or a
+  /// piece asked for alone over another box is bounded alone.
+  ///@{
+  void groupBoundsMapped(int group, const MappedBox& b, algebra::Interval* out) const override;
+  algebra::Interval boundMapped(int group, int leaf, const MappedBox& b) const override;
+  algebra::Interval pieceBoundMapped(int group, int piece, const MappedBox& b) const override;
+  void candidatePiecesMapped(int group, int leaf, const MappedBox& b, std::vector<int>& out,
+                             bool* degenerate = nullptr) const override;
+  bool canVanishTogetherMapped(int group, int p, int q, const MappedBox& b) const override;
+  ///@}
   /// The primitive of a piece and the piece of a primitive (sign ignored).
   PrimitiveRef pieceRef(int group, int piece) const;
   int pieceIndex(int group, const PrimitiveRef& r) const;
@@ -266,6 +281,20 @@ private:
   /// receives every primitive of the leaf with its enclosure.
   algebra::Interval leafBound(int group, int leaf, const std::vector<cspace::HTransform<algebra::Interval>>& X,
                               std::vector<std::pair<PrimitiveRef, algebra::Interval>>* prims) const;
+  /// Natural enclosures of every piece of a group (numPieces() order) given
+  /// the body transforms over a box.
+  void pieceTable(int group, const std::vector<cspace::HTransform<algebra::Interval>>& X,
+                  algebra::Interval* out) const;
+  /// A leaf's wedge value from enclosures of its group's pieces (numPieces()
+  /// order), as leafBound() forms it; `candidates` (optional, sorted)
+  /// receives the pieces that may be the leaf's value, `degenerate` whether
+  /// one of them is identically zero over the box (then left out).
+  algebra::Interval leafFromPieces(int group, int leaf, const algebra::Interval* pieces,
+                                   std::vector<int>* candidates = nullptr, bool* degenerate = nullptr) const;
+  using MappedPieces = MappedPieceTable;
+  /// The thread's pieces of `group` over `b`: computed when `compute`, else
+  /// null unless they are the ones kept.
+  const MappedPieces* mappedPieces(int group, const MappedBox& b, bool compute) const;
 
   /// Primitive r of a pair, given the body transforms (double, duals or intervals).
   template <class S>

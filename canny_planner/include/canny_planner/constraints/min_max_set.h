@@ -4,6 +4,7 @@
 /// a closed semi-algebraic set given by smooth functions combined by a
 /// depth-two min-max tree (the generalized distance of (5.3)).
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,26 @@ struct MappedBox {
   /// The box as a cache key (n = the set's dimension): hull and centre
   /// endpoints, and with `withMap` the map and the half-widths too.
   void key(int n, bool withMap, std::vector<double>& out) const;
+};
+
+/// Enclosures of every piece of one group over one mapped box, with each
+/// piece's value at the centre and its slopes along the box's k directions:
+/// the per-thread table a set keeps for the group and box it was last asked
+/// about (PrismForm, Constraints).
+struct MappedPieceTable {
+  std::uint64_t owner = 0;  ///< the set's instance number
+  int group = -1;
+  std::vector<double> key;  ///< MappedBox::key with the map
+  std::vector<algebra::Interval> bounds, centres, slopes;  ///< per piece; slopes: k per piece
+  std::vector<double> radius;
+  int k = 0;
+  /// Whether it is the table of `group` of set `owner` over `b` (n: the
+  /// set's dimension); if not and `claim`, it becomes that table, with
+  /// `pieces` entries to be filled (centres and slopes entire).
+  bool holds(std::uint64_t owner, int group, const MappedBox& b, int n, bool claim, int pieces);
+  /// Piece p exceeds piece q throughout the box (their bounds, or the
+  /// centred form of p - q).
+  bool above(int p, int q) const;
 };
 
 /// \brief S = { x in box : h_k(x) = 0 for all k, rho(x) >= 0 } with

@@ -202,16 +202,8 @@ private:
                                   std::vector<algebra::Interval>& pieces) const;
   /// Every piece of a group over a mapped box: enclosures (lifted), values
   /// at the centre and slopes along the box's directions.
-  struct MappedPieces {
-    std::uint64_t owner = 0;
-    int group = -1;
-    std::vector<double> key;
-    std::vector<int> source;
-    std::vector<algebra::Interval> bounds, centres, slopes;
-    std::vector<double> radius;
-    int k = 0;
-    /// Piece p exceeds piece q throughout the box (centred form of p - q).
-    bool above(int p, int q) const;
+  struct MappedPieces : MappedPieceTable {
+    std::vector<int> source;  ///< the Constraints piece of each piece
   };
   /// The pieces of a group over a mapped box, kept per thread for the last
   /// group and box asked about. With `compute` false, null unless kept.
