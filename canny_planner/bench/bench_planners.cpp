@@ -21,7 +21,10 @@
 // Interpolation::JointLinear (for OMPL: the collisions its discrete checking
 // missed).
 //
-// Usage: bench_planners [--quick] [--seed N] [--queries N] [--scenes a,b,...] [--verbose]
+// Usage: bench_planners [--quick] [--seed N] [--queries N] [--scenes a,b,...]
+//                       [--roadmap-build-budget S] [--verbose]
+// (--roadmap-build-budget: the roadmap and Voronoi builds' budget in seconds,
+// for runs of single scenes whose builds take minutes.)
 // Prints one JSON object to stdout (progress on stderr).
 #include <atomic>
 #include <chrono>
@@ -537,8 +540,10 @@ int main(int argc, char** argv) {
     else if (a == "--queries") st.queries = st.quickQueries = std::stoi(next());
     else if (a == "--verbose") st.verbose = true;
     else if (a == "--scenes") for (auto& n : planner::splitNames(next())) st.only.insert(n);
+    else if (a == "--roadmap-build-budget") st.roadmapBuildBudget = st.quickRoadmapBuildBudget = std::stod(next());
     else {
-      std::cerr << "usage: bench_planners [--quick] [--seed N] [--queries N] [--scenes a,b,...] [--verbose]\n";
+      std::cerr << "usage: bench_planners [--quick] [--seed N] [--queries N] [--scenes a,b,...] "
+                   "[--roadmap-build-budget S] [--verbose]\n";
       return 2;
     }
   }

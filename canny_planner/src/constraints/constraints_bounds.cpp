@@ -21,6 +21,12 @@ using DI = algebra::Dual<Interval, Eigen::Dynamic>;
 
 Interval imax(const Interval& a, const Interval& b) { return algebra::max(a, b); }
 Interval imin(const Interval& a, const Interval& b) { return algebra::min(a, b); }
+/// Two enclosures of one value: their intersection (the first where rounding
+/// leaves them disjoint).
+Interval both(const Interval& a, const Interval& b) {
+  const Interval c = algebra::intersect(a, b);
+  return c.isEmpty() ? a : c;
+}
 
 } // namespace
 
@@ -310,6 +316,24 @@ void Constraints::pieceTable(int group, const std::vector<HTransform<Interval>>&
     }
 }
 
+void Constraints::leafPieces(int group, int leaf, std::vector<int>& out) const {
+  const PairSpec& p = pairs_.at(group);
+  const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
+  const geometry::Polyhedron& Q = otherShape(p);
+  const size_t EP = P.edges.size(), EQ = Q.edges.size(), FQ = Q.faces.size(), VQ = Q.vertices.size();
+  const size_t nA = P.faces.size() * VQ, nB = P.vertices.size() * FQ;
+  const bool inP = static_cast<size_t>(leaf) < EP;
+  const geometry::Polyhedron& W = inP ? P : Q;
+  const geometry::Polyhedron& O = inP ? Q : P;
+  const size_t e = inP ? leaf : leaf - EP;
+  const geometry::Edge& we = W.edges.at(e);
+  out.clear();
+  for (size_t v = 0; v < O.vertices.size(); ++v)
+    for (int f : {we.leftFace, we.rightFace})
+      out.push_back(static_cast<int>(inP ? static_cast<size_t>(f) * VQ + v : nA + v * FQ + f));
+  for (size_t g = 0; g < O.edges.size(); ++g) out.push_back(static_cast<int>(nA + nB + (inP ? e * EQ + g : g * EQ + e)));
+}
+
 Interval Constraints::leafFromPieces(int group, int leaf, const Interval* pieces, std::vector<int>* candidates,
                                      bool* degenerate) const {
   const PairSpec& p = pairs_.at(group);
@@ -390,8 +414,9 @@ const Constraints::MappedPieces* Constraints::mappedPieces(int group, const Mapp
     centred.resize(nAB);
     for (int i = 0; i < nAB; ++i) ab[i] = i;
     centredPieceBounds(group, ab.data(), nAB, b, centred.data(), memo.centres.data(), memo.slopes.data());
-    for (int i = 0; i < nAB; ++i) memo.bounds[i] = algebra::intersect(memo.bounds[i], centred[i]);
+    for (int i = 0; i < nAB; ++i) memo.bounds[i] = both(memo.bounds[i], centred[i]);
   }
+  memo.owner = instance_;
   return &memo;
 }
 
@@ -400,9 +425,18 @@ void Constraints::groupBoundsMapped(int group, const MappedBox& b, Interval* out
   for (int leaf = 0; leaf < numLeaves(group); ++leaf) out[leaf] = leafFromPieces(group, leaf, mp.bounds.data());
 }
 
+// A leaf or a piece alone (as the event solver asks for them) is bounded
+// alone unless its group is kept for this box, with the same arithmetic per
+// piece as the table (natural enclosure as in pieceTable, intersected with
+// the centred form), so both give the same bits.
 Interval Constraints::boundMapped(int group, int leaf, const MappedBox& b) const {
   if (const MappedPieces* mp = mappedPieces(group, b, false)) return leafFromPieces(group, leaf, mp->bounds.data());
-  return bound(group, leaf, b.hull);
+  thread_local std::vector<Interval> pieces;
+  thread_local std::vector<int> mine;
+  pieces.assign(numPieces(group), Interval::entire());
+  leafPieces(group, leaf, mine);
+  for (int p : mine) pieces[p] = pieceBoundMapped(group, p, b);
+  return leafFromPieces(group, leaf, pieces.data());
 }
 
 Interval Constraints::pieceBoundMapped(int group, int piece, const MappedBox& b) const {
@@ -411,7 +445,7 @@ Interval Constraints::pieceBoundMapped(int group, int piece, const MappedBox& b)
   if (!centred_ || pieceRef(group, piece).type == PrimitiveType::C) return natural;
   Interval centred;
   centredPieceBounds(group, &piece, 1, b, &centred);
-  return algebra::intersect(natural, centred);
+  return both(natural, centred);
 }
 
 void Constraints::candidatePiecesMapped(int group, int leaf, const MappedBox& b, std::vector<int>& out,

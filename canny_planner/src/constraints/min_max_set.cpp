@@ -25,7 +25,7 @@ bool MappedPieceTable::holds(std::uint64_t set, int g, const MappedBox& b, int n
   b.key(n, true, asked);
   if (owner == set && group == g && key == asked) return true;
   if (!claim) return false;
-  owner = set;
+  owner = 0;
   group = g;
   key = asked;
   k = b.k;

@@ -745,6 +745,7 @@ const PrismForm::MappedPieces* PrismForm::mappedPieces(int group, const MappedBo
   c_->centredPieceBounds(pairs_[group].group, memo.source.data(), np, b, memo.bounds.data(), memo.centres.data(),
                          memo.slopes.data());
   for (auto& v : memo.bounds) v = lifted(v);
+  memo.owner = instance_;
   return &memo;
 }
 

@@ -79,7 +79,9 @@ struct LowPoint {
   double rho = std::numeric_limits<double>::infinity();
   double t = 0.0;
 };
-LowPoint lowestRho(RhoProbe& rhoAt, const Joints& a, const Joints& b, int samples, bool withEnd) {
+/// With `stopBelow`, it returns at the first sample below it.
+LowPoint lowestRho(RhoProbe& rhoAt, const Joints& a, const Joints& b, int samples, bool withEnd,
+                   double stopBelow = -std::numeric_limits<double>::infinity()) {
   LowPoint low;
   const int n = std::max(samples, static_cast<int>(std::ceil(distance(a, b) / kClearanceStep)));
   const int last = withEnd ? n : n - 1;
@@ -87,6 +89,7 @@ LowPoint lowestRho(RhoProbe& rhoAt, const Joints& a, const Joints& b, int sample
     const double t = static_cast<double>(k) / n;
     const double rho = rhoAt(lerp(a, b, t));
     if (rho < low.rho) low = {rho, t};
+    if (rho < stopBelow) break;
   }
   return low;
 }
@@ -214,14 +217,18 @@ public:
     std::vector<Joints> out{w.front()};
     size_t i = 0;
     int budget = opt_.maxShortcutChecks;
+    int rhoTests = 4 * opt_.maxShortcutChecks;  // sampled clearances of candidate shortcuts
     while (i + 1 < w.size()) {
       // floor[j]: what a shortcut i -> j must keep.
       std::vector<double> floor(w.size(), target);
       for (size_t j = i + 1, k = i; j < w.size(); ++j, ++k) floor[j] = std::min(k > i ? floor[j - 1] : target, low[k]);
       size_t next = i + 1;
-      for (size_t j = w.size() - 1; j > i + 1 && budget > 0; --j) {
+      for (size_t j = w.size() - 1; j > i + 1 && budget > 0 && rhoTests > 0; --j) {
         if (cancelled(opt_)) break;
-        if (target > 0.0 && segmentLow(w[i], w[j]).rho < floor[j]) continue;
+        if (target > 0.0) {
+          --rhoTests;
+          if (segmentLow(w[i], w[j], floor[j]).rho < floor[j]) continue;
+        }
         --budget;
         if (certified(w[i], w[j])) {
           next = j;
@@ -245,9 +252,9 @@ public:
     if (target <= 0.0 || w.size() < 2) return w;
     int budget = opt_.maxClearanceChecks;
     const size_t maxPoints = 4 * w.size() + 16;
-    for (int round = 0; round < 6 && budget >= 2; ++round) {
+    for (int round = 0; round < 6 && budget >= 3; ++round) {
       bool changed = false;
-      for (size_t i = 0; i + 1 < w.size() && budget >= 2; ++i) {
+      for (size_t i = 0; i + 1 < w.size() && budget >= 3; ++i) {
         if (cancelled(opt_)) return w;
         const LowPoint m = segmentLow(w[i], w[i + 1]);
         if (m.rho >= target) continue;
@@ -256,17 +263,23 @@ public:
         if (atStart || atEnd) {
           // Move the inner waypoint k between segments k - 1 and k.
           const size_t k = atStart ? i : i + 1;
-          const double before = std::min(segmentLow(w[k - 1], w[k]).rho, m.rho);
-          const Joints q = pushed(w[k]);
-          if (q == w[k]) continue;
+          --budget;  // the push and the sampled clearances count as one check
+          Joints q;
+          if (!pushed(w[k], q)) continue;
+          const double before = std::min(segmentLow(w[k - 1], w[k]).rho, segmentLow(w[k], w[k + 1]).rho);
           if (std::min(segmentLow(w[k - 1], q).rho, segmentLow(q, w[k + 1]).rho) <= before) continue;
+          if (!certified(w[k - 1], q) || !certified(q, w[k + 1])) {
+            --budget;
+            continue;
+          }
           budget -= 2;
-          if (!certified(w[k - 1], q) || !certified(q, w[k + 1])) continue;
           w[k] = q;
           changed = true;
         } else if (w.size() < maxPoints) {
           // A new waypoint at the lowest point inside segment i.
-          const Joints q = pushed(lerp(w[i], w[i + 1], m.t));
+          --budget;
+          Joints q;
+          if (!pushed(lerp(w[i], w[i + 1], m.t), q)) continue;
           if (std::min(segmentLow(w[i], q).rho, segmentLow(q, w[i + 1]).rho) <= m.rho) continue;
           budget -= 2;
           if (!certified(w[i], q) || !certified(q, w[i + 1])) continue;
@@ -292,20 +305,33 @@ public:
   }
 
 private:
-  LowPoint segmentLow(const Joints& a, const Joints& b) {
-    return lowestRho(rhoAt_, a, b, std::max(2, opt_.clearanceSamples), true);
+  LowPoint segmentLow(const Joints& a, const Joints& b,
+                      double stopBelow = -std::numeric_limits<double>::infinity()) {
+    return lowestRho(rhoAt_, a, b, std::max(2, opt_.clearanceSamples), true, stopBelow);
   }
 
-  /// Joint values q pushed up the gradient of rho to the clearance target,
-  /// each angle kept on the winding of q.
-  Joints pushed(const Joints& q) const {
-    const std::vector<double> x = space_.toCoordinates(q);
-    Joints p = space_.toJointValues(toStd(pushInside(toEigen(x), opt_.clearanceTarget)));
-    for (size_t j = 0; j < p.size(); ++j)
+  /// \brief p: joint values q pushed up the gradient of rho towards the
+  /// clearance target, the angles of circle charts kept on the winding of q.
+  /// False when the push does not move q or leaves the joint limits.
+  bool pushed(const Joints& q, Joints& p) const {
+    const Eigen::VectorXd x = toEigen(space_.toCoordinates(q));
+    const Eigen::VectorXd y = pushInside(x, opt_.clearanceTarget);
+    if (y == x) return false;
+    p = space_.toJointValues(toStd(y));
+    for (const auto& gj : space_.groupJoints()) {
+      const int j = gj.chart == cspace::Chart::Circle ? gj.firstValue
+                  : gj.chart == cspace::Chart::Planar ? gj.firstValue + 2
+                                                      : -1;
+      if (j < 0) continue;
       while (p[j] - q[j] > M_PI) p[j] -= 2 * M_PI;
-    for (size_t j = 0; j < p.size(); ++j)
       while (q[j] - p[j] > M_PI) p[j] += 2 * M_PI;
-    return p;
+    }
+    try {
+      space_.toCoordinates(p);  // within the joint limits
+    } catch (const Error&) {
+      return false;
+    }
+    return true;
   }
 
   const constraints::Constraints& constraints_;

@@ -105,6 +105,33 @@ Certainty pointInSet(const constraints::MinMaxSet& set, const Eigen::VectorXd& y
   return Certainty::Undecided;
 }
 
+/// Point linking by a straight segment (Algorithm 4.5 links a point to the
+/// roadmap by the roadmap of its slice; any path in S will do): the roadmap
+/// node on an edge nearest to y, among the kDirectLinks nearest, whose
+/// closed segment to y the line check proves inside S (rho >= 0 certified),
+/// or -1. Such a node lies in y's component of S, so with a certified roadmap
+/// (connected in every component) the components of the linked nodes decide
+/// the query as the slices through the points would.
+constexpr int kDirectLinks = 3;
+/// The line check's pieces per leaf for a link (a segment that needs more is
+/// left to the slice).
+constexpr int kLinkPiecesPerLeaf = 48;
+
+int directLink(const constraints::MinMaxSet& set, const RoadmapGraph& g, const std::vector<char>& onEdge,
+               const Eigen::VectorXd& y) {
+  std::vector<std::pair<double, int>> near;
+  near.reserve(g.nodes().size());
+  for (size_t i = 0; i < g.nodes().size(); ++i)
+    if (onEdge[i]) near.push_back({(g.nodes()[i].x - y).squaredNorm(), static_cast<int>(i)});
+  const size_t k = std::min<size_t>(kDirectLinks, near.size());
+  std::partial_sort(near.begin(), near.begin() + static_cast<long>(k), near.end());
+  LineOptions lo;
+  lo.maxPiecesPerLeaf = kLinkPiecesPerLeaf;
+  for (size_t j = 0; j < k; ++j)
+    if (segmentInSet(set, y, g.nodes()[near[j].second].x, 0.0, lo) == Certainty::Proven) return near[j].second;
+  return -1;
+}
+
 }  // namespace
 
 QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, bool checkSegments) const {
@@ -124,24 +151,40 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
     res.reason = "goal is not (certifiably) inside the set";
     return res;
   }
-  // Algorithm 4.5: the roadmap of the slice through each point, joined to the roadmap.
+  // Each point is linked by a certified straight segment to a roadmap node
+  // where one is found, else (Algorithm 4.5) by the roadmap of the slice
+  // through it, joined to the roadmap.
   RoadmapGraph g = graphRotated_;
   BuildStats qs;
   int nodes[2];
+  bool direct[2];
   const Eigen::VectorXd* pts[2] = {&ys, &yg};
-  // The two slices are independent (built in parallel when threads allow);
-  // they join the graph in order, so the graph does not depend on it.
-  LevelResult children[2];
-  parallelFor(2, opt_.threads, nullptr, [&](size_t k, bool) {
-    auto slice = std::make_shared<SliceSet>(rotated_, (*pts[k])[0]);
+  {
+    std::vector<char> onEdge(g.nodes().size(), 0);
+    for (const auto& e : g.edges()) onEdge[e.a] = onEdge[e.b] = 1;
+    for (int k = 0; k < 2; ++k) {
+      nodes[k] = directLink(*rotated_, g, onEdge, *pts[k]);
+      direct[k] = nodes[k] >= 0;
+    }
+  }
+  // The slices are independent (built in parallel when threads allow); they
+  // join the graph in order, so the graph does not depend on it.
+  std::vector<int> sliced;
+  for (int k = 0; k < 2; ++k)
+    if (!direct[k]) sliced.push_back(k);
+  std::vector<LevelResult> children(sliced.size());
+  parallelFor(sliced.size(), opt_.threads, nullptr, [&](size_t j, bool) {
+    const Eigen::VectorXd& p = *pts[sliced[j]];
+    auto slice = std::make_shared<SliceSet>(rotated_, p[0]);
     BuildOptions o = opt_;
     o.threads = 1;
     o.progress = nullptr;
-    children[k] = buildLevel(slice, {pts[k]->tail(n - 1)}, o, 1);
+    children[j] = buildLevel(slice, {p.tail(n - 1)}, o, 1);
   });
-  for (int k = 0; k < 2; ++k) {
-    qs.merge(children[k].stats);
-    std::vector<int> qn = mergeSlice(*rotated_, g, (*pts[k])[0], children[k], qs);
+  for (size_t j = 0; j < sliced.size(); ++j) {
+    const int k = sliced[j];
+    qs.merge(children[j].stats);
+    std::vector<int> qn = mergeSlice(*rotated_, g, (*pts[k])[0], children[j], qs);
     nodes[k] = qn.empty() ? -1 : qn[0];
   }
   bool certified = this->certified() && qs.undecided == 0;
@@ -151,7 +194,7 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
     return res;
   }
   std::vector<int> edgePath;
-  if (!g.shortestPath(nodes[0], nodes[1], edgePath)) {
+  if (nodes[0] != nodes[1] && !g.shortestPath(nodes[0], nodes[1], edgePath)) {
     if (certified) {
       res.status = QueryStatus::ProvenNoPath;
       res.reason = "start and goal lie in different roadmap components; every decision certified";
@@ -166,6 +209,7 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
   }
   // Polyline in rotated coordinates, then the original ones.
   std::vector<Eigen::VectorXd> path{ys};
+  if (direct[0]) path.push_back(g.nodes()[nodes[0]].x);
   int at = nodes[0];
   for (int ei : edgePath) {
     const RoadmapEdge& e = g.edges()[ei];
@@ -177,11 +221,13 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
       at = e.a;
     }
   }
+  if (direct[1]) path.push_back(yg);
   std::vector<Eigen::VectorXd> clean{path[0]};
   for (size_t i = 1; i < path.size(); ++i)
     if ((path[i] - clean.back()).norm() > 1e-14) clean.push_back(path[i]);
   if (!checkSegments) res.uncertifiedSegments = -1;
-  for (size_t i = 0; checkSegments && i + 1 < clean.size(); ++i)
+  // The direct links were proven when they were chosen.
+  for (size_t i = direct[0] ? 1 : 0; checkSegments && i + 1 + (direct[1] ? 1 : 0) < clean.size(); ++i)
     if (segmentInSet(*rotated_, clean[i], clean[i + 1]) != Certainty::Proven) ++res.uncertifiedSegments;
   for (auto& p : clean) p = toOriginal(p);
   for (size_t i = 0; i + 1 < clean.size(); ++i) res.length += (clean[i + 1] - clean[i]).norm();

@@ -177,23 +177,36 @@ TEST_P(Pieces, MappedBoundsEncloseAndKeepTheCandidates) {
       samples.emplace_back(x.data(), x.data() + n);
     }
     const int g = G(rng);
-    // A piece alone (nothing kept for this group and box yet).
+    // Pieces and leaves alone (nothing kept for this group and box yet).
+    std::vector<std::pair<int, Interval>> alone, aloneLeaves;
     for (int p = it % 5; p < con->numPieces(g); p += 9) {
-      const Interval alone = con->pieceBoundMapped(g, p, b);
+      alone.push_back({p, con->pieceBoundMapped(g, p, b)});
       for (const auto& x : samples) {
         const double v = con->pieceValue(g, p, x.data());
-        ASSERT_TRUE(v >= alone.lo() - 1e-12 && v <= alone.hi() + 1e-12) << name << " " << con->pieceName(g, p);
+        ASSERT_TRUE(v >= alone.back().second.lo() - 1e-12 && v <= alone.back().second.hi() + 1e-12)
+            << name << " " << con->pieceName(g, p);
       }
     }
+    for (int l = it % 3; l < con->numLeaves(g); l += 4) aloneLeaves.push_back({l, con->boundMapped(g, l, b)});
     std::vector<Interval> leaves(con->numLeaves(g)), plain(con->numLeaves(g));
     con->groupBoundsMapped(g, b, leaves.data());
     con->groupBounds(g, hull.data(), plain.data());
+    // Alone or from the group's table: the same bits.
+    for (const auto& [p, v] : alone) {
+      EXPECT_EQ(con->pieceBoundMapped(g, p, b).lo(), v.lo()) << name << " " << con->pieceName(g, p);
+      EXPECT_EQ(con->pieceBoundMapped(g, p, b).hi(), v.hi()) << name << " " << con->pieceName(g, p);
+    }
+    for (const auto& [l, v] : aloneLeaves) {
+      EXPECT_EQ(leaves[l].lo(), v.lo()) << name << " " << con->leafName(g, l);
+      EXPECT_EQ(leaves[l].hi(), v.hi()) << name << " " << con->leafName(g, l);
+    }
     for (int l = 0; l < con->numLeaves(g); ++l) {
       // The plain group bounds are the leaves' own, to the bit.
       const Interval one = con->bound(g, l, hull.data());
       EXPECT_EQ(plain[l].lo(), one.lo());
       EXPECT_EQ(plain[l].hi(), one.hi());
       EXPECT_EQ(con->boundMapped(g, l, b).lo(), leaves[l].lo());
+      EXPECT_EQ(con->boundMapped(g, l, b).hi(), leaves[l].hi());
       std::vector<int> cand;
       con->candidatePiecesMapped(g, l, b, cand);
       for (const auto& x : samples) {

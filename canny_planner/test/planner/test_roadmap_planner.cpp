@@ -94,6 +94,47 @@ TEST(RoadmapPlanner, Planar2RPillarPathsAreCertifiedAndRecheck) {
   EXPECT_GE(found, 5);
 }
 
+// Queries link their points to the roadmap by a segment proven inside S to a
+// nearby node where they can (else by the slice through the point): on the
+// 2R arm trapped between two boxes (two components), the answer for pairs of
+// clear grid cells is the flood fill's: a path within a component, a
+// certified "no path" across.
+TEST(RoadmapPlanner, TrappedArmQueriesAnswerAsTheFloodFillLabels) {
+  auto P = fixtures::trap2r();
+  const RoadmapHandle h = certifiedRoadmap(P);
+  ASSERT_TRUE(h.roadmap);
+  const fixtures::Grid g = fixtures::floodFill(*P, {-3.0, -2.8}, {3.0, 2.8}, 60);
+  ASSERT_EQ(g.components, 2);
+  EXPECT_EQ(h.roadmap->numComponents(), 2);
+  std::vector<int> clear;
+  for (int k : fixtures::freeCells(g))
+    if (P->evaluate(P->space().toCoordinates(g.joints[k])).rho > 0.02) clear.push_back(k);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<size_t> pick(0, clear.size() - 1);
+  int across = 0, within = 0;
+  for (int t = 0; t < 40; ++t) {
+    const int a = clear[pick(rng)], b = clear[pick(rng)];
+    const auto& qa = g.joints[a];
+    const auto& qb = g.joints[b];
+    const auto xa = P->space().toCoordinates(qa), xb = P->space().toCoordinates(qb);
+    const roadmap::QueryResult r =
+        h.roadmap->query(Eigen::Map<const Eigen::VectorXd>(xa.data(), 2), Eigen::Map<const Eigen::VectorXd>(xb.data(), 2),
+                         false);
+    if (g.label[a] == g.label[b]) {
+      ++within;
+      EXPECT_EQ(r.status, roadmap::QueryStatus::PathFound) << r.reason << " query " << t;
+      ASSERT_GE(r.path.size(), 2u);
+      EXPECT_LE((r.path.front() - Eigen::Map<const Eigen::VectorXd>(xa.data(), 2)).norm(), 1e-12);
+      EXPECT_LE((r.path.back() - Eigen::Map<const Eigen::VectorXd>(xb.data(), 2)).norm(), 1e-12);
+    } else {
+      ++across;
+      EXPECT_EQ(r.status, roadmap::QueryStatus::ProvenNoPath) << r.reason << " query " << t;
+    }
+  }
+  EXPECT_GE(across, 8);
+  EXPECT_GE(within, 8);
+}
+
 // The roadmap's curves run along the C-obstacle boundary, and greedy
 // shortcuts end where a chord touches it, so unraised paths graze the
 // obstacles. With the clearance target the planner pushes the lowest points

@@ -83,7 +83,9 @@ TEST(VoronoiPlanner, TranslatingTriangleAgreesWithTheFloodFill) {
 
 // The acceptance comparison of thesis ch. 5: on the same queries the
 // Voronoi paths keep at least the clearance of the silhouette roadmap's
-// (whose curves follow the obstacle boundaries). Clearance is the diagram's
+// (whose curves follow the obstacle boundaries; the planner raises those
+// paths towards its clearance target, PlanOptions::clearanceTarget, and the
+// diagram's paths still keep at least as much). Clearance is the diagram's
 // generalized distance (the workspace walls included, as the thesis
 // assumes), taken densely along each returned path.
 TEST(VoronoiPlanner, ClearanceAtLeastTheSilhouetteRoadmapsOnTheSameQueries) {

@@ -289,6 +289,8 @@ private:
   /// order), as leafBound() forms it; `candidates` (optional, sorted)
   /// receives the pieces that may be the leaf's value, `degenerate` whether
   /// one of them is identically zero over the box (then left out).
+  /// The pieces a leaf is formed from (numPieces() order, with repeats).
+  void leafPieces(int group, int leaf, std::vector<int>& out) const;
   algebra::Interval leafFromPieces(int group, int leaf, const algebra::Interval* pieces,
                                    std::vector<int>* candidates = nullptr, bool* degenerate = nullptr) const;
   using MappedPieces = MappedPieceTable;

@@ -48,8 +48,10 @@ struct MappedPieceTable {
   std::vector<double> radius;
   int k = 0;
   /// Whether it is the table of `group` of set `owner` over `b` (n: the
-  /// set's dimension); if not and `claim`, it becomes that table, with
-  /// `pieces` entries to be filled (centres and slopes entire).
+  /// set's dimension); if not and `claim`, it is made ready to become that
+  /// table: `pieces` entries to be filled (centres and slopes entire), and
+  /// no owner until the caller, once it has filled them, sets `owner` (so a
+  /// fill that throws leaves no table behind).
   bool holds(std::uint64_t owner, int group, const MappedBox& b, int n, bool claim, int pieces);
   /// Piece p exceeds piece q throughout the box (their bounds, or the
   /// centred form of p - q).

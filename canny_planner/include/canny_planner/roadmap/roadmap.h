@@ -51,8 +51,10 @@ public:
   int numComponents() const;
   const RotatedSet& rotatedSet() const { return *rotated_; }
 
-  /// Plans from start to goal (original coordinates). ProvenNoPath only when
-  /// the roadmap and both link slices are certified. With checkSegments, every
+  /// Plans from start to goal (original coordinates). Each point is linked to
+  /// the roadmap by a straight segment proven inside S to a nearby node, else
+  /// by the roadmap of its slice (Algorithm 4.5). ProvenNoPath only when the
+  /// roadmap and the link slices built are certified. With checkSegments, every
   /// segment of the path, straight in the coordinates the roadmap was built in
   /// (a curve of the original ones where a quarter-angle chart is used), is
   /// analysed by the line check (uncertifiedSegments); callers that certify
