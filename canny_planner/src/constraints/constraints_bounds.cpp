@@ -316,45 +316,52 @@ void Constraints::pieceTable(int group, const std::vector<HTransform<Interval>>&
     }
 }
 
+namespace {
+
+/// Where the pieces of a wedge leaf sit in a pair's piece table (numPieces()
+/// order): the leaf is edge e of piece W (P when inP), against piece O.
+struct LeafLayout {
+  const geometry::Polyhedron& O;
+  const geometry::Edge& we;
+  bool inP;
+  size_t e, EQ, FQ, VQ, nA, nB;
+  /// Vertex v of O against face f of W (type A when W is the first piece).
+  size_t faceVertex(size_t v, int f) const { return inP ? static_cast<size_t>(f) * VQ + v : nA + v * FQ + f; }
+  /// Edge g of O against the leaf's edge (type C).
+  size_t cPiece(size_t g) const { return nA + nB + (inP ? e * EQ + g : g * EQ + e); }
+};
+
+LeafLayout leafLayout(const geometry::Polyhedron& P, const geometry::Polyhedron& Q, int leaf) {
+  const size_t EP = P.edges.size();
+  const bool inP = static_cast<size_t>(leaf) < EP;
+  const size_t e = inP ? leaf : leaf - EP;
+  return {inP ? Q : P, (inP ? P : Q).edges.at(e), inP, e, Q.edges.size(), Q.faces.size(), Q.vertices.size(),
+          P.faces.size() * Q.vertices.size(), P.vertices.size() * Q.faces.size()};
+}
+
+}  // namespace
+
 void Constraints::leafPieces(int group, int leaf, std::vector<int>& out) const {
   const PairSpec& p = pairs_.at(group);
-  const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
-  const geometry::Polyhedron& Q = otherShape(p);
-  const size_t EP = P.edges.size(), EQ = Q.edges.size(), FQ = Q.faces.size(), VQ = Q.vertices.size();
-  const size_t nA = P.faces.size() * VQ, nB = P.vertices.size() * FQ;
-  const bool inP = static_cast<size_t>(leaf) < EP;
-  const geometry::Polyhedron& W = inP ? P : Q;
-  const geometry::Polyhedron& O = inP ? Q : P;
-  const size_t e = inP ? leaf : leaf - EP;
-  const geometry::Edge& we = W.edges.at(e);
+  const LeafLayout L = leafLayout(robot_[p.robotPiece].shape, otherShape(p), leaf);
   out.clear();
-  for (size_t v = 0; v < O.vertices.size(); ++v)
-    for (int f : {we.leftFace, we.rightFace})
-      out.push_back(static_cast<int>(inP ? static_cast<size_t>(f) * VQ + v : nA + v * FQ + f));
-  for (size_t g = 0; g < O.edges.size(); ++g) out.push_back(static_cast<int>(nA + nB + (inP ? e * EQ + g : g * EQ + e)));
+  for (size_t v = 0; v < L.O.vertices.size(); ++v)
+    for (int f : {L.we.leftFace, L.we.rightFace}) out.push_back(static_cast<int>(L.faceVertex(v, f)));
+  for (size_t g = 0; g < L.O.edges.size(); ++g) out.push_back(static_cast<int>(L.cPiece(g)));
 }
 
 Interval Constraints::leafFromPieces(int group, int leaf, const Interval* pieces, std::vector<int>* candidates,
                                      bool* degenerate) const {
   const PairSpec& p = pairs_.at(group);
-  const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
-  const geometry::Polyhedron& Q = otherShape(p);
-  const size_t EP = P.edges.size(), EQ = Q.edges.size(), FQ = Q.faces.size(), VQ = Q.vertices.size();
-  const size_t nA = P.faces.size() * VQ, nB = P.vertices.size() * FQ;
-  const bool inP = static_cast<size_t>(leaf) < EP;
-  const geometry::Polyhedron& W = inP ? P : Q;
-  const geometry::Polyhedron& O = inP ? Q : P;
-  const size_t e = inP ? leaf : leaf - EP;
-  const geometry::Edge& we = W.edges.at(e);
-  // Vertex v of O against face f of W (type A when W is the first piece).
-  auto faceVertex = [&](int v, int f) { return inP ? static_cast<size_t>(f) * VQ + v : nA + v * FQ + f; };
-  auto cPiece = [&](size_t g) { return nA + nB + (inP ? e * EQ + g : g * EQ + e); };
+  const LeafLayout L = leafLayout(robot_[p.robotPiece].shape, otherShape(p), leaf);
+  const geometry::Polyhedron& O = L.O;
+  const geometry::Edge& we = L.we;
   Interval best;
   for (size_t g = 0; g < O.edges.size(); ++g) {
     const int H = O.edges[g].v1, T = O.edges[g].v0;
-    const Interval hl = pieces[faceVertex(H, we.leftFace)], hr = pieces[faceVertex(H, we.rightFace)],
-                   tl = pieces[faceVertex(T, we.leftFace)], tr = pieces[faceVertex(T, we.rightFace)];
-    const Interval c = pieces[cPiece(g)];
+    const Interval hl = pieces[L.faceVertex(H, we.leftFace)], hr = pieces[L.faceVertex(H, we.rightFace)],
+                   tl = pieces[L.faceVertex(T, we.leftFace)], tr = pieces[L.faceVertex(T, we.rightFace)];
+    const Interval c = pieces[L.cPiece(g)];
     // Clause 3 takes -C and clause 4 +C (orientation note in wedge_form.cpp).
     const Interval f = imin(imin(imax(hl, hr), imax(tl, tr)), imin(imax(imax(hl, tr), -c), imax(imax(hr, tl), c)));
     best = g == 0 ? f : imin(best, f);
@@ -374,10 +381,10 @@ Interval Constraints::leafFromPieces(int group, int leaf, const Interval* pieces
     candidates->push_back(static_cast<int>(piece));
   };
   for (size_t v = 0; v < O.vertices.size(); ++v) {
-    consider(faceVertex(static_cast<int>(v), we.leftFace), false);
-    consider(faceVertex(static_cast<int>(v), we.rightFace), false);
+    consider(L.faceVertex(v, we.leftFace), false);
+    consider(L.faceVertex(v, we.rightFace), false);
   }
-  for (size_t g = 0; g < O.edges.size(); ++g) consider(cPiece(g), true);
+  for (size_t g = 0; g < O.edges.size(); ++g) consider(L.cPiece(g), true);
   std::sort(candidates->begin(), candidates->end());
   candidates->erase(std::unique(candidates->begin(), candidates->end()), candidates->end());
   return best;

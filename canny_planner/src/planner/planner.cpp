@@ -44,7 +44,7 @@ double distance(const Joints& a, const Joints& b) {
 bool cancelled(const PlanOptions& o) { return o.cancel && o.cancel->load(); }
 
 /// Clearance samples along a segment are at most this far apart (rad, m).
-constexpr double kClearanceStep = 0.01;
+constexpr double kClearanceStep = 0.02;
 
 Joints lerp(const Joints& a, const Joints& b, double t) {
   Joints q(a.size());
@@ -217,7 +217,7 @@ public:
     std::vector<Joints> out{w.front()};
     size_t i = 0;
     int budget = opt_.maxShortcutChecks;
-    int rhoTests = 4 * opt_.maxShortcutChecks;  // sampled clearances of candidate shortcuts
+    int rhoTests = opt_.maxShortcutChecks;  // sampled clearances of candidate shortcuts
     while (i + 1 < w.size()) {
       // floor[j]: what a shortcut i -> j must keep.
       std::vector<double> floor(w.size(), target);
@@ -246,13 +246,13 @@ public:
   /// the inner waypoint it sits on is moved, or a new waypoint is put there.
   /// A change is kept only when the two segments it makes are certified as
   /// executed and their least sampled rho is higher than before. Endpoints
-  /// stay; a few rounds, bounded by opt_.maxClearanceChecks.
+  /// stay; two rounds, bounded by opt_.maxClearanceChecks.
   std::vector<Joints> raise(std::vector<Joints> w) {
     const double target = opt_.clearanceTarget;
     if (target <= 0.0 || w.size() < 2) return w;
     int budget = opt_.maxClearanceChecks;
     const size_t maxPoints = 4 * w.size() + 16;
-    for (int round = 0; round < 6 && budget >= 3; ++round) {
+    for (int round = 0; round < 2 && budget >= 3; ++round) {
       bool changed = false;
       for (size_t i = 0; i + 1 < w.size() && budget >= 3; ++i) {
         if (cancelled(opt_)) return w;

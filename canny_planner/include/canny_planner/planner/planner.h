@@ -35,7 +35,7 @@ struct PlanOptions {
   int maxShortcutChecks = 200;    ///< segment checks spent on shortcuts [0, 10000]
   int maxSubdivisionDepth = 12;   ///< bisections of a roadmap segment that does not
                                   ///< certify as executed [0, 30]
-  /// rho samples per returned segment, at least one per 0.01 rad or m of
+  /// rho samples per returned segment, at least one per 0.02 rad or m of
   /// its length [1, 1000]
   int clearanceSamples = 16;
   /// Roadmap curves of the free-space roadmap run along obstacle boundaries
@@ -49,7 +49,7 @@ struct PlanOptions {
   /// segment is certified as executed, so this trades checks for margin,
   /// never safety; 0 turns it off [0, 0.2].
   double clearanceTarget = 0.02;
-  int maxClearanceChecks = 120;   ///< segment checks spent on raising the clearance [0, 10000]
+  int maxClearanceChecks = 60;    ///< segment checks spent on raising the clearance [0, 10000]
   /// When neither a path nor a certified "none" comes from the structure, look
   /// for a coordinate slice of C-obstacle between start and goal
   /// (separating_slice.h) [on/off].
