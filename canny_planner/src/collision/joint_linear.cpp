@@ -50,17 +50,18 @@ TruthSet leafTest(const PairGeometry& g, int k, const SegmentMotion& motion, dou
 
 using namespace detail;  // NOLINT
 
-SegmentReport PathChecker::checkJointLinear(const std::vector<double>& q0, const std::vector<double>& q1) const {
+SegmentReport PathChecker::checkJointLinear(const std::vector<double>& q0, const std::vector<double>& q1,
+                                            const PathCheckOptions& options) const {
   const cspace::ConfigurationSpace& space = constraints_->space();
   const JointLinearMotion motion(space, q0, q1);
   const std::vector<PairGeometry>& pairs = model_->geometry;
   SegmentReport rep;
-  if (options_.stopAtFirstCollision && staticOnly(*constraints_, pairs, rep)) return rep;
+  if (options.stopAtFirstCollision && staticOnly(*constraints_, pairs, rep)) return rep;
   const LeafTest leaf = [&](int k, double a, double b) { return leafTest(pairs[k], k, motion, a, b); };
   SweepOptions so;
-  so.leafWidth = options_.jointLinearMinWidth;
-  so.maxNodes = options_.jointLinearMaxNodes;
-  so.stopAtFirstCollision = options_.stopAtFirstCollision;
+  so.leafWidth = options.jointLinearMinWidth;
+  so.maxNodes = options.jointLinearMaxNodes;
+  so.stopAtFirstCollision = options.stopAtFirstCollision;
   SweepResult sr = sweep(*model_, motion, so, leaf, rep.stats);
   if (sr.stopped) {
     stoppedReport(*constraints_, pairs, sr, motion, rep);

@@ -145,6 +145,11 @@ bool staticOnly(const constraints::Constraints& c, const std::vector<PairGeometr
 } // namespace detail
 
 SegmentReport PathChecker::checkCoordinates(const std::vector<double>& c0, const std::vector<double>& c1) const {
+  return checkCoordinates(c0, c1, options_);
+}
+
+SegmentReport PathChecker::checkCoordinates(const std::vector<double>& c0, const std::vector<double>& c1,
+                                            const PathCheckOptions& options) const {
   const cspace::ConfigurationSpace& space = constraints_->space();
   const size_t n = static_cast<size_t>(space.dimension());
   for (const auto* c : {&c0, &c1}) {
@@ -159,7 +164,7 @@ SegmentReport PathChecker::checkCoordinates(const std::vector<double>& c0, const
   }
   SegmentReport rep;
   const std::vector<PairGeometry>& pairs = model_->geometry;
-  if (options_.stopAtFirstCollision && staticOnly(*constraints_, pairs, rep)) return rep;
+  if (options.stopAtFirstCollision && staticOnly(*constraints_, pairs, rep)) return rep;
   const AlgebraicMotion motion(space, c0, c1);
   // The polynomial poses are only built when some pair reaches the exact step.
   std::vector<HTP> X;
@@ -170,16 +175,16 @@ SegmentReport PathChecker::checkCoordinates(const std::vector<double>& c0, const
   // Full reports solve adjacent finest ranges of a pair as one run, after the sweep.
   std::vector<std::vector<std::pair<double, double>>> runs(pairs.size());
   const LeafTest leaf = [&](int k, double a, double b) -> TruthSet {
-    if (options_.stopAtFirstCollision) return exactPairOverlap(k, pairs[k], poly(), a, b, options_, rep.stats);
+    if (options.stopAtFirstCollision) return exactPairOverlap(k, pairs[k], poly(), a, b, options, rep.stats);
     auto& r = runs[k];
     if (!r.empty() && r.back().second == a) r.back().second = b;
     else r.push_back({a, b});
     return TruthSet::none();
   };
   SweepOptions so;
-  so.leafWidth = std::ldexp(1.0, -options_.broadPhaseDepth);
-  so.maxNodes = options_.jointLinearMaxNodes;
-  so.stopAtFirstCollision = options_.stopAtFirstCollision;
+  so.leafWidth = std::ldexp(1.0, -options.broadPhaseDepth);
+  so.maxNodes = options.jointLinearMaxNodes;
+  so.stopAtFirstCollision = options.stopAtFirstCollision;
   SweepResult sr = sweep(*model_, motion, so, leaf, rep.stats);
   if (sr.stopped) {
     stoppedReport(*constraints_, pairs, sr, motion, rep);
@@ -189,16 +194,16 @@ SegmentReport PathChecker::checkCoordinates(const std::vector<double>& c0, const
   for (size_t k = 0; k < pairs.size(); ++k) {
     if (!sr.perPair[k].certainlyEmpty()) parts.push_back(std::move(sr.perPair[k]));
     for (const auto& r : runs[k]) {
-      TruthSet t = exactPairOverlap(static_cast<int>(k), pairs[k], poly(), r.first, r.second, options_, rep.stats);
+      TruthSet t = exactPairOverlap(static_cast<int>(k), pairs[k], poly(), r.first, r.second, options, rep.stats);
       if (!t.certainlyEmpty()) parts.push_back(std::move(t));
     }
   }
   TruthSet total = orAll(std::move(parts));
   for (Span& sp : total.outer) {
     if (sp.tagLo >= 0 && tagPrimitive(sp.tagLo) != kSweepTag && sp.lo > 0.0)
-      sp.lo = refineEndpoint(pairs[tagPair(sp.tagLo)], poly(), tagPrimitive(sp.tagLo), sp.lo, true, options_);
+      sp.lo = refineEndpoint(pairs[tagPair(sp.tagLo)], poly(), tagPrimitive(sp.tagLo), sp.lo, true, options);
     if (sp.tagHi >= 0 && tagPrimitive(sp.tagHi) != kSweepTag && sp.hi < 1.0)
-      sp.hi = refineEndpoint(pairs[tagPair(sp.tagHi)], poly(), tagPrimitive(sp.tagHi), sp.hi, false, options_);
+      sp.hi = refineEndpoint(pairs[tagPair(sp.tagHi)], poly(), tagPrimitive(sp.tagHi), sp.hi, false, options);
   }
   std::vector<std::string> staticNames;
   addStatic(*constraints_, total, staticNames);
@@ -213,9 +218,29 @@ SegmentReport PathChecker::checkCoordinates(const std::vector<double>& c0, const
 
 SegmentReport PathChecker::checkJointValues(const std::vector<double>& q0, const std::vector<double>& q1,
                                             Interpolation interpolation) const {
+  return checkJointValues(q0, q1, interpolation, options_);
+}
+
+SegmentReport PathChecker::checkJointValues(const std::vector<double>& q0, const std::vector<double>& q1,
+                                            Interpolation interpolation, const PathCheckOptions& options) const {
   const cspace::ConfigurationSpace& space = constraints_->space();
-  if (interpolation == Interpolation::JointLinear) return checkJointLinear(q0, q1);
-  return checkCoordinates(space.toCoordinates(q0), space.toCoordinates(q1));
+  if (interpolation == Interpolation::JointLinear) return checkJointLinear(q0, q1, options);
+  return checkCoordinates(space.toCoordinates(q0), space.toCoordinates(q1), options);
+}
+
+bool PathChecker::certifiedFree(const std::vector<double>& q0, const std::vector<double>& q1,
+                                Interpolation interpolation) const {
+  PathCheckOptions decide = options_;
+  decide.stopAtFirstCollision = true;
+  const SegmentReport r = checkJointValues(q0, q1, interpolation, decide);
+  return !r.colliding && r.certified;
+}
+
+bool PathChecker::certifiedFreeCoordinates(const std::vector<double>& c0, const std::vector<double>& c1) const {
+  PathCheckOptions decide = options_;
+  decide.stopAtFirstCollision = true;
+  const SegmentReport r = checkCoordinates(c0, c1, decide);
+  return !r.colliding && r.certified;
 }
 
 std::vector<SegmentReport> PathChecker::checkPolyline(const std::vector<std::vector<double>>& waypoints,

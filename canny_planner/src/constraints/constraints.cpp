@@ -276,8 +276,7 @@ double Constraints::groupValue(int group, const double* x) const {
   return pairValue(P, Q, ws);
 }
 
-void Constraints::groupValues(const double* x, std::vector<double>& values, EvaluationWorkspace& ws,
-                              std::vector<int>* bestLeaf) const {
+void Constraints::placeAll(const double* x, EvaluationWorkspace& ws) const {
   space_->bodyTransformsAt(x, ws.X);
   const int nR = static_cast<int>(robot_.size());
   ws.placed.resize(nR);
@@ -293,6 +292,11 @@ void Constraints::groupValues(const double* x, std::vector<double>& values, Eval
       ws.obstacles[j].place(obstacles_[j].shape, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
     ws.obstaclesOf = instance_;
   }
+}
+
+void Constraints::groupValues(const double* x, std::vector<double>& values, EvaluationWorkspace& ws,
+                              std::vector<int>* bestLeaf) const {
+  placeAll(x, ws);
   values.resize(pairs_.size());
   if (bestLeaf) bestLeaf->resize(pairs_.size());
   for (size_t g = 0; g < pairs_.size(); ++g) {
@@ -300,6 +304,25 @@ void Constraints::groupValues(const double* x, std::vector<double>& values, Eval
     const PlacedPiece& Q = p.self ? ws.placed[p.other] : ws.obstacles[p.other];
     values[g] = pairValue(ws.placed[p.robotPiece], Q, ws.wedge, bestLeaf ? &(*bestLeaf)[g] : nullptr);
   }
+}
+
+double Constraints::rhoValue(const double* x, EvaluationWorkspace& ws) const {
+  placeAll(x, ws);
+  const int nG = static_cast<int>(pairs_.size());
+  if (static_cast<int>(ws.leafHints.size()) != nG) ws.leafHints.assign(nG, -1);
+  double rho = std::numeric_limits<double>::infinity();
+  const int first = ws.lowest >= 0 && ws.lowest < nG ? ws.lowest : 0;
+  for (int k = 0; k < nG; ++k) {
+    const int g = (first + k) % nG;
+    const PairSpec& p = pairs_[g];
+    const PlacedPiece& Q = p.self ? ws.placed[p.other] : ws.obstacles[p.other];
+    const double v = pairValueBelow(ws.placed[p.robotPiece], Q, ws.wedge, rho, &ws.leafHints[g]);
+    if (v < rho) {
+      rho = v;
+      ws.lowest = g;
+    }
+  }
+  return rho;
 }
 
 double Constraints::value(int group, int leaf, const double* x) const {
@@ -320,7 +343,7 @@ PrimitiveRef Constraints::criticalPrimitive(int group, int leaf, const double* x
   return r;
 }
 
-Evaluation Constraints::evaluate(const std::vector<double>& coords) const {
+Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify) const {
   if (static_cast<int>(coords.size()) != dimension())
     throw canny::Error("expected " + std::to_string(dimension()) + " coordinates, got " +
                        std::to_string(coords.size()));
@@ -337,9 +360,9 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords) const {
   // Certified sign from interval evaluation at the point.
   std::vector<Interval> xi(coords.begin(), coords.end());
   std::vector<HTransform<Interval>> XI;
-  space_->bodyTransformsAt(xi.data(), XI);
-  bool allPositive = true, someNegative = false;
-  for (size_t g = 0; g < pairs_.size(); ++g) {
+  if (certify) space_->bodyTransformsAt(xi.data(), XI);
+  bool allPositive = certify, someNegative = false;
+  for (size_t g = 0; certify && g < pairs_.size(); ++g) {
     const Interval b = leafBound(static_cast<int>(g), best[g], XI, nullptr);
     if (!b.certainlyPositive()) allPositive = false;
     if (values[g] <= 0 && !someNegative) {

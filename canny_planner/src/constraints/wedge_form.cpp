@@ -158,6 +158,19 @@ double pairValue(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws,
   return best;
 }
 
+double pairValueBelow(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, double ceiling, int* hint) {
+  const int eP = static_cast<int>(P.shape->edges.size());
+  const int n = eP + static_cast<int>(Q.shape->edges.size());
+  if (*hint >= 0 && *hint < n) {
+    fillVertexFaceTables(P, Q, ws);
+    const int l = *hint;
+    const double v = l < eP ? wedgeOf<false>(P, Q, ws.aQP, l, true, nullptr)
+                            : wedgeOf<false>(Q, P, ws.aPQ, l - eP, false, nullptr);
+    if (v >= ceiling) return v;
+  }
+  return pairValue(P, Q, ws, hint);
+}
+
 namespace {
 
 /// Read access to a piece in the common frame: placed copies, or a static

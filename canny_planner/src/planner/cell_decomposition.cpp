@@ -48,8 +48,6 @@ std::string hex64(std::uint64_t v) {
   return buf;
 }
 
-bool accepted(const collision::SegmentReport& r) { return !r.colliding && r.certified; }
-
 } // namespace
 
 const char* toString(CellQueryStatus s) {
@@ -331,7 +329,7 @@ CellQueryResult CellDecomposition::query(const std::vector<double>& start, const
   }
   const bool startFree = leaves_[ls].kind == Free, goalFree = leaves_[lg].kind == Free;
   if (!startFree || !goalFree) {
-    if (accepted(checker.checkCoordinates(start, goal))) {
+    if (checker.certifiedFreeCoordinates(start, goal)) {
       r.status = CellQueryStatus::PathFound;
       r.reason = "direct segment certified by the exact path checker";
       r.path = {start, goal};

@@ -325,8 +325,7 @@ int CellRefiner::link(const std::vector<double>& x, int c, const collision::Path
   int attempts = 0;
   for (const auto& f : found) {
     if (attempts++ >= cd_.linkAttempts_) break;
-    const collision::SegmentReport r = checker.checkCoordinates(x, centre(f.second));
-    if (!r.colliding && r.certified) return f.second;
+    if (checker.certifiedFreeCoordinates(x, centre(f.second))) return f.second;
   }
   return -1;
 }

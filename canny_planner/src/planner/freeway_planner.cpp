@@ -301,8 +301,7 @@ private:
   bool certified(const Node& a, const Vec& x) {
     if (res_.stats.checks >= opt_.maxChecks || (opt_.cancel && opt_.cancel->load())) return false;
     ++res_.stats.checks;
-    const auto rep = checker_.checkJointValues(toStd(a.x), toStd(x), collision::Interpolation::JointLinear);
-    return !rep.colliding && rep.certified;
+    return checker_.certifiedFree(toStd(a.x), toStd(x), collision::Interpolation::JointLinear);
   }
 
   int add(int s, const Vec& x, int parent) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 
 #include "canny_planner/algebra/error.h"
 
@@ -52,24 +53,21 @@ Joints lerp(const Joints& a, const Joints& b, double t) {
   return q;
 }
 
-/// rho at joint values through the fast path (every group's value, the chain
-/// evaluated once): the same number as Constraints::evaluate's, without its
+/// rho at joint values through the fast path (Constraints::rhoValue: the
+/// chain evaluated once, groups above the least value so far skipped by their
+/// remembered wedge): the same number as Constraints::evaluate's, without its
 /// certification and critical leaves. One per thread.
 class RhoProbe {
 public:
   explicit RhoProbe(const constraints::Constraints& c) : c_(c) {}
   double operator()(const Joints& q) {
     const std::vector<double> x = c_.space().toCoordinates(q);
-    c_.groupValues(x.data(), values_, ws_);
-    double rho = std::numeric_limits<double>::infinity();
-    for (double v : values_) rho = std::min(rho, v);
-    return rho;
+    return c_.rhoValue(x.data(), ws_);
   }
 
 private:
   const constraints::Constraints& c_;
   constraints::EvaluationWorkspace ws_;
-  std::vector<double> values_;
 };
 
 /// The least rho at the points t = k / n, k = 0 .. n - 1 (and n when
@@ -106,8 +104,7 @@ public:
 
   bool certified(const Joints& a, const Joints& b) {
     ++result_.certifiedChecks;
-    auto rep = checker_.checkJointValues(a, b, collision::Interpolation::JointLinear);
-    return !rep.colliding && rep.certified;
+    return checker_.certifiedFree(a, b, collision::Interpolation::JointLinear);
   }
 
   /// \brief x moved up the generalized gradient of rho until rho >= target
@@ -119,7 +116,7 @@ public:
     Eigen::VectorXd x = x0;
     std::vector<double> g(n);
     for (int it = 0; it < 20; ++it) {
-      const constraints::Evaluation ev = constraints_.evaluate(toStd(x));
+      const constraints::Evaluation ev = constraints_.evaluate(toStd(x), false);
       if (ev.rho >= target) return x;
       // One ascent direction per critical pair (its largest leaf), normalized, summed.
       Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
@@ -147,7 +144,7 @@ public:
         for (int i : space_.equalityCoordinates(k)) x[i] /= r;
       }
     }
-    return constraints_.evaluate(toStd(x)).rho > 0.0 ? x : x0;
+    return constraints_.evaluate(toStd(x), false).rho > 0.0 ? x : x0;
   }
 
   /// The roadmap path with its inner points pushed off the boundary.
@@ -305,9 +302,18 @@ public:
   }
 
 private:
+  /// lowestRho of the segment a-b, remembered: shorten() and the raising's
+  /// rounds ask again for the segments they keep. A search stopped below
+  /// `stopBelow` is not remembered; a remembered one answers any later
+  /// question (its rho is below `stopBelow` exactly when a stopped one is).
   LowPoint segmentLow(const Joints& a, const Joints& b,
                       double stopBelow = -std::numeric_limits<double>::infinity()) {
-    return lowestRho(rhoAt_, a, b, std::max(2, opt_.clearanceSamples), true, stopBelow);
+    auto key = std::make_pair(a, b);
+    auto it = lows_.find(key);
+    if (it != lows_.end()) return it->second;
+    const LowPoint low = lowestRho(rhoAt_, a, b, std::max(2, opt_.clearanceSamples), true, stopBelow);
+    if (!(low.rho < stopBelow)) lows_.emplace(std::move(key), low);
+    return low;
   }
 
   /// \brief p: joint values q pushed up the gradient of rho towards the
@@ -336,6 +342,7 @@ private:
 
   const constraints::Constraints& constraints_;
   RhoProbe rhoAt_{constraints_};
+  std::map<std::pair<Joints, Joints>, LowPoint> lows_;
   const cspace::ConfigurationSpace& space_;
   const collision::PathChecker& checker_;
   const PlanOptions& opt_;

@@ -250,12 +250,14 @@ TEST_P(PathOracle, NoFalseNegatives) {
                                               : space.toCoordinates(testing::jointLinearPoint(space, q0, q1, s));
       };
       advance.setSegment(q0, q1, in);
+      int decision[2] = {-1, -1};  // per mode: 1 when certified free
       for (int mode = 0; mode < 2; ++mode) {
         if (mode == 1 && k % fullEvery != 0) continue;
         Tally& t = tally[mode];
         const auto t0 = std::chrono::steady_clock::now();
         const SegmentReport r = (mode == 0 ? decideChecker : fullChecker).checkJointValues(q0, q1, in);
         t.checkSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        decision[mode] = !r.colliding && r.certified;
         ++t.segments;
         t.colliding += r.colliding;
         t.uncertified += !r.certified;
@@ -306,6 +308,17 @@ TEST_P(PathOracle, NoFalseNegatives) {
           if (fp) std::cout << c.robot << " segment " << k << interp << what << ": reported collision at s=" << s
                             << " is free by the static predicate" << std::endl;
         }
+      }
+      // certifiedFree(), the planner's question, decides as both modes do,
+      // whatever the options of the checker asked.
+      const bool certifiedFree = fullChecker.certifiedFree(q0, q1, in);
+      EXPECT_EQ(certifiedFree, decision[0] == 1) << c.robot << " segment " << k;
+      if (decision[1] >= 0) {
+        EXPECT_EQ(certifiedFree, decision[1] == 1) << c.robot << " segment " << k;
+      }
+      EXPECT_EQ(certifiedFree, decideChecker.certifiedFree(q0, q1, in)) << c.robot << " segment " << k;
+      if (in == Interpolation::Algebraic) {
+        EXPECT_EQ(certifiedFree, fullChecker.certifiedFreeCoordinates(c0, c1)) << c.robot << " segment " << k;
       }
     }
   }

@@ -2,6 +2,8 @@
 // leaves, broad phase and bad input of Constraints.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/constraints/disjunctive_form.h"
 #include "oracle_scene.h"
@@ -245,6 +247,57 @@ TEST(Constraints, SeparationHintsAndReusedWorkspacesKeepTheAnswer) {
     EXPECT_GT(freeCount, 0) << name;
     EXPECT_LT(freeCount, 150) << name;
     EXPECT_GT(checked, 0);
+  }
+}
+
+TEST(Constraints, RhoValueIsTheLeastGroupValueWithAnyCarriedHints) {
+  // rhoValue() skips a group when its remembered wedge is already at or
+  // above the least value so far: the number must still be the minimum of
+  // groupValues(), bit for bit, with the workspace carried over nearby
+  // points (hints that hold), far points (hints that do not), a second
+  // constraint set, and garbage hints. evaluate() without certification
+  // gives the same rho and critical leaves as with it.
+  std::mt19937 garbage(5);
+  for (const char* name : {"ur5_like", "puma3", "planar_3r", "free_box"}) {
+    auto cs = fixtures::loadSpace(name);
+    auto con = Constraints::build(cs, fixtures::oracleScene(name, 42));
+    auto other = Constraints::build(cs, fixtures::oracleScene(name, 43));
+    EvaluationWorkspace ws, plain;
+    std::mt19937 rng(17);
+    std::vector<double> values;
+    int skippedSome = 0;
+    for (int it = 0; it < 120; ++it) {
+      std::vector<double> x = fixtures::randomCoordinates(*cs, rng);
+      if (it % 4 == 3) {  // a point near the previous one: the hints hold
+        const std::vector<double> y = fixtures::randomCoordinates(*cs, rng);
+        std::vector<double> z = x;
+        for (size_t i = 0; i < x.size(); ++i) z[i] = x[i] + 1e-3 * (y[i] - x[i]);
+        if (con->space().numEqualities() == 0) x = z;
+      }
+      if (it % 7 == 6)
+        for (int& h : ws.leafHints) h = static_cast<int>(garbage() % 80) - 10;
+      con->groupValues(x.data(), values, plain);
+      const double want = *std::min_element(values.begin(), values.end());
+      EXPECT_EQ(want, con->rhoValue(x.data(), ws)) << name << " point " << it;
+      EXPECT_EQ(want, con->evaluate(x).rho) << name << " point " << it;
+      const Evaluation full = con->evaluate(x), fast = con->evaluate(x, false);
+      EXPECT_EQ(full.rho, fast.rho);
+      EXPECT_EQ(fast.certainty, Certainty::Undecided);
+      ASSERT_EQ(full.critical.size(), fast.critical.size()) << name;
+      for (size_t k = 0; k < full.critical.size(); ++k) {
+        EXPECT_EQ(full.critical[k].group, fast.critical[k].group);
+        EXPECT_EQ(full.critical[k].leaf, fast.critical[k].leaf);
+        EXPECT_EQ(full.critical[k].value, fast.critical[k].value);
+      }
+      int below = 0;
+      for (double v : values) below += v < want + 1.0;
+      skippedSome += below < static_cast<int>(values.size());
+      if (it % 5 == 0) {
+        other->groupValues(x.data(), values, plain);
+        EXPECT_EQ(*std::min_element(values.begin(), values.end()), other->rhoValue(x.data(), ws)) << name;
+      }
+    }
+    EXPECT_GT(skippedSome, 0) << name << ": no point had a group far above the minimum";
   }
 }
 

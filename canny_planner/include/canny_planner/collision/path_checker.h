@@ -151,9 +151,22 @@ public:
                                            Interpolation interpolation) const;
   /// \brief Every segment of a polyline of coordinates (algebraic segments).
   std::vector<SegmentReport> checkCoordinatePolyline(const std::vector<std::vector<double>>& waypoints) const;
+  /// \brief The planner's question about a segment between joint values: is
+  /// it certified free? The decision of checkJointValues()'s `!colliding &&
+  /// certified`, always taken as with `stopAtFirstCollision` (whatever the
+  /// options say): a colliding segment ends at its first proven collision, a
+  /// free one is swept whole either way.
+  bool certifiedFree(const std::vector<double>& q0, const std::vector<double>& q1, Interpolation interpolation) const;
+  /// \brief certifiedFree() for the algebraic segment between two coordinate vectors.
+  bool certifiedFreeCoordinates(const std::vector<double>& c0, const std::vector<double>& c1) const;
 
 private:
-  SegmentReport checkJointLinear(const std::vector<double>& q0, const std::vector<double>& q1) const;
+  SegmentReport checkJointLinear(const std::vector<double>& q0, const std::vector<double>& q1,
+                                 const PathCheckOptions& options) const;
+  SegmentReport checkCoordinates(const std::vector<double>& c0, const std::vector<double>& c1,
+                                 const PathCheckOptions& options) const;
+  SegmentReport checkJointValues(const std::vector<double>& q0, const std::vector<double>& q1,
+                                 Interpolation interpolation, const PathCheckOptions& options) const;
 
   std::shared_ptr<const constraints::Constraints> constraints_;
   PathCheckOptions options_;

@@ -107,6 +107,9 @@ struct EvaluationWorkspace {
   /// Per group: the separating face or wedge found last (pairSeparated()'s hint).
   std::vector<int> hints;
   int lastHit = -1; ///< group found in collision last, tried first
+  /// Per group: the wedge at the group's maximum found last (rhoValue()).
+  std::vector<int> leafHints;
+  int lowest = -1; ///< rhoValue(): the group at the minimum last, taken first
   /// groupValues(): the obstacle pieces placed, once per constraint set
   /// (its instance number: an address could be reused by a later set).
   std::vector<PlacedPiece> obstacles;
@@ -158,8 +161,11 @@ public:
   std::string contentHash() const { return hash_; }
 
   /// \brief Exact rho over all pairs with its critical leaves and a certified sign.
+  /// With `certify` false the interval evaluation of the sign is skipped
+  /// (certainty Undecided): rho and the critical leaves alone, for the
+  /// floating-point searches that only steer (gradient pushes).
   /// \throws canny::Error for a wrong size or a NaN coordinate (naming it).
-  Evaluation evaluate(const std::vector<double>& coords) const;
+  Evaluation evaluate(const std::vector<double>& coords, bool certify = true) const;
   /// \brief Fast sign test (broad phase, early exits): true iff rho > 0.
   bool isFree(const double* coords, EvaluationWorkspace& ws) const;
   /// Same predicate through the disjunctive form (2.1)-(2.8), three-valued: Proven = free.
@@ -171,6 +177,11 @@ public:
   /// leaf at each group's maximum.
   void groupValues(const double* x, std::vector<double>& values, EvaluationWorkspace& ws,
                    std::vector<int>* bestLeaf = nullptr) const;
+  /// \brief rho at x in floating point: the minimum of groupValues(), the
+  /// same number, without the maximum over the wedges of a group whose
+  /// remembered best wedge (`ws.leafHints`) is already at or above the least
+  /// value found so far.
+  double rhoValue(const double* x, EvaluationWorkspace& ws) const;
   /// The critical primitive of a leaf at x.
   PrimitiveRef criticalPrimitive(int group, int leaf, const double* x) const;
   /// Placed pieces of a pair at x (for tests and oracles): first robot piece, then the other.
@@ -268,6 +279,9 @@ public:
 private:
   Constraints() = default;
   const geometry::Polyhedron& otherShape(const PairSpec& p) const;
+  /// Every robot piece placed at x (with edge directions) and the obstacles
+  /// once per constraint set, into ws.placed and ws.obstacles.
+  void placeAll(const double* x, EvaluationWorkspace& ws) const;
   /// The two pieces of a group and their bodies (-1 for an obstacle: the fixed world).
   struct PairShapes {
     const geometry::Polyhedron& P;

@@ -95,6 +95,12 @@ double wedgeValue(const PlacedPiece& P, const PlacedPiece& Q, const WedgeWorkspa
 /// \brief Pair value max over wedges; `bestLeaf` receives the arg max.
 double pairValue(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, int* bestLeaf = nullptr);
 
+/// \brief pairValue() when it is below `ceiling`; otherwise some value at or
+/// above `ceiling` and at most pairValue() (the wedge of leaf `*hint`, tried
+/// first: the pair value is the maximum over the wedges). `*hint` (a leaf,
+/// or -1) becomes the arg max whenever the whole maximum is taken.
+double pairValueBelow(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, double ceiling, int* hint);
+
 /// \brief Sign-only test with early exits: true iff pairValue() > 0.
 ///
 /// A face of one piece with every vertex of the other strictly outside makes
