@@ -448,6 +448,16 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     r.message = message;
     summarize(c, opt, r);
   };
+  // A straight segment certified free answers at once: the structures' paths
+  // would come to it (cover() takes the farthest certified jump first), and a
+  // colliding one is refuted at its first proven collision. Not on the
+  // Voronoi diagram, whose paths are chosen for their clearance.
+  const bool directFirst = !structure.voronoi;
+  if (directFirst && exec.certified(start, goal)) {
+    r.roadmapSegments = 1;
+    succeed(exec.polish({start, goal}), "direct segment certified collision-free as executed (joint-linear)");
+    return finish(r);
+  }
   // Ask the structure: a coordinate path, a certified "none", or a reason.
   std::vector<Eigen::VectorXd> coordPath;
   bool provenNone = false;
@@ -565,7 +575,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     why = method + ": " + why;
   }
   // The straight joint-linear segment is always a valid answer when it is certified.
-  if (exec.certified(start, goal)) {
+  if (!directFirst && exec.certified(start, goal)) {
     succeed({start, goal}, "direct segment certified collision-free as executed; " + why);
     return finish(r);
   }

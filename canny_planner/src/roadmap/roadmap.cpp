@@ -107,12 +107,17 @@ Certainty pointInSet(const constraints::MinMaxSet& set, const Eigen::VectorXd& y
 
 /// Point linking by a straight segment (Algorithm 4.5 links a point to the
 /// roadmap by the roadmap of its slice; any path in S will do): the roadmap
-/// node on an edge nearest to y, among the kDirectLinks nearest, whose
-/// closed segment to y the line check proves inside S (rho >= 0 certified),
-/// or -1. Such a node lies in y's component of S, so with a certified roadmap
-/// (connected in every component) the components of the linked nodes decide
-/// the query as the slices through the points would.
-constexpr int kDirectLinks = 3;
+/// node on an edge nearest to y whose closed segment to y the line check
+/// proves inside S (rho >= 0 certified), or -1. Such a node lies in y's
+/// component of S, so with a certified roadmap (connected in every
+/// component) the components of the linked nodes decide the query as the
+/// slices through the points would. Most nodes lie on the boundary of S,
+/// where rho >= 0 cannot be proven at the node itself: of the kLinkNearest
+/// nearest, those whose point is proven inside are tried, at most
+/// kDirectLinks of them (on the 2R narrow bench scene, 3 of the nearest
+/// without that test left 16 of 50 queries to slices, this leaves 3).
+constexpr int kDirectLinks = 4;
+constexpr int kLinkNearest = 16;
 /// The line check's pieces per leaf for a link (a segment that needs more is
 /// left to the slice).
 constexpr int kLinkPiecesPerLeaf = 48;
@@ -123,12 +128,17 @@ int directLink(const constraints::MinMaxSet& set, const RoadmapGraph& g, const s
   near.reserve(g.nodes().size());
   for (size_t i = 0; i < g.nodes().size(); ++i)
     if (onEdge[i]) near.push_back({(g.nodes()[i].x - y).squaredNorm(), static_cast<int>(i)});
-  const size_t k = std::min<size_t>(kDirectLinks, near.size());
+  const size_t k = std::min<size_t>(kLinkNearest, near.size());
   std::partial_sort(near.begin(), near.begin() + static_cast<long>(k), near.end());
   LineOptions lo;
   lo.maxPiecesPerLeaf = kLinkPiecesPerLeaf;
-  for (size_t j = 0; j < k; ++j)
-    if (segmentInSet(set, y, g.nodes()[near[j].second].x, 0.0, lo) == Certainty::Proven) return near[j].second;
+  int tries = 0;
+  for (size_t j = 0; j < k && tries < kDirectLinks; ++j) {
+    const Eigen::VectorXd& x = g.nodes()[near[j].second].x;
+    if (pointInSet(set, x) != Certainty::Proven) continue;
+    ++tries;
+    if (segmentInSet(set, y, x, 0.0, lo) == Certainty::Proven) return near[j].second;
+  }
   return -1;
 }
 
