@@ -343,7 +343,7 @@ PrimitiveRef Constraints::criticalPrimitive(int group, int leaf, const double* x
   return r;
 }
 
-Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify) const {
+Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify, EvaluationWorkspace* carried) const {
   if (static_cast<int>(coords.size()) != dimension())
     throw canny::Error("expected " + std::to_string(dimension()) + " coordinates, got " +
                        std::to_string(coords.size()));
@@ -352,8 +352,37 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify
   ev.rho = std::numeric_limits<double>::infinity();
   std::vector<double> values;
   std::vector<int> best;
-  EvaluationWorkspace ews;  // its placed pieces serve the critical leaves below
-  groupValues(coords.data(), values, ews, &best);
+  EvaluationWorkspace local;
+  EvaluationWorkspace& ews = carried ? *carried : local;  // its placed pieces serve the critical leaves below
+  if (certify || !carried) {
+    groupValues(coords.data(), values, ews, &best);
+  } else {
+    // Uncertified, with remembered wedges: a group whose remembered wedge is
+    // above rho + kCriticalTie so far is neither the minimum nor critical;
+    // it keeps that lower bound, not its value (exact[g] = 0).
+    placeAll(coords.data(), ews);
+    const int nG = static_cast<int>(pairs_.size());
+    if (static_cast<int>(ews.leafHints.size()) != nG) ews.leafHints.assign(nG, -1);
+    values.resize(nG);
+    best.resize(nG);
+    std::vector<char> exact(nG, 0);
+    double least = std::numeric_limits<double>::infinity();
+    for (int g = 0; g < nG; ++g) {
+      const PairSpec& p = pairs_[g];
+      const PlacedPiece& Q = p.self ? ews.placed[p.other] : ews.obstacles[p.other];
+      const int before = ews.leafHints[g];
+      values[g] = pairValueBelow(ews.placed[p.robotPiece], Q, ews.wedge, least + magic::kCriticalTie, &ews.leafHints[g]);
+      exact[g] = values[g] < least + magic::kCriticalTie || before < 0;
+      best[g] = ews.leafHints[g];
+      least = std::min(least, values[g]);
+    }
+    for (int g = 0; g < nG; ++g)  // bounds within the tie of the minimum taken in full
+      if (!exact[g] && values[g] <= least + magic::kCriticalTie) {
+        const PairSpec& p = pairs_[g];
+        const PlacedPiece& Q = p.self ? ews.placed[p.other] : ews.obstacles[p.other];
+        values[g] = pairValue(ews.placed[p.robotPiece], Q, ews.wedge, &best[g]);
+      }
+  }
   for (double v : values) ev.rho = std::min(ev.rho, v);
   WedgeWorkspace ws;
   ev.free = ev.rho > 0;

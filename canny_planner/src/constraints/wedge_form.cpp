@@ -162,10 +162,20 @@ double pairValueBelow(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace
   const int eP = static_cast<int>(P.shape->edges.size());
   const int n = eP + static_cast<int>(Q.shape->edges.size());
   if (*hint >= 0 && *hint < n) {
-    fillVertexFaceTables(P, Q, ws);
-    const int l = *hint;
-    const double v = l < eP ? wedgeOf<false>(P, Q, ws.aQP, l, true, nullptr)
-                            : wedgeOf<false>(Q, P, ws.aPQ, l - eP, false, nullptr);
+    // The wedge of edge e of W reads the vertices of O against the two faces
+    // of e only: those columns of the table, by fillVertexFaceTables()'s
+    // expression (the same bits).
+    const bool wIsP = *hint < eP;
+    const PlacedPiece& W = wIsP ? P : Q;
+    const PlacedPiece& O = wIsP ? Q : P;
+    const int e = wIsP ? *hint : *hint - eP;
+    std::vector<double>& a = wIsP ? ws.aQP : ws.aPQ;
+    const size_t nF = W.normals.size();
+    a.resize(O.vertices.size() * nF);
+    const geometry::Edge& we = W.shape->edges[e];
+    for (size_t v = 0; v < O.vertices.size(); ++v)
+      for (const int f : {we.leftFace, we.rightFace}) a[v * nF + f] = W.normals[f].dot(O.vertices[v]) - W.offsets[f];
+    const double v = wedgeOf<false>(W, O, a, e, wIsP, nullptr);
     if (v >= ceiling) return v;
   }
   return pairValue(P, Q, ws, hint);

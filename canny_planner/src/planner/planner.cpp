@@ -116,7 +116,7 @@ public:
     Eigen::VectorXd x = x0;
     std::vector<double> g(n);
     for (int it = 0; it < 20; ++it) {
-      const constraints::Evaluation ev = constraints_.evaluate(toStd(x), false);
+      const constraints::Evaluation ev = constraints_.evaluate(toStd(x), false, &pushWs_);
       if (ev.rho >= target) return x;
       // One ascent direction per critical pair (its largest leaf), normalized, summed.
       Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
@@ -144,7 +144,7 @@ public:
         for (int i : space_.equalityCoordinates(k)) x[i] /= r;
       }
     }
-    return constraints_.evaluate(toStd(x), false).rho > 0.0 ? x : x0;
+    return constraints_.evaluate(toStd(x), false, &pushWs_).rho > 0.0 ? x : x0;
   }
 
   /// The roadmap path with its inner points pushed off the boundary.
@@ -342,6 +342,8 @@ private:
 
   const constraints::Constraints& constraints_;
   RhoProbe rhoAt_{constraints_};
+  /// The pushes' scratch: remembered wedges carried along each push.
+  mutable constraints::EvaluationWorkspace pushWs_;
   std::map<std::pair<Joints, Joints>, LowPoint> lows_;
   const cspace::ConfigurationSpace& space_;
   const collision::PathChecker& checker_;

@@ -256,7 +256,8 @@ TEST(Constraints, RhoValueIsTheLeastGroupValueWithAnyCarriedHints) {
   // groupValues(), bit for bit, with the workspace carried over nearby
   // points (hints that hold), far points (hints that do not), a second
   // constraint set, and garbage hints. evaluate() without certification
-  // gives the same rho and critical leaves as with it.
+  // gives the same rho and critical leaves as with it, with and without
+  // that carried workspace.
   std::mt19937 garbage(5);
   for (const char* name : {"ur5_like", "puma3", "planar_3r", "free_box"}) {
     auto cs = fixtures::loadSpace(name);
@@ -280,14 +281,16 @@ TEST(Constraints, RhoValueIsTheLeastGroupValueWithAnyCarriedHints) {
       const double want = *std::min_element(values.begin(), values.end());
       EXPECT_EQ(want, con->rhoValue(x.data(), ws)) << name << " point " << it;
       EXPECT_EQ(want, con->evaluate(x).rho) << name << " point " << it;
-      const Evaluation full = con->evaluate(x), fast = con->evaluate(x, false);
-      EXPECT_EQ(full.rho, fast.rho);
-      EXPECT_EQ(fast.certainty, Certainty::Undecided);
-      ASSERT_EQ(full.critical.size(), fast.critical.size()) << name;
-      for (size_t k = 0; k < full.critical.size(); ++k) {
-        EXPECT_EQ(full.critical[k].group, fast.critical[k].group);
-        EXPECT_EQ(full.critical[k].leaf, fast.critical[k].leaf);
-        EXPECT_EQ(full.critical[k].value, fast.critical[k].value);
+      const Evaluation full = con->evaluate(x);
+      for (const Evaluation& fast : {con->evaluate(x, false), con->evaluate(x, false, &ws)}) {
+        EXPECT_EQ(full.rho, fast.rho) << name << " point " << it;
+        EXPECT_EQ(fast.certainty, Certainty::Undecided);
+        ASSERT_EQ(full.critical.size(), fast.critical.size()) << name << " point " << it;
+        for (size_t k = 0; k < full.critical.size(); ++k) {
+          EXPECT_EQ(full.critical[k].group, fast.critical[k].group);
+          EXPECT_EQ(full.critical[k].leaf, fast.critical[k].leaf);
+          EXPECT_EQ(full.critical[k].value, fast.critical[k].value);
+        }
       }
       int below = 0;
       for (double v : values) below += v < want + 1.0;

@@ -163,9 +163,13 @@ public:
   /// \brief Exact rho over all pairs with its critical leaves and a certified sign.
   /// With `certify` false the interval evaluation of the sign is skipped
   /// (certainty Undecided): rho and the critical leaves alone, for the
-  /// floating-point searches that only steer (gradient pushes).
+  /// floating-point searches that only steer (gradient pushes). There a
+  /// workspace carried over nearby points (`carried`) lets the groups whose
+  /// remembered wedge is above rho + kCriticalTie go without their maximum:
+  /// rho and the critical leaves are the same.
   /// \throws canny::Error for a wrong size or a NaN coordinate (naming it).
-  Evaluation evaluate(const std::vector<double>& coords, bool certify = true) const;
+  Evaluation evaluate(const std::vector<double>& coords, bool certify = true,
+                      EvaluationWorkspace* carried = nullptr) const;
   /// \brief Fast sign test (broad phase, early exits): true iff rho > 0.
   bool isFree(const double* coords, EvaluationWorkspace& ws) const;
   /// Same predicate through the disjunctive form (2.1)-(2.8), three-valued: Proven = free.

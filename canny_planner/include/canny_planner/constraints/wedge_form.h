@@ -98,7 +98,8 @@ double pairValue(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws,
 /// \brief pairValue() when it is below `ceiling`; otherwise some value at or
 /// above `ceiling` and at most pairValue() (the wedge of leaf `*hint`, tried
 /// first: the pair value is the maximum over the wedges). `*hint` (a leaf,
-/// or -1) becomes the arg max whenever the whole maximum is taken.
+/// or -1) becomes the arg max whenever the whole maximum is taken. The
+/// tables of `ws` are left partly filled.
 double pairValueBelow(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, double ceiling, int* hint);
 
 /// \brief Sign-only test with early exits: true iff pairValue() > 0.
