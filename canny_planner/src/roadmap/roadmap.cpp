@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <chrono>
+#include <optional>
 
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/roadmap/line_check.h"
@@ -84,8 +85,7 @@ int Roadmap::numComponents() const {
   // kept for its critical value) is no component: in general position S has
   // no isolated points, and its slices carry the change it marks.
   const RoadmapGraph& g = graphOriginal_;
-  std::vector<char> onEdge(g.nodes().size(), 0);
-  for (const auto& e : g.edges()) onEdge[e.a] = onEdge[e.b] = 1;
+  const std::vector<char> onEdge = g.nodesOnEdges();
   const std::vector<int> label = g.componentLabels();
   std::vector<int> seen;
   for (size_t i = 0; i < label.size(); ++i)
@@ -163,20 +163,21 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
   }
   // Each point is linked by a certified straight segment to a roadmap node
   // where one is found, else (Algorithm 4.5) by the roadmap of the slice
-  // through it, joined to the roadmap.
-  RoadmapGraph g = graphRotated_;
+  // through it, joined to a copy of the roadmap.
   BuildStats qs;
   int nodes[2];
   bool direct[2];
   const Eigen::VectorXd* pts[2] = {&ys, &yg};
   {
-    std::vector<char> onEdge(g.nodes().size(), 0);
-    for (const auto& e : g.edges()) onEdge[e.a] = onEdge[e.b] = 1;
+    const std::vector<char> onEdge = graphRotated_.nodesOnEdges();
     for (int k = 0; k < 2; ++k) {
-      nodes[k] = directLink(*rotated_, g, onEdge, *pts[k]);
+      nodes[k] = directLink(*rotated_, graphRotated_, onEdge, *pts[k]);
       direct[k] = nodes[k] >= 0;
     }
   }
+  std::optional<RoadmapGraph> merged;
+  if (!direct[0] || !direct[1]) merged = graphRotated_;
+  const RoadmapGraph& g = merged ? *merged : graphRotated_;
   // The slices are independent (built in parallel when threads allow); they
   // join the graph in order, so the graph does not depend on it.
   std::vector<int> sliced;
@@ -194,7 +195,7 @@ QueryResult Roadmap::query(const Eigen::VectorXd& start, const Eigen::VectorXd& 
   for (size_t j = 0; j < sliced.size(); ++j) {
     const int k = sliced[j];
     qs.merge(children[j].stats);
-    std::vector<int> qn = mergeSlice(*rotated_, g, (*pts[k])[0], children[j], qs);
+    std::vector<int> qn = mergeSlice(*rotated_, *merged, (*pts[k])[0], children[j], qs);
     nodes[k] = qn.empty() ? -1 : qn[0];
   }
   bool certified = this->certified() && qs.undecided == 0;

@@ -70,6 +70,12 @@ std::vector<int> RoadmapGraph::componentLabels(int* count) const {
   return label;
 }
 
+std::vector<char> RoadmapGraph::nodesOnEdges() const {
+  std::vector<char> on(nodes_.size(), 0);
+  for (const auto& e : edges_) on[e.a] = on[e.b] = 1;
+  return on;
+}
+
 bool RoadmapGraph::shortestPath(int s, int t, std::vector<int>& edgePath) const {
   edgePath.clear();
   if (s == t) return true;

@@ -50,6 +50,8 @@ public:
 
   /// Component label of every node (labels 0..k-1) and k.
   std::vector<int> componentLabels(int* count = nullptr) const;
+  /// Per node: 1 when some edge ends at it.
+  std::vector<char> nodesOnEdges() const;
   /// A* from s to t over edge lengths with the Euclidean heuristic; the edge
   /// indices along the path (empty if unreachable or s == t) and reachability.
   bool shortestPath(int s, int t, std::vector<int>& edgePath) const;
