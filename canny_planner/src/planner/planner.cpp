@@ -455,8 +455,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   // colliding one is refuted at its first proven collision. Not on the
   // Voronoi diagram, whose paths are chosen for their clearance.
   const bool directFirst = !structure.voronoi;
-  if (directFirst && exec.certified(start, goal)) {
-    r.roadmapSegments = 1;
+  if (directFirst && !cancelled(opt) && exec.certified(start, goal)) {
     succeed(exec.polish({start, goal}), "direct segment certified collision-free as executed (joint-linear)");
     return finish(r);
   }

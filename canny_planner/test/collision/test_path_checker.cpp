@@ -56,6 +56,38 @@ TEST(PathChecker, ThinWallIsNotTunnelled) {
   EXPECT_TRUE(miss.colliding == false && miss.certified);
 }
 
+TEST(PathChecker, CertifiedFreeOnlyWhenProvenFree) {
+  // certifiedFree(), the planner's question: false through the wall, true
+  // beside it, and false where the sweep runs out of its budget on a segment
+  // that is free but passes 1e-4 from the wall (the full report of that
+  // checker is then uncertified; with the default budget it is proven free).
+  geometry::Scene scene;
+  scene.obstacles.push_back(boxObstacle("wall", {0.002, 2.0, 2.0}, {0, 0, 0}));
+  const auto con = testing::build(floatingCube(0.1), floatingGroup(), scene);
+  const auto& space = con->space();
+  const PathChecker checker(con);
+  PathCheckOptions tight;
+  tight.jointLinearMaxNodes = 100;
+  const PathChecker starved(con, tight);
+  for (Interpolation in : {Interpolation::Algebraic, Interpolation::JointLinear}) {
+    const auto through0 = space.toJointValues(at(-0.5, 0.1, 0.2)), through1 = space.toJointValues(at(0.5, 0.1, 0.2));
+    EXPECT_FALSE(checker.certifiedFree(through0, through1, in));
+    const auto beside0 = space.toJointValues(at(-0.5, 1.5, 0.2)), beside1 = space.toJointValues(at(0.5, 1.5, 0.2));
+    EXPECT_TRUE(checker.certifiedFree(beside0, beside1, in));
+  }
+  EXPECT_FALSE(checker.certifiedFreeCoordinates(at(-0.5, 0.1, 0.2), at(0.5, 0.1, 0.2)));
+  EXPECT_TRUE(checker.certifiedFreeCoordinates(at(-0.5, 1.5, 0.2), at(0.5, 1.5, 0.2)));
+  // Along the wall's face x = -0.001, the cube's face 1e-4 away.
+  const double x = -0.001 - 0.05 - 1e-4;
+  const auto near0 = space.toJointValues(at(x, -0.9, 0.2)), near1 = space.toJointValues(at(x, 0.9, 0.2));
+  const SegmentReport full = checker.checkJointValues(near0, near1, Interpolation::JointLinear);
+  ASSERT_TRUE(!full.colliding && full.certified);
+  EXPECT_TRUE(checker.certifiedFree(near0, near1, Interpolation::JointLinear));
+  const SegmentReport cut = starved.checkJointValues(near0, near1, Interpolation::JointLinear);
+  ASSERT_FALSE(cut.certified) << "the budget was enough: the case is not exercised";
+  EXPECT_FALSE(starved.certifiedFree(near0, near1, Interpolation::JointLinear));
+}
+
 // Dyadic sizes make every coefficient exact, so endpoint roots are exact.
 constexpr double kHalf = 0.0625;          // cube edge 0.125
 constexpr double kWall = 0.0009765625;    // wall half thickness 2^-10

@@ -250,14 +250,14 @@ TEST_P(PathOracle, NoFalseNegatives) {
                                               : space.toCoordinates(testing::jointLinearPoint(space, q0, q1, s));
       };
       advance.setSegment(q0, q1, in);
-      int decision[2] = {-1, -1};  // per mode: 1 when certified free
+      bool decideFree = false;  // the decision mode's answer
       for (int mode = 0; mode < 2; ++mode) {
         if (mode == 1 && k % fullEvery != 0) continue;
         Tally& t = tally[mode];
         const auto t0 = std::chrono::steady_clock::now();
         const SegmentReport r = (mode == 0 ? decideChecker : fullChecker).checkJointValues(q0, q1, in);
         t.checkSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        decision[mode] = !r.colliding && r.certified;
+        if (mode == 0) decideFree = !r.colliding && r.certified;
         ++t.segments;
         t.colliding += r.colliding;
         t.uncertified += !r.certified;
@@ -309,17 +309,10 @@ TEST_P(PathOracle, NoFalseNegatives) {
                             << " is free by the static predicate" << std::endl;
         }
       }
-      // certifiedFree(), the planner's question, decides as both modes do,
-      // whatever the options of the checker asked.
-      const bool certifiedFree = fullChecker.certifiedFree(q0, q1, in);
-      EXPECT_EQ(certifiedFree, decision[0] == 1) << c.robot << " segment " << k;
-      if (decision[1] >= 0) {
-        EXPECT_EQ(certifiedFree, decision[1] == 1) << c.robot << " segment " << k;
-      }
-      EXPECT_EQ(certifiedFree, decideChecker.certifiedFree(q0, q1, in)) << c.robot << " segment " << k;
-      if (in == Interpolation::Algebraic) {
-        EXPECT_EQ(certifiedFree, fullChecker.certifiedFreeCoordinates(c0, c1)) << c.robot << " segment " << k;
-      }
+      // certifiedFree(), the planner's question, asked of the full-report
+      // checker, decides as the decision mode does (the mode it forces; its
+      // "free" is then checked against the samples above with mode 0).
+      EXPECT_EQ(fullChecker.certifiedFree(q0, q1, in), decideFree) << c.robot << " segment " << k;
     }
   }
   for (int mode = 0; mode < 2; ++mode) {

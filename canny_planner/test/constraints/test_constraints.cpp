@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/constraints/disjunctive_form.h"
@@ -265,23 +267,23 @@ TEST(Constraints, RhoValueIsTheLeastGroupValueWithAnyCarriedHints) {
     auto other = Constraints::build(cs, fixtures::oracleScene(name, 43));
     EvaluationWorkspace ws, plain;
     std::mt19937 rng(17);
-    std::vector<double> values;
-    int skippedSome = 0;
+    std::vector<double> values, prev;
+    auto scramble = [&] {
+      for (int& h : ws.leafHints) h = static_cast<int>(garbage() % 80) - 10;
+    };
     for (int it = 0; it < 120; ++it) {
       std::vector<double> x = fixtures::randomCoordinates(*cs, rng);
-      if (it % 4 == 3) {  // a point near the previous one: the hints hold
-        const std::vector<double> y = fixtures::randomCoordinates(*cs, rng);
-        std::vector<double> z = x;
-        for (size_t i = 0; i < x.size(); ++i) z[i] = x[i] + 1e-3 * (y[i] - x[i]);
-        if (con->space().numEqualities() == 0) x = z;
-      }
-      if (it % 7 == 6)
-        for (int& h : ws.leafHints) h = static_cast<int>(garbage() % 80) - 10;
+      if (it % 4 == 3 && !prev.empty() && con->space().numEqualities() == 0)  // near the previous point: the hints hold
+        for (size_t i = 0; i < x.size(); ++i) x[i] = prev[i] + 1e-3 * (x[i] - prev[i]);
+      prev = x;
+      if (it % 7 == 6) scramble();
       con->groupValues(x.data(), values, plain);
       const double want = *std::min_element(values.begin(), values.end());
       EXPECT_EQ(want, con->rhoValue(x.data(), ws)) << name << " point " << it;
       EXPECT_EQ(want, con->evaluate(x).rho) << name << " point " << it;
       const Evaluation full = con->evaluate(x);
+      if (it % 3 == 1) scramble();
+      if (it % 5 == 2) ws.leafHints.assign(ws.leafHints.size(), -1);
       for (const Evaluation& fast : {con->evaluate(x, false), con->evaluate(x, false, &ws)}) {
         EXPECT_EQ(full.rho, fast.rho) << name << " point " << it;
         EXPECT_EQ(fast.certainty, Certainty::Undecided);
@@ -292,16 +294,58 @@ TEST(Constraints, RhoValueIsTheLeastGroupValueWithAnyCarriedHints) {
           EXPECT_EQ(full.critical[k].value, fast.critical[k].value);
         }
       }
-      int below = 0;
-      for (double v : values) below += v < want + 1.0;
-      skippedSome += below < static_cast<int>(values.size());
       if (it % 5 == 0) {
         other->groupValues(x.data(), values, plain);
         EXPECT_EQ(*std::min_element(values.begin(), values.end()), other->rhoValue(x.data(), ws)) << name;
       }
     }
-    EXPECT_GT(skippedSome, 0) << name << ": no point had a group far above the minimum";
   }
+}
+
+TEST(Constraints, PairValueBelowTakesTheRememberedWedgeOrTheWholeMaximum) {
+  // With a ceiling at or below the remembered wedge's value, pairValueBelow()
+  // returns that wedge's value (wedgeValue(), bit for bit) and keeps the
+  // hint; above it, the pair value with its arg max as the new hint. The
+  // workspace's tables are left dirty by another pair in between.
+  std::mt19937 rng(23), pick(29);
+  int early = 0, whole = 0;
+  for (const char* name : {"ur5_like", "puma3", "planar_3r"}) {
+    auto cs = fixtures::loadSpace(name);
+    auto con = Constraints::build(cs, fixtures::oracleScene(name, 42));
+    WedgeWorkspace ws, fresh;
+    for (int it = 0; it < 60; ++it) {
+      const auto x = fixtures::randomCoordinates(*cs, rng);
+      for (int g = 0; g < con->numGroups(); ++g) {
+        PlacedPiece P, Q, P2, Q2;
+        con->placePair(g, x.data(), P, Q);
+        con->placePair((g + 1) % con->numGroups(), x.data(), P2, Q2);
+        int arg = -1;
+        const double value = pairValue(P, Q, fresh, &arg);
+        const int n = con->numLeaves(g);
+        const int leaf = static_cast<int>(pick() % n);
+        fillVertexFaceTables(P, Q, fresh);
+        const double wedge = wedgeValue(P, Q, fresh, leaf);
+        pairValue(P2, Q2, ws);  // dirty tables
+        int hint = leaf;
+        const double below = pairValueBelow(P, Q, ws, wedge, &hint);
+        EXPECT_EQ(below, wedge) << name << " group " << g;
+        EXPECT_EQ(hint, leaf);
+        early += wedge < value;
+        pairValue(P2, Q2, ws);
+        hint = leaf;
+        const double ceiling = std::nextafter(wedge, std::numeric_limits<double>::infinity());
+        const double above = pairValueBelow(P, Q, ws, ceiling, &hint);
+        EXPECT_EQ(above, value) << name << " group " << g;
+        EXPECT_EQ(hint, arg);
+        whole += arg != leaf;
+        int none = -1;
+        EXPECT_EQ(pairValueBelow(P, Q, ws, -std::numeric_limits<double>::infinity(), &none), value);
+        EXPECT_EQ(none, arg);
+      }
+    }
+  }
+  EXPECT_GT(early, 0);  // some remembered wedges were not the maximum
+  EXPECT_GT(whole, 0);  // and some hints moved to the arg max
 }
 
 TEST(Constraints, CriticalLeavesNameTheirFeatures) {

@@ -152,10 +152,12 @@ public:
   /// \brief Every segment of a polyline of coordinates (algebraic segments).
   std::vector<SegmentReport> checkCoordinatePolyline(const std::vector<std::vector<double>>& waypoints) const;
   /// \brief The planner's question about a segment between joint values: is
-  /// it certified free? The decision of checkJointValues()'s `!colliding &&
-  /// certified`, always taken as with `stopAtFirstCollision` (whatever the
-  /// options say): a colliding segment ends at its first proven collision, a
-  /// free one is swept whole either way.
+  /// it certified free? `!colliding && certified` of checkJointValues(),
+  /// always taken as with `stopAtFirstCollision` (whatever the options say):
+  /// a colliding segment ends at its first proven collision. True only when
+  /// the segment is proven free; on a hard segment it may be undecided
+  /// (false) where a full report decides, or the other way round (the two
+  /// modes visit the s-range in different orders).
   bool certifiedFree(const std::vector<double>& q0, const std::vector<double>& q1, Interpolation interpolation) const;
   /// \brief certifiedFree() for the algebraic segment between two coordinate vectors.
   bool certifiedFreeCoordinates(const std::vector<double>& c0, const std::vector<double>& c1) const;
