@@ -381,6 +381,7 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify
         const PairSpec& p = pairs_[g];
         const PlacedPiece& Q = p.self ? ews.placed[p.other] : ews.obstacles[p.other];
         values[g] = pairValue(ews.placed[p.robotPiece], Q, ews.wedge, &best[g]);
+        ews.leafHints[g] = best[g];
       }
   }
   for (double v : values) ev.rho = std::min(ev.rho, v);

@@ -301,6 +301,15 @@ public:
     return w;
   }
 
+  /// The least rho over the samples of every segment of w (its waypoints
+  /// included), or over its one waypoint.
+  double clearance(const std::vector<Joints>& w) {
+    if (w.size() == 1) return rhoAt_(w[0]);
+    double low = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i + 1 < w.size(); ++i) low = std::min(low, segmentLow(w[i], w[i + 1]).rho);
+    return low;
+  }
+
 private:
   /// lowestRho of the segment a-b, remembered: shorten() and the raising's
   /// rounds ask again for the segments they keep. A search stopped below
@@ -351,25 +360,16 @@ private:
   PlanResult& result_;
 };
 
-void summarize(const constraints::Constraints& c, const PlanOptions& o, PlanResult& r) {
+/// Length and clearance of the result's waypoints; the clearance is the
+/// least rho over each segment's samples (ExecutedPath's, remembered from the
+/// polishing) and the waypoints.
+void summarize(ExecutedPath& exec, PlanResult& r) {
   r.length = 0.0;
-  double minRho = std::numeric_limits<double>::infinity();
-  RhoProbe rhoAt(c);
-  for (size_t i = 0; i < r.waypoints.size(); ++i) {
-    const Joints& a = r.waypoints[i];
-    if (i + 1 == r.waypoints.size()) {
-      minRho = std::min(minRho, rhoAt(a));
-      break;
-    }
-    const Joints& b = r.waypoints[i + 1];
-    r.length += distance(a, b);
-    minRho = std::min(minRho, lowestRho(rhoAt, a, b, std::max(1, o.clearanceSamples), false).rho);
-  }
+  for (size_t i = 0; i + 1 < r.waypoints.size(); ++i) r.length += distance(r.waypoints[i], r.waypoints[i + 1]);
+  const double minRho = exec.clearance(r.waypoints);
   r.clearance = std::isfinite(minRho) ? minRho : 0.0;
 }
 
-/// "joint1 = 0.012 rad": the joint of coordinate `axis` at the slice (the
-/// other coordinates taken from x), for messages.
 std::string describeSlice(const constraints::Constraints& c, const SeparatingSlice& cut, std::vector<double> x) {
   const auto& space = c.space();
   x[cut.axis] = cut.value;
@@ -448,7 +448,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     r.status = PlanStatus::Success;
     r.certified = true;
     r.message = message;
-    summarize(c, opt, r);
+    summarize(exec, r);
   };
   // A straight segment certified free answers at once: the structures' paths
   // would come to it (cover() takes the farthest certified jump first), and a
