@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "canny_planner/algebra/error.h"
+#include "canny_planner/roadmap/roadmap_graph.h"
 #include "cell_refinement.h"
 
 namespace canny::planner {
@@ -32,15 +33,6 @@ struct UnionFind {
   }
   void unite(int a, int b) { parent[find(a)] = find(b); }
 };
-
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 std::string hex64(std::uint64_t v) {
   char buf[17];
@@ -369,7 +361,7 @@ std::string CellDecomposition::serialize() const {
     if (nodes_[n].firstChild < 0) codes[n] = static_cast<char>('0' + leaves_[nodes_[n].leaf].kind);
   for (size_t i = 0; i < codes.size(); i += 100) os << codes.substr(i, 100) << "\n";
   std::string body = os.str();
-  return body + "checksum " + hex64(fnv1a(body)) + "\n";
+  return body + "checksum " + hex64(roadmap::fnv1a(body)) + "\n";
 }
 
 std::shared_ptr<const CellDecomposition> CellDecomposition::deserialize(
@@ -384,7 +376,7 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::deserialize(
   const std::string body = text.substr(0, pos);
   std::string sum = text.substr(pos + 9);
   while (!sum.empty() && (sum.back() == '\n' || sum.back() == '\r')) sum.pop_back();
-  if (sum != hex64(fnv1a(body)))
+  if (sum != hex64(roadmap::fnv1a(body)))
     throw Error("CellDecomposition::deserialize: checksum mismatch (corrupt cell decomposition)");
   std::istringstream is(body);
   std::string line, key, hash;

@@ -121,9 +121,9 @@ std::shared_ptr<const roadmap::Roadmap> decode(const std::string& text, const st
   }
   std::getline(in, line);
   if (line != "graph") throw Error(source + ": missing graph section");
-  std::stringstream rest;
-  rest << in.rdbuf();
-  roadmap::RoadmapGraph g = roadmap::RoadmapGraph::deserialize(rest.str());
+  const std::streamoff at = in.tellg();
+  if (at < 0) throw Error(source + ": missing graph section");
+  roadmap::RoadmapGraph g = roadmap::RoadmapGraph::deserialize(std::string_view(body).substr(static_cast<size_t>(at)));
   return roadmap::Roadmap::restore(std::move(set), opt, std::move(g), st, seconds);
 }
 
@@ -152,11 +152,14 @@ RoadmapHandle decodeAny(const std::string& text, const std::string& key,
 }
 
 std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) return {};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  const std::streamoff size = in.tellg();
+  if (size < 0) return {};
+  std::string text(static_cast<size_t>(size), '\0');
+  in.seekg(0);
+  if (!in.read(text.data(), size)) return {};
+  return text;
 }
 
 std::string cachePath(const RoadmapServiceOptions& opt, const std::string& key) {

@@ -1,5 +1,7 @@
 #include "canny_planner/roadmap/roadmap_graph.h"
 
+#include <cctype>
+#include <charconv>
 #include <iomanip>
 #include <limits>
 #include <numeric>
@@ -115,7 +117,7 @@ bool RoadmapGraph::shortestPath(int s, int t, std::vector<int>& edgePath) const 
   return true;
 }
 
-std::uint64_t fnv1a(const std::string& s) {
+std::uint64_t fnv1a(std::string_view s) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : s) {
     h ^= c;
@@ -128,11 +130,35 @@ namespace {
 void writeVec(std::ostream& os, const Eigen::VectorXd& x) {
   for (int i = 0; i < x.size(); ++i) os << ' ' << x[i];
 }
-Eigen::VectorXd readVec(std::istream& is, int n) {
-  Eigen::VectorXd x(n);
-  for (int i = 0; i < n; ++i) is >> x[i];
-  return x;
-}
+
+/// The text form read token by token (blanks and newlines separate them);
+/// numbers by std::from_chars (correctly rounded, as the stream's were).
+class Tokens {
+public:
+  explicit Tokens(std::string_view text) : t_(text) {}
+  std::string_view next() {
+    while (at_ < t_.size() && std::isspace(static_cast<unsigned char>(t_[at_]))) ++at_;
+    const size_t from = at_;
+    while (at_ < t_.size() && !std::isspace(static_cast<unsigned char>(t_[at_]))) ++at_;
+    return t_.substr(from, at_ - from);
+  }
+  template <class T>
+  bool read(T& v) {
+    const std::string_view w = next();
+    const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
+    return !w.empty() && r.ec == std::errc() && r.ptr == w.data() + w.size();
+  }
+  bool readVec(Eigen::VectorXd& x, int n) {
+    x.resize(n);
+    for (int i = 0; i < n; ++i)
+      if (!read(x[i])) return false;
+    return true;
+  }
+
+private:
+  std::string_view t_;
+  size_t at_ = 0;
+};
 }  // namespace
 
 std::string RoadmapGraph::serialize() const {
@@ -156,47 +182,57 @@ std::string RoadmapGraph::serialize() const {
   return body + "checksum " + std::to_string(fnv1a(body)) + "\n";
 }
 
-RoadmapGraph RoadmapGraph::deserialize(const std::string& text) {
+RoadmapGraph RoadmapGraph::deserialize(std::string_view text) {
   size_t pos = text.rfind("checksum ");
-  if (pos == std::string::npos) throw Error("roadmap file: no checksum line");
-  std::string body = text.substr(0, pos);
-  std::uint64_t want = std::stoull(text.substr(pos + 9));
+  if (pos == std::string_view::npos) throw Error("roadmap file: no checksum line");
+  const std::string_view body = text.substr(0, pos);
+  std::uint64_t want = 0;
+  {
+    Tokens sum(text.substr(pos + 9));
+    if (!sum.read(want)) throw Error("roadmap file: malformed checksum line");
+  }
   if (fnv1a(body) != want) throw Error("roadmap file: checksum mismatch (file corrupted or edited)");
-  std::istringstream is(body);
-  std::string magic;
-  int version, dim;
-  size_t nn, ne;
-  is >> magic >> version >> dim >> nn >> ne;
-  if (magic != "canny_roadmap" || version != 1) throw Error("roadmap file: bad header '" + magic + "'");
+  Tokens in(body);
+  const std::string_view magic = in.next();
+  int version = 0, dim = 0;
+  size_t nn = 0, ne = 0;
+  if (magic != "canny_roadmap" || !in.read(version) || version != 1 || !in.read(dim) || dim < 0 || !in.read(nn) ||
+      !in.read(ne))
+    throw Error("roadmap file: bad header '" + std::string(magic) + "'");
   RoadmapGraph g;
+  g.nodes_.reserve(nn);
+  g.edges_.reserve(ne);
   for (size_t i = 0; i < nn; ++i) {
-    std::string tag;
-    int kind, cert;
-    size_t nl;
-    is >> tag >> kind >> cert >> nl;
-    if (tag != "n" || !is || kind < 0 || kind > static_cast<int>(NodeKind::Join))
+    int kind = -1, cert = 0;
+    size_t nl = 0;
+    const bool head = in.next() == "n" && in.read(kind) && in.read(cert) && in.read(nl);
+    if (!head || kind < 0 || kind > static_cast<int>(NodeKind::Join))
       throw Error("roadmap file: node record " + std::to_string(i) + " malformed");
     RoadmapNode n;
     n.kind = static_cast<NodeKind>(kind);
     n.certainty = static_cast<Certainty>(cert);
-    for (size_t k = 0; k < nl; ++k) {
+    bool ok = true;
+    for (size_t k = 0; k < nl && ok; ++k) {
       LeafId l;
-      is >> l.group >> l.leaf;
+      ok = in.read(l.group) && in.read(l.leaf);
       n.leaves.push_back(l);
     }
-    n.x = readVec(is, dim);
+    if (!ok || !in.readVec(n.x, dim)) throw Error("roadmap file: node record " + std::to_string(i) + " malformed");
     g.nodes_.push_back(std::move(n));
   }
   for (size_t i = 0; i < ne; ++i) {
-    std::string tag, stratum;
     RoadmapEdge e;
-    int kind;
-    size_t np;
-    is >> tag >> e.a >> e.b >> kind >> stratum >> np;
-    if (tag != "e" || !is) throw Error("roadmap file: edge record " + std::to_string(i) + " malformed");
+    int kind = -1;
+    size_t np = 0;
+    const bool head = in.next() == "e" && in.read(e.a) && in.read(e.b) && in.read(kind);
+    const std::string_view stratum = in.next();
+    if (!head || stratum.empty() || !in.read(np) || kind < 0 || kind > static_cast<int>(EdgeKind::Link))
+      throw Error("roadmap file: edge record " + std::to_string(i) + " malformed");
     e.kind = static_cast<EdgeKind>(kind);
-    e.stratum = stratum == "-" ? "" : stratum;
-    for (size_t k = 0; k < np; ++k) e.polyline.push_back(readVec(is, dim));
+    e.stratum = stratum == "-" ? std::string() : std::string(stratum);
+    e.polyline.resize(np);
+    for (size_t k = 0; k < np; ++k)
+      if (!in.readVec(e.polyline[k], dim)) throw Error("roadmap file: edge record " + std::to_string(i) + " malformed");
     if (e.a < 0 || e.b < 0 || e.a >= static_cast<int>(nn) || e.b >= static_cast<int>(nn))
       throw Error("roadmap file: edge " + std::to_string(i) + " names a missing node");
     g.edges_.push_back(std::move(e));

@@ -405,11 +405,42 @@ TEST(RoadmapGraph, SerializationRoundTripAndChecksum) {
   auto rm = Roadmap::build(squareWithDiscs({Eigen::Vector3d(0.5, 0.5, 0.2)}, 1).set);
   std::string text = rm->graph().serialize();
   RoadmapGraph g = RoadmapGraph::deserialize(text);
-  EXPECT_EQ(g.nodes().size(), rm->graph().nodes().size());
-  EXPECT_EQ(g.edges().size(), rm->graph().edges().size());
+  const RoadmapGraph& want = rm->graph();
+  ASSERT_EQ(g.nodes().size(), want.nodes().size());
+  ASSERT_EQ(g.edges().size(), want.edges().size());
+  for (size_t i = 0; i < g.nodes().size(); ++i) {  // every bit back
+    EXPECT_EQ(g.nodes()[i].x, want.nodes()[i].x);
+    EXPECT_EQ(g.nodes()[i].kind, want.nodes()[i].kind);
+    EXPECT_EQ(g.nodes()[i].leaves.size(), want.nodes()[i].leaves.size());
+  }
+  for (size_t i = 0; i < g.edges().size(); ++i) {
+    EXPECT_EQ(g.edges()[i].a, want.edges()[i].a);
+    EXPECT_EQ(g.edges()[i].b, want.edges()[i].b);
+    EXPECT_EQ(g.edges()[i].stratum, want.edges()[i].stratum);
+    ASSERT_EQ(g.edges()[i].polyline.size(), want.edges()[i].polyline.size());
+    for (size_t k = 0; k < g.edges()[i].polyline.size(); ++k)
+      EXPECT_EQ(g.edges()[i].polyline[k], want.edges()[i].polyline[k]);
+  }
+  EXPECT_EQ(g.serialize(), text);
   std::string bad = text;
   bad[bad.size() / 2] = bad[bad.size() / 2] == '1' ? '2' : '1';
   EXPECT_THROW(RoadmapGraph::deserialize(bad), canny::Error);
+  // A malformed record under a valid checksum is named.
+  const std::string body = text.substr(0, text.rfind("checksum "));
+  auto signedText = [](const std::string& b) { return b + "checksum " + std::to_string(fnv1a(b)) + "\n"; };
+  std::string badNode = body;
+  const size_t n0 = badNode.find("\nn ") + 1;
+  badNode.replace(badNode.find(' ', badNode.find(' ', n0 + 2) + 1) + 1, 1, "x");  // the node's leaf count
+  try {
+    RoadmapGraph::deserialize(signedText(badNode));
+    ADD_FAILURE() << "a malformed node record was read";
+  } catch (const canny::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("node record 0"), std::string::npos) << e.what();
+  }
+  std::string badEdge = body;
+  const size_t e0 = badEdge.find("\ne ") + 1;
+  badEdge.insert(badEdge.find('\n', e0), " 0.5x");
+  EXPECT_THROW(RoadmapGraph::deserialize(signedText(badEdge)), canny::Error);
 }
 
 TEST(LineCheck, SegmentThroughDiscIsRefutedAndBesideItProven) {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -59,13 +60,13 @@ public:
   /// Text form with a trailing FNV-1a checksum line.
   std::string serialize() const;
   /// Throws canny::Error naming the line when the text is malformed or the checksum differs.
-  static RoadmapGraph deserialize(const std::string& text);
+  static RoadmapGraph deserialize(std::string_view text);
 
 private:
   std::vector<RoadmapNode> nodes_;
   std::vector<RoadmapEdge> edges_;
 };
 
-std::uint64_t fnv1a(const std::string& s);
+std::uint64_t fnv1a(std::string_view s);
 
 } // namespace canny::roadmap
