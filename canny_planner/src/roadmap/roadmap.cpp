@@ -27,7 +27,6 @@ std::shared_ptr<const Roadmap> Roadmap::build(std::shared_ptr<const constraints:
   LevelResult lr = buildLevel(r->rotated_, {}, opt, 0);
   r->graphRotated_ = std::move(lr.graph);
   r->stats_ = lr.stats;
-  r->mapToOriginal();
   r->buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -46,7 +45,6 @@ std::shared_ptr<const Roadmap> Roadmap::restore(std::shared_ptr<const constraint
   r->graphRotated_ = std::move(rotatedGraph);
   r->stats_ = std::move(stats);
   r->buildSeconds_ = buildSeconds;
-  r->mapToOriginal();
   return r;
 }
 
@@ -67,7 +65,12 @@ Eigen::VectorXd Roadmap::fromOriginal(const Eigen::VectorXd& x) const {
   return rotated_->fromBase(chart_ ? chart_->fromBase(x) : x);
 }
 
-void Roadmap::mapToOriginal() {
+const RoadmapGraph& Roadmap::graph() const {
+  std::call_once(mapped_, [this] { mapToOriginal(); });
+  return graphOriginal_;
+}
+
+void Roadmap::mapToOriginal() const {
   RoadmapGraph g;
   for (auto n : graphRotated_.nodes()) {
     n.x = toOriginal(n.x);
@@ -84,7 +87,7 @@ int Roadmap::numComponents() const {
   // A node on no edge (a critical point whose curve leaves S on both sides,
   // kept for its critical value) is no component: in general position S has
   // no isolated points, and its slices carry the change it marks.
-  const RoadmapGraph& g = graphOriginal_;
+  const RoadmapGraph& g = graphRotated_;  // the topology of graph()
   const std::vector<char> onEdge = g.nodesOnEdges();
   const std::vector<int> label = g.componentLabels();
   std::vector<int> seen;

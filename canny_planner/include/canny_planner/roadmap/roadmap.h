@@ -4,6 +4,7 @@
 /// start and goal linked by Algorithm 4.5, then A* over the graph.
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -39,8 +40,9 @@ public:
                                                 const BuildOptions& opt, RoadmapGraph rotatedGraph,
                                                 BuildStats stats, double buildSeconds);
 
-  /// Graph in the set's original coordinates.
-  const RoadmapGraph& graph() const { return graphOriginal_; }
+  /// Graph in the set's original coordinates (mapped on the first call;
+  /// thread-safe).
+  const RoadmapGraph& graph() const;
   const BuildStats& stats() const { return stats_; }
   /// Graph in the generic (rotated, charted) coordinates the roadmap was built in.
   const RoadmapGraph& rotatedGraph() const { return graphRotated_; }
@@ -69,12 +71,16 @@ private:
   /// Builds chart_ (where opt_ asks for it) and rotated_ over `set`.
   void wrap(std::shared_ptr<const constraints::MinMaxSet> set);
   /// Fills graphOriginal_ from graphRotated_.
-  void mapToOriginal();
+  void mapToOriginal() const;
 
   std::shared_ptr<const QuarterAngleSet> chart_;  ///< null without a quarter-angle chart
   std::shared_ptr<const RotatedSet> rotated_;
   BuildOptions opt_;
-  RoadmapGraph graphRotated_, graphOriginal_;
+  RoadmapGraph graphRotated_;
+  /// graphRotated_ in original coordinates: queries need only the rotated
+  /// graph (a roadmap loaded to answer one query does not map 60,000 edges).
+  mutable RoadmapGraph graphOriginal_;
+  mutable std::once_flag mapped_;
   BuildStats stats_;
   double buildSeconds_ = 0;
 };
