@@ -40,17 +40,22 @@ class NodeRoadmap3R(unittest.TestCase):
         self.assertEqual(st.stats.components, 2)
         self.assertGreater(st.stats.slices, 0)
 
-    def plan_by_roadmap(self, start, goal, code):
-        """A plan_path request answered by the silhouette roadmap with `code`, certified."""
+    def plan_by_roadmap(self, start, goal, code, direct_ok=False):
+        """A plan_path request answered by the silhouette roadmap with `code`, certified
+        (or, with `direct_ok`, by the straight segment, which the planner tries first:
+        each room is nearly convex in joint space, so its pairs are joined straight)."""
         res = self.plan(PlanPathRequest(start=js(start), goal=js(goal), planner='roadmap',
                                         allowed_planning_time=120))
         self.assertEqual(res.error_code, getattr(res, code), res.message)
         self.assertTrue(res.certified, res.message)
-        self.assertIn('silhouette roadmap', res.message)
+        if direct_ok and res.message.startswith('direct segment'):
+            self.assertEqual(len(res.trajectory.points), 2, res.message)
+        else:
+            self.assertIn('silhouette roadmap', res.message)
         return res
 
     def test_b_feasible_request_gets_a_certified_roadmap_path(self):
-        res = self.plan_by_roadmap(EAST_ROOM, EAST_ROOM2, 'SUCCESS')
+        res = self.plan_by_roadmap(EAST_ROOM, EAST_ROOM2, 'SUCCESS', direct_ok=True)
         pts = res.trajectory.points
         self.assertGreaterEqual(len(pts), 2)
         for point, request in ((pts[0], EAST_ROOM), (pts[-1], EAST_ROOM2)):

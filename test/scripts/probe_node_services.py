@@ -28,6 +28,9 @@ JOINTS = ['joint1', 'joint2']
 FREE = [math.pi / 2, 0.0]        # arm along +y
 HIT = [0.0, 0.0]                 # arm along +x, through the box
 FREE2 = [2.0, 0.3]
+# From FREE the straight segment to AROUND sweeps link2 through the box (s in
+# [0.63, 0.93]), so the roadmap answers (a free straight segment is tried first).
+AROUND = [0.5, -2.2]
 # The planner whose answers these checks read: the node's default, the
 # silhouette roadmap. The cell decomposition has its own check (test_f2).
 PLANNER = 'roadmap'
@@ -289,7 +292,7 @@ class NodeServices(unittest.TestCase):
             w.join(30)
         self.assertEqual(answers, [True] * 4)
         # Feasible: wait for the roadmap, plan, replay through the exact checker.
-        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(FREE2), planner=PLANNER,
+        res = self.plan(PlanPathRequest(start=js(FREE), goal=js(AROUND), planner=PLANNER,
                                         allowed_planning_time=300))
         self.assertEqual(res.error_code, res.SUCCESS, res.message)
         self.assertTrue(res.certified)

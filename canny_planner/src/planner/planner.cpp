@@ -370,6 +370,8 @@ void summarize(ExecutedPath& exec, PlanResult& r) {
   r.clearance = std::isfinite(minRho) ? minRho : 0.0;
 }
 
+/// "joint1 = 0.012 rad": the joint of coordinate `axis` at the slice (the
+/// other coordinates taken from x), for messages.
 std::string describeSlice(const constraints::Constraints& c, const SeparatingSlice& cut, std::vector<double> x) {
   const auto& space = c.space();
   x[cut.axis] = cut.value;
