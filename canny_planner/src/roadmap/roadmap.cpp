@@ -118,7 +118,8 @@ Certainty pointInSet(const constraints::MinMaxSet& set, const Eigen::VectorXd& y
 /// where rho >= 0 cannot be proven at the node itself: of the kLinkNearest
 /// nearest, those whose point is proven inside are tried, at most
 /// kDirectLinks of them (on the 2R narrow bench scene, 3 of the nearest
-/// without that test left 16 of 50 queries to slices, this leaves 3).
+/// without that test left 16 of 50 queries to slices; with it none of the
+/// 37 that reach the roadmap needs one).
 constexpr int kDirectLinks = 4;
 constexpr int kLinkNearest = 16;
 /// The line check's pieces per leaf for a link (a segment that needs more is
