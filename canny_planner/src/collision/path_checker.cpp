@@ -228,19 +228,21 @@ SegmentReport PathChecker::checkJointValues(const std::vector<double>& q0, const
   return checkCoordinates(space.toCoordinates(q0), space.toCoordinates(q1), options);
 }
 
+namespace {
+PathCheckOptions deciding(PathCheckOptions o) {
+  o.stopAtFirstCollision = true;
+  return o;
+}
+bool provenFree(const SegmentReport& r) { return !r.colliding && r.certified; }
+}  // namespace
+
 bool PathChecker::certifiedFree(const std::vector<double>& q0, const std::vector<double>& q1,
                                 Interpolation interpolation) const {
-  PathCheckOptions decide = options_;
-  decide.stopAtFirstCollision = true;
-  const SegmentReport r = checkJointValues(q0, q1, interpolation, decide);
-  return !r.colliding && r.certified;
+  return provenFree(checkJointValues(q0, q1, interpolation, deciding(options_)));
 }
 
 bool PathChecker::certifiedFreeCoordinates(const std::vector<double>& c0, const std::vector<double>& c1) const {
-  PathCheckOptions decide = options_;
-  decide.stopAtFirstCollision = true;
-  const SegmentReport r = checkCoordinates(c0, c1, decide);
-  return !r.colliding && r.certified;
+  return provenFree(checkCoordinates(c0, c1, deciding(options_)));
 }
 
 std::vector<SegmentReport> PathChecker::checkPolyline(const std::vector<std::vector<double>>& waypoints,

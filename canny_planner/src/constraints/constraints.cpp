@@ -306,23 +306,32 @@ void Constraints::groupValues(const double* x, std::vector<double>& values, Eval
   }
 }
 
-double Constraints::rhoValue(const double* x, EvaluationWorkspace& ws) const {
+double Constraints::boundedGroupValues(const double* x, EvaluationWorkspace& ws, double margin) const {
   placeAll(x, ws);
   const int nG = static_cast<int>(pairs_.size());
   if (static_cast<int>(ws.leafHints.size()) != nG) ws.leafHints.assign(nG, -1);
-  double rho = std::numeric_limits<double>::infinity();
+  ws.values.resize(nG);
+  ws.exact.assign(nG, 0);
+  double least = std::numeric_limits<double>::infinity();
   const int first = ws.lowest >= 0 && ws.lowest < nG ? ws.lowest : 0;
   for (int k = 0; k < nG; ++k) {
     const int g = (first + k) % nG;
     const PairSpec& p = pairs_[g];
     const PlacedPiece& Q = p.self ? ws.placed[p.other] : ws.obstacles[p.other];
-    const double v = pairValueBelow(ws.placed[p.robotPiece], Q, ws.wedge, rho, &ws.leafHints[g]);
-    if (v < rho) {
-      rho = v;
+    const bool hinted = ws.leafHints[g] >= 0;
+    const double v = pairValueBelow(ws.placed[p.robotPiece], Q, ws.wedge, least + margin, &ws.leafHints[g]);
+    ws.values[g] = v;
+    ws.exact[g] = !hinted || v < least + margin;  // else possibly the remembered wedge alone
+    if (v < least) {
+      least = v;
       ws.lowest = g;
     }
   }
-  return rho;
+  return least;
+}
+
+double Constraints::rhoValue(const double* x, EvaluationWorkspace& ws) const {
+  return boundedGroupValues(x, ws, 0.0);
 }
 
 double Constraints::value(int group, int leaf, const double* x) const {
@@ -358,26 +367,13 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify
     groupValues(coords.data(), values, ews, &best);
   } else {
     // Uncertified, with remembered wedges: a group whose remembered wedge is
-    // above rho + kCriticalTie so far is neither the minimum nor critical;
-    // it keeps that lower bound, not its value (exact[g] = 0).
-    placeAll(coords.data(), ews);
-    const int nG = static_cast<int>(pairs_.size());
-    if (static_cast<int>(ews.leafHints.size()) != nG) ews.leafHints.assign(nG, -1);
-    values.resize(nG);
-    best.resize(nG);
-    std::vector<char> exact(nG, 0);
-    double least = std::numeric_limits<double>::infinity();
-    for (int g = 0; g < nG; ++g) {
-      const PairSpec& p = pairs_[g];
-      const PlacedPiece& Q = p.self ? ews.placed[p.other] : ews.obstacles[p.other];
-      const int before = ews.leafHints[g];
-      values[g] = pairValueBelow(ews.placed[p.robotPiece], Q, ews.wedge, least + magic::kCriticalTie, &ews.leafHints[g]);
-      exact[g] = values[g] < least + magic::kCriticalTie || before < 0;
-      best[g] = ews.leafHints[g];
-      least = std::min(least, values[g]);
-    }
-    for (int g = 0; g < nG; ++g)  // bounds within the tie of the minimum taken in full
-      if (!exact[g] && values[g] <= least + magic::kCriticalTie) {
+    // above rho + kCriticalTie is neither the minimum nor critical; those
+    // within the tie are taken in full.
+    const double least = boundedGroupValues(coords.data(), ews, magic::kCriticalTie);
+    values = ews.values;
+    best = ews.leafHints;
+    for (size_t g = 0; g < pairs_.size(); ++g)
+      if (!ews.exact[g] && values[g] <= least + magic::kCriticalTie) {
         const PairSpec& p = pairs_[g];
         const PlacedPiece& Q = p.self ? ews.placed[p.other] : ews.obstacles[p.other];
         values[g] = pairValue(ews.placed[p.robotPiece], Q, ews.wedge, &best[g]);

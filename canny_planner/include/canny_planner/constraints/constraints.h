@@ -110,6 +110,10 @@ struct EvaluationWorkspace {
   /// Per group: the wedge at the group's maximum found last (rhoValue()).
   std::vector<int> leafHints;
   int lowest = -1; ///< rhoValue(): the group at the minimum last, taken first
+  /// rhoValue(): each group's value, or its remembered wedge's (a lower
+  /// bound) where exact[g] is 0.
+  std::vector<double> values;
+  std::vector<char> exact;
   /// groupValues(): the obstacle pieces placed, once per constraint set
   /// (its instance number: an address could be reused by a later set).
   std::vector<PlacedPiece> obstacles;
@@ -286,6 +290,11 @@ private:
   /// Every robot piece placed at x (with edge directions) and the obstacles
   /// once per constraint set, into ws.placed and ws.obstacles.
   void placeAll(const double* x, EvaluationWorkspace& ws) const;
+  /// Every group's value at x into ws.values, except that a group whose
+  /// remembered wedge is at or above the least value so far plus `margin`
+  /// keeps that wedge's value (ws.exact[g] = 0); the least value, which is
+  /// rho. rhoValue() with margin 0, the uncertified evaluate() with the tie.
+  double boundedGroupValues(const double* x, EvaluationWorkspace& ws, double margin) const;
   /// The two pieces of a group and their bodies (-1 for an obstacle: the fixed world).
   struct PairShapes {
     const geometry::Polyhedron& P;
