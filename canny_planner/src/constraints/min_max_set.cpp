@@ -1,8 +1,27 @@
 #include "canny_planner/constraints/min_max_set.h"
 
+#include <algorithm>
 #include <string>
 
 namespace canny::constraints {
+
+double radiusAbout(const algebra::Interval& x, const algebra::Interval& c) {
+  return std::max((algebra::Interval(x.hi()) - c).hi(), (c - algebra::Interval(x.lo())).hi());
+}
+
+OwnMappedBox::OwnMappedBox(const algebra::Interval* x, int n)
+    : centre(n), map(static_cast<size_t>(n) * n, algebra::Interval(0.0)), radius(n) {
+  for (int i = 0; i < n; ++i) {
+    centre[i] = algebra::Interval(x[i].mid());
+    radius[i] = radiusAbout(x[i], centre[i]);
+    map[static_cast<size_t>(i) * n + i] = algebra::Interval(1.0);
+  }
+  box.hull = x;
+  box.centre = centre.data();
+  box.map = map.data();
+  box.radius = radius.data();
+  box.k = n;
+}
 
 void MappedBox::key(int n, bool withMap, std::vector<double>& out) const {
   out.clear();

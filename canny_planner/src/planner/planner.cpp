@@ -487,12 +487,15 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   } else if (structure.voronoi) {
     method = "simplified Voronoi diagram";
     // Links onto the diagram are taken only when certified free as executed.
+    // The diagram's coordinates may be charted (RoadmapHandle::voronoiChart).
     auto linkTest = [&](const std::vector<double>& a, const std::vector<double>& b) {
-      return exec.certified(space.toJointValues(a), space.toJointValues(b));
+      return exec.certified(space.toJointValues(structure.fromDiagram(a)),
+                            space.toJointValues(structure.fromDiagram(b)));
     };
-    const voronoi::VoronoiQueryResult vq = structure.voronoi->query(csv, cgv, linkTest);
+    const voronoi::VoronoiQueryResult vq =
+        structure.voronoi->query(structure.toDiagram(csv), structure.toDiagram(cgv), linkTest);
     if (vq.status == voronoi::VoronoiQueryStatus::PathFound) {
-      for (const auto& p : vq.path) coordPath.push_back(toEigen(p));
+      for (const auto& p : vq.path) coordPath.push_back(toEigen(structure.fromDiagram(p)));
       followDiagram = true;
     } else {
       why = vq.reason;

@@ -239,6 +239,19 @@ bool RoadmapHandle::cancelled() const {
   return cells && cells->stats().cancelled;
 }
 
+std::vector<double> RoadmapHandle::toDiagram(const std::vector<double>& coordinates) const {
+  if (!voronoiChart) return coordinates;
+  const Eigen::VectorXd v =
+      voronoiChart->fromBase(Eigen::Map<const Eigen::VectorXd>(coordinates.data(), coordinates.size()));
+  return {v.data(), v.data() + v.size()};
+}
+
+std::vector<double> RoadmapHandle::fromDiagram(const std::vector<double>& diagram) const {
+  if (!voronoiChart) return diagram;
+  const Eigen::VectorXd u = voronoiChart->toBase(Eigen::Map<const Eigen::VectorXd>(diagram.data(), diagram.size()));
+  return {u.data(), u.data() + u.size()};
+}
+
 double RoadmapHandle::buildSeconds() const {
   if (roadmap) return roadmap->buildSeconds();
   if (voronoi) return voronoi->stats().seconds;
@@ -331,18 +344,26 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
     h.set = roadmapSet(problem);
     voronoi::VoronoiOptions vo = opt.voronoi;
     if (!vo.cancel) vo.cancel = opt.build.cancel;
+    // The roadmap's charts: a tan-half coordinate u = tan(theta/2) of a wide
+    // range (|u| up to 14 for +-3 rad) is replaced by v = tan(theta/4).
+    const std::vector<bool> quarter = roadmapBuildOptions(*problem, opt.build).quarterAngle;
+    std::shared_ptr<const constraints::MinMaxSet> diagramSet = h.set;
+    if (std::find(quarter.begin(), quarter.end(), true) != quarter.end()) {
+      h.voronoiChart = std::make_shared<roadmap::QuarterAngleSet>(h.set, quarter);
+      diagramSet = h.voronoiChart;
+    }
     if (!vo.measure) {
       // Resolution in joint values: a tan-half coordinate u spans 2 atan(u)
-      // radians, so boxes near u = 0 are split as finely as those near the
-      // joint limits (where u changes fast).
-      std::vector<bool> tanHalf(problem->dimension(), false);
+      // radians and a quarter-angle one 4 atan(v), so boxes near the middle of
+      // a range are split as finely as those near the joint limits.
+      std::vector<double> turns(problem->dimension(), 0.0);
       for (const auto& gj : problem->space().groupJoints())
-        if (gj.chart == cspace::Chart::TanHalf) tanHalf[gj.firstCoordinate] = true;
-      vo.measure = [tanHalf](int axis, double lo, double hi) {
-        return tanHalf[axis] ? 2.0 * (std::atan(hi) - std::atan(lo)) : hi - lo;
+        if (gj.chart == cspace::Chart::TanHalf) turns[gj.firstCoordinate] = quarter[gj.firstCoordinate] ? 4.0 : 2.0;
+      vo.measure = [turns](int axis, double lo, double hi) {
+        return turns[axis] > 0.0 ? turns[axis] * (std::atan(hi) - std::atan(lo)) : hi - lo;
       };
     }
-    h.voronoi = voronoi::VoronoiDiagram::build(h.set, vo);
+    h.voronoi = voronoi::VoronoiDiagram::build(diagramSet, vo);
     return h;
   }
   RoadmapHandle h = loadCachedRoadmap(problem, opt);

@@ -15,12 +15,7 @@ namespace canny::roadmap {
 
 using algebra::Interval;
 
-namespace {
-/// The half-width of x about its midpoint c (a point interval), rounded up.
-double radiusAbout(const Interval& x, const Interval& c) {
-  return std::max((Interval(x.hi()) - c).hi(), (c - Interval(x.lo())).hi());
-}
-}  // namespace
+using constraints::radiusAbout;
 
 std::vector<Interval> multiplyEnclose(const Eigen::MatrixXd& M, const Interval* X) {
   std::vector<Interval> out(M.rows());
@@ -686,29 +681,6 @@ QuarterAngleSet::Mapped QuarterAngleSet::mapped(const constraints::MappedBox& b)
   return m;
 }
 
-namespace {
-/// A box of the set's own coordinates as a mapped box (identity map about its midpoint).
-struct OwnBox {
-  std::vector<Interval> centre, map;
-  std::vector<double> radius;
-  constraints::MappedBox box;
-  OwnBox(const Interval* X, int n) : centre(n), map(static_cast<size_t>(n) * n, Interval(0.0)), radius(n) {
-    for (int i = 0; i < n; ++i) {
-      const double c = X[i].mid();
-      centre[i] = Interval(c);
-      radius[i] = radiusAbout(X[i], centre[i]);
-      map[static_cast<size_t>(i) * n + i] = Interval(1.0);
-    }
-    box.hull = X;
-    box.centre = centre.data();
-    box.map = map.data();
-    box.radius = radius.data();
-    box.k = n;
-  }
-  OwnBox(const OwnBox&) = delete;
-  OwnBox& operator=(const OwnBox&) = delete;
-};
-}  // namespace
 
 void QuarterAngleSet::compose(const double* v, const double* gu, const double* hu, double* grad, double* hess) const {
   std::vector<double> d(n_, 1.0);
@@ -894,33 +866,33 @@ bool QuarterAngleSet::pieceFlatDirection(int group, int piece, Interval* dir) co
 // Plain boxes are bounded as mapped boxes of their own (identity map), so the
 // base set's centred forms apply through the chart.
 Interval QuarterAngleSet::bound(int group, int leaf, const Interval* box) const {
-  const OwnBox own(box, n_);
+  const constraints::OwnMappedBox own(box, n_);
   return boundMapped(group, leaf, own.box);
 }
 
 void QuarterAngleSet::groupBounds(int group, const Interval* box, Interval* out) const {
-  const OwnBox own(box, n_);
+  const constraints::OwnMappedBox own(box, n_);
   groupBoundsMapped(group, own.box, out);
 }
 
 void QuarterAngleSet::candidatePieces(int group, int leaf, const Interval* box, std::vector<int>& out,
                                       bool* degenerate) const {
-  const OwnBox own(box, n_);
+  const constraints::OwnMappedBox own(box, n_);
   candidatePiecesMapped(group, leaf, own.box, out, degenerate);
 }
 
 Interval QuarterAngleSet::pieceBound(int group, int piece, const Interval* box) const {
-  const OwnBox own(box, n_);
+  const constraints::OwnMappedBox own(box, n_);
   return pieceBoundMapped(group, piece, own.box);
 }
 
 void QuarterAngleSet::maximalLeaves(int group, const Interval* box, std::vector<int>& leaves) const {
-  const OwnBox own(box, n_);
+  const constraints::OwnMappedBox own(box, n_);
   maximalLeavesMapped(group, own.box, leaves);
 }
 
 bool QuarterAngleSet::canVanishTogether(int group, int p, int q, const Interval* box) const {
-  const OwnBox own(box, n_);
+  const constraints::OwnMappedBox own(box, n_);
   return canVanishTogetherMapped(group, p, q, own.box);
 }
 

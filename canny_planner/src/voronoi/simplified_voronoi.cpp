@@ -47,7 +47,10 @@ public:
       : diagram_(d), set_(s), opt_(o), nodes_(nodes), edges_(edges), stats_(st),
         n_(1L << o.maxLevels), numSetGroups_(s.numGroups()), numWalls_(o.walls ? 4 : 0) {
     box_ = s.box();
-    for (int k = 0; k < 2; ++k) finest_[k] = measure(k, box_[k]) / static_cast<double>(1L << o.maxDepth);
+    for (int k = 0; k < 2; ++k) {
+      finest_[k] = measure(k, box_[k]) / static_cast<double>(1L << o.maxDepth);
+      finestAtBoundary_[k] = finest_[k] / static_cast<double>(1L << o.boundaryDepth);
+    }
     findDuplicates();
   }
 
@@ -124,15 +127,15 @@ private:
             Interval(gridLine(box_[1], j, n_), gridLine(box_[1], j + w, n_))};
   }
 
-  /// Enclosures of every leaf of a group (walls: their single leaf).
-  void leafBounds(int g, const Interval* b, std::vector<Interval>& out) const {
+  /// Enclosures of every leaf of a group over b (walls: their single leaf).
+  void leafBounds(int g, const constraints::MappedBox& b, std::vector<Interval>& out) const {
     if (g < numSetGroups_) {
       out.resize(set_.numLeaves(g));
-      set_.groupBounds(g, b, out.data());
+      set_.groupBoundsMapped(g, b, out.data());
       return;
     }
     out.resize(1);
-    out[0] = wallBound(g - numSetGroups_, b);
+    out[0] = wallBound(g - numSetGroups_, b.hull);
   }
 
   Interval wallBound(int k, const Interval* b) const {
@@ -155,13 +158,18 @@ private:
     set_.pieceGradientBound(p.group, p.piece, b, g);
   }
 
-  /// rho's enclosure over b and the candidates for criticality.
+  /// rho's enclosure over b and the candidates for criticality. b is bounded
+  /// as a mapped box of its own, so the set's centred forms also drop the
+  /// leaves that lie below another leaf and the pieces that lie above another
+  /// piece of their leaf throughout b (most boxes near V keep one piece per
+  /// leaf so, where the enclosures alone keep several).
   Interval candidates(const Interval* b, const std::vector<int>& groups, std::vector<GroupCandidates>& out) const {
+    const constraints::OwnMappedBox own(b, 2);
     std::vector<std::vector<Interval>> leaves(groups.size());
     std::vector<Interval> gmax(groups.size());
     double rhoLo = std::numeric_limits<double>::infinity(), rhoHi = rhoLo;
     for (size_t k = 0; k < groups.size(); ++k) {
-      leafBounds(groups[k], b, leaves[k]);
+      leafBounds(groups[k], own.box, leaves[k]);
       double lo = -std::numeric_limits<double>::infinity(), hi = lo;
       for (const Interval& v : leaves[k]) {
         lo = std::max(lo, v.lo());
@@ -176,13 +184,16 @@ private:
       if (gmax[k].lo() > rhoHi) continue;  // above rho everywhere in b: never the minimum
       GroupCandidates gc;
       gc.group = groups[k];
-      for (size_t j = 0; j < leaves[k].size(); ++j) {
-        if (leaves[k][j].hi() < gmax[k].lo()) continue;  // never the group's maximum
-        gc.leaves.push_back(static_cast<int>(j));
+      std::vector<int> maximal;
+      for (size_t j = 0; j < leaves[k].size(); ++j)
+        if (leaves[k][j].hi() >= gmax[k].lo()) maximal.push_back(static_cast<int>(j));  // may be the group's maximum
+      if (gc.group < numSetGroups_) set_.maximalLeavesMapped(gc.group, own.box, maximal);
+      for (int j : maximal) {
+        gc.leaves.push_back(j);
         std::vector<PieceId> ps;
         if (gc.group < numSetGroups_) {
           std::vector<int> idx;
-          set_.candidatePieces(gc.group, static_cast<int>(j), b, idx);
+          set_.candidatePiecesMapped(gc.group, j, own.box, idx);
           for (int p : idx) ps.push_back(rep_[gc.group][p]);
           std::sort(ps.begin(), ps.end());
           ps.erase(std::unique(ps.begin(), ps.end()), ps.end());
@@ -483,14 +494,19 @@ private:
       const int r = resolveBox(live[0].first, live[0].second, box.data(), i, j, depth, groups, rho.lo());
       if (r >= 0) return;
     }
-    if (depth >= opt_.maxLevels || (measure(0, box[0]) <= finest_[0] && measure(1, box[1]) <= finest_[1])) {
+    auto finest = [&](const double* size) {
+      return depth >= opt_.maxLevels || (measure(0, box[0]) <= size[0] && measure(1, box[1]) <= size[1]);
+    };
+    if (finest(finest_)) {
       if (rho.lo() > 0.0) {
         ++stats_.junctions;
         junctions_.push_back({i, j, n_ >> depth, rho.lo()});
-      } else {
-        ++stats_.undecided;
+        return;
       }
-      return;
+      if (finest(finestAtBoundary_)) {
+        ++stats_.undecided;
+        return;
+      }
     }
     std::vector<int> sub;
     sub.reserve(gc.size());
@@ -577,6 +593,7 @@ private:
   std::map<std::pair<int, long>, std::vector<std::pair<double, int>>> onLine_;
   std::vector<Junction> junctions_;
   double finest_[2] = {0.0, 0.0};
+  double finestAtBoundary_[2] = {0.0, 0.0};  ///< the same for boxes where rho's enclosure holds 0
   std::set<std::pair<int, int>> edgeSet_;
   std::vector<std::vector<PieceId>> rep_;  ///< per group and piece: the first piece equal to it (itself if none)
 };
@@ -593,6 +610,8 @@ std::shared_ptr<const VoronoiDiagram> VoronoiDiagram::build(std::shared_ptr<cons
   if (options.maxDepth < 1 || options.maxDepth > 24 || options.maxLevels < options.maxDepth || options.maxLevels > 26)
     throw Error("VoronoiOptions: maxDepth must lie in [1, 24] and maxLevels in [maxDepth, 26], got " +
                 std::to_string(options.maxDepth) + " and " + std::to_string(options.maxLevels));
+  if (options.boundaryDepth < 0 || options.boundaryDepth > 6)
+    throw Error("VoronoiOptions: boundaryDepth must lie in [0, 6], got " + std::to_string(options.boundaryDepth));
   const auto t0 = std::chrono::steady_clock::now();
   std::shared_ptr<VoronoiDiagram> d(new VoronoiDiagram());
   d->set_ = std::move(set);

@@ -25,9 +25,8 @@ RoadmapHandle voronoiOf(std::shared_ptr<const constraints::Constraints> P) {
 }
 
 /// Random pairs of free grid cells; each plan is checked against the flood fill.
-void expectFloodFillAgreement(std::shared_ptr<const constraints::Constraints> P, const Grid& g, int pairs,
-                              int* connected, int* apart) {
-  const RoadmapHandle h = voronoiOf(P);
+void expectFloodFillAgreement(std::shared_ptr<const constraints::Constraints> P, const RoadmapHandle& h,
+                              const Grid& g, int pairs, int* connected, int* apart) {
   ASSERT_TRUE(h.voronoi);
   collision::PathChecker checker(P);
   const std::vector<int> freeCells = fixtures::freeCells(g);
@@ -63,21 +62,81 @@ void expectFloodFillAgreement(std::shared_ptr<const constraints::Constraints> P,
   }
 }
 
-TEST(VoronoiPlanner, TrapComponentsAgreeWithTheFloodFill) {
-  auto P = fixtures::trap2r();
+/// The 2R arm over its full ranges (+-3.0, +-2.9 rad; the diagram is built
+/// in quarter angles, RoadmapHandle::voronoiChart) against the flood fill of
+/// 60 cells per axis, which finds `components` components.
+void expectTwoRAgreesWithTheFloodFill(std::shared_ptr<const constraints::Constraints> P, int components) {
   const Grid g = fixtures::floodFill(*P, {-3.0, -2.9}, {3.0, 2.9}, 60);
-  ASSERT_GE(g.components, 2);
+  ASSERT_EQ(g.components, components);
+  const RoadmapHandle h = voronoiOf(P);
+  ASSERT_TRUE(h.voronoi);
+  EXPECT_TRUE(h.voronoiChart);
+  EXPECT_FALSE(h.voronoi->stats().budgetSpent);
   int connected = 0, apart = 0;
-  expectFloodFillAgreement(P, g, 60, &connected, &apart);
+  expectFloodFillAgreement(P, h, g, 60, &connected, &apart);
   EXPECT_GT(connected, 10);
   EXPECT_GT(apart, 10);
+}
+
+TEST(VoronoiPlanner, TrapComponentsAgreeWithTheFloodFill) { expectTwoRAgreesWithTheFloodFill(fixtures::trap2r(), 2); }
+
+// The bench scene whose two posts cut joint1 into three components.
+TEST(VoronoiPlanner, BenchThreeComponentsAgreeWithTheFloodFill) {
+  expectTwoRAgreesWithTheFloodFill(fixtures::loadProblem("planar_2r.urdf", "bench/planar_2r_infeasible.yaml"), 3);
+}
+
+// The bench scene with a slot 0.11 m wide in an arc wall, link2 0.07 m wide:
+// the configurations with link2 through the slot reach the others only by
+// sliding it out, a passage narrower than the grid a flood fill could
+// afford. The oracle is the certified silhouette roadmap: on random pairs
+// (and on pairs from a configuration through the slot) the diagram finds a
+// path exactly where the roadmap does.
+TEST(VoronoiPlanner, NarrowSlotJoinedWhereTheSilhouetteRoadmapJoins) {
+  auto P = fixtures::loadProblem("planar_2r.urdf", "bench/planar_2r_narrow.yaml");
+  const RoadmapHandle vor = voronoiOf(P);
+  ASSERT_TRUE(vor.voronoi);
+  EXPECT_FALSE(vor.voronoi->stats().budgetSpent);
+  RoadmapServiceOptions ro;
+  ro.cacheDir.clear();
+  const RoadmapHandle rm = obtainRoadmap(P, ro);
+  ASSERT_TRUE(rm.roadmap);
+  ASSERT_TRUE(rm.certified());
+  collision::PathChecker checker(P);
+  PlanOptions po;
+  po.sliceSearch = false;
+  const std::vector<double> slot{0.0, 0.0};  // the arm straight out, link2 through the slot
+  std::string why;
+  ASSERT_EQ(validateState(*P, slot, "start", why), PlanStatus::Success) << why;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U1(-3.0, 3.0), U2(-2.9, 2.9);
+  int compared = 0, fromSlot = 0;
+  for (int t = 0; t < 80 && compared < 30; ++t) {
+    const std::vector<double> a = t % 2 == 0 ? slot : std::vector<double>{U1(rng), U2(rng)};
+    const std::vector<double> b{U1(rng), U2(rng)};
+    if (validateState(*P, a, "start", why) != PlanStatus::Success ||
+        validateState(*P, b, "goal", why) != PlanStatus::Success)
+      continue;
+    const PlanResult rr = plan(*P, rm, checker, a, b, po);
+    ASSERT_TRUE(rr.status == PlanStatus::Success || rr.status == PlanStatus::NoPathExists) << rr.message;
+    const PlanResult rv = plan(*P, vor, checker, a, b, po);
+    ++compared;
+    fromSlot += a == slot;
+    EXPECT_EQ(rv.status == PlanStatus::Success, rr.status == PlanStatus::Success)
+        << "query " << t << ": roadmap " << rr.message << "; Voronoi " << rv.message;
+    if (rv.status != PlanStatus::Success) continue;
+    for (size_t i = 0; i + 1 < rv.waypoints.size(); ++i)
+      EXPECT_FALSE(checker.checkJointValues(rv.waypoints[i], rv.waypoints[i + 1],
+                                            collision::Interpolation::JointLinear).colliding);
+  }
+  EXPECT_GE(compared, 20);
+  EXPECT_GE(fromSlot, 8);
 }
 
 TEST(VoronoiPlanner, TranslatingTriangleAgreesWithTheFloodFill) {
   auto P = fixtures::loadProblem("planar_slider.urdf", "polygons.yaml");
   const Grid g = fixtures::floodFill(*P, {-2.0, -2.0}, {2.0, 2.0}, 80);
   int connected = 0, apart = 0;
-  expectFloodFillAgreement(P, g, 80, &connected, &apart);
+  expectFloodFillAgreement(P, voronoiOf(P), g, 80, &connected, &apart);
   EXPECT_GT(connected, 40);
 }
 

@@ -393,13 +393,13 @@ int runPlot(const Args& args, std::ostream& out) {
     if (args.has("roadmap") && h.voronoi) {
       // The simplified Voronoi diagram: concave part green, convex part
       // blue, chords through unresolved boxes grey (straight in the
-      // coordinates, drawn through 8 points each).
+      // diagram's coordinates, drawn through 8 points each).
       for (const auto& e : h.voronoi->edges()) {
         const auto& a = h.voronoi->nodes()[e.a].x;
         const auto& b = h.voronoi->nodes()[e.b].x;
         std::vector<std::vector<double>> q;
         for (int k = 0; k <= 8; ++k)
-          q.push_back(space.toJointValues({a[0] + (b[0] - a[0]) * k / 8.0, a[1] + (b[1] - a[1]) * k / 8.0}));
+          q.push_back(space.toJointValues(h.fromDiagram({a[0] + (b[0] - a[0]) * k / 8.0, a[1] + (b[1] - a[1]) * k / 8.0})));
         drawPolyline(img, f, q, 2.0, e.c1.group < 0 ? colour::kJunction : e.convex ? colour::kSilhouette : colour::kSlice);
       }
     }

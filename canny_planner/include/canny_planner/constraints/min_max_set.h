@@ -36,6 +36,21 @@ struct MappedBox {
   void key(int n, bool withMap, std::vector<double>& out) const;
 };
 
+/// The half-width of x about c (a point interval inside x), rounded up.
+double radiusAbout(const algebra::Interval& x, const algebra::Interval& c);
+
+/// A box of a set's own coordinates as a mapped box: the identity map about
+/// its midpoint, so that a set's centred forms (and the dominance tests they
+/// allow) apply to plain boxes. Holds the storage `box` points into.
+struct OwnMappedBox {
+  std::vector<algebra::Interval> centre, map;
+  std::vector<double> radius;
+  MappedBox box;
+  OwnMappedBox(const algebra::Interval* x, int n);
+  OwnMappedBox(const OwnMappedBox&) = delete;
+  OwnMappedBox& operator=(const OwnMappedBox&) = delete;
+};
+
 /// Enclosures of every piece of one group over one mapped box, with each
 /// piece's value at the centre and its slopes along the box's k directions:
 /// the per-thread table a set keeps for the group and box it was last asked

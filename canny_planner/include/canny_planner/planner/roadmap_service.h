@@ -50,8 +50,13 @@ struct RoadmapServiceOptions {
 struct RoadmapHandle {
   std::shared_ptr<const roadmap::Roadmap> roadmap;
   std::shared_ptr<const CellDecomposition> cells;
-  /// Built, never cached: the diagram of a 2-D space takes about a second.
+  /// Built, never cached: the diagram of a 2-D space takes seconds.
   std::shared_ptr<const voronoi::VoronoiDiagram> voronoi;
+  /// With `voronoi`: the chart it was built in, null when it is built in the
+  /// space's coordinates. Wide revolute ranges are charted by quarter angles
+  /// (roadmap::QuarterAngleSet), as the roadmap charts them: equal boxes are
+  /// then nearly equal in angle.
+  std::shared_ptr<const roadmap::QuarterAngleSet> voronoiChart;
   /// Nothing built: traced per query (high-DOF spaces), never certified.
   std::shared_ptr<const FreewayPlanner> freeways;
   /// The set it was built on (roadmapSet() of the problem); planning uses its
@@ -64,6 +69,9 @@ struct RoadmapHandle {
   std::string cacheNote;    ///< why a cached file was not used, if one was rejected
 
   explicit operator bool() const { return roadmap || cells || voronoi || freeways; }
+  /// Space coordinates to the diagram's, and back (the same without a chart).
+  std::vector<double> toDiagram(const std::vector<double>& coordinates) const;
+  std::vector<double> fromDiagram(const std::vector<double>& diagram) const;
   bool certified() const;
   bool cancelled() const;
   double buildSeconds() const;

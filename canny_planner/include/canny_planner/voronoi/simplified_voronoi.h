@@ -48,6 +48,10 @@ struct VoronoiOptions {
   int maxDepth = 8;
   /// ... or after this many levels [maxDepth, 26].
   int maxLevels = 20;
+  /// Boxes of that size that touch the boundary of free space (rho's
+  /// enclosure holds 0) are split this many levels further before they are
+  /// dropped, so that V is not cut in passages narrower than a box [0, 6].
+  int boundaryDepth = 2;
   /// Length of [lo, hi] along coordinate `axis` in the units the resolution
   /// is set in (the planner measures tan-half coordinates in radians, so
   /// boxes are alike in joint space); empty = hi - lo.
