@@ -53,6 +53,23 @@ Joints lerp(const Joints& a, const Joints& b, double t) {
   return q;
 }
 
+/// The Voronoi diagram's generalized distance (its walls included: what its
+/// paths maximize) at the lowest sample of the joint-linear segments of w,
+/// the samples at most kClearanceStep apart. Chooses between answers; it
+/// certifies nothing.
+double diagramClearance(const constraints::Constraints& c, const RoadmapHandle& h, const std::vector<Joints>& w) {
+  double low = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i + 1 < w.size(); ++i) {
+    const int n = std::max(1, static_cast<int>(std::ceil(distance(w[i], w[i + 1]) / kClearanceStep)));
+    for (int k = i == 0 ? 0 : 1; k <= n; ++k) {
+      const std::vector<double> x =
+          h.toDiagram(c.space().toCoordinates(lerp(w[i], w[i + 1], static_cast<double>(k) / n)));
+      low = std::min(low, h.voronoi->rho(x.data()));
+    }
+  }
+  return low;
+}
+
 /// rho at joint values through the fast path (Constraints::rhoValue: the
 /// chain evaluated once, groups above the least value so far skipped by their
 /// remembered wedge): the same number as Constraints::evaluate's, without its
@@ -454,8 +471,9 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   };
   // A straight segment certified free answers at once: the structures' paths
   // would come to it (cover() takes the farthest certified jump first), and a
-  // colliding one is refuted at its first proven collision. Not on the
-  // Voronoi diagram, whose paths are chosen for their clearance.
+  // colliding one is refuted at its first proven collision. Not first on the
+  // Voronoi diagram, whose paths are chosen for their clearance: there it is
+  // compared with the diagram's path below.
   const bool directFirst = !structure.voronoi;
   if (directFirst && !cancelled(opt) && exec.certified(start, goal)) {
     succeed(exec.polish({start, goal}), "direct segment certified collision-free as executed (joint-linear)");
@@ -564,6 +582,19 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       if (ok && w.size() >= 2 && distance(from, start) > 1e-12 && !exec.certified(start, w[1])) ok = false;
     }
     if (!ok) return false;
+    if (followDiagram && !cancelled(opt) && exec.certified(start, goal)) {
+      // No path is clearer than its ends: where the straight segment is at
+      // least as clear as the diagram's path (sampled alike), it is the
+      // better answer, and the shorter one.
+      const double along = diagramClearance(c, structure, w), direct = diagramClearance(c, structure, {start, goal});
+      if (direct >= along) {
+        r.roadmapSegments = 0;
+        succeed({start, goal}, "direct segment certified collision-free as executed (joint-linear), at least as clear "
+                               "as the path on the " + method + " (" + std::to_string(direct).substr(0, 6) +
+                               " against " + std::to_string(along).substr(0, 6) + ", the diagram's walls included)");
+        return true;
+      }
+    }
     succeed(followDiagram ? w : exec.polish(w),
             "path found by the " + method + "; every segment certified collision-free as executed (joint-linear)");
     return true;

@@ -223,15 +223,16 @@ MarkerArray cellMarkers(const constraints::Constraints& c, const planner::CellDe
   return out;
 }
 
-MarkerArray voronoiMarkers(const constraints::Constraints& c, const voronoi::VoronoiDiagram& d,
+MarkerArray voronoiMarkers(const constraints::Constraints& c, const planner::RoadmapHandle& h,
                            const MarkerSettings& s) {
+  const voronoi::VoronoiDiagram& d = *h.voronoi;
   MarkerArray out = roadmapMarkers(c, roadmap::RoadmapGraph(), s);
   Marker concave = base(s.cspaceFrame, "voronoi_concave", Marker::LINE_LIST, 0.1, 0.6, 0.1);
   Marker convex = base(s.cspaceFrame, "voronoi_convex", Marker::LINE_LIST, 0.1, 0.3, 0.9);
   Marker junction = base(s.cspaceFrame, "voronoi_junctions", Marker::LINE_LIST, 0.5, 0.5, 0.5);
   for (Marker* m : {&concave, &convex, &junction}) m->scale.x = 0.006;
   auto point = [&](const voronoi::VoronoiNode& n) {
-    return cspacePoint(c.space().toJointValues({n.x[0], n.x[1]}), s.cspaceScale);
+    return cspacePoint(c.space().toJointValues(h.fromDiagram({n.x[0], n.x[1]})), s.cspaceScale);
   };
   for (const auto& e : d.edges()) {
     Marker& m = e.c1.group < 0 ? junction : (e.convex ? convex : concave);

@@ -335,7 +335,7 @@ struct PlannerNode::Impl {
       } else if (st.handle.cells) {
         roadmapPub.publish(cellMarkers(*p, *st.handle.cells, markers));
       } else if (st.handle.voronoi) {
-        roadmapPub.publish(voronoiMarkers(*p, *st.handle.voronoi, markers));
+        roadmapPub.publish(voronoiMarkers(*p, st.handle, markers));
       }
     } catch (const std::exception& e) {
       ROS_WARN_STREAM("canny_planner: markers not published: " << e.what());

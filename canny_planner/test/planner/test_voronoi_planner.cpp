@@ -146,34 +146,37 @@ TEST(VoronoiPlanner, TranslatingTriangleAgreesWithTheFloodFill) {
 // paths towards its clearance target, PlanOptions::clearanceTarget, and the
 // diagram's paths still keep at least as much). Clearance is the diagram's
 // generalized distance (the workspace walls included, as the thesis
-// assumes), taken densely along each returned path.
-TEST(VoronoiPlanner, ClearanceAtLeastTheSilhouetteRoadmapsOnTheSameQueries) {
-  // The translating triangle among the five polygons of config/scenes/polygons.yaml.
-  auto P = fixtures::loadProblem("planar_slider.urdf", "polygons.yaml");
+// assumes), taken densely along each returned path. Returns the number of
+// queries compared and, in *strictlyMore, those where the diagram's is higher.
+int expectClearanceAtLeastTheRoadmaps(std::shared_ptr<const constraints::Constraints> P, const std::vector<double>& lo,
+                                      const std::vector<double>& hi, int* strictlyMore) {
   const RoadmapHandle vor = voronoiOf(P);
   RoadmapServiceOptions ro;
   ro.cacheDir.clear();
   ro.planner = "roadmap";
   const RoadmapHandle rm = obtainRoadmap(P, ro);
-  ASSERT_TRUE(vor.voronoi);
-  ASSERT_TRUE(rm.roadmap);
+  EXPECT_TRUE(vor.voronoi);
+  EXPECT_TRUE(rm.roadmap);
+  if (!vor.voronoi || !rm.roadmap) return 0;
   collision::PathChecker checker(P);
   auto clearance = [&](const PlanResult& r) {
     double m = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i + 1 < r.waypoints.size(); ++i)
       for (int k = 0; k <= 50; ++k) {
         const double t = k / 50.0;
-        const double x[2] = {r.waypoints[i][0] + t * (r.waypoints[i + 1][0] - r.waypoints[i][0]),
-                             r.waypoints[i][1] + t * (r.waypoints[i + 1][1] - r.waypoints[i][1])};
-        m = std::min(m, vor.voronoi->rho(x));
+        const std::vector<double> q{r.waypoints[i][0] + t * (r.waypoints[i + 1][0] - r.waypoints[i][0]),
+                                    r.waypoints[i][1] + t * (r.waypoints[i + 1][1] - r.waypoints[i][1])};
+        const std::vector<double> x = vor.toDiagram(P->space().toCoordinates(q));
+        m = std::min(m, vor.voronoi->rho(x.data()));
       }
     return m;
   };
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> U(-1.9, 1.9);
-  int compared = 0, strictlyMore = 0;
+  std::uniform_real_distribution<double> U0(lo[0], hi[0]), U1(lo[1], hi[1]);
+  int compared = 0;
+  *strictlyMore = 0;
   for (int t = 0; t < 60 && compared < 25; ++t) {
-    const std::vector<double> a{U(rng), U(rng)}, b{U(rng), U(rng)};
+    const std::vector<double> a{U0(rng), U1(rng)}, b{U0(rng), U1(rng)};
     std::string why;
     if (validateState(*P, a, "start", why) != PlanStatus::Success ||
         validateState(*P, b, "goal", why) != PlanStatus::Success)
@@ -183,15 +186,33 @@ TEST(VoronoiPlanner, ClearanceAtLeastTheSilhouetteRoadmapsOnTheSameQueries) {
     if (rv.status != PlanStatus::Success || rr.status != PlanStatus::Success) continue;
     ++compared;
     const double cv = clearance(rv), cr = clearance(rr);
-    EXPECT_GE(cv, cr - 1e-9) << "query " << t << ": Voronoi " << cv << " < roadmap " << cr;
-    strictlyMore += cv > cr + 1e-3;
+    EXPECT_GE(cv, cr - 1e-9) << "query " << t << ": Voronoi " << cv << " < roadmap " << cr << " (" << rv.message << ")";
+    *strictlyMore += cv > cr + 1e-3;
   }
   EXPECT_GE(compared, 15);
-  RecordProperty("compared", compared);
-  RecordProperty("strictly_more", strictlyMore);
+  ::testing::Test::RecordProperty("compared", compared);
+  ::testing::Test::RecordProperty("strictly_more", *strictlyMore);
+  return compared;
+}
+
+// The translating triangle among the five polygons of config/scenes/polygons.yaml.
+TEST(VoronoiPlanner, ClearanceAtLeastTheSilhouetteRoadmapsOnTheSameQueries) {
+  int more = 0;
+  const int compared = expectClearanceAtLeastTheRoadmaps(
+      fixtures::loadProblem("planar_slider.urdf", "polygons.yaml"), {-1.9, -1.9}, {1.9, 1.9}, &more);
   // Often both are limited by the start or goal themselves; where they are
-  // not, the diagram's path is clearer (14 of 25 queries when measured).
-  EXPECT_GE(strictlyMore, compared / 4);
+  // not, the diagram's path is clearer (15 of 25 queries when measured).
+  EXPECT_GE(more, compared / 4);
+}
+
+// The 2R arm among a block and a post (the bench scene planar_2r_open), over
+// its full ranges. Where the roadmap's answer is the straight segment and it
+// is as clear as the ends allow, the Voronoi planner answers with it too.
+TEST(VoronoiPlanner, ClearanceAtLeastTheSilhouetteRoadmapsOnATwoJointArm) {
+  int more = 0;
+  const int compared = expectClearanceAtLeastTheRoadmaps(
+      fixtures::loadProblem("planar_2r.urdf", "bench/planar_2r_open.yaml"), {-3.0, -2.9}, {3.0, 2.9}, &more);
+  EXPECT_GE(more, compared / 4);
 }
 
 }  // namespace

@@ -14,8 +14,8 @@
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/geometry/scene.h"
 #include "canny_planner/planner/cell_decomposition.h"
+#include "canny_planner/planner/roadmap_service.h"
 #include "canny_planner/roadmap/roadmap_graph.h"
-#include "canny_planner/voronoi/simplified_voronoi.h"
 
 namespace canny::ros_glue {
 
@@ -43,8 +43,9 @@ visualization_msgs::MarkerArray cellMarkers(const constraints::Constraints& prob
 /// The simplified Voronoi diagram in the configuration-space frame: its
 /// concave part (ties between obstacles) green, convex part (spikes from
 /// vertices of one C-obstacle) blue, chords through unresolved boxes grey.
+/// `handle` holds the diagram and the chart it was built in.
 visualization_msgs::MarkerArray voronoiMarkers(const constraints::Constraints& problem,
-                                               const voronoi::VoronoiDiagram& diagram, const MarkerSettings& settings);
+                                               const planner::RoadmapHandle& handle, const MarkerSettings& settings);
 /// The scene's obstacles in the scene frame: one translucent TRIANGLE_LIST
 /// per obstacle (ns `obstacles`, id = its index) and its id as a label
 /// (ns `obstacle_labels`). Exactly the convex pieces the planner checks.
