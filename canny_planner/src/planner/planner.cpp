@@ -46,6 +46,8 @@ bool cancelled(const PlanOptions& o) { return o.cancel && o.cancel->load(); }
 
 /// Clearance samples along a segment are at most this far apart (rad, m).
 constexpr double kClearanceStep = 0.02;
+/// The straight segment replaces a Voronoi path only when it is clearer by this much.
+constexpr double kClearerBy = 1e-6;
 
 Joints lerp(const Joints& a, const Joints& b, double t) {
   Joints q(a.size());
@@ -583,15 +585,18 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     }
     if (!ok) return false;
     if (followDiagram && !cancelled(opt) && exec.certified(start, goal)) {
-      // No path is clearer than its ends: where the straight segment is at
-      // least as clear as the diagram's path (sampled alike), it is the
-      // better answer, and the shorter one.
+      // The diagram's path may dip below its ends (a link chord, a junction
+      // chord). Where the straight segment is clearer than it (sampled
+      // alike), the straight segment is the answer. On a tie, typically both
+      // held by the start or goal, the diagram's path stays: it keeps away
+      // from the obstacles elsewhere, where the straight one may graze them.
       const double along = diagramClearance(c, structure, w), direct = diagramClearance(c, structure, {start, goal});
-      if (direct >= along) {
+      if (direct > along + kClearerBy) {
         r.roadmapSegments = 0;
-        succeed({start, goal}, "direct segment certified collision-free as executed (joint-linear), at least as clear "
-                               "as the path on the " + method + " (" + std::to_string(direct).substr(0, 6) +
-                               " against " + std::to_string(along).substr(0, 6) + ", the diagram's walls included)");
+        char buf[96];
+        std::snprintf(buf, sizeof buf, " (%.4f against %.4f, the diagram's walls included)", direct, along);
+        succeed({start, goal}, "direct segment certified collision-free as executed (joint-linear), clearer than "
+                               "the path on the " + method + buf);
         return true;
       }
     }
@@ -613,6 +618,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   }
   // The straight joint-linear segment is always a valid answer when it is certified.
   if (!directFirst && exec.certified(start, goal)) {
+    r.roadmapSegments = 0;
     succeed({start, goal}, "direct segment certified collision-free as executed; " + why);
     return finish(r);
   }

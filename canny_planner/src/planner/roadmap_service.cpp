@@ -239,7 +239,16 @@ bool RoadmapHandle::cancelled() const {
   return cells && cells->stats().cancelled;
 }
 
+namespace {
+void checkDiagramSize(const RoadmapHandle& h, size_t n, const char* what) {
+  if (h.voronoiChart && n != static_cast<size_t>(h.voronoiChart->dimension()))
+    throw Error(std::string("RoadmapHandle::") + what + ": " + std::to_string(n) + " coordinates for a diagram of " +
+                std::to_string(h.voronoiChart->dimension()));
+}
+}  // namespace
+
 std::vector<double> RoadmapHandle::toDiagram(const std::vector<double>& coordinates) const {
+  checkDiagramSize(*this, coordinates.size(), "toDiagram");
   if (!voronoiChart) return coordinates;
   const Eigen::VectorXd v =
       voronoiChart->fromBase(Eigen::Map<const Eigen::VectorXd>(coordinates.data(), coordinates.size()));
@@ -247,6 +256,7 @@ std::vector<double> RoadmapHandle::toDiagram(const std::vector<double>& coordina
 }
 
 std::vector<double> RoadmapHandle::fromDiagram(const std::vector<double>& diagram) const {
+  checkDiagramSize(*this, diagram.size(), "fromDiagram");
   if (!voronoiChart) return diagram;
   const Eigen::VectorXd u = voronoiChart->toBase(Eigen::Map<const Eigen::VectorXd>(diagram.data(), diagram.size()));
   return {u.data(), u.data() + u.size()};
@@ -348,7 +358,9 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
     // range (|u| up to 14 for +-3 rad) is replaced by v = tan(theta/4).
     const std::vector<bool> quarter = roadmapBuildOptions(*problem, opt.build).quarterAngle;
     std::shared_ptr<const constraints::MinMaxSet> diagramSet = h.set;
-    if (std::find(quarter.begin(), quarter.end(), true) != quarter.end()) {
+    // Only where the diagram can be built: other spaces get its own error.
+    const bool buildable = h.set->dimension() == 2 && h.set->numEqualities() == 0;
+    if (buildable && std::find(quarter.begin(), quarter.end(), true) != quarter.end()) {
       h.voronoiChart = std::make_shared<roadmap::QuarterAngleSet>(h.set, quarter);
       diagramSet = h.voronoiChart;
     }

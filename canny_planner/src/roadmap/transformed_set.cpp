@@ -681,7 +681,6 @@ QuarterAngleSet::Mapped QuarterAngleSet::mapped(const constraints::MappedBox& b)
   return m;
 }
 
-
 void QuarterAngleSet::compose(const double* v, const double* gu, const double* hu, double* grad, double* hess) const {
   std::vector<double> d(n_, 1.0);
   for (int i = 0; i < n_; ++i)

@@ -231,13 +231,22 @@ MarkerArray voronoiMarkers(const constraints::Constraints& c, const planner::Roa
   Marker convex = base(s.cspaceFrame, "voronoi_convex", Marker::LINE_LIST, 0.1, 0.3, 0.9);
   Marker junction = base(s.cspaceFrame, "voronoi_junctions", Marker::LINE_LIST, 0.5, 0.5, 0.5);
   for (Marker* m : {&concave, &convex, &junction}) m->scale.x = 0.006;
-  auto point = [&](const voronoi::VoronoiNode& n) {
-    return cspacePoint(c.space().toJointValues(h.fromDiagram({n.x[0], n.x[1]})), s.cspaceScale);
+  // Chords are straight in the diagram's coordinates (a chart of the
+  // space's): drawn through 8 pieces each, as canny_plan plot draws them.
+  constexpr int kPieces = 8;
+  auto point = [&](const double* a, const double* b, int k) {
+    const double t = static_cast<double>(k) / kPieces;
+    return cspacePoint(c.space().toJointValues(h.fromDiagram({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])})),
+                       s.cspaceScale);
   };
   for (const auto& e : d.edges()) {
     Marker& m = e.c1.group < 0 ? junction : (e.convex ? convex : concave);
-    m.points.push_back(point(d.nodes()[e.a]));
-    m.points.push_back(point(d.nodes()[e.b]));
+    const double* a = d.nodes()[e.a].x;
+    const double* b = d.nodes()[e.b].x;
+    for (int k = 0; k < kPieces; ++k) {
+      m.points.push_back(point(a, b, k));
+      m.points.push_back(point(a, b, k + 1));
+    }
   }
   for (Marker* m : {&concave, &convex, &junction})
     if (!m->points.empty()) out.markers.push_back(*m);

@@ -72,6 +72,13 @@ void expectTwoRAgreesWithTheFloodFill(std::shared_ptr<const constraints::Constra
   ASSERT_TRUE(h.voronoi);
   EXPECT_TRUE(h.voronoiChart);
   EXPECT_FALSE(h.voronoi->stats().budgetSpent);
+  // The chart's round trip, and a wrong size refused.
+  for (const std::vector<double> q : {std::vector<double>{-2.9, 0.3}, {0.0, 0.0}, {2.99, -2.89}}) {
+    const std::vector<double> u = P->space().toCoordinates(q), v = h.toDiagram(u), back = h.fromDiagram(v);
+    EXPECT_LT(std::abs(v[0]), 1.0);
+    for (int k = 0; k < 2; ++k) EXPECT_NEAR(back[k], u[k], 1e-12 * (1.0 + std::abs(u[k])));
+  }
+  EXPECT_THROW(h.toDiagram({0.0, 0.0, 0.0}), Error);
   int connected = 0, apart = 0;
   expectFloodFillAgreement(P, h, g, 60, &connected, &apart);
   EXPECT_GT(connected, 10);
@@ -124,9 +131,7 @@ TEST(VoronoiPlanner, NarrowSlotJoinedWhereTheSilhouetteRoadmapJoins) {
     EXPECT_EQ(rv.status == PlanStatus::Success, rr.status == PlanStatus::Success)
         << "query " << t << ": roadmap " << rr.message << "; Voronoi " << rv.message;
     if (rv.status != PlanStatus::Success) continue;
-    for (size_t i = 0; i + 1 < rv.waypoints.size(); ++i)
-      EXPECT_FALSE(checker.checkJointValues(rv.waypoints[i], rv.waypoints[i + 1],
-                                            collision::Interpolation::JointLinear).colliding);
+    fixtures::expectExecutedSegmentsFree(checker, rv.waypoints, "query " + std::to_string(t));
   }
   EXPECT_GE(compared, 20);
   EXPECT_GE(fromSlot, 8);
@@ -140,6 +145,21 @@ TEST(VoronoiPlanner, TranslatingTriangleAgreesWithTheFloodFill) {
   EXPECT_GT(connected, 40);
 }
 
+/// The diagram's generalized distance (its walls included, as the thesis
+/// assumes) at the lowest of 51 samples per joint-linear segment of w.
+double diagramClearance(const constraints::Constraints& P, const RoadmapHandle& vor,
+                        const std::vector<std::vector<double>>& w) {
+  double m = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i + 1 < w.size(); ++i)
+    for (int k = 0; k <= 50; ++k) {
+      const double t = k / 50.0;
+      const std::vector<double> q{w[i][0] + t * (w[i + 1][0] - w[i][0]), w[i][1] + t * (w[i + 1][1] - w[i][1])};
+      const std::vector<double> x = vor.toDiagram(P.space().toCoordinates(q));
+      m = std::min(m, vor.voronoi->rho(x.data()));
+    }
+  return m;
+}
+
 // The acceptance comparison of thesis ch. 5: on the same queries the
 // Voronoi paths keep at least the clearance of the silhouette roadmap's
 // (whose curves follow the obstacle boundaries; the planner raises those
@@ -148,9 +168,8 @@ TEST(VoronoiPlanner, TranslatingTriangleAgreesWithTheFloodFill) {
 // generalized distance (the workspace walls included, as the thesis
 // assumes), taken densely along each returned path. Returns the number of
 // queries compared and, in *strictlyMore, those where the diagram's is higher.
-int expectClearanceAtLeastTheRoadmaps(std::shared_ptr<const constraints::Constraints> P, const std::vector<double>& lo,
-                                      const std::vector<double>& hi, int* strictlyMore) {
-  const RoadmapHandle vor = voronoiOf(P);
+int expectClearanceAtLeastTheRoadmaps(std::shared_ptr<const constraints::Constraints> P, const RoadmapHandle& vor,
+                                      const std::vector<double>& lo, const std::vector<double>& hi, int* strictlyMore) {
   RoadmapServiceOptions ro;
   ro.cacheDir.clear();
   ro.planner = "roadmap";
@@ -159,18 +178,7 @@ int expectClearanceAtLeastTheRoadmaps(std::shared_ptr<const constraints::Constra
   EXPECT_TRUE(rm.roadmap);
   if (!vor.voronoi || !rm.roadmap) return 0;
   collision::PathChecker checker(P);
-  auto clearance = [&](const PlanResult& r) {
-    double m = std::numeric_limits<double>::infinity();
-    for (size_t i = 0; i + 1 < r.waypoints.size(); ++i)
-      for (int k = 0; k <= 50; ++k) {
-        const double t = k / 50.0;
-        const std::vector<double> q{r.waypoints[i][0] + t * (r.waypoints[i + 1][0] - r.waypoints[i][0]),
-                                    r.waypoints[i][1] + t * (r.waypoints[i + 1][1] - r.waypoints[i][1])};
-        const std::vector<double> x = vor.toDiagram(P->space().toCoordinates(q));
-        m = std::min(m, vor.voronoi->rho(x.data()));
-      }
-    return m;
-  };
+  auto clearance = [&](const PlanResult& r) { return diagramClearance(*P, vor, r.waypoints); };
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U0(lo[0], hi[0]), U1(lo[1], hi[1]);
   int compared = 0;
@@ -197,22 +205,44 @@ int expectClearanceAtLeastTheRoadmaps(std::shared_ptr<const constraints::Constra
 
 // The translating triangle among the five polygons of config/scenes/polygons.yaml.
 TEST(VoronoiPlanner, ClearanceAtLeastTheSilhouetteRoadmapsOnTheSameQueries) {
+  auto P = fixtures::loadProblem("planar_slider.urdf", "polygons.yaml");
   int more = 0;
-  const int compared = expectClearanceAtLeastTheRoadmaps(
-      fixtures::loadProblem("planar_slider.urdf", "polygons.yaml"), {-1.9, -1.9}, {1.9, 1.9}, &more);
+  const int compared = expectClearanceAtLeastTheRoadmaps(P, voronoiOf(P), {-1.9, -1.9}, {1.9, 1.9}, &more);
   // Often both are limited by the start or goal themselves; where they are
   // not, the diagram's path is clearer (15 of 25 queries when measured).
   EXPECT_GE(more, compared / 4);
 }
 
 // The 2R arm among a block and a post (the bench scene planar_2r_open), over
-// its full ranges. Where the roadmap's answer is the straight segment and it
-// is as clear as the ends allow, the Voronoi planner answers with it too.
+// its full ranges. The straight segment replaces the diagram's path only
+// where it is clearer: on a bench query whose diagram path dips below its
+// start (0.448 against the start's 0.470), and not on one whose straight
+// segment is certified free but passes the post at 0.053 where the
+// diagram's path keeps 0.19.
 TEST(VoronoiPlanner, ClearanceAtLeastTheSilhouetteRoadmapsOnATwoJointArm) {
+  auto P = fixtures::loadProblem("planar_2r.urdf", "bench/planar_2r_open.yaml");
+  const RoadmapHandle vor = voronoiOf(P);
   int more = 0;
-  const int compared = expectClearanceAtLeastTheRoadmaps(
-      fixtures::loadProblem("planar_2r.urdf", "bench/planar_2r_open.yaml"), {-3.0, -2.9}, {3.0, 2.9}, &more);
+  const int compared = expectClearanceAtLeastTheRoadmaps(P, vor, {-3.0, -2.9}, {3.0, 2.9}, &more);
   EXPECT_GE(more, compared / 4);
+
+  collision::PathChecker checker(P);
+  const std::vector<double> s1{-1.484569, 0.738687}, g1{-0.353892, -1.014783};
+  const PlanResult dips = plan(*P, vor, checker, s1, g1);
+  ASSERT_EQ(dips.status, PlanStatus::Success) << dips.message;
+  EXPECT_EQ(dips.waypoints.size(), 2u);
+  EXPECT_EQ(dips.roadmapSegments, 0);
+  EXPECT_NE(dips.message.find("clearer than the path"), std::string::npos) << dips.message;
+  fixtures::expectExecutedSegmentsFree(checker, dips.waypoints, "straight answer");
+
+  const std::vector<double> s2{2.096111, -1.570347}, g2{-1.004906, -1.473658};  // straight: 0.053, diagram: 0.19
+  ASSERT_TRUE(checker.certifiedFree(s2, g2, collision::Interpolation::JointLinear));
+  const PlanResult kept = plan(*P, vor, checker, s2, g2);
+  ASSERT_EQ(kept.status, PlanStatus::Success) << kept.message;
+  EXPECT_GT(kept.waypoints.size(), 2u);
+  EXPECT_EQ(kept.message.find("direct segment"), std::string::npos) << kept.message;
+  EXPECT_GE(diagramClearance(*P, vor, kept.waypoints), diagramClearance(*P, vor, {s2, g2}) - 1e-9);
+  fixtures::expectExecutedSegmentsFree(checker, kept.waypoints, "diagram path");
 }
 
 }  // namespace

@@ -119,5 +119,20 @@ TEST(SimplifiedVoronoi, RefusesSpacesOfOtherDimensions) {
   }
 }
 
+TEST(SimplifiedVoronoi, RefusesOptionsOutOfRange) {
+  auto set = std::make_shared<PolynomialSet>("square", std::vector<Interval>{Interval(0, 1), Interval(0, 1)},
+                                             std::vector<std::vector<Polynomial>>{{linear(1.0, 0.0, -0.5)}});
+  VoronoiOptions o;
+  o.boundaryDepth = 7;
+  try {
+    VoronoiDiagram::build(set, o);
+    FAIL() << "boundaryDepth 7 was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("boundaryDepth"), std::string::npos) << e.what();
+  }
+  o.boundaryDepth = 0;
+  EXPECT_NO_THROW(VoronoiDiagram::build(set, o));
+}
+
 }  // namespace
 }  // namespace canny::voronoi

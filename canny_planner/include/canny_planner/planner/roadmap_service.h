@@ -59,7 +59,8 @@ struct RoadmapHandle {
   std::shared_ptr<const roadmap::QuarterAngleSet> voronoiChart;
   /// Nothing built: traced per query (high-DOF spaces), never certified.
   std::shared_ptr<const FreewayPlanner> freeways;
-  /// The set it was built on (roadmapSet() of the problem); planning uses its
+  /// The set it was built on (roadmapSet() of the problem; the diagram is
+  /// built on voronoiChart over it when that is set); planning uses its
   /// bounds for certificates too. Null in handles made by hand: the problem.
   std::shared_ptr<const constraints::MinMaxSet> set;
   /// With `cells`: the refinement its queries share (CellQueryWorkspace).

@@ -25,8 +25,9 @@
 /// finest level (near vertices of V, where three pieces tie, and near the
 /// boundary of free space) become *junctions* when rho > 0 on them (the
 /// crossings on their sides are joined through their centre, inside a free
-/// box) and are dropped otherwise (spike ends at convex vertices of the
-/// configuration obstacle).
+/// box); those where rho's enclosure holds 0 are split VoronoiOptions::
+/// boundaryDepth levels further, and what still holds 0 there is dropped
+/// (spike ends at convex vertices of the configuration obstacle).
 ///
 /// Every edge of the graph is a chord inside a box proven free, so the graph
 /// lies in free space. It is not used to certify "no path": unresolved boxes
@@ -52,9 +53,10 @@ struct VoronoiOptions {
   /// enclosure holds 0) are split this many levels further before they are
   /// dropped, so that V is not cut in passages narrower than a box [0, 6].
   int boundaryDepth = 2;
-  /// Length of [lo, hi] along coordinate `axis` in the units the resolution
-  /// is set in (the planner measures tan-half coordinates in radians, so
-  /// boxes are alike in joint space); empty = hi - lo.
+  /// Length of [lo, hi] along coordinate `axis` of the set the diagram is
+  /// built on, in the units the resolution is set in (the planner measures
+  /// tan-half and quarter-angle coordinates in radians, so boxes are alike in
+  /// joint space); empty = hi - lo.
   std::function<double(int axis, double lo, double hi)> measure;
   /// Boxes classified at most; beyond it the build stops, reported [1000, 1e8].
   long maxBoxes = 400000;
@@ -93,7 +95,7 @@ struct VoronoiStats {
   long resolvedArcs = 0;      ///< boxes holding one certified arc of V
   long emptyBoxes = 0;        ///< boxes proven to hold no point of V
   long junctions = 0;         ///< finest free boxes left unresolved (joined through their centre)
-  long undecided = 0;         ///< finest boxes touching the boundary of free space, dropped
+  long undecided = 0;         ///< boxes at the boundary's finest level still touching the boundary of free space, dropped
   int nodes = 0, edges = 0, components = 0;
   int maxDepthReached = 0;
   bool budgetSpent = false;
