@@ -165,28 +165,28 @@ private:
   /// leaf so, where the enclosures alone keep several).
   Interval candidates(const Interval* b, const std::vector<int>& groups, std::vector<GroupCandidates>& out) const {
     const constraints::OwnMappedBox own(b, 2);
-    std::vector<std::vector<Interval>> leaves(groups.size());
-    std::vector<Interval> gmax(groups.size());
+    // One pass per group while the set's table of its pieces over b is the
+    // one it keeps (it keeps one group's); groups above rho everywhere in b
+    // are dropped once every group's enclosure is known.
+    std::vector<Interval> leaves, gmax(groups.size());
     double rhoLo = std::numeric_limits<double>::infinity(), rhoHi = rhoLo;
+    out.clear();
     for (size_t k = 0; k < groups.size(); ++k) {
-      leafBounds(groups[k], own.box, leaves[k]);
+      leafBounds(groups[k], own.box, leaves);
       double lo = -std::numeric_limits<double>::infinity(), hi = lo;
-      for (const Interval& v : leaves[k]) {
+      for (const Interval& v : leaves) {
         lo = std::max(lo, v.lo());
         hi = std::max(hi, v.hi());
       }
       gmax[k] = Interval::fromBoundsUnchecked(lo, hi);
       rhoLo = std::min(rhoLo, lo);
       rhoHi = std::min(rhoHi, hi);
-    }
-    out.clear();
-    for (size_t k = 0; k < groups.size(); ++k) {
-      if (gmax[k].lo() > rhoHi) continue;  // above rho everywhere in b: never the minimum
+      if (lo > rhoHi) continue;  // above another group everywhere in b
       GroupCandidates gc;
       gc.group = groups[k];
       std::vector<int> maximal;
-      for (size_t j = 0; j < leaves[k].size(); ++j)
-        if (leaves[k][j].hi() >= gmax[k].lo()) maximal.push_back(static_cast<int>(j));  // may be the group's maximum
+      for (size_t j = 0; j < leaves.size(); ++j)
+        if (leaves[j].hi() >= lo) maximal.push_back(static_cast<int>(j));  // may be the group's maximum
       if (gc.group < numSetGroups_) set_.maximalLeavesMapped(gc.group, own.box, maximal);
       for (int j : maximal) {
         gc.leaves.push_back(j);
@@ -204,6 +204,18 @@ private:
       }
       out.push_back(std::move(gc));
     }
+    // Above rho everywhere in b: never the minimum.
+    size_t kept = 0;
+    for (size_t k = 0, g = 0; k < groups.size(); ++k) {
+      if (g < out.size() && out[g].group == groups[k]) {
+        if (gmax[k].lo() <= rhoHi) {
+          if (kept != g) out[kept] = std::move(out[g]);
+          ++kept;
+        }
+        ++g;
+      }
+    }
+    out.resize(kept);
     return Interval::fromBoundsUnchecked(rhoLo, rhoHi);
   }
 
