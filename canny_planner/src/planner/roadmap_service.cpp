@@ -370,7 +370,8 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
       // a range are split as finely as those near the joint limits.
       std::vector<double> turns(problem->dimension(), 0.0);
       for (const auto& gj : problem->space().groupJoints())
-        if (gj.chart == cspace::Chart::TanHalf) turns[gj.firstCoordinate] = quarter[gj.firstCoordinate] ? 4.0 : 2.0;
+        if (gj.chart == cspace::Chart::TanHalf)
+          turns[gj.firstCoordinate] = h.voronoiChart && quarter[gj.firstCoordinate] ? 4.0 : 2.0;
       vo.measure = [turns](int axis, double lo, double hi) {
         return turns[axis] > 0.0 ? turns[axis] * (std::atan(hi) - std::atan(lo)) : hi - lo;
       };
