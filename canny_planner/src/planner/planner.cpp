@@ -55,23 +55,6 @@ Joints lerp(const Joints& a, const Joints& b, double t) {
   return q;
 }
 
-/// The Voronoi diagram's generalized distance (its walls included: what its
-/// paths maximize) at the lowest sample of the joint-linear segments of w,
-/// the samples at most kClearanceStep apart. Chooses between answers; it
-/// certifies nothing.
-double diagramClearance(const constraints::Constraints& c, const RoadmapHandle& h, const std::vector<Joints>& w) {
-  double low = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i + 1 < w.size(); ++i) {
-    const int n = std::max(1, static_cast<int>(std::ceil(distance(w[i], w[i + 1]) / kClearanceStep)));
-    for (int k = i == 0 ? 0 : 1; k <= n; ++k) {
-      const std::vector<double> x =
-          h.toDiagram(c.space().toCoordinates(lerp(w[i], w[i + 1], static_cast<double>(k) / n)));
-      low = std::min(low, h.voronoi->rho(x.data()));
-    }
-  }
-  return low;
-}
-
 /// rho at joint values through the fast path (Constraints::rhoValue: the
 /// chain evaluated once, groups above the least value so far skipped by their
 /// remembered wedge): the same number as Constraints::evaluate's, without its
@@ -96,8 +79,10 @@ struct LowPoint {
   double rho = std::numeric_limits<double>::infinity();
   double t = 0.0;
 };
-/// With `stopBelow`, it returns at the first sample below it.
-LowPoint lowestRho(RhoProbe& rhoAt, const Joints& a, const Joints& b, int samples, bool withEnd,
+/// With `stopBelow`, it returns at the first sample below it. `rhoAt` maps
+/// joint values to a generalized distance (RhoProbe, or the Voronoi diagram's).
+template <class Rho>
+LowPoint lowestRho(Rho& rhoAt, const Joints& a, const Joints& b, int samples, bool withEnd,
                    double stopBelow = -std::numeric_limits<double>::infinity()) {
   LowPoint low;
   const int n = std::max(samples, static_cast<int>(std::ceil(distance(a, b) / kClearanceStep)));
@@ -108,6 +93,19 @@ LowPoint lowestRho(RhoProbe& rhoAt, const Joints& a, const Joints& b, int sample
     if (rho < low.rho) low = {rho, t};
     if (rho < stopBelow) break;
   }
+  return low;
+}
+
+/// The Voronoi diagram's generalized distance (its walls included: what its
+/// paths maximize) at the lowest sample of the joint-linear segments of w,
+/// sampled as lowestRho samples. Chooses between answers; it certifies nothing.
+double diagramClearance(const constraints::Constraints& c, const RoadmapHandle& h, const std::vector<Joints>& w) {
+  auto rhoAt = [&](const Joints& q) {
+    const std::vector<double> x = h.toDiagram(c.space().toCoordinates(q));
+    return h.voronoi->rho(x.data());
+  };
+  double low = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i + 1 < w.size(); ++i) low = std::min(low, lowestRho(rhoAt, w[i], w[i + 1], 1, true).rho);
   return low;
 }
 

@@ -262,6 +262,17 @@ std::vector<double> RoadmapHandle::fromDiagram(const std::vector<double>& diagra
   return {u.data(), u.data() + u.size()};
 }
 
+std::vector<std::vector<double>> RoadmapHandle::chordPoints(const voronoi::VoronoiEdge& edge, int pieces) const {
+  const double* a = voronoi->nodes().at(edge.a).x;
+  const double* b = voronoi->nodes().at(edge.b).x;
+  std::vector<std::vector<double>> out;
+  for (int k = 0; k <= pieces; ++k) {
+    const double t = static_cast<double>(k) / pieces;
+    out.push_back(fromDiagram({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])}));
+  }
+  return out;
+}
+
 double RoadmapHandle::buildSeconds() const {
   if (roadmap) return roadmap->buildSeconds();
   if (voronoi) return voronoi->stats().seconds;

@@ -233,19 +233,12 @@ MarkerArray voronoiMarkers(const constraints::Constraints& c, const planner::Roa
   for (Marker* m : {&concave, &convex, &junction}) m->scale.x = 0.006;
   // Chords are straight in the diagram's coordinates (a chart of the
   // space's): drawn through 8 pieces each, as canny_plan plot draws them.
-  constexpr int kPieces = 8;
-  auto point = [&](const double* a, const double* b, int k) {
-    const double t = static_cast<double>(k) / kPieces;
-    return cspacePoint(c.space().toJointValues(h.fromDiagram({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])})),
-                       s.cspaceScale);
-  };
   for (const auto& e : d.edges()) {
     Marker& m = e.c1.group < 0 ? junction : (e.convex ? convex : concave);
-    const double* a = d.nodes()[e.a].x;
-    const double* b = d.nodes()[e.b].x;
-    for (int k = 0; k < kPieces; ++k) {
-      m.points.push_back(point(a, b, k));
-      m.points.push_back(point(a, b, k + 1));
+    const std::vector<std::vector<double>> q = h.chordPoints(e, 8);
+    for (size_t k = 0; k + 1 < q.size(); ++k) {
+      m.points.push_back(cspacePoint(c.space().toJointValues(q[k]), s.cspaceScale));
+      m.points.push_back(cspacePoint(c.space().toJointValues(q[k + 1]), s.cspaceScale));
     }
   }
   for (Marker* m : {&concave, &convex, &junction})

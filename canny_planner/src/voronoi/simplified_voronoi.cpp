@@ -168,7 +168,8 @@ private:
     // One pass per group while the set's table of its pieces over b is the
     // one it keeps (it keeps one group's); groups above rho everywhere in b
     // are dropped once every group's enclosure is known.
-    std::vector<Interval> leaves, gmax(groups.size());
+    std::vector<Interval> leaves;
+    std::vector<double> lows;  // per entry of out: its group's lower bound
     double rhoLo = std::numeric_limits<double>::infinity(), rhoHi = rhoLo;
     out.clear();
     for (size_t k = 0; k < groups.size(); ++k) {
@@ -178,7 +179,6 @@ private:
         lo = std::max(lo, v.lo());
         hi = std::max(hi, v.hi());
       }
-      gmax[k] = Interval::fromBoundsUnchecked(lo, hi);
       rhoLo = std::min(rhoLo, lo);
       rhoHi = std::min(rhoHi, hi);
       if (lo > rhoHi) continue;  // above another group everywhere in b
@@ -203,17 +203,14 @@ private:
         gc.pieces.push_back(ps);
       }
       out.push_back(std::move(gc));
+      lows.push_back(lo);
     }
     // Above rho everywhere in b: never the minimum.
     size_t kept = 0;
-    for (size_t k = 0, g = 0; k < groups.size(); ++k) {
-      if (g < out.size() && out[g].group == groups[k]) {
-        if (gmax[k].lo() <= rhoHi) {
-          if (kept != g) out[kept] = std::move(out[g]);
-          ++kept;
-        }
-        ++g;
-      }
+    for (size_t g = 0; g < out.size(); ++g) {
+      if (lows[g] > rhoHi) continue;
+      if (kept != g) out[kept] = std::move(out[g]);
+      ++kept;
     }
     out.resize(kept);
     return Interval::fromBoundsUnchecked(rhoLo, rhoHi);

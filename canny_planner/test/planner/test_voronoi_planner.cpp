@@ -73,7 +73,7 @@ void expectTwoRAgreesWithTheFloodFill(std::shared_ptr<const constraints::Constra
   EXPECT_TRUE(h.voronoiChart);
   EXPECT_FALSE(h.voronoi->stats().budgetSpent);
   // The chart's round trip, and a wrong size refused.
-  for (const std::vector<double> q : {std::vector<double>{-2.9, 0.3}, {0.0, 0.0}, {2.99, -2.89}}) {
+  for (const std::vector<double>& q : {std::vector<double>{-2.9, 0.3}, {0.0, 0.0}, {2.99, -2.89}}) {
     const std::vector<double> u = P->space().toCoordinates(q), v = h.toDiagram(u), back = h.fromDiagram(v);
     EXPECT_LT(std::abs(v[0]), 1.0);
     for (int k = 0; k < 2; ++k) EXPECT_NEAR(back[k], u[k], 1e-12 * (1.0 + std::abs(u[k])));

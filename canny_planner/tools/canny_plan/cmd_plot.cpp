@@ -395,11 +395,8 @@ int runPlot(const Args& args, std::ostream& out) {
       // blue, chords through unresolved boxes grey (straight in the
       // diagram's coordinates, drawn through 8 points each).
       for (const auto& e : h.voronoi->edges()) {
-        const auto& a = h.voronoi->nodes()[e.a].x;
-        const auto& b = h.voronoi->nodes()[e.b].x;
-        std::vector<std::vector<double>> q;
-        for (int k = 0; k <= 8; ++k)
-          q.push_back(space.toJointValues(h.fromDiagram({a[0] + (b[0] - a[0]) * k / 8.0, a[1] + (b[1] - a[1]) * k / 8.0})));
+        std::vector<std::vector<double>> q = h.chordPoints(e, 8);
+        for (auto& p : q) p = space.toJointValues(p);
         drawPolyline(img, f, q, 2.0, e.c1.group < 0 ? colour::kJunction : e.convex ? colour::kSilhouette : colour::kSlice);
       }
     }

@@ -73,6 +73,9 @@ struct RoadmapHandle {
   /// Space coordinates to the diagram's, and back (the same without a chart).
   std::vector<double> toDiagram(const std::vector<double>& coordinates) const;
   std::vector<double> fromDiagram(const std::vector<double>& diagram) const;
+  /// With `voronoi`: space coordinates of pieces + 1 points along an edge's
+  /// chord (straight in the diagram's coordinates), for drawing it.
+  std::vector<std::vector<double>> chordPoints(const voronoi::VoronoiEdge& edge, int pieces) const;
   bool certified() const;
   bool cancelled() const;
   double buildSeconds() const;
