@@ -268,7 +268,9 @@ std::vector<std::vector<double>> RoadmapHandle::chordPoints(const voronoi::Voron
   std::vector<std::vector<double>> out;
   for (int k = 0; k <= pieces; ++k) {
     const double t = static_cast<double>(k) / pieces;
-    out.push_back(fromDiagram({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])}));
+    std::vector<double> x(voronoi->dimension());
+    for (size_t j = 0; j < x.size(); ++j) x[j] = a[j] + t * (b[j] - a[j]);
+    out.push_back(fromDiagram(x));
   }
   return out;
 }
@@ -365,12 +367,22 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
     h.set = roadmapSet(problem);
     voronoi::VoronoiOptions vo = opt.voronoi;
     if (!vo.cancel) vo.cancel = opt.build.cancel;
+    // Three coordinates: the octree resolves the bisector sheets of linear
+    // constraints (prismatic joints); with a revolute joint the sheets curve
+    // and nearly every box at an affordable depth stays a junction
+    // (measured, docs/voronoi.md), which would be a grid, not the diagram.
+    if (h.set->dimension() == 3)
+      for (const auto& c : problem->space().coordinates())
+        if (c.kind == cspace::CoordinateKind::TanHalfAngle)
+          throw Error("the simplified Voronoi diagram of a three-coordinate space is built for prismatic joints; "
+                      "coordinate " + c.name + " is of a revolute joint (use the silhouette roadmap, planner "
+                      "\"roadmap\")");
     // The roadmap's charts: a tan-half coordinate u = tan(theta/2) of a wide
     // range (|u| up to 14 for +-3 rad) is replaced by v = tan(theta/4).
     const std::vector<bool> quarter = roadmapBuildOptions(*problem, opt.build).quarterAngle;
     std::shared_ptr<const constraints::MinMaxSet> diagramSet = h.set;
     // Only where the diagram can be built: other spaces get its own error.
-    const bool buildable = h.set->dimension() == 2 && h.set->numEqualities() == 0;
+    const bool buildable = (h.set->dimension() == 2 || h.set->dimension() == 3) && h.set->numEqualities() == 0;
     if (buildable && std::find(quarter.begin(), quarter.end(), true) != quarter.end()) {
       h.voronoiChart = std::make_shared<roadmap::QuarterAngleSet>(h.set, quarter);
       diagramSet = h.voronoiChart;

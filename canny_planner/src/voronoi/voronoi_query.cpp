@@ -1,6 +1,7 @@
 // Queries on the simplified Voronoi diagram: retraction of start and goal onto
 // V (the push of (5.8)) and the path of largest bottleneck clearance.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -12,16 +13,26 @@
 namespace canny::voronoi {
 
 struct VoronoiDiagram::Link {
-  double h[2] = {0.0, 0.0};  ///< where the retraction meets the graph
-  int edge = -1;             ///< on this edge's chord, or
-  int node = -1;             ///< at this node
+  double h[3] = {0.0, 0.0, 0.0};  ///< where the retraction meets the graph
+  int edge = -1;                  ///< on this edge's chord, or
+  int node = -1;                  ///< at this node
+  /// Three coordinates: the retraction's point on V, from which the link
+  /// goes on to the node (a surface is not met by the graph's chords).
+  bool pushed = false;
+  double v[3] = {0.0, 0.0, 0.0};
 };
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double dist(const double* a, const double* b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
+double dist(const double* a, const double* b, int n) {
+  double s = 0.0;
+  for (int k = 0; k < n; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
+  return std::sqrt(s);
+}
+
+std::vector<double> vec(const double* x, int n) { return {x, x + n}; }
 
 /// Ray p + t d against the chord [a, b]: t >= 0 and the hit, or false.
 bool rayHit(const double* p, const double* d, const double* a, const double* b, double& t, double* hit) {
@@ -44,6 +55,58 @@ struct Arc {
 
 }  // namespace
 
+std::vector<int> VoronoiDiagram::nearestNodes(const double* x, size_t k) const {
+  std::vector<std::pair<double, int>> near;
+  for (size_t v = 0; v < nodes_.size(); ++v)
+    if (!incident_[v].empty()) near.emplace_back(dist(x, nodes_[v].x, dimension()), static_cast<int>(v));
+  k = std::min(near.size(), k);
+  std::partial_sort(near.begin(), near.begin() + k, near.end());
+  std::vector<int> out(k);
+  for (size_t i = 0; i < k; ++i) out[i] = near[i].second;
+  return out;
+}
+
+bool VoronoiDiagram::pushOnto(const double* p, const double* d, const PieceId& c, double& t, double* v) const {
+  const int n = dimension();
+  const auto& box = set_->box();
+  double extent = kInf;
+  for (int k = 0; k < n; ++k) extent = std::min(extent, box[k].hi() - box[k].lo());
+  // Steps of 1/512 of the box's shortest side, then bisection on whether c
+  // is still critical: the first point where another constraint ties with
+  // it, to rounding.
+  const double step = extent / 512.0;
+  auto at = [&](double s, double* x) {
+    for (int k = 0; k < n; ++k) x[k] = p[k] + s * d[k];
+    for (int k = 0; k < n; ++k)
+      if (x[k] < box[k].lo() || x[k] > box[k].hi()) return false;
+    return true;
+  };
+  auto critical = [&](const double* x) {
+    const std::vector<PieceId> cs = criticalPieces(x, 1e-12);
+    return std::find(cs.begin(), cs.end(), c) != cs.end();
+  };
+  double x[3];
+  double lo = 0.0;
+  for (int it = 1; it <= 4 * 512; ++it) {
+    const double hi = it * step;
+    if (!at(hi, x) || !(rho(x) > 0.0)) return false;
+    if (critical(x)) {
+      lo = hi;
+      continue;
+    }
+    double a = lo, b = hi;
+    for (int bis = 0; bis < 50; ++bis) {
+      const double m = 0.5 * (a + b);
+      at(m, x);
+      (critical(x) ? a : b) = m;
+    }
+    t = a;
+    at(a, v);
+    return true;
+  }
+  return false;
+}
+
 std::vector<VoronoiDiagram::Link> VoronoiDiagram::links(const std::vector<double>& p, const SegmentTest& test,
                                                         size_t wanted) const {
   std::vector<Link> out;
@@ -51,19 +114,34 @@ std::vector<VoronoiDiagram::Link> VoronoiDiagram::links(const std::vector<double
   // The push of (5.8): along the gradient of a critical constraint, which
   // grows until another constraint becomes critical, i.e. until V. Every
   // chord the ray meets is a candidate, nearest first.
-  std::vector<std::tuple<double, double, double, int>> hits;  // t, hit, edge
+  const int n = dimension();
+  std::vector<char> seen(stats_.components, 0);
+  auto take = [&](const Link& l, int comp) {
+    if (seen[comp]) return;  // one link per component: the nearest
+    seen[comp] = 1;
+    out.push_back(l);
+  };
   const int ng = set_->numGroups();
+  std::vector<std::pair<double, std::array<double, 3>>> pushed;  // three coordinates: t, the point on V
+  std::vector<std::tuple<double, double, double, int>> hits;      // two: t, hit, edge
   for (const PieceId& c : criticalPieces(p.data(), 1e-12)) {
-    double g[2] = {0.0, 0.0};
+    double g[3] = {0.0, 0.0, 0.0};
     if (c.group < ng) {
       set_->pieceGradient(c.group, c.piece, p.data(), g);
     } else {
       const int k = c.group - ng;
       g[k / 2] = k % 2 == 0 ? 1.0 : -1.0;
     }
-    const double norm = std::hypot(g[0], g[1]);
+    const double norm = dist(g, std::array<double, 3>{}.data(), n);
     if (!(norm > 0.0)) continue;
-    const double d[2] = {g[0] / norm, g[1] / norm};
+    double d[3];
+    for (int k = 0; k < n; ++k) d[k] = g[k] / norm;
+    if (n == 3) {
+      double t;
+      std::array<double, 3> v{};
+      if (pushOnto(p.data(), d, c, t, v.data())) pushed.emplace_back(t, v);
+      continue;
+    }
     for (size_t e = 0; e < edges_.size(); ++e) {
       double t, h[2];
       if (rayHit(p.data(), d, nodes_[edges_[e].a].x, nodes_[edges_[e].b].x, t, h))
@@ -71,12 +149,6 @@ std::vector<VoronoiDiagram::Link> VoronoiDiagram::links(const std::vector<double
     }
   }
   std::sort(hits.begin(), hits.end());
-  std::vector<char> seen(stats_.components, 0);
-  auto take = [&](const Link& l, int comp) {
-    if (seen[comp]) return;  // one link per component: the nearest
-    seen[comp] = 1;
-    out.push_back(l);
-  };
   for (const auto& [t, hx, hy, e] : hits) {
     if (out.size() >= wanted) break;
     const int comp = component_[edges_[e].a];
@@ -87,20 +159,33 @@ std::vector<VoronoiDiagram::Link> VoronoiDiagram::links(const std::vector<double
     l.edge = e;
     take(l, comp);
   }
+  // Three coordinates: from the point on V to the nearest nodes.
+  std::sort(pushed.begin(), pushed.end());
+  for (const auto& [t, v] : pushed) {
+    // A start on V already (within rounding of a tie) links from itself.
+    const bool moved = t > 1e-9 * (1.0 + dist(p.data(), std::array<double, 3>{}.data(), n));
+    if (out.size() >= wanted || (moved && !test(p, vec(v.data(), n)))) continue;
+    for (const int node : nearestNodes(v.data(), 16)) {
+      if (out.size() >= wanted) break;
+      const int comp = component_[node];
+      if (seen[comp] || !test(vec(v.data(), n), vec(nodes_[node].x, n))) continue;
+      Link l;
+      std::copy(nodes_[node].x, nodes_[node].x + 3, l.h);
+      l.node = node;
+      l.pushed = moved;
+      std::copy(v.begin(), v.end(), l.v);
+      take(l, comp);
+    }
+  }
   // Then the nearest nodes with edges the test accepts a straight link to.
-  std::vector<std::pair<double, int>> near;
-  for (size_t v = 0; v < nodes_.size(); ++v)
-    if (!incident_[v].empty()) near.emplace_back(dist(p.data(), nodes_[v].x), static_cast<int>(v));
-  const size_t k = std::min<size_t>(near.size(), 16);
-  std::partial_sort(near.begin(), near.begin() + k, near.end());
-  for (size_t i = 0; i < k && out.size() < wanted; ++i) {
-    const auto& nd = nodes_[near[i].second];
-    const int comp = component_[near[i].second];
-    if (seen[comp] || !test(p, {nd.x[0], nd.x[1]})) continue;
+  for (const int node : nearestNodes(p.data(), 16)) {
+    if (out.size() >= wanted) break;
+    const auto& nd = nodes_[node];
+    const int comp = component_[node];
+    if (seen[comp] || !test(p, vec(nd.x, n))) continue;
     Link l;
-    l.h[0] = nd.x[0];
-    l.h[1] = nd.x[1];
-    l.node = near[i].second;
+    std::copy(nd.x, nd.x + 3, l.h);
+    l.node = node;
     take(l, comp);
   }
   return out;
@@ -108,7 +193,9 @@ std::vector<VoronoiDiagram::Link> VoronoiDiagram::links(const std::vector<double
 
 VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const std::vector<double>& goal,
                                          const SegmentTest& linkTest) const {
-  if (start.size() != 2 || goal.size() != 2) throw Error("VoronoiDiagram::query: start and goal need 2 coordinates");
+  const int dim = dimension();
+  if (start.size() != static_cast<size_t>(dim) || goal.size() != static_cast<size_t>(dim))
+    throw Error("VoronoiDiagram::query: start and goal need " + std::to_string(dim) + " coordinates");
   VoronoiQueryResult r;
   // Links into up to four components each; the first pair in one component wins.
   const std::vector<Link> fromStart = links(start, linkTest, 4);
@@ -142,7 +229,8 @@ VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const
   }
   const Link ls = *ps, lg = *pg;
   auto chordClearance = [&](const double* a, const double* b) {
-    const double m[2] = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])};
+    double m[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < dim; ++k) m[k] = 0.5 * (a[k] + b[k]);
     return std::min({rho(a), rho(b), rho(m)});
   };
   // The graph (its adjacency from the build) with the two links as nodes
@@ -158,7 +246,7 @@ VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const
       for (int k : incident_[v]) {
         const auto& e = edges_[k];
         const int w = e.a == v ? e.b : e.a;
-        f(Arc{w, dist(nodes_[v].x, nodes_[w].x), e.clearance});
+        f(Arc{w, dist(nodes_[v].x, nodes_[w].x, dim), e.clearance});
       }
     for (const auto& [from, a] : extra)
       if (from == v) f(a);
@@ -171,12 +259,12 @@ VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const
     // The two parts of the chord the link splits, each with its own clearance
     // (the part towards a spike's end can be far less clear than the other).
     const auto& e = edges_[l.edge];
-    arc(v, e.a, dist(l.h, nodes_[e.a].x), chordClearance(l.h, nodes_[e.a].x));
-    arc(v, e.b, dist(l.h, nodes_[e.b].x), chordClearance(l.h, nodes_[e.b].x));
+    arc(v, e.a, dist(l.h, nodes_[e.a].x, dim), chordClearance(l.h, nodes_[e.a].x));
+    arc(v, e.b, dist(l.h, nodes_[e.b].x, dim), chordClearance(l.h, nodes_[e.b].x));
   };
   attach(S, ls);
   attach(G, lg);
-  if (ls.edge >= 0 && ls.edge == lg.edge) arc(S, G, dist(ls.h, lg.h), chordClearance(ls.h, lg.h));
+  if (ls.edge >= 0 && ls.edge == lg.edge) arc(S, G, dist(ls.h, lg.h, dim), chordClearance(ls.h, lg.h));
   // Largest bottleneck from S (maximin Dijkstra).
   std::vector<double> neck(n + 2, -kInf);
   neck[S] = kInf;
@@ -224,14 +312,21 @@ VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const
   }
   std::vector<std::vector<double>> mid;
   for (int v = prev[G]; v >= 0 && v != S; v = prev[v]) {
-    const std::vector<double> x{nodes_[v].x[0], nodes_[v].x[1]};
+    const std::vector<double> x = vec(nodes_[v].x, dim);
     // Drop the middle of three collinear points (a straight arc cut by box
     // sides, to rounding): the same curve with fewer segments to certify.
     if (mid.size() >= 2) {
       const auto& a = mid[mid.size() - 2];
       const auto& b = mid.back();
-      const double ux = b[0] - a[0], uy = b[1] - a[1], wx = x[0] - b[0], wy = x[1] - b[1];
-      if (std::abs(ux * wy - uy * wx) <= 1e-12 * std::hypot(ux, uy) * std::hypot(wx, wy) && ux * wx + uy * wy > 0.0)
+      double u[3] = {0.0, 0.0, 0.0}, w[3] = {0.0, 0.0, 0.0};
+      for (int k = 0; k < dim; ++k) {
+        u[k] = b[k] - a[k];
+        w[k] = x[k] - b[k];
+      }
+      const double cross[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      const double zero[3] = {0.0, 0.0, 0.0};
+      if (dist(cross, zero, 3) <= 1e-12 * dist(u, zero, 3) * dist(w, zero, 3) &&
+          u[0] * w[0] + u[1] * w[1] + u[2] * w[2] > 0.0)
         mid.pop_back();
     }
     mid.push_back(x);
@@ -241,9 +336,11 @@ VoronoiQueryResult VoronoiDiagram::query(const std::vector<double>& start, const
   auto push = [&](const std::vector<double>& x) {
     if (x != r.path.back()) r.path.push_back(x);
   };
-  push({ls.h[0], ls.h[1]});
+  if (ls.pushed) push(vec(ls.v, dim));
+  push(vec(ls.h, dim));
   for (const auto& x : mid) push(x);
-  push({lg.h[0], lg.h[1]});
+  push(vec(lg.h, dim));
+  if (lg.pushed) push(vec(lg.v, dim));
   push(goal);
   r.status = VoronoiQueryStatus::PathFound;
   return r;

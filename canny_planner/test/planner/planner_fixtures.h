@@ -60,8 +60,10 @@ inline void expectExecutedSegmentsFree(const collision::PathChecker& checker,
   }
 }
 
-/// Brute-force components of a grid of joint values (4-neighbour flood fill
-/// over cells whose centre is free); labels per cell, -1 when not free.
+/// Brute-force components of a grid of joint values (flood fill over the
+/// cells whose centre is free, neighbours across faces: 4 in two joints, 6
+/// in three); labels per cell, -1 when not free. Cells are numbered with the
+/// last joint fastest.
 struct Grid {
   int n = 0;
   std::vector<std::vector<double>> joints;  // per cell
@@ -70,32 +72,36 @@ struct Grid {
 };
 
 inline Grid floodFill(const constraints::Constraints& P, const std::vector<double>& lo, const std::vector<double>& hi, int n) {
+  const int d = static_cast<int>(lo.size());
+  int cells = 1;
+  for (int k = 0; k < d; ++k) cells *= n;
   Grid g;
   g.n = n;
-  g.joints.resize(n * n);
-  g.label.assign(n * n, -1);
-  std::vector<char> free(n * n, 0);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const std::vector<double> q{lo[0] + (hi[0] - lo[0]) * (i + 0.5) / n, lo[1] + (hi[1] - lo[1]) * (j + 0.5) / n};
-      g.joints[i * n + j] = q;
-      free[i * n + j] = P.evaluate(P.space().toCoordinates(q)).free;
-    }
-  for (int s = 0; s < n * n; ++s) {
+  g.joints.resize(cells);
+  g.label.assign(cells, -1);
+  std::vector<char> free(cells, 0);
+  for (int c = 0; c < cells; ++c) {
+    std::vector<double> q(d);
+    for (int k = d - 1, r = c; k >= 0; --k, r /= n) q[k] = lo[k] + (hi[k] - lo[k]) * (r % n + 0.5) / n;
+    g.joints[c] = q;
+    free[c] = P.evaluate(P.space().toCoordinates(q)).free;
+  }
+  for (int s = 0; s < cells; ++s) {
     if (!free[s] || g.label[s] >= 0) continue;
     std::vector<int> stack{s};
     g.label[s] = g.components;
     while (!stack.empty()) {
       const int c = stack.back();
       stack.pop_back();
-      const int ci = c / n, cj = c % n;
-      const int nb[4][2] = {{ci - 1, cj}, {ci + 1, cj}, {ci, cj - 1}, {ci, cj + 1}};
-      for (auto& q : nb) {
-        if (q[0] < 0 || q[0] >= n || q[1] < 0 || q[1] >= n) continue;
-        const int k = q[0] * n + q[1];
-        if (free[k] && g.label[k] < 0) {
-          g.label[k] = g.components;
-          stack.push_back(k);
+      for (int k = 0, stride = cells / n; k < d; ++k, stride /= n) {
+        const int at = c / stride % n;
+        for (int step : {-1, 1}) {
+          if (at + step < 0 || at + step >= n) continue;
+          const int nb = c + step * stride;
+          if (free[nb] && g.label[nb] < 0) {
+            g.label[nb] = g.components;
+            stack.push_back(nb);
+          }
         }
       }
     }

@@ -153,7 +153,8 @@ double diagramClearance(const constraints::Constraints& P, const RoadmapHandle& 
   for (size_t i = 0; i + 1 < w.size(); ++i)
     for (int k = 0; k <= 50; ++k) {
       const double t = k / 50.0;
-      const std::vector<double> q{w[i][0] + t * (w[i + 1][0] - w[i][0]), w[i][1] + t * (w[i + 1][1] - w[i][1])};
+      std::vector<double> q(w[i].size());
+      for (size_t j = 0; j < q.size(); ++j) q[j] = w[i][j] + t * (w[i + 1][j] - w[i][j]);
       const std::vector<double> x = vor.toDiagram(P.space().toCoordinates(q));
       m = std::min(m, vor.voronoi->rho(x.data()));
     }
@@ -180,11 +181,15 @@ int expectClearanceAtLeastTheRoadmaps(std::shared_ptr<const constraints::Constra
   collision::PathChecker checker(P);
   auto clearance = [&](const PlanResult& r) { return diagramClearance(*P, vor, r.waypoints); };
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> U0(lo[0], hi[0]), U1(lo[1], hi[1]);
+  auto draw = [&] {
+    std::vector<double> q(lo.size());
+    for (size_t j = 0; j < q.size(); ++j) q[j] = std::uniform_real_distribution<double>(lo[j], hi[j])(rng);
+    return q;
+  };
   int compared = 0;
   *strictlyMore = 0;
   for (int t = 0; t < 60 && compared < 25; ++t) {
-    const std::vector<double> a{U0(rng), U1(rng)}, b{U0(rng), U1(rng)};
+    const std::vector<double> a = draw(), b = draw();
     std::string why;
     if (validateState(*P, a, "start", why) != PlanStatus::Success ||
         validateState(*P, b, "goal", why) != PlanStatus::Success)
@@ -243,6 +248,75 @@ TEST(VoronoiPlanner, ClearanceAtLeastTheSilhouetteRoadmapsOnATwoJointArm) {
   EXPECT_EQ(kept.message.find("direct segment"), std::string::npos) << kept.message;
   EXPECT_GE(diagramClearance(*P, vor, kept.waypoints), diagramClearance(*P, vor, {s2, g2}) - 1e-9);
   fixtures::expectExecutedSegmentsFree(checker, kept.waypoints, "diagram path");
+}
+
+// The gantry's cube (three prismatic joints: the diagram is a surface, built
+// by the octree) and a wall with a window (config/scenes/gantry_window.yaml):
+// the flood fill's one component, and from one side to the other the path
+// goes through the window keeping nearly its half gap (0.125 m) from the
+// frame, where the straight line would pass through the wall.
+TEST(VoronoiPlanner, GantryCubeThroughAWindowAgreesWithTheFloodFill) {
+  auto P = fixtures::loadProblem("gantry_box.urdf", "gantry_window.yaml");
+  const Grid g = fixtures::floodFill(*P, {-1.0, -1.0, 0.2}, {1.0, 1.0, 1.2}, 20);
+  ASSERT_EQ(g.components, 1);
+  const RoadmapHandle h = voronoiOf(P);
+  ASSERT_TRUE(h.voronoi);
+  EXPECT_FALSE(h.voronoiChart);
+  EXPECT_EQ(h.voronoi->dimension(), 3);
+  EXPECT_FALSE(h.voronoi->stats().budgetSpent);
+  EXPECT_EQ(h.voronoi->stats().components, 1);
+  EXPECT_GT(h.voronoi->stats().resolvedArcs, 1000);
+  int connected = 0, apart = 0;
+  expectFloodFillAgreement(P, h, g, 12, &connected, &apart);
+  EXPECT_GT(connected, 8);
+
+  collision::PathChecker checker(P);
+  const std::vector<double> s{-0.7, 0.6, 0.5}, t{0.7, -0.6, 0.9};
+  ASSERT_FALSE(checker.certifiedFree(s, t, collision::Interpolation::JointLinear));
+  const PlanResult r = plan(*P, h, checker, s, t);
+  ASSERT_EQ(r.status, PlanStatus::Success) << r.message;
+  EXPECT_TRUE(r.certified);
+  fixtures::expectExecutedSegmentsFree(checker, r.waypoints, "through the window");
+  // Where the path crosses the wall's plane it is inside the window.
+  int crossings = 0;
+  for (size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
+    const auto &p = r.waypoints[i], &q = r.waypoints[i + 1];
+    if ((p[0] < 0.0) == (q[0] < 0.0)) continue;
+    const double u = -p[0] / (q[0] - p[0]);
+    ++crossings;
+    EXPECT_LT(std::abs(p[1] + u * (q[1] - p[1]) - 0.3), 0.125);
+    EXPECT_LT(std::abs(p[2] + u * (q[2] - p[2]) - 0.75), 0.125);
+  }
+  EXPECT_EQ(crossings, 1);
+  EXPECT_GT(diagramClearance(*P, h, r.waypoints), 0.1);
+  EXPECT_LE(diagramClearance(*P, h, r.waypoints), 0.125 + 1e-9);
+}
+
+// The same wall without its window: two components, and the diagram joins
+// no query across them.
+TEST(VoronoiPlanner, GantryCubeBesideAWallAgreesWithTheFloodFill) {
+  auto P = fixtures::loadProblem("gantry_box.urdf", "gantry_wall.yaml");
+  const Grid g = fixtures::floodFill(*P, {-1.0, -1.0, 0.2}, {1.0, 1.0, 1.2}, 20);
+  ASSERT_EQ(g.components, 2);
+  const RoadmapHandle h = voronoiOf(P);
+  ASSERT_TRUE(h.voronoi);
+  EXPECT_FALSE(h.voronoi->stats().budgetSpent);
+  int connected = 0, apart = 0;
+  expectFloodFillAgreement(P, h, g, 12, &connected, &apart);
+  EXPECT_GT(connected, 3);
+  EXPECT_GT(apart, 3);
+}
+
+// Three coordinates with a revolute joint: refused, naming the joint.
+TEST(VoronoiPlanner, ThreeJointArmRefusedNamingTheRevoluteJoint) {
+  auto P = fixtures::loadProblem("planar_3r.urdf", "bench/planar_3r_open.yaml");
+  try {
+    voronoiOf(P);
+    FAIL() << "a three-joint revolute arm was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("joint1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("revolute"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // walls of a rectangle (its medial axis) and a square obstacle in a square.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -109,14 +110,132 @@ TEST(SimplifiedVoronoi, SquareObstacleIsEncircledAndQueriesStayFree) {
 
 TEST(SimplifiedVoronoi, RefusesSpacesOfOtherDimensions) {
   auto set = std::make_shared<PolynomialSet>(
-      "cube", std::vector<Interval>{Interval(0, 1), Interval(0, 1), Interval(0, 1)},
-      std::vector<std::vector<Polynomial>>{{Polynomial::constant(3, 1.0)}});
+      "tesseract", std::vector<Interval>{Interval(0, 1), Interval(0, 1), Interval(0, 1), Interval(0, 1)},
+      std::vector<std::vector<Polynomial>>{{Polynomial::constant(4, 1.0)}});
   try {
     VoronoiDiagram::build(set);
-    FAIL() << "a 3-D set was accepted";
+    FAIL() << "a 4-D set was accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("3 coordinates"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("4 coordinates"), std::string::npos) << e.what();
   }
+}
+
+// ----------------------------------------------------------- three coordinates
+
+/// Linear leaf a x + b y + c z + d.
+Polynomial linear3(double a, double b, double c, double d) {
+  return Polynomial::coordinate(3, 0) * a + Polynomial::coordinate(3, 1) * b + Polynomial::coordinate(3, 2) * c +
+         Polynomial::constant(3, d);
+}
+
+/// Free iff outside every box: per box the max of its six half-space
+/// distances (centre, half sides).
+std::shared_ptr<PolynomialSet> boxesIn(const std::vector<Interval>& box, const std::vector<std::array<double, 6>>& boxes) {
+  std::vector<std::vector<Polynomial>> groups;
+  for (const auto& q : boxes) {
+    std::vector<Polynomial> g;
+    for (int k = 0; k < 3; ++k) {
+      double e[3] = {0.0, 0.0, 0.0};
+      e[k] = 1.0;
+      g.push_back(linear3(e[0], e[1], e[2], -(q[k] + q[3 + k])));
+      g.push_back(linear3(-e[0], -e[1], -e[2], q[k] - q[3 + k]));
+    }
+    groups.push_back(g);
+  }
+  if (groups.empty()) groups.push_back({Polynomial::constant(3, 10.0)});
+  return std::make_shared<PolynomialSet>("boxes", box, groups);
+}
+
+/// rho sampled densely along the segment (the oracle of a free segment).
+bool freeSegment3(const VoronoiDiagram& d, const std::vector<double>& p, const std::vector<double>& q) {
+  for (int k = 0; k <= 400; ++k) {
+    const double s = k / 400.0;
+    const double x[3] = {p[0] + s * (q[0] - p[0]), p[1] + s * (q[1] - p[1]), p[2] + s * (q[2] - p[2])};
+    if (d.rho(x) <= 0.0) return false;
+  }
+  return true;
+}
+
+TEST(SimplifiedVoronoi3, WallsOfABoxGiveItsMedialSurface) {
+  // rho = distance to the nearest face of [0, 4] x [0, 2] x [0, 3]: V is the
+  // box's medial surface, every point of which is equally far from two faces.
+  VoronoiOptions o;
+  o.maxDepth = 5;
+  const auto d = VoronoiDiagram::build(boxesIn({Interval(0, 4), Interval(0, 2), Interval(0, 3)}, {}), o);
+  EXPECT_EQ(d->stats().components, 1);
+  EXPECT_GT(d->stats().resolvedArcs, 100);
+  int crossings = 0;
+  for (const auto& n : d->nodes()) {
+    if (n.kind != VoronoiNode::Crossing) continue;
+    ++crossings;
+    EXPECT_GE(d->criticalPieces(n.x, 1e-9).size(), 2u) << n.x[0] << " " << n.x[1] << " " << n.x[2];
+  }
+  EXPECT_GT(crossings, 100);
+  // The sheet y = 1 over [1, 3] x [1, 2] in x and z (faces y = 0 and y = 2
+  // tie, the others are farther) is met all along: nodes on it at every
+  // tenth of its length.
+  for (int k = 1; k < 20; ++k) {
+    const double x = 1.0 + k * 0.1;
+    double best = 1e9;
+    for (const auto& n : d->nodes())
+      if (n.kind == VoronoiNode::Crossing && std::abs(n.x[1] - 1.0) < 1e-9) best = std::min(best, std::abs(n.x[0] - x));
+    EXPECT_LT(best, 0.07) << "no node on the sheet y = 1 near x = " << x;
+  }
+}
+
+TEST(SimplifiedVoronoi3, CubeObstacleIsEnclosedAndQueriesStayFree) {
+  VoronoiOptions o;
+  o.maxDepth = 5;
+  const auto d = VoronoiDiagram::build(
+      boxesIn({Interval(0, 4), Interval(0, 4), Interval(0, 4)}, {{2.0, 2.0, 2.0, 0.5, 0.5, 0.5}}), o);
+  EXPECT_EQ(d->stats().components, 1);
+  int convex = 0, concave = 0;
+  for (const auto& e : d->edges()) (e.convex ? convex : concave) += e.c1.group >= 0;
+  EXPECT_GT(convex, 0);   // sheets from the cube's edges
+  EXPECT_GT(concave, 0);  // between the cube and the walls
+  for (const auto& n : d->nodes()) EXPECT_GT(d->rho(n.x), 0.0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0.1, 3.9);
+  int found = 0;
+  for (int t = 0; t < 30; ++t) {
+    std::vector<double> a{U(rng), U(rng), U(rng)}, b{U(rng), U(rng), U(rng)};
+    if (d->rho(a.data()) <= 0.0 || d->rho(b.data()) <= 0.0) continue;
+    const auto test = [&](const std::vector<double>& p, const std::vector<double>& q) { return freeSegment3(*d, p, q); };
+    const VoronoiQueryResult r = d->query(a, b, test);
+    ASSERT_EQ(r.status, VoronoiQueryStatus::PathFound) << r.reason;
+    ++found;
+    EXPECT_EQ(r.path.front(), a);
+    EXPECT_EQ(r.path.back(), b);
+    for (size_t i = 0; i + 1 < r.path.size(); ++i) EXPECT_TRUE(freeSegment3(*d, r.path[i], r.path[i + 1]));
+    // Around the cube V keeps 0.75 from it and the walls (half the gap): the
+    // bottleneck is that, or the lower end's clearance, less a finest box.
+    EXPECT_GT(r.bottleneck, std::min({d->rho(a.data()), d->rho(b.data()), 0.74}) - 0.13);
+  }
+  EXPECT_GT(found, 20);
+}
+
+TEST(SimplifiedVoronoi3, AWallAcrossTheBoxLeavesTwoComponentsAndAHoleJoinsThem) {
+  // A slab |x - 2| <= 0.25 across the box: two free boxes, and V has a part
+  // in each that no path joins. The same slab with a square hole: one.
+  const std::vector<Interval> box{Interval(0, 4), Interval(0, 2), Interval(0, 2)};
+  auto slab = boxesIn(box, {{2.0, 1.0, 1.0, 0.25, 1.0, 1.0}});
+  VoronoiOptions o;
+  o.maxDepth = 5;
+  const auto d = VoronoiDiagram::build(slab, o);
+  const auto test = [&](const std::vector<double>& p, const std::vector<double>& q) { return freeSegment3(*d, p, q); };
+  EXPECT_EQ(d->query({0.5, 1.0, 1.0}, {3.5, 1.0, 1.0}, test).status, VoronoiQueryStatus::NotConnected);
+  const VoronoiQueryResult same = d->query({0.5, 0.4, 1.3}, {1.2, 1.5, 0.4}, test);
+  EXPECT_EQ(same.status, VoronoiQueryStatus::PathFound) << same.reason;
+  // The hole, |y - 1| < 0.4 and |z - 1| < 0.4: the slab as four bars.
+  auto holed = boxesIn(box, {{2.0, 0.3, 1.0, 0.25, 0.3, 1.0},
+                             {2.0, 1.7, 1.0, 0.25, 0.3, 1.0},
+                             {2.0, 1.0, 0.3, 0.25, 0.4, 0.3},
+                             {2.0, 1.0, 1.7, 0.25, 0.4, 0.3}});
+  const auto h = VoronoiDiagram::build(holed, o);
+  const auto testH = [&](const std::vector<double>& p, const std::vector<double>& q) { return freeSegment3(*h, p, q); };
+  const VoronoiQueryResult through = h->query({0.5, 1.0, 1.0}, {3.5, 1.0, 1.0}, testH);
+  ASSERT_EQ(through.status, VoronoiQueryStatus::PathFound) << through.reason;
+  for (size_t i = 0; i + 1 < through.path.size(); ++i) EXPECT_TRUE(freeSegment3(*h, through.path[i], through.path[i + 1]));
 }
 
 TEST(SimplifiedVoronoi, RefusesOptionsOutOfRange) {

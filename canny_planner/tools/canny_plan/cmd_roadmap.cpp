@@ -1,8 +1,9 @@
 // canny_plan roadmap: build the roadmap (--planner roadmap, the default), the
 // certified cell decomposition (--planner cells) or the simplified Voronoi
-// diagram (--planner voronoi, 2-D spaces) of a robot among a scene and print
-// its statistics; --out writes it (text, checksummed; not the diagram). Spaces
-// of more than three coordinates get the freeway planner, traced per query.
+// diagram (--planner voronoi: two coordinates, or three prismatic joints) of a
+// robot among a scene and print its statistics; --out writes it (text,
+// checksummed; not the diagram). Spaces of more than three coordinates get
+// the freeway planner, traced per query.
 #include <fstream>
 #include <sstream>
 

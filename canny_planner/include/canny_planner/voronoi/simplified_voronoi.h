@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// \brief The simplified Voronoi diagram of thesis ch. 5 for two-dimensional
-/// configuration spaces, its certified curve graph and maximum-clearance
-/// queries on it.
+/// \brief The simplified Voronoi diagram of thesis ch. 5 for configuration
+/// spaces of two or three coordinates, its certified graph and
+/// maximum-clearance queries on it.
 ///
 /// With rho = min over groups of max over leaves (constraints::MinMaxSet), a
 /// piece (a smooth constraint C of a leaf) is *critical* at x when it equals
@@ -29,6 +29,16 @@
 /// boundaryDepth levels further, and what still holds 0 there is dropped
 /// (spike ends at convex vertices of the configuration obstacle).
 ///
+/// Three coordinates (an octree): V is a surface. A box is resolved when one
+/// pair a, b may be critical, rho > 0 on it, and every component of the
+/// gradient of C_a - C_b has a certified sign or is zero throughout the box;
+/// then {C_a = C_b} in the box is one disc met by each edge at most once and
+/// by each face in at most one arc, and the graph holds the disc's boundary:
+/// a chord per face between its crossings with the box's edges. A path on V
+/// passes from box to box through faces, so these boundaries (with the
+/// junctions' centres, and the chords of a coarser neighbour located on a
+/// smaller neighbour's face edges) are connected wherever V is.
+///
 /// Every edge of the graph is a chord inside a box proven free, so the graph
 /// lies in free space. It is not used to certify "no path": unresolved boxes
 /// next to the boundary of free space can cut V where a passage is narrower
@@ -45,14 +55,18 @@ namespace canny::voronoi {
 /// Tunable parameters (ranges in brackets).
 struct VoronoiOptions {
   /// Resolution: boxes are split until each side measures at most the box's
-  /// measure / 2^maxDepth [4, 20] ...
-  int maxDepth = 8;
+  /// measure / 2^maxDepth [1, 24]; 0: by dimension, 8 in two coordinates
+  /// and 6 in three (a surface holds 4^depth boxes where a curve holds
+  /// 2^depth) ...
+  int maxDepth = 0;
   /// ... or after this many levels [maxDepth, 26].
   int maxLevels = 20;
   /// Boxes of that size that touch the boundary of free space (rho's
   /// enclosure holds 0) are split this many levels further before they are
-  /// dropped, so that V is not cut in passages narrower than a box [0, 6].
-  int boundaryDepth = 2;
+  /// dropped, so that V is not cut in passages narrower than a box [0, 6];
+  /// -1: by dimension, 2 in two coordinates and 0 in three (the boundary is
+  /// a surface there: each level multiplies its boxes by four).
+  int boundaryDepth = -1;
   /// Length of [lo, hi] along coordinate `axis` of the set the diagram is
   /// built on, in the units the resolution is set in (the planner measures
   /// tan-half and quarter-angle coordinates in radians, so boxes are alike in
@@ -77,7 +91,7 @@ struct PieceId {
 
 struct VoronoiNode {
   enum Kind { Crossing, Junction };
-  double x[2] = {0.0, 0.0};
+  double x[3] = {0.0, 0.0, 0.0};  ///< the diagram's dimension() entries used
   Kind kind = Crossing;
   double rho = 0.0;   ///< generalized distance at the node (with walls)
 };
@@ -92,7 +106,7 @@ struct VoronoiEdge {
 
 struct VoronoiStats {
   long boxes = 0;             ///< boxes classified
-  long resolvedArcs = 0;      ///< boxes holding one certified arc of V
+  long resolvedArcs = 0;      ///< boxes holding one certified arc (three coordinates: disc) of V
   long emptyBoxes = 0;        ///< boxes proven to hold no point of V
   long junctions = 0;         ///< finest free boxes left unresolved (joined through their centre)
   long undecided = 0;         ///< boxes at the boundary's finest level still touching the boundary of free space, dropped
@@ -121,15 +135,17 @@ struct VoronoiQueryResult {
 /// planner passes the exact checker: certified free as executed).
 using SegmentTest = std::function<bool(const std::vector<double>& a, const std::vector<double>& b)>;
 
-/// \brief The simplified Voronoi diagram of a two-dimensional set (no
-/// equality constraints). Immutable after build(); queries are const and
-/// thread-safe.
+/// \brief The simplified Voronoi diagram of a set of two or three
+/// coordinates (no equality constraints). Immutable after build(); queries
+/// are const and thread-safe.
 class VoronoiDiagram {
 public:
-  /// \throws canny::Error when the set is not two-dimensional or has charts.
+  /// \throws canny::Error when the set has other than two or three
+  /// coordinates or has charts.
   static std::shared_ptr<const VoronoiDiagram> build(std::shared_ptr<const constraints::MinMaxSet> set,
                                                      const VoronoiOptions& options = {});
   const constraints::MinMaxSet& set() const { return *set_; }
+  int dimension() const { return set_->dimension(); }
   const std::vector<VoronoiNode>& nodes() const { return nodes_; }
   const std::vector<VoronoiEdge>& edges() const { return edges_; }
   const VoronoiStats& stats() const { return stats_; }
@@ -147,7 +163,9 @@ public:
 
   /// \brief Retracts start and goal onto V (pushed along the gradient of
   /// their critical constraint, (5.8), to the chords of the graph the ray
-  /// meets, nearest first, else to the nearest nodes; each link segment must
+  /// meets, nearest first; in three coordinates to the first point of V on
+  /// the ray and from there to the nearest nodes; else to the nearest nodes
+  /// directly; each link segment must
   /// pass `linkTest`; the first pair of links in one component is used) and
   /// searches the graph for the path of largest bottleneck clearance,
   /// shortest among those.
@@ -160,6 +178,11 @@ private:
   /// Retractions of p onto V that pass `test`, at most one per component
   /// and `wanted` in all, nearest first.
   std::vector<Link> links(const std::vector<double>& p, const SegmentTest& test, size_t wanted) const;
+  /// Three coordinates: the first point of the ray p + t d (d the unit
+  /// gradient of the critical constraint c) where c stops being critical.
+  bool pushOnto(const double* p, const double* d, const PieceId& c, double& t, double* v) const;
+  /// The k nodes with edges nearest to x, nearest first.
+  std::vector<int> nearestNodes(const double* x, size_t k) const;
 
   std::shared_ptr<const constraints::MinMaxSet> set_;
   VoronoiOptions options_;

@@ -1,0 +1,2 @@
+name: gantry
+group: [x, y, z]
