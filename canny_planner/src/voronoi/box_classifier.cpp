@@ -48,9 +48,10 @@ void BoxClassifier::findDuplicates() {
   rep_.resize(numSetGroups_);
   for (int g = 0; g < numSetGroups_; ++g) {
     const int np = set_.numPieces(g);
-    rep_[g].resize(np);
+    rep_[g].resize(2 * np);
     for (int p = 0; p < np; ++p) {
-      rep_[g][p] = {g, p};
+      rep_[g][2 * p] = {g, p};
+      rep_[g][2 * p + 1] = {g, p, true};
       std::array<double, 12> v{};
       for (int k = 0; k < 3; ++k) {
         double x[3];
@@ -59,6 +60,10 @@ void BoxClassifier::findDuplicates() {
         set_.pieceGradient(g, p, x, &v[stride * k + 1]);
       }
       all.push_back({g, p});
+      f.push_back(v);
+      if (!set_.pieceSigned(g, p)) continue;
+      for (double& y : v) y = -y;  // -C: a constraint of its own, maybe equal to another one
+      all.push_back({g, p, true});
       f.push_back(v);
     }
   }
@@ -84,7 +89,7 @@ void BoxClassifier::findDuplicates() {
       parent[std::max(rp, rq)] = std::min(rp, rq);
     }
   }
-  for (size_t k = 0; k < all.size(); ++k) rep_[all[k].group][all[k].piece] = all[find(k)];
+  for (size_t k = 0; k < all.size(); ++k) rep_[all[k].group][all[k].code()] = all[find(k)];
 }
 
 /// Enclosures of every leaf of a group over b (walls: their single leaf).
@@ -105,7 +110,8 @@ Interval BoxClassifier::wallBound(int k, const Interval* b) const {
 
 Interval BoxClassifier::pieceBound(const PieceId& p, const Interval* b) const {
   if (p.group >= numSetGroups_) return wallBound(p.group - numSetGroups_, b);
-  return set_.pieceBound(p.group, p.piece, b);
+  const Interval v = set_.pieceBound(p.group, p.piece, b);
+  return p.negated ? -v : v;
 }
 
 void BoxClassifier::pieceGradientBound(const PieceId& p, const Interval* b, Interval* g) const {
@@ -116,6 +122,8 @@ void BoxClassifier::pieceGradientBound(const PieceId& p, const Interval* b, Inte
     return;
   }
   set_.pieceGradientBound(p.group, p.piece, b, g);
+  if (p.negated)
+    for (int a = 0; a < dim_; ++a) g[a] = -g[a];
 }
 
 /// b is bounded as a mapped box of its own, so the set's centred forms also
@@ -154,7 +162,16 @@ Interval BoxClassifier::candidates(const Interval* b, const std::vector<int>& gr
       if (gc.group < numSetGroups_) {
         std::vector<int> idx;
         set_.candidatePiecesMapped(gc.group, j, own.box, idx);
-        for (int p : idx) ps.push_back(rep_[gc.group][p]);
+        for (int p : idx) {
+          if (!set_.pieceSigned(gc.group, p)) {
+            ps.push_back(rep_[gc.group][2 * p]);
+            continue;
+          }
+          // The leaf takes it as +C or -C: those of the two that may equal it.
+          const Interval v = set_.pieceBoundMapped(gc.group, p, own.box);
+          if (algebra::overlaps(v, leaves[j])) ps.push_back(rep_[gc.group][2 * p]);
+          if (algebra::overlaps(-v, leaves[j])) ps.push_back(rep_[gc.group][2 * p + 1]);
+        }
         std::sort(ps.begin(), ps.end());
         ps.erase(std::unique(ps.begin(), ps.end()), ps.end());
       } else {

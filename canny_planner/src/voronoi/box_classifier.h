@@ -104,7 +104,9 @@ private:
   algebra::Interval wallBound(int k, const algebra::Interval* b) const;
 
   std::set<std::pair<int, int>> edgeSet_;
-  std::vector<std::vector<PieceId>> rep_;  ///< per group and piece: the first piece equal to it (itself if none)
+  /// The first constraint equal to each (itself if none): per group and
+  /// piece code (PieceId::code: the piece, and minus it where signed).
+  std::vector<std::vector<PieceId>> rep_;
 };
 
 /// The builders (simplified_voronoi.cpp, voronoi_octree.cpp).

@@ -102,6 +102,7 @@ private:
       if (s0 == 0 || s1 == 0 || s0 == s1) continue;  // monotone: no zero inside
       double point[2];
       point[s.axis] = fixed;
+      point[along] = t0;
       const Interval at = locate(a, c, point, along, t0, t1, s0);
       out.push_back({s.axis, s.line, at.mid(), at});
     }
@@ -122,12 +123,12 @@ private:
     if (c.other >= 0) keys.emplace_back(1 - c.axis, c.other);
     for (const auto& [axis, line] : keys) {
       const double tol = 1e-9 * (box_[1 - axis].hi() - box_[1 - axis].lo());
-      for (const auto& [at, id] : crossings_[std::make_tuple(axis, line, a.group, a.piece, b.group, b.piece)])
+      for (const auto& [at, id] : crossings_[std::make_tuple(axis, line, a.group, a.code(), b.group, b.code())])
         if (std::abs(at - x[1 - axis]) <= tol) return id;
     }
     const int id = addNode(x, VoronoiNode::Crossing);
     for (const auto& [axis, line] : keys) {
-      crossings_[std::make_tuple(axis, line, a.group, a.piece, b.group, b.piece)].emplace_back(x[1 - axis], id);
+      crossings_[std::make_tuple(axis, line, a.group, a.code(), b.group, b.code())].emplace_back(x[1 - axis], id);
       onLine_[{axis, line}].emplace_back(x[1 - axis], id);
     }
     return id;
@@ -312,7 +313,7 @@ int VoronoiDiagram::numConstraintGroups() const { return set_->numGroups() + (op
 
 double VoronoiDiagram::pieceValue(const PieceId& id, const double* x) const {
   const int ng = set_->numGroups();
-  if (id.group < ng) return set_->pieceValue(id.group, id.piece, x);
+  if (id.group < ng) return id.negated ? -set_->pieceValue(id.group, id.piece, x) : set_->pieceValue(id.group, id.piece, x);
   const int k = id.group - ng, axis = k / 2;
   const auto& b = set_->box()[axis];
   return k % 2 == 0 ? x[axis] - b.lo() : b.hi() - x[axis];
@@ -349,9 +350,12 @@ std::vector<PieceId> VoronoiDiagram::criticalPieces(const double* x, double tol)
       std::vector<int> ps;
       set_->candidatePieces(g, l, pt, ps);
       for (int p : ps)
-        if (std::abs(set_->pieceValue(g, p, x) - lv) <= tol &&
-            std::find(out.begin(), out.end(), PieceId{g, p}) == out.end())
-          out.push_back({g, p});
+        for (const bool neg : {false, true}) {
+          if (neg && !set_->pieceSigned(g, p)) continue;
+          const PieceId id{g, p, neg};
+          if (std::abs(pieceValue(id, x) - lv) <= tol && std::find(out.begin(), out.end(), id) == out.end())
+            out.push_back(id);
+        }
     }
   }
   return out;
@@ -360,7 +364,7 @@ std::vector<PieceId> VoronoiDiagram::criticalPieces(const double* x, double tol)
 std::string VoronoiDiagram::pieceName(const PieceId& id) const {
   const int ng = set_->numGroups();
   if (id.group < 0) return "junction";
-  if (id.group < ng) return set_->pieceName(id.group, id.piece);
+  if (id.group < ng) return (id.negated ? "-(" + set_->pieceName(id.group, id.piece) + ")" : set_->pieceName(id.group, id.piece));
   const int k = id.group - ng;
   return std::string("wall ") + (k % 2 == 0 ? "lower" : "upper") + " coordinate " + std::to_string(k / 2);
 }

@@ -174,14 +174,14 @@ private:
     }
     for (const auto& [e, l1, l2, pos] : keys) {
       const double tol = 1e-9 * (box_[e].hi() - box_[e].lo());
-      const auto it = crossings_.find(std::make_tuple(e, l1, l2, a.group, a.piece, c.group, c.piece));
+      const auto it = crossings_.find(std::make_tuple(e, l1, l2, a.group, a.code(), c.group, c.code()));
       if (it == crossings_.end()) continue;
       for (const auto& [x, id] : it->second)
         if (std::abs(x - pos) <= tol) return id;
     }
     const int id = addNode(p.x, VoronoiNode::Crossing);
     for (const auto& [e, l1, l2, pos] : keys) {
-      crossings_[std::make_tuple(e, l1, l2, a.group, a.piece, c.group, c.piece)].emplace_back(pos, id);
+      crossings_[std::make_tuple(e, l1, l2, a.group, a.code(), c.group, c.code())].emplace_back(pos, id);
       onLine_[std::make_tuple(e, l1, l2)].emplace_back(pos, id);
     }
     return id;
@@ -321,7 +321,18 @@ private:
           // R's zeros on its own face (its chord's ends, or the face's
           // corners when the face lies in the sheet) and on the smaller face.
           const std::vector<int> big = faceNodes(lr, f ^ 1);
-          const std::vector<int> small = faceNodes(lr, lx.at, w, f);
+          std::vector<int> small;
+          if (!faceNodes(lr, lx.at, w, f, small)) {
+            // A corner of the smaller face undecided: its centre (inside R's
+            // face) stands for it, joined to R's chord and to a junction.
+            double m[3];
+            for (int k = 0; k < 3; ++k) m[k] = gridLine(box_[k], 2 * lx.at[k] + w, 2 * n_);
+            m[ax] = gridLine(box_[ax], lx.at[ax] + (f % 2) * w, n_);
+            const int mid = addNode(m, VoronoiNode::Junction);
+            for (int end : big) addEdge(mid, end, none, none, false, lr.rhoLo);
+            if (lx.junction) addEdge(centreOf(x), mid, none, none, false, lx.rhoLo);
+            continue;
+          }
           for (size_t i = 0; i < small.size(); ++i) {
             for (int end : big) addEdge(small[i], end, lr.a, lr.c, lr.convex, lr.rhoLo);
             for (size_t j = i + 1; j < small.size(); ++j) addEdge(small[i], small[j], lr.a, lr.c, lr.convex, lr.rhoLo);
@@ -360,14 +371,19 @@ private:
 
   /// The nodes of the zeros of resolved leaf l's bisector on face f of the
   /// box (at, w) inside it (by default its own).
-  std::vector<int> faceNodes(const Leaf& l, const Cell& at, long w, int f) {
+  /// false when a corner's sign is undecided.
+  bool faceNodes(const Leaf& l, const Cell& at, long w, int f, std::vector<int>& ids) {
     std::vector<Point> zeros;
-    std::vector<int> ids;
-    if (!boundaryZeros(l.a, l.c, at, w, f, zeros)) return ids;
+    ids.clear();
+    if (!boundaryZeros(l.a, l.c, at, w, f, zeros)) return false;
     for (const Point& p : zeros) ids.push_back(zeroNode(p, l.a, l.c, at, w));
+    return true;
+  }
+  std::vector<int> faceNodes(const Leaf& l, int f) {
+    std::vector<int> ids;
+    faceNodes(l, l.at, n_ >> l.depth, f, ids);
     return ids;
   }
-  std::vector<int> faceNodes(const Leaf& l, int f) { return faceNodes(l, l.at, n_ >> l.depth, f); }
 
   int centreOf(size_t leaf) {
     Leaf& l = leaves_[leaf];

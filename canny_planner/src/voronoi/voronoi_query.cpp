@@ -27,9 +27,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double dist(const double* a, const double* b, int n) {
-  double s = 0.0;
-  for (int k = 0; k < n; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
-  return std::sqrt(s);
+  return n == 2 ? std::hypot(a[0] - b[0], a[1] - b[1]) : std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 }
 
 std::vector<double> vec(const double* x, int n) { return {x, x + n}; }
@@ -75,11 +73,14 @@ bool VoronoiDiagram::pushOnto(const double* p, const double* d, const PieceId& c
   // is still critical: the first point where another constraint ties with
   // it, to rounding.
   const double step = extent / 512.0;
+  // Where the ray leaves the box.
+  double exit = kInf;
+  for (int k = 0; k < n; ++k) {
+    if (d[k] > 0.0) exit = std::min(exit, (box[k].hi() - p[k]) / d[k]);
+    if (d[k] < 0.0) exit = std::min(exit, (box[k].lo() - p[k]) / d[k]);
+  }
   auto at = [&](double s, double* x) {
-    for (int k = 0; k < n; ++k) x[k] = p[k] + s * d[k];
-    for (int k = 0; k < n; ++k)
-      if (x[k] < box[k].lo() || x[k] > box[k].hi()) return false;
-    return true;
+    for (int k = 0; k < n; ++k) x[k] = std::clamp(p[k] + s * d[k], box[k].lo(), box[k].hi());
   };
   auto critical = [&](const double* x) {
     const std::vector<PieceId> cs = criticalPieces(x, 1e-12);
@@ -87,9 +88,12 @@ bool VoronoiDiagram::pushOnto(const double* p, const double* d, const PieceId& c
   };
   double x[3];
   double lo = 0.0;
-  for (int it = 1; it <= 4 * 512; ++it) {
-    const double hi = it * step;
-    if (!at(hi, x) || !(rho(x) > 0.0)) return false;
+  for (long it = 1; lo < exit && it <= 1000000; ++it) {
+    const double hi = std::min(exit, it * step);
+    at(hi, x);
+    // Past the boundary of free space: V is not on this ray (rho grows along
+    // it until another constraint ties, so a drop means an obstacle first).
+    if (!(rho(x) > 0.0)) return false;
     if (critical(x)) {
       lo = hi;
       continue;
@@ -128,6 +132,8 @@ std::vector<VoronoiDiagram::Link> VoronoiDiagram::links(const std::vector<double
     double g[3] = {0.0, 0.0, 0.0};
     if (c.group < ng) {
       set_->pieceGradient(c.group, c.piece, p.data(), g);
+      if (c.negated)
+        for (double& v : g) v = -v;
     } else {
       const int k = c.group - ng;
       g[k / 2] = k % 2 == 0 ? 1.0 : -1.0;
@@ -165,10 +171,11 @@ std::vector<VoronoiDiagram::Link> VoronoiDiagram::links(const std::vector<double
     // A start on V already (within rounding of a tie) links from itself.
     const bool moved = t > 1e-9 * (1.0 + dist(p.data(), std::array<double, 3>{}.data(), n));
     if (out.size() >= wanted || (moved && !test(p, vec(v.data(), n)))) continue;
+    const std::vector<double> from = moved ? vec(v.data(), n) : p;  // the segment the path will hold
     for (const int node : nearestNodes(v.data(), 16)) {
       if (out.size() >= wanted) break;
       const int comp = component_[node];
-      if (seen[comp] || !test(vec(v.data(), n), vec(nodes_[node].x, n))) continue;
+      if (seen[comp] || !test(from, vec(nodes_[node].x, n))) continue;
       Link l;
       std::copy(nodes_[node].x, nodes_[node].x + 3, l.h);
       l.node = node;

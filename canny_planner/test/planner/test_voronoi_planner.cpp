@@ -301,6 +301,9 @@ TEST(VoronoiPlanner, GantryCubeBesideAWallAgreesWithTheFloodFill) {
   const RoadmapHandle h = voronoiOf(P);
   ASSERT_TRUE(h.voronoi);
   EXPECT_FALSE(h.voronoi->stats().budgetSpent);
+  // Edge pairs taken with the sign their leaves give them (-C is then the
+  // same constraint as a face's): 9,005 resolved discs, 5,805 with +C only.
+  EXPECT_GT(h.voronoi->stats().resolvedArcs, 7000);
   int connected = 0, apart = 0;
   expectFloodFillAgreement(P, h, g, 12, &connected, &apart);
   EXPECT_GT(connected, 3);

@@ -94,8 +94,8 @@ TEST(CliVoronoi, PlanPlotAndRefusal) {
   EXPECT_GT(std::stoi(f.out.substr(at + 9)), 20) << f.out;
   std::remove(png.c_str());
   std::remove(epng.c_str());
-  // A 3-DOF arm: a clear error, not a crash.
+  // A 3-DOF revolute arm: a clear error naming a revolute coordinate, not a crash.
   const CliRun r = run("roadmap --urdf " + kRobots + "default_arm.urdf --no-cache --planner voronoi");
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.out.find("two-dimensional"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("revolute"), std::string::npos) << r.out;
 }

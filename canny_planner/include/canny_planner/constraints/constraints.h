@@ -253,6 +253,8 @@ public:
   ///@}
   /// The primitive of a piece and the piece of a primitive (sign ignored).
   PrimitiveRef pieceRef(int group, int piece) const;
+  /// Type C: the leaf formula takes the edge pair with both signs.
+  bool pieceSigned(int group, int piece) const override { return pieceRef(group, piece).type == PrimitiveType::C; }
   int pieceIndex(int group, const PrimitiveRef& r) const;
   double equalityValue(int k, const double* x) const override;
   void equalityGradient(int k, const double* x, double* grad) const override;

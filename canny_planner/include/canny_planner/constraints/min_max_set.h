@@ -159,6 +159,11 @@ public:
     hessianBound(group, piece, box, hess);
   }
   virtual std::string pieceName(int group, int piece) const { return leafName(group, piece); }
+  /// Whether the group's leaves may take this piece with either sign (a leaf's
+  /// value then is +pieceValue or -pieceValue at a point: the type-C edge
+  /// pairs of Constraints). Sets whose leaves take their pieces as they are:
+  /// false.
+  virtual bool pieceSigned(int group, int piece) const { return false; }
   /// True when pieceThirdBound() gives enclosures (the Jacobians of the
   /// roadmap's fold systems, whose equations hold second derivatives).
   virtual bool providesThirdBounds() const { return false; }

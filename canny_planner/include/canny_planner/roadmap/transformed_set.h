@@ -67,6 +67,10 @@ public:
   /// every gradient (y = Q x, gradients in y are Q times those in x).
   bool pieceFlatDirection(int group, int piece, algebra::Interval* dir) const override;
   std::string pieceName(int group, int piece) const override;
+  /// The base's groups as they are; the added box faces are not signed.
+  bool pieceSigned(int group, int piece) const override {
+    return group < base_->numGroups() && base_->pieceSigned(group, piece);
+  }
 
   /// True when the base set supplies Hessian enclosures.
   bool hasHessianBounds() const { return base_->providesHessianBounds(); }
@@ -140,6 +144,7 @@ public:
                        algebra::Interval* out) const override;
   bool pieceThird(int group, int piece, const double* x, const double* dir, double* out) const override;
   std::string pieceName(int group, int piece) const override { return parent_->pieceName(group, piece); }
+  bool pieceSigned(int group, int piece) const override { return parent_->pieceSigned(group, piece); }
 
   double value() const { return c_; }
   bool hasHessianBounds() const { return parent_->providesHessianBounds(); }
@@ -257,6 +262,7 @@ public:
   /// The chart acts per coordinate: a coordinate direction stays one.
   bool pieceFlatDirection(int group, int piece, algebra::Interval* dir) const override;
   std::string pieceName(int group, int piece) const override { return base_->pieceName(group, piece); }
+  bool pieceSigned(int group, int piece) const override { return base_->pieceSigned(group, piece); }
   void groupBoundsMapped(int group, const constraints::MappedBox& b, algebra::Interval* out) const override;
   algebra::Interval boundMapped(int group, int leaf, const constraints::MappedBox& b) const override;
   algebra::Interval pieceBoundMapped(int group, int piece, const constraints::MappedBox& b) const override;

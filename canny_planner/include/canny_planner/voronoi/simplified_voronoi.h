@@ -85,8 +85,13 @@ struct VoronoiOptions {
 struct PieceId {
   int group = -1;
   int piece = -1;
-  bool operator==(const PieceId& o) const { return group == o.group && piece == o.piece; }
-  bool operator<(const PieceId& o) const { return group != o.group ? group < o.group : piece < o.piece; }
+  /// The piece taken with the opposite sign (a piece the set's leaves take
+  /// with either sign, MinMaxSet::pieceSigned: the constraint is -C).
+  bool negated = false;
+  /// One integer per signed piece, for keys.
+  int code() const { return 2 * piece + (negated ? 1 : 0); }
+  bool operator==(const PieceId& o) const { return group == o.group && piece == o.piece && negated == o.negated; }
+  bool operator<(const PieceId& o) const { return group != o.group ? group < o.group : code() < o.code(); }
 };
 
 struct VoronoiNode {
