@@ -53,7 +53,7 @@ PlannerPanel::PlannerPanel(QWidget* parent) : rviz::Panel(parent) {
   planner_->addItem("voronoi");
   planner_->addItem("freeways");
   planner_->setToolTip("cells: certified cell decomposition; roadmap: silhouette roadmap (ch. 4); voronoi: maximum "
-                       "clearance (ch. 5, two-joint groups); freeways: traced per request, not complete (what cells "
+                       "clearance (ch. 5; two joints, or three prismatic ones); freeways: traced per request, not complete (what cells "
                        "and roadmap become for more than three coordinates)");
   planTime_ = new QDoubleSpinBox(this);
   planTime_->setRange(0.0, 3600.0);
