@@ -28,11 +28,12 @@ void others(int a, int& p, int& q) {
 
 /// V in three coordinates is a surface. In a box B with exactly one live
 /// pair (a, c), rho > 0 on B and every component of the gradient of
-/// g = C_a - C_c bounded away from zero, {g = 0} in B is the graph of a
-/// function strictly monotone in both other coordinates over each coordinate
-/// plane: it meets every edge of B at most once and every face (and every
-/// rectangle inside a face) in at most one arc, and it is one disc whose
-/// boundary runs over B's faces. So V in B, when a and c are critical at one
+/// g = C_a - C_c bounded away from zero (or zero throughout B: monotone()),
+/// {g = 0} in B is the graph of a function strictly monotone in both other
+/// coordinates over each coordinate plane (or a monotone curve times an
+/// interval, or a coordinate plane): it meets every edge of B at most once
+/// and every face (and every rectangle inside a face) in at most one arc,
+/// and it is one disc whose boundary runs over B's faces. So V in B, when a and c are critical at one
 /// of its points, is that disc, and its boundary is a cycle of chords, one
 /// per face it crosses, between its crossings with B's edges. Any path on V
 /// crosses from box to box through faces, and within a box the disc's
