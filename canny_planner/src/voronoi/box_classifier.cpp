@@ -202,7 +202,11 @@ bool BoxClassifier::decidedPair(const std::vector<GroupCandidates>& gc, PieceId&
     std::sort(sets[k].begin(), sets[k].end());
     sets[k].erase(std::unique(sets[k].begin(), sets[k].end()), sets[k].end());
   }
-  if (gc.size() == 2) {
+  // Groups that attain rho through the same constraints (coplanar faces of
+  // aligned obstacles: one constraint of the diagram) are one group here.
+  std::sort(sets.begin(), sets.end());
+  sets.erase(std::unique(sets.begin(), sets.end()), sets.end());
+  if (sets.size() == 2) {
     for (const auto& ls : sets)
       if (ls.size() != 1 || ls[0].size() != 1) return false;
     a = sets[0][0][0];
@@ -210,7 +214,7 @@ bool BoxClassifier::decidedPair(const std::vector<GroupCandidates>& gc, PieceId&
     convex = false;
     return !(a == b);
   }
-  if (gc.size() != 1) return false;
+  if (sets.size() != 1) return false;
   const auto& ls = sets[0];
   if (ls.size() == 1 && ls[0].size() == 2) {
     // Two pieces of one leaf tie under the leaf's own min/max node.
