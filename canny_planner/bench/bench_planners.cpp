@@ -22,7 +22,9 @@
 // missed).
 //
 // Usage: bench_planners [--quick] [--seed N] [--queries N] [--scenes a,b,...]
-//                       [--roadmap-build-budget S] [--verbose]
+//                       [--planners a,b,...] [--roadmap-build-budget S] [--verbose]
+// (--planners: only these rows, by their names such as canny_cells or
+// ompl_RRTConnect, for focused runs; the summary then compares what ran.)
 // (--roadmap-build-budget: the roadmap and Voronoi builds' budget in seconds,
 // for runs of single scenes whose builds take minutes.)
 // Prints one JSON object to stdout (progress on stderr).
@@ -83,6 +85,7 @@ struct Settings {
   double replaySeconds = 120, quickReplaySeconds = 20;  ///< replay time per planner and scene
   int quickReplayCap = 4;
   std::set<std::string> only;       ///< --scenes
+  std::set<std::string> planners;   ///< --planners (row names, e.g. canny_cells); empty: all
   bool verbose = false;             ///< --verbose: each of our answers on stderr
 };
 
@@ -540,10 +543,11 @@ int main(int argc, char** argv) {
     else if (a == "--queries") st.queries = st.quickQueries = std::stoi(next());
     else if (a == "--verbose") st.verbose = true;
     else if (a == "--scenes") for (auto& n : planner::splitNames(next())) st.only.insert(n);
+    else if (a == "--planners") for (auto& n : planner::splitNames(next())) st.planners.insert(n);
     else if (a == "--roadmap-build-budget") st.roadmapBuildBudget = st.quickRoadmapBuildBudget = std::stod(next());
     else {
       std::cerr << "usage: bench_planners [--quick] [--seed N] [--queries N] [--scenes a,b,...] "
-                   "[--roadmap-build-budget S] [--verbose]\n";
+                   "[--planners a,b,...] [--roadmap-build-budget S] [--verbose]\n";
       return 2;
     }
   }
@@ -575,7 +579,9 @@ int main(int argc, char** argv) {
     const bool twoD = con->dimension() == 2 && con->numEqualities() == 0;  // where the Voronoi planner runs
     std::vector<std::string> peers = omplPlannerNames();
     if (twoD) peers.push_back(omplClearancePlannerName());
+    auto wanted = [&](const std::string& row) { return st.planners.empty() || st.planners.count(row); };
     for (const std::string& p : peers) {
+      if (!wanted("ompl_" + p)) continue;
       std::cerr << "  ompl " << p << "\n";
       rows.push_back(runIsolated("ompl_" + p, "ompl", qs.size(), st.buildGrace, qs.size() * budget * st.omplHardFactor + st.buildGrace,
                                  [&](const std::function<void()>& built) { return runOmpl(p, con, qs, budget, built); }));
@@ -585,6 +591,7 @@ int main(int argc, char** argv) {
     if (planner::effectivePlanner(*con, "cells") == "freeways") ours = {"freeways"};
     if (twoD) ours.push_back("voronoi");  // ch. 5: 2-D spaces
     for (const std::string& p : ours) {
+      if (!wanted("canny_" + p)) continue;
       std::cerr << "  ours " << p << "\n";
       const double bb = p == std::string("cells") ? (st.quick ? st.quickCellsBuildBudget : st.cellsBuildBudget)
                                                   : (st.quick ? st.quickRoadmapBuildBudget : st.roadmapBuildBudget);

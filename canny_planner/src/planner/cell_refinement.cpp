@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <queue>
 #include <string>
 
@@ -27,10 +28,15 @@ constexpr int kLinkCandidates = 96;
 constexpr int kLinkVisits = 4000;
 } // namespace magic
 
-double distance(const std::vector<double>& a, const std::vector<double>& b) {
+double distance(const double* a, const double* b, int n) {
   double s = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  for (int i = 0; i < n; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
   return std::sqrt(s);
+}
+
+void drop(std::vector<int>& list, int c) {
+  const auto it = std::find(list.begin(), list.end(), c);
+  if (it != list.end()) list.erase(it);
 }
 
 } // namespace
@@ -62,18 +68,39 @@ Kind classifyBox(const constraints::MinMaxSet& P, const Interval* box, const int
     P.candidateGroups(box, cand);
     std::sort(cand.begin(), cand.end());
   }
+  // The centred form of a pair's leaves about the box's midpoint, made when
+  // the natural enclosure leaves a pair undecided: on small boxes it is the
+  // tighter one (its width shrinks with the box at the rate of the gradient,
+  // where the natural enclosure's dependency grows along the kinematic
+  // chain), so cells along the C-obstacle boundary are decided levels sooner.
+  std::unique_ptr<constraints::OwnMappedBox> centred;
   for (int gi = 0; gi < n; ++gi) {
     const int g = groups[gi];
     if (filter && !std::binary_search(cand.begin(), cand.end(), g)) continue;
-    scratch.bounds.resize(P.numLeaves(g));
+    const int leaves = P.numLeaves(g);
+    scratch.bounds.resize(leaves);
     P.groupBounds(g, box, scratch.bounds.data());
-    double maxLo = -HUGE_VAL, maxHi = -HUGE_VAL;
-    for (const Interval& b : scratch.bounds) {
-      maxLo = std::max(maxLo, b.lo());
-      maxHi = std::max(maxHi, b.hi());
+    auto decide = [&] {  // 1: some leaf > 0 (free); -1: every leaf < 0 (blocked); 0: undecided
+      double maxLo = -HUGE_VAL, maxHi = -HUGE_VAL;
+      for (const Interval& b : scratch.bounds) {
+        maxLo = std::max(maxLo, b.lo());
+        maxHi = std::max(maxHi, b.hi());
+      }
+      return maxHi < 0.0 ? -1 : maxLo > 0.0 ? 1 : 0;
+    };
+    int sign = decide();
+    if (sign == 0) {
+      if (!centred) centred = std::make_unique<constraints::OwnMappedBox>(box, P.dimension());
+      scratch.centred.resize(leaves);
+      P.groupBoundsMapped(g, centred->box, scratch.centred.data());
+      for (int l = 0; l < leaves; ++l) {  // both enclose the leaf's range, so they meet
+        const Interval both = algebra::intersect(scratch.bounds[l], scratch.centred[l]);
+        if (!both.isEmpty()) scratch.bounds[l] = both;
+      }
+      sign = decide();
     }
-    if (maxHi < 0.0) return CellDecomposition::Blocked;  // this pair collides everywhere in the box
-    if (!(maxLo > 0.0)) kept.push_back(g);               // undecided pair
+    if (sign < 0) return CellDecomposition::Blocked;  // this pair collides everywhere in the box
+    if (sign == 0) kept.push_back(g);                 // undecided pair
   }
   return kept.empty() ? CellDecomposition::Free : CellDecomposition::Undecided;
 }
@@ -86,6 +113,7 @@ CellRefiner::CellRefiner(const CellDecomposition& cd, const CellQueryOptions& op
   root.size = 1 << depth_;
   root.built = 0;
   if (cd.nodes_[0].firstChild < 0) root.kind = cd.leaves_[cd.nodes_[0].leaf].kind;
+  setCentre(root);
   cells_.push_back(root);
 }
 
@@ -102,7 +130,12 @@ CellRefiner::Cell CellRefiner::child(const Cell& parent, int k) const {
   const int half = parent.size / 2;
   for (int i = 0; i < dim_; ++i) ch.lo[i] = parent.lo[i] + ((k >> i) & 1 ? half : 0);
   ch.size = half;
+  setCentre(ch);
   return ch;
+}
+
+void CellRefiner::setCentre(Cell& x) const {
+  for (int i = 0; i < dim_; ++i) x.mid[i] = 0.5 * (coord(i, x.lo[i]) + coord(i, x.lo[i] + x.size));
 }
 
 void CellRefiner::materialize(int c) {
@@ -127,10 +160,7 @@ std::vector<Interval> CellRefiner::box(int c) const {
 }
 
 std::vector<double> CellRefiner::centre(int c) const {
-  std::vector<double> x(dim_);
-  for (int i = 0; i < dim_; ++i)
-    x[i] = 0.5 * (coord(i, cells_[c].lo[i]) + coord(i, cells_[c].lo[i] + cells_[c].size));
-  return x;
+  return std::vector<double>(cells_[c].mid, cells_[c].mid + dim_);
 }
 
 std::vector<double> CellRefiner::meeting(int a, int b) const {
@@ -167,10 +197,20 @@ bool CellRefiner::split(int c) {
     cells_[c].groupsEnd = static_cast<int>(pool_.size());
     cells_[c].groupsKnown = true;
     if (k != CellDecomposition::Undecided) {  // a leaf the build left unclassified (cancelled)
+      if (k == CellDecomposition::Blocked) {
+        // Lists hold non-blocked leaves only: c leaves those of its neighbours.
+        const std::vector<int> around = neighbours(c);
+        for (int n : around)
+          if (adjKnown_[n]) drop(adj_[n], c);
+        forget(c);
+      }
       cells_[c].kind = k;
       return true;
     }
   }
+  // The parent's neighbours, taken before it stops being a leaf: those of its
+  // children are among them and the children themselves.
+  const std::vector<int> around = neighbours(c);
   const Cell parent = cells_[c];
   const std::vector<int> groups(pool_.begin() + parent.groupsBegin, pool_.begin() + parent.groupsEnd);
   const int first = static_cast<int>(cells_.size());
@@ -187,7 +227,76 @@ bool CellRefiner::split(int c) {
     cells_[id].groupsKnown = true;
   }
   cells_[c].firstChild = first;
+  ensureSlots();
+  const int last = first + (1 << dim_);
+  for (int id = first; id < last; ++id) {
+    if (cells_[id].kind == CellDecomposition::Blocked) continue;
+    std::vector<int>& list = adj_[id];
+    for (int n : around)
+      if (meets(n, id)) list.push_back(n);
+    for (int sib = first; sib < last; ++sib)  // siblings share at least the parent's centre
+      if (sib != id && cells_[sib].kind != CellDecomposition::Blocked) list.push_back(sib);
+    adjKnown_[id] = 1;
+  }
+  for (int n : around) {
+    if (!adjKnown_[n]) continue;
+    std::vector<int>& list = adj_[n];
+    drop(list, c);
+    for (int id = first; id < last; ++id)
+      if (cells_[id].kind != CellDecomposition::Blocked && meets(n, id)) list.push_back(id);
+  }
+  forget(c);
   return true;
+}
+
+std::string CellRefiner::checkNeighbourLists() {
+  std::vector<int> walked, kept;
+  for (int c = 0; c < static_cast<int>(adjKnown_.size()); ++c) {
+    if (!adjKnown_[c]) continue;
+    if (!isLeaf(c) || cells_[c].kind == CellDecomposition::Blocked)
+      return "cell " + std::to_string(c) + " keeps a list but is not a non-blocked leaf";
+    touching(c, walked);
+    kept = adj_[c];
+    std::sort(walked.begin(), walked.end());
+    std::sort(kept.begin(), kept.end());
+    if (walked != kept)
+      return "cell " + std::to_string(c) + ": " + std::to_string(kept.size()) + " kept neighbours, " +
+             std::to_string(walked.size()) + " by the walk";
+  }
+  return "";
+}
+
+long CellRefiner::listedLeaves() const { return std::count(adjKnown_.begin(), adjKnown_.end(), 1); }
+
+bool CellRefiner::meets(int a, int b) const {
+  const Cell &A = cells_[a], &B = cells_[b];
+  for (int i = 0; i < dim_; ++i)
+    if (A.lo[i] > B.lo[i] + B.size || B.lo[i] > A.lo[i] + A.size) return false;
+  return true;
+}
+
+void CellRefiner::ensureSlots() {
+  if (adj_.size() < cells_.size()) {
+    adj_.resize(cells_.size());
+    adjKnown_.resize(cells_.size(), 0);
+  }
+}
+
+void CellRefiner::forget(int c) {
+  std::vector<int>().swap(adj_[c]);
+  adjKnown_[c] = 0;
+}
+
+const std::vector<int>& CellRefiner::neighbours(int c) {
+  ensureSlots();
+  if (!adjKnown_[c]) {
+    std::vector<int> found;
+    touching(c, found);  // may materialize built nodes
+    ensureSlots();
+    adj_[c] = std::move(found);
+    adjKnown_[c] = 1;
+  }
+  return adj_[c];
 }
 
 int CellRefiner::leafAt(const std::vector<double>& x) {
@@ -244,7 +353,7 @@ std::vector<int> CellRefiner::channel(int s, int g, const std::vector<double>& g
   using QE = std::pair<double, int>;
   std::priority_queue<QE, std::vector<QE>, std::greater<QE>> open;
   cost[s] = 0.0;
-  open.emplace(distance(centre(s), goal), s);
+  open.emplace(distance(cells_[s].mid, goal.data(), dim_), s);
   std::vector<int> next;
   int steps = 0;
   while (!open.empty()) {
@@ -253,19 +362,19 @@ std::vector<int> CellRefiner::channel(int s, int g, const std::vector<double>& g
     if (closed[a]) continue;
     closed[a] = 1;
     if (a == g) break;
-    const std::vector<double> ca = centre(a);
     if (++steps % magic::kClockStride == 0 && overBudget()) return {};
-    touching(a, next);
+    next = neighbours(a);
     grow();
+    const double* ca = cells_[a].mid;
     for (int b : next) {
       const bool undecided = cells_[b].kind == CellDecomposition::Undecided;
       if (closed[b] || (undecided && !splittable(b))) continue;
-      const std::vector<double> cb = centre(b);
-      const double nc = cost[a] + distance(ca, cb) * (undecided ? undecidedCost(b) : 1.0);
+      const double* cb = cells_[b].mid;
+      const double nc = cost[a] + distance(ca, cb, dim_) * (undecided ? undecidedCost(b) : 1.0);
       if (nc < cost[b]) {
         cost[b] = nc;
         prev[b] = a;
-        open.emplace(nc + distance(cb, goal), b);
+        open.emplace(nc + distance(cb, goal.data(), dim_), b);
       }
     }
   }
@@ -293,7 +402,7 @@ bool CellRefiner::connected(int s, int g) {
     todo.pop_back();
     if (a == g) return true;
     if (++steps % magic::kClockStride == 0 && opt_.cancel && opt_.cancel->load()) return true;
-    touching(a, next);
+    next = neighbours(a);
     if (seen.size() < cells_.size()) seen.resize(cells_.size(), 0);
     for (int b : next)
       if (!seen[b]) {
@@ -312,13 +421,13 @@ int CellRefiner::link(const std::vector<double>& x, int c, const collision::Path
   seen[c] = 1;
   for (size_t head = 0; head < todo.size() && static_cast<int>(head) < magic::kLinkVisits &&
                         static_cast<int>(found.size()) < magic::kLinkCandidates; ++head) {
-    touching(todo[head], next);
+    next = neighbours(todo[head]);
     if (seen.size() < cells_.size()) seen.resize(cells_.size(), 0);
     for (int b : next) {
       if (seen[b]) continue;
       seen[b] = 1;
       todo.push_back(b);
-      if (cells_[b].kind == CellDecomposition::Free) found.emplace_back(distance(x, centre(b)), b);
+      if (cells_[b].kind == CellDecomposition::Free) found.emplace_back(distance(x.data(), cells_[b].mid, dim_), b);
     }
   }
   std::sort(found.begin(), found.end());

@@ -5,6 +5,7 @@
 /// refinement search itself (cell_decomposition.h, "Queries").
 
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include "canny_planner/planner/cell_decomposition.h"
@@ -21,7 +22,7 @@ int gridIndex(const algebra::Interval& b, int depth, double x);
 /// Scratch space of classifyBox() (reused across calls).
 struct BoxScratch {
   std::vector<int> candidates;
-  std::vector<algebra::Interval> bounds;
+  std::vector<algebra::Interval> bounds, centred;
 };
 
 /// \brief Kind of the closed box for P: Blocked when an equality enclosure
@@ -51,6 +52,11 @@ public:
     return search(start, goal, checker, &options);
   }
   long cells() const { return static_cast<long>(cells_.size()); }
+  /// Self-check for tests: every kept neighbour list against a fresh walk of
+  /// the tree; empty when all agree, else the first difference.
+  std::string checkNeighbourLists();
+  /// Leaves that have a kept neighbour list.
+  long listedLeaves() const;
   /// Whether a refiner made with `options` would refine to the same depth.
   bool sameOptions(const CellQueryOptions& options) const;
 
@@ -63,6 +69,7 @@ private:
     CellDecomposition::Kind kind = CellDecomposition::Undecided;
     int groupsBegin = 0, groupsEnd = 0;  ///< undecided groups (into pool_)
     bool groupsKnown = false;
+    double mid[3] = {0, 0, 0};  ///< centre (algebraic coordinates)
   };
 
   bool isLeaf(int c) const;
@@ -75,8 +82,16 @@ private:
   bool split(int c);
   bool splittable(int c) const;
   int leafAt(const std::vector<double>& x);
-  /// Non-blocked leaves whose closed boxes meet that of c (c excluded).
+  /// Non-blocked leaves whose closed boxes meet that of c (c excluded), by a
+  /// walk down the tree.
   void touching(int c, std::vector<int>& out);
+  /// The same list, kept per leaf once walked and updated as cells split
+  /// (the search visits a cell once per round, the walk costs a descent).
+  const std::vector<int>& neighbours(int c);
+  bool meets(int a, int b) const;
+  void ensureSlots();
+  void forget(int c);
+  void setCentre(Cell& x) const;
   double coord(int axis, long k) const;
   std::vector<algebra::Interval> box(int c) const;
   std::vector<double> centre(int c) const;
@@ -101,6 +116,10 @@ private:
   int shift_;   ///< refineLevels: built units to refined units
   std::vector<Cell> cells_;
   std::vector<int> pool_;
+  /// Neighbour lists of leaves (exact where adjKnown_ is set; cleared when
+  /// a cell is split or proven blocked).
+  std::vector<std::vector<int>> adj_;
+  std::vector<char> adjKnown_;
   BoxScratch scratch_;
   long classified_ = 0;
   std::chrono::steady_clock::time_point t0_;

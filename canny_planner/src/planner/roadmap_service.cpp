@@ -32,8 +32,9 @@ namespace magic {
 /// contact curves, leaves that are zero pieces active at any rounding; 6: no
 /// critical values at joins of silhouette curves; 7: joins marked as such, no
 /// second critical point at a trace's end event; 8: centred forms of the
-/// wedge form's pieces over mapped boxes).
-constexpr int kBuildVersion = 8;
+/// wedge form's pieces over mapped boxes; 9: cells classified with the
+/// centred form where the natural enclosure leaves a pair undecided).
+constexpr int kBuildVersion = 9;
 } // namespace magic
 
 std::string hex(std::uint64_t v) {

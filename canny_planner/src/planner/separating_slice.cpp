@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "canny_planner/algebra/error.h"
+#include "cell_refinement.h"
 
 namespace canny::planner {
 
@@ -16,17 +17,14 @@ namespace {
 enum class BoxClass { Blocked, FreePoint, Unknown };
 
 /// Blocked when some candidate group has every leaf's upper bound below 0
-/// (rho < 0 on the box); FreePoint when rho > 0 at the box centre.
+/// (rho < 0 on the box: the cell decomposition's classification, centred
+/// forms included); FreePoint when rho > 0 at the box centre.
 BoxClass classify(const constraints::MinMaxSet& set, const std::vector<Interval>& box, std::vector<int>& cand,
-                  std::vector<Interval>& bounds, std::vector<double>& centre) {
+                  detail::BoxScratch& scratch, std::vector<int>& kept, std::vector<double>& centre) {
   set.candidateGroups(box.data(), cand);
-  for (int g : cand) {
-    bounds.resize(set.numLeaves(g));
-    set.groupBounds(g, box.data(), bounds.data());
-    double hi = -std::numeric_limits<double>::infinity();
-    for (const Interval& b : bounds) hi = std::max(hi, b.hi());
-    if (hi < 0.0) return BoxClass::Blocked;
-  }
+  if (detail::classifyBox(set, box.data(), cand.data(), static_cast<int>(cand.size()), false, kept, scratch) ==
+      CellDecomposition::Blocked)
+    return BoxClass::Blocked;
   // Only a pruning test (a free point means no certificate): groups the broad
   // phase leaves out are apart in the box.
   for (size_t i = 0; i < box.size(); ++i) centre[i] = box[i].mid();
@@ -73,7 +71,8 @@ bool sliceBlockedSince(const constraints::MinMaxSet& set, int axis, double c, co
   stack.push_back({full, 0});
   stack.back().box[axis] = Interval(c);
   std::vector<int> cand;
-  std::vector<Interval> bounds;
+  detail::BoxScratch scratch;
+  std::vector<int> kept;
   std::vector<double> centre(d);
   long proven = 0;
   while (!stack.empty()) {
@@ -81,7 +80,7 @@ bool sliceBlockedSince(const constraints::MinMaxSet& set, int axis, double c, co
     --budget;
     Item it = std::move(stack.back());
     stack.pop_back();
-    const BoxClass k = classify(set, it.box, cand, bounds, centre);
+    const BoxClass k = classify(set, it.box, cand, scratch, kept, centre);
     if (k == BoxClass::Blocked) {
       ++proven;
       continue;

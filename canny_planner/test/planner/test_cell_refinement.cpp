@@ -2,6 +2,8 @@
 // against the brute-force flood fill of the 2R joint grid.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "canny_planner/planner/cell_decomposition.h"
 #include "canny_planner/planner/planner.h"
 #include "planner_fixtures.h"
+#include "../../src/planner/cell_refinement.h"
 
 namespace canny::planner {
 namespace {
@@ -117,16 +120,97 @@ TEST(CellRefinement, SpentBudgetIsReportedNotGuessed) {
   EXPECT_EQ(r2.status, CellQueryStatus::PathFound) << r2.reason;
 }
 
+// The classification falls back to the centred form of a pair the natural
+// enclosure leaves undecided. A box 0.014 wide where link3 of the 3R arm lies
+// 0.107 deep in a block: no pair is proven colliding by the natural
+// enclosure alone, the classification proves the box blocked. And on small
+// random boxes across the space, every box classified blocked holds no free
+// sample and every box classified free no colliding one (the samples'
+// evaluation is the oracle), with both kinds common.
+TEST(CellRefinement, CentredFormDecidesBoxesSoundly) {
+  const auto P = loadProblem("planar_3r.urdf", "bench/planar_3r_open.yaml");
+  const auto set = constraints::PrismForm::build(P);
+  std::vector<int> all, kept;
+  auto groupsOf = [&](const std::vector<algebra::Interval>& b) {
+    set->candidateGroups(b.data(), all);
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+  };
+  detail::BoxScratch scratch;
+  const std::vector<algebra::Interval> deep{{0.234106, 0.247877}, {-0.041313, -0.027542}, {-0.151480, -0.137709}};
+  groupsOf(deep);
+  ASSERT_FALSE(all.empty());
+  for (int g : all) {
+    std::vector<algebra::Interval> natural(set->numLeaves(g));
+    set->groupBounds(g, deep.data(), natural.data());
+    double hi = -HUGE_VAL;
+    for (const auto& x : natural) hi = std::max(hi, x.hi());
+    EXPECT_GE(hi, 0.0) << "group " << g << " is decided without the centred form";
+  }
+  EXPECT_EQ(detail::classifyBox(*set, deep.data(), all.data(), static_cast<int>(all.size()), false, kept, scratch),
+            CellDecomposition::Blocked);
+
+  std::mt19937 rng(11);
+  int blocked = 0, freeBoxes = 0;
+  for (int k = 0; k < 300; ++k) {
+    std::vector<algebra::Interval> b(P->dimension());
+    for (int i = 0; i < P->dimension(); ++i) {
+      const auto& r = P->box()[i];
+      const double w = std::uniform_real_distribution<double>(0.002, 0.03)(rng) * r.width();
+      const double lo = std::uniform_real_distribution<double>(r.lo(), r.hi() - w)(rng);
+      b[i] = algebra::Interval(lo, lo + w);
+    }
+    groupsOf(b);
+    const auto kind = detail::classifyBox(*set, b.data(), all.data(), static_cast<int>(all.size()), false, kept, scratch);
+    if (kind == CellDecomposition::Undecided) continue;
+    (kind == CellDecomposition::Blocked ? blocked : freeBoxes)++;
+    for (int j = 0; j < 40; ++j) {
+      std::vector<double> x(P->dimension());
+      for (int i = 0; i < P->dimension(); ++i)
+        x[i] = std::uniform_real_distribution<double>(b[i].lo(), b[i].hi())(rng);
+      EXPECT_EQ(P->evaluate(x).free, kind == CellDecomposition::Free) << "box " << k << " sample " << j;
+    }
+  }
+  EXPECT_GT(blocked, 20);
+  EXPECT_GT(freeBoxes, 20);
+}
+
+/// A query on the trapped side of the coarse trap decomposition whose direct
+/// segment collides, with a budget the machine's speed does not decide.
+class CellRefinementQuery : public ::testing::Test {
+protected:
+  void SetUp() override { ASSERT_TRUE(blockedDirectPair(*P, checker, s, e)); }
+  std::shared_ptr<const constraints::Constraints> P = trap2r();
+  std::shared_ptr<const CellDecomposition> cd = coarseTrap(P, 4);
+  collision::PathChecker checker{P};
+  std::vector<double> s, e;
+  CellQueryOptions qo = [] {
+    CellQueryOptions o;
+    o.maxSeconds = 30.0;
+    return o;
+  }();
+};
+
+// The neighbour lists the search keeps per leaf are updated as cells split
+// and as built leaves are proven blocked; after queries that refine
+// thousands of cells each kept list equals a fresh walk of the tree.
+TEST_F(CellRefinementQuery, KeptNeighbourListsMatchTheTreeWalk) {
+  detail::CellRefiner refiner(*cd, qo);
+  const CellQueryResult r1 = refiner.search(s, e, checker);
+  EXPECT_EQ(r1.status, CellQueryStatus::PathFound) << r1.reason;
+  // A second query across the arm's two components refines elsewhere.
+  const auto far = P->space().toCoordinates({-1.5, 0.3});
+  ASSERT_TRUE(P->evaluate(far).free);
+  const CellQueryResult r2 = refiner.search(s, far, checker);
+  EXPECT_EQ(r2.status, CellQueryStatus::ProvenNoPath) << r2.reason;
+  EXPECT_GT(refiner.cells(), 1000);
+  EXPECT_GT(refiner.listedLeaves(), 500);
+  EXPECT_EQ(refiner.checkNeighbourLists(), "");
+}
+
 // A workspace keeps the refinement: the same query again classifies fewer
 // boxes and gives the same answer.
-TEST(CellRefinement, WorkspaceKeepsTheRefinementForLaterQueries) {
-  const auto P = trap2r();
-  const auto cd = coarseTrap(P, 4);
-  collision::PathChecker checker(P);
-  std::vector<double> s, e;
-  ASSERT_TRUE(blockedDirectPair(*P, checker, s, e));
-  CellQueryOptions qo;
-  qo.maxSeconds = 30.0;
+TEST_F(CellRefinementQuery, WorkspaceKeepsTheRefinementForLaterQueries) {
   CellQueryWorkspace ws;
   EXPECT_EQ(ws.cells(), 0);
   const CellQueryResult r1 = cd->query(s, e, checker, qo, &ws);
