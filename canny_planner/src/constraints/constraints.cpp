@@ -330,6 +330,17 @@ double Constraints::boundedGroupValues(const double* x, EvaluationWorkspace& ws,
   return least;
 }
 
+double Constraints::rhoAt(const double* x) const {
+  // The workspace's hints (wedges, the lowest group) belong to one set.
+  thread_local std::uint64_t owner = 0;
+  thread_local EvaluationWorkspace ws;
+  if (owner != instance_) {
+    ws = EvaluationWorkspace();
+    owner = instance_;
+  }
+  return rhoValue(x, ws);
+}
+
 double Constraints::rhoValue(const double* x, EvaluationWorkspace& ws) const {
   return boundedGroupValues(x, ws, 0.0);
 }

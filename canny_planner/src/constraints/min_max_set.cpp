@@ -1,6 +1,7 @@
 #include "canny_planner/constraints/min_max_set.h"
 
 #include <algorithm>
+#include <limits>
 #include <string>
 
 namespace canny::constraints {
@@ -21,6 +22,16 @@ OwnMappedBox::OwnMappedBox(const algebra::Interval* x, int n)
   box.map = map.data();
   box.radius = radius.data();
   box.k = n;
+}
+
+double MinMaxSet::rhoAt(const double* x) const {
+  double rho = std::numeric_limits<double>::infinity();
+  for (int g = 0; g < numGroups(); ++g) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (int l = 0; l < numLeaves(g); ++l) best = std::max(best, value(g, l, x));
+    rho = std::min(rho, best);
+  }
+  return rho;
 }
 
 void MappedBox::key(int n, bool withMap, std::vector<double>& out) const {

@@ -26,6 +26,8 @@ constexpr int kClockStride = 128;
 /// Free cells gathered around a point before the nearest are tried as links.
 constexpr int kLinkCandidates = 96;
 constexpr int kLinkVisits = 4000;
+/// Widest box (relative to the space, per coordinate) bounded by centred forms too.
+constexpr double kCentredWidth = 0.25;
 } // namespace magic
 
 double distance(const double* a, const double* b, int n) {
@@ -73,7 +75,13 @@ Kind classifyBox(const constraints::MinMaxSet& P, const Interval* box, const int
   // tighter one (its width shrinks with the box at the rate of the gradient,
   // where the natural enclosure's dependency grows along the kinematic
   // chain), so cells along the C-obstacle boundary are decided levels sooner.
+  // Only on boxes at most a quarter of the space wide per coordinate: on
+  // wider ones it seldom decides what the natural enclosure did not, and
+  // costs as much again.
   std::unique_ptr<constraints::OwnMappedBox> centred;
+  double relative = 0.0;
+  for (int i = 0; i < P.dimension(); ++i) relative = std::max(relative, box[i].width() / P.box()[i].width());
+  const bool small = relative <= magic::kCentredWidth;
   for (int gi = 0; gi < n; ++gi) {
     const int g = groups[gi];
     if (filter && !std::binary_search(cand.begin(), cand.end(), g)) continue;
@@ -89,7 +97,7 @@ Kind classifyBox(const constraints::MinMaxSet& P, const Interval* box, const int
       return maxHi < 0.0 ? -1 : maxLo > 0.0 ? 1 : 0;
     };
     int sign = decide();
-    if (sign == 0) {
+    if (sign == 0 && small) {
       if (!centred) centred = std::make_unique<constraints::OwnMappedBox>(box, P.dimension());
       scratch.centred.resize(leaves);
       P.groupBoundsMapped(g, centred->box, scratch.centred.data());

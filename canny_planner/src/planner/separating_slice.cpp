@@ -16,25 +16,21 @@ namespace {
 
 enum class BoxClass { Blocked, FreePoint, Unknown };
 
-/// Blocked when some candidate group has every leaf's upper bound below 0
-/// (rho < 0 on the box: the cell decomposition's classification, centred
-/// forms included); FreePoint when rho > 0 at the box centre.
-BoxClass classify(const constraints::MinMaxSet& set, const std::vector<Interval>& box, std::vector<int>& cand,
+/// Blocked when some of `groups` has every leaf's upper bound below 0 (rho <
+/// 0 on the box: the cell decomposition's classification, centred forms
+/// included); FreePoint when every group is proven apart over the box or rho
+/// > 0 at its centre. `kept` receives the groups left undecided: a group
+/// proven apart over a box is apart over its sub-boxes, so they need only
+/// those.
+BoxClass classify(const constraints::MinMaxSet& set, const std::vector<Interval>& box, const std::vector<int>& groups,
                   detail::BoxScratch& scratch, std::vector<int>& kept, std::vector<double>& centre) {
-  set.candidateGroups(box.data(), cand);
-  if (detail::classifyBox(set, box.data(), cand.data(), static_cast<int>(cand.size()), false, kept, scratch) ==
-      CellDecomposition::Blocked)
-    return BoxClass::Blocked;
-  // Only a pruning test (a free point means no certificate): groups the broad
-  // phase leaves out are apart in the box.
+  const auto kind =
+      detail::classifyBox(set, box.data(), groups.data(), static_cast<int>(groups.size()), true, kept, scratch);
+  if (kind == CellDecomposition::Blocked) return BoxClass::Blocked;
+  if (kind == CellDecomposition::Free) return BoxClass::FreePoint;
+  // Only a pruning test (a free point means no certificate).
   for (size_t i = 0; i < box.size(); ++i) centre[i] = box[i].mid();
-  double rho = std::numeric_limits<double>::infinity();
-  for (int g : cand) {
-    double m = -std::numeric_limits<double>::infinity();
-    for (int l = 0; l < set.numLeaves(g); ++l) m = std::max(m, set.value(g, l, centre.data()));
-    rho = std::min(rho, m);
-  }
-  return rho > 0.0 ? BoxClass::FreePoint : BoxClass::Unknown;
+  return set.rhoAt(centre.data()) > 0.0 ? BoxClass::FreePoint : BoxClass::Unknown;
 }
 
 } // namespace
@@ -47,45 +43,53 @@ bool outOfTime(const SliceSearchOptions& opt, Clock::time_point t0) {
 bool stopped(const SliceSearchOptions& opt, long budget, Clock::time_point t0) {
   return budget <= 0 || (opt.cancel && opt.cancel->load()) || outOfTime(opt, t0);
 }
-bool sliceBlockedSince(const constraints::MinMaxSet& set, int axis, double c, const SliceSearchOptions& opt,
-                       long& budget, long* boxes, Clock::time_point t0);
+/// Proven: rho < 0 on the whole slice; Refuted: a free point, or a box at
+/// the depth limit not proven blocked; Spent: the budget, the clock or the
+/// cancel flag stopped it first.
+enum class Outcome { Proven, Refuted, Spent };
+Outcome sliceBlockedSince(const constraints::MinMaxSet& set, int axis, double c, const SliceSearchOptions& opt,
+                          long& budget, long* boxes, Clock::time_point t0);
 } // namespace
 
 bool sliceBlocked(const constraints::MinMaxSet& set, int axis, double c, const SliceSearchOptions& opt,
                   long& budget, long* boxes) {
-  return sliceBlockedSince(set, axis, c, opt, budget, boxes, Clock::now());
+  return sliceBlockedSince(set, axis, c, opt, budget, boxes, Clock::now()) == Outcome::Proven;
 }
 
 namespace {
-bool sliceBlockedSince(const constraints::MinMaxSet& set, int axis, double c, const SliceSearchOptions& opt,
-                       long& budget, long* boxes, Clock::time_point t0) {
+Outcome sliceBlockedSince(const constraints::MinMaxSet& set, int axis, double c, const SliceSearchOptions& opt,
+                          long& budget, long* boxes, Clock::time_point t0) {
   const int d = set.dimension();
   if (axis < 0 || axis >= d) throw Error("sliceBlocked: axis " + std::to_string(axis) + " outside 0.." + std::to_string(d - 1));
   const std::vector<Interval>& full = set.box();
-  if (!(c >= full[axis].lo() && c <= full[axis].hi())) return false;
+  if (!(c >= full[axis].lo() && c <= full[axis].hi())) return Outcome::Refuted;
   struct Item {
     std::vector<Interval> box;
     int depth;
+    std::vector<int> groups;  ///< those its parent left undecided
   };
   std::vector<Item> stack;
-  stack.push_back({full, 0});
+  stack.push_back({full, 0, {}});
   stack.back().box[axis] = Interval(c);
-  std::vector<int> cand;
+  set.candidateGroups(stack.back().box.data(), stack.back().groups);
+  std::sort(stack.back().groups.begin(), stack.back().groups.end());
+  stack.back().groups.erase(std::unique(stack.back().groups.begin(), stack.back().groups.end()),
+                            stack.back().groups.end());
   detail::BoxScratch scratch;
   std::vector<int> kept;
   std::vector<double> centre(d);
   long proven = 0;
   while (!stack.empty()) {
-    if (stopped(opt, budget, t0)) return false;
+    if (stopped(opt, budget, t0)) return Outcome::Spent;
     --budget;
     Item it = std::move(stack.back());
     stack.pop_back();
-    const BoxClass k = classify(set, it.box, cand, scratch, kept, centre);
+    const BoxClass k = classify(set, it.box, it.groups, scratch, kept, centre);
     if (k == BoxClass::Blocked) {
       ++proven;
       continue;
     }
-    if (k == BoxClass::FreePoint || it.depth >= opt.maxDepth) return false;
+    if (k == BoxClass::FreePoint || it.depth >= opt.maxDepth) return Outcome::Refuted;
     // Split the other coordinate that is widest relative to the space's box.
     int split = -1;
     double widest = 0.0;
@@ -97,17 +101,60 @@ bool sliceBlockedSince(const constraints::MinMaxSet& set, int axis, double c, co
         split = i;
       }
     }
-    if (split < 0) return false;  // a point that is not proven blocked
+    if (split < 0) return Outcome::Refuted;  // a point that is not proven blocked
     const double m = it.box[split].mid();
-    Item lo{it.box, it.depth + 1}, hi{std::move(it.box), it.depth + 1};
+    Item lo{it.box, it.depth + 1, kept}, hi{std::move(it.box), it.depth + 1, kept};
     lo.box[split] = Interval(lo.box[split].lo(), m);
     hi.box[split] = Interval(m, hi.box[split].hi());
     stack.push_back(std::move(hi));
     stack.push_back(std::move(lo));
   }
   if (boxes) *boxes = proven;
-  return true;
+  return Outcome::Proven;
 }
+} // namespace
+
+namespace {
+
+namespace magic {
+/// Lattice points per axis sampled on every candidate slice before any box
+/// is bounded.
+constexpr int kSampleResolution = 4;
+/// Boxes the first try of a candidate may spend; each later try of the same
+/// candidate doubles it.
+constexpr long kFirstCap = 8;
+} // namespace magic
+
+/// The largest rho found on the lattice of `res` cell centres per axis on the
+/// slice x_axis = c, by point evaluation (stopping at the first free point).
+/// A slice with a free point separates nothing, and point evaluations cost a
+/// fraction of one box's enclosure, so most candidate values end here; the
+/// others are ordered by it (deepest in the obstacle first). Only a pruning
+/// test and a heuristic: a slice is still proven box by box.
+double sampledRho(const constraints::MinMaxSet& set, int axis, double c, int res) {
+  const int d = set.dimension();
+  const std::vector<Interval>& full = set.box();
+  std::vector<int> others;
+  for (int i = 0; i < d; ++i)
+    if (i != axis) others.push_back(i);
+  std::vector<double> x(d);
+  x[axis] = c;
+  long total = 1;
+  for (size_t j = 0; j < others.size(); ++j) total *= res;
+  double most = -std::numeric_limits<double>::infinity();
+  for (long idx = 0; idx < total; ++idx) {
+    long r = idx;
+    for (int i : others) {
+      x[i] = full[i].lo() + full[i].width() * (static_cast<double>(r % res) + 0.5) / res;
+      r /= res;
+    }
+    const double rho = set.rhoAt(x.data());
+    most = std::max(most, rho);
+    if (most > 0.0) break;
+  }
+  return most;
+}
+
 } // namespace
 
 std::optional<SeparatingSlice> findSeparatingSlice(const constraints::MinMaxSet& set, const std::vector<double>& start,
@@ -118,8 +165,20 @@ std::optional<SeparatingSlice> findSeparatingSlice(const constraints::MinMaxSet&
   if (opt.levels < 1 || opt.levels > 12) throw Error("findSeparatingSlice: levels outside [1, 12]");
   if (!(opt.maxSeconds > 0.0)) throw Error("findSeparatingSlice: maxSeconds must be positive");
   if (set.numEqualities() > 0) return std::nullopt;
-  long budget = opt.maxBoxes;
+  // Candidate values: dyadic points of [start_i, goal_i], coarse first, for
+  // every coordinate; those with a free sample dropped, the others ordered
+  // deepest first. They are then tried dovetailed: in round t candidate i
+  // (i <= t) may bound kFirstCap * 2^(t - i) boxes, so a slice that a free
+  // point refutes only deep in its subdivision does not hold up the next
+  // one, which may be the blocked slice.
+  struct Candidate {
+    double depth;  ///< largest sampled rho (< 0)
+    int axis;
+    double value;
+    bool open;
+  };
   const Clock::time_point t0 = Clock::now();
+  std::vector<Candidate> cands;
   for (int level = 0; level < opt.levels; ++level)
     for (int axis = 0; axis < d; ++axis) {
       const double a = std::min(start[axis], goal[axis]), b = std::max(start[axis], goal[axis]);
@@ -129,11 +188,32 @@ std::optional<SeparatingSlice> findSeparatingSlice(const constraints::MinMaxSet&
         // Odd multiples of 2^-(level+1): each value is tried once over all levels.
         const double c = a + (b - a) * static_cast<double>(2 * k + 1) / static_cast<double>(2 * n);
         if (!(c > a && c < b)) continue;
-        long boxes = 0;
-        if (sliceBlockedSince(set, axis, c, opt, budget, &boxes, t0)) return SeparatingSlice{axis, c, boxes};
-        if (stopped(opt, budget, t0)) return std::nullopt;
+        const double rho = sampledRho(set, axis, c, magic::kSampleResolution);
+        if (rho <= 0.0) cands.push_back({rho, axis, c, true});
+      }
+      if ((opt.cancel && opt.cancel->load()) || outOfTime(opt, t0)) return std::nullopt;
+    }
+  std::stable_sort(cands.begin(), cands.end(), [](const Candidate& x, const Candidate& y) { return x.depth < y.depth; });
+  long budget = opt.maxBoxes;
+  const int n = static_cast<int>(cands.size());
+  for (int round = 0, left = n; left > 0; ++round) {
+    for (int i = 0; i <= std::min(round, n - 1); ++i) {
+      Candidate& q = cands[i];
+      if (!q.open) continue;
+      long mine = std::min(budget, magic::kFirstCap << std::min(round - i, 40));
+      const long given = mine;
+      long boxes = 0;
+      const Outcome o = sliceBlockedSince(set, q.axis, q.value, opt, mine, &boxes, t0);
+      budget -= given - mine;
+      if (o == Outcome::Proven) return SeparatingSlice{q.axis, q.value, boxes};
+      if (o == Outcome::Refuted) {
+        q.open = false;
+        --left;
+      } else if (stopped(opt, budget, t0)) {
+        return std::nullopt;
       }
     }
+  }
   return std::nullopt;
 }
 

@@ -4,6 +4,7 @@
 // and dense sampling of every certified slice (each sample in collision).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -116,6 +117,47 @@ TEST(SeparatingSlice, DefaultArmDemoQueriesThroughThePlanner) {
 
 // A slice through free space is refuted (a free point), whatever the budget;
 // an exhausted budget proves nothing.
+// The Puma among boxes (the benchmark scene): across the base column that
+// splits joint2, a slice is found within the default box budget (candidates
+// sampled first, then tried dovetailed) and every dense sample of it is in
+// collision; the same search between two configurations a free joint-linear
+// segment joins finds none. rhoAt, which the sampling uses, is the min-max of
+// the leaf values.
+TEST(SeparatingSlice, Puma3BaseColumnSeparatesJoint2) {
+  const auto P = loadProblem("puma3.urdf", "bench/puma3_boxes.yaml");
+  collision::PathChecker checker(P);
+  const auto s = P->space().toCoordinates({1.472101, -3.427301, 3.069365});
+  const auto g = P->space().toCoordinates({-0.699200, -0.167139, 1.406711});
+  ASSERT_TRUE(P->evaluate(s).free);
+  ASSERT_TRUE(P->evaluate(g).free);
+  SliceSearchOptions o;
+  o.maxSeconds = 60.0;  // the box budget decides, not the machine
+  const auto cut = findSeparatingSlice(*P, s, g, o);
+  ASSERT_TRUE(cut.has_value());
+  EXPECT_GT(cut->boxes, 0);
+  EXPECT_GT(cut->value, std::min(s[cut->axis], g[cut->axis]));
+  EXPECT_LT(cut->value, std::max(s[cut->axis], g[cut->axis]));
+  expectSliceInCollision(*P, *cut, 4000);
+
+  std::mt19937 rng(5);
+  std::vector<double> x(P->dimension());
+  for (int k = 0; k < 200; ++k) {
+    for (int i = 0; i < P->dimension(); ++i)
+      x[i] = std::uniform_real_distribution<double>(P->box()[i].lo(), P->box()[i].hi())(rng);
+    double rho = HUGE_VAL;
+    for (int q = 0; q < P->numGroups(); ++q) {
+      double best = -HUGE_VAL;
+      for (int l = 0; l < P->numLeaves(q); ++l) best = std::max(best, P->value(q, l, x.data()));
+      rho = std::min(rho, best);
+    }
+    EXPECT_NEAR(P->rhoAt(x.data()), rho, 1e-12 * (1 + std::fabs(rho)));
+  }
+  const auto a = P->space().toCoordinates({1.0, -0.3, 0.5}), b = P->space().toCoordinates({1.1, -0.35, 0.6});
+  ASSERT_TRUE(P->evaluate(a).free && P->evaluate(b).free);
+  ASSERT_FALSE(checker.checkCoordinates(a, b).colliding);
+  EXPECT_FALSE(findSeparatingSlice(*P, a, b, o).has_value());
+}
+
 TEST(SeparatingSlice, FreeSliceAndExhaustedBudgetProveNothing) {
   auto P = loadProblem("default_arm.urdf", "two_rooms.yaml");
   auto set = roadmapSet(P);

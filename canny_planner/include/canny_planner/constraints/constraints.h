@@ -202,6 +202,8 @@ public:
   int numGroups() const override { return static_cast<int>(pairs_.size()); }
   int numLeaves(int group) const override;
   double value(int group, int leaf, const double* x) const override;
+  /// rhoValue() with a workspace of the calling thread.
+  double rhoAt(const double* x) const override;
   void gradient(int group, int leaf, const double* x, double* grad) const override;
   void hessian(int group, int leaf, const double* x, double* hess) const override;
   algebra::Interval bound(int group, int leaf, const algebra::Interval* box) const override;

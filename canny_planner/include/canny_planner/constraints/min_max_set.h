@@ -102,6 +102,9 @@ public:
 
   /// Leaf value g_ij(x); x has dimension() entries.
   virtual double value(int group, int leaf, const double* x) const = 0;
+  /// rho(x) in floating point (min over groups of max over leaves of
+  /// value()); sets that evaluate every group at once override it.
+  virtual double rhoAt(const double* x) const;
   /// Gradient of g_ij at x into grad (dimension() entries).
   virtual void gradient(int group, int leaf, const double* x, double* grad) const = 0;
   /// Hessian of g_ij at x, row-major dimension() x dimension().

@@ -57,7 +57,7 @@ struct PlanOptions {
   /// Its wall-clock cap (s): cheap on the prism form, where a blocking slice
   /// is usually proven by a handful of boxes; the wedge form's bounds make
   /// each box costly, so the cap keeps failing queries fast [0.001, 3600].
-  double sliceSearchSeconds = 0.1;
+  double sliceSearchSeconds = 0.25;
   /// Query-time refinement of a cell decomposition (its cancel flag is this
   /// struct's `cancel`).
   CellQueryOptions cellQuery;

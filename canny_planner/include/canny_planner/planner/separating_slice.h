@@ -11,9 +11,14 @@
 /// The slice is proven blocked by bisecting it (the other d - 1 coordinates)
 /// into boxes, each with some group whose every leaf has an upper bound
 /// below 0 (the classification of the certified cell decomposition, on a
-/// box that is thin in x_i). A free point found on the slice ends the
-/// attempt at once. Candidate values c are dyadic points of [start_i,
-/// goal_i], coarse first, for every coordinate.
+/// box that is thin in x_i; a box passes its undecided pairs to its halves).
+/// A free point found on the slice ends the attempt at once. Candidate
+/// values c are dyadic points of [start_i, goal_i], coarse first, for every
+/// coordinate; each is sampled on a lattice first (a free sample refutes it,
+/// the others are ordered deepest in the obstacle first), then the
+/// candidates are tried dovetailed, each later try of one doubling its box
+/// allowance, so that no candidate refuted only deep in its subdivision holds
+/// up the one that is blocked.
 ///
 /// This complements the roadmap and the cell decomposition: a thin wall of
 /// C-obstacle (a link that cannot pass an obstacle beside the base) separates
