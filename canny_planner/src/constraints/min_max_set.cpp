@@ -25,10 +25,15 @@ OwnMappedBox::OwnMappedBox(const algebra::Interval* x, int n)
 }
 
 double MinMaxSet::rhoAt(const double* x) const {
+  // Groups the broad phase leaves out at the point are apart there (> 0).
+  const int n = dimension();
+  std::vector<algebra::Interval> point(x, x + n);
+  std::vector<int> groups;
+  candidateGroups(point.data(), groups);
   double rho = std::numeric_limits<double>::infinity();
-  for (int g = 0; g < numGroups(); ++g) {
+  for (int g : groups) {
     double best = -std::numeric_limits<double>::infinity();
-    for (int l = 0; l < numLeaves(g); ++l) best = std::max(best, value(g, l, x));
+    for (int l = 0; l < numLeaves(g) && !(best > rho); ++l) best = std::max(best, value(g, l, x));
     rho = std::min(rho, best);
   }
   return rho;

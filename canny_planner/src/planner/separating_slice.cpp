@@ -118,11 +118,11 @@ namespace {
 
 namespace magic {
 /// Lattice points per axis sampled on every candidate slice before any box
-/// is bounded.
+/// is bounded (4^(d-1) points on the slice of a d-coordinate space).
 constexpr int kSampleResolution = 4;
 /// Boxes the first try of a candidate may spend; each later try of the same
 /// candidate doubles it.
-constexpr long kFirstCap = 8;
+constexpr long long kFirstCap = 8;
 } // namespace magic
 
 /// The largest rho found on the lattice of `res` cell centres per axis on the
@@ -190,8 +190,8 @@ std::optional<SeparatingSlice> findSeparatingSlice(const constraints::MinMaxSet&
         if (!(c > a && c < b)) continue;
         const double rho = sampledRho(set, axis, c, magic::kSampleResolution);
         if (rho <= 0.0) cands.push_back({rho, axis, c, true});
+        if ((opt.cancel && opt.cancel->load()) || outOfTime(opt, t0)) return std::nullopt;
       }
-      if ((opt.cancel && opt.cancel->load()) || outOfTime(opt, t0)) return std::nullopt;
     }
   std::stable_sort(cands.begin(), cands.end(), [](const Candidate& x, const Candidate& y) { return x.depth < y.depth; });
   long budget = opt.maxBoxes;
@@ -200,7 +200,7 @@ std::optional<SeparatingSlice> findSeparatingSlice(const constraints::MinMaxSet&
     for (int i = 0; i <= std::min(round, n - 1); ++i) {
       Candidate& q = cands[i];
       if (!q.open) continue;
-      long mine = std::min(budget, magic::kFirstCap << std::min(round - i, 40));
+      long mine = static_cast<long>(std::min<long long>(budget, magic::kFirstCap << std::min(round - i, 40)));
       const long given = mine;
       long boxes = 0;
       const Outcome o = sliceBlockedSince(set, q.axis, q.value, opt, mine, &boxes, t0);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <random>
 #include <string>
@@ -168,7 +169,9 @@ TEST(CellRefinement, CentredFormDecidesBoxesSoundly) {
       std::vector<double> x(P->dimension());
       for (int i = 0; i < P->dimension(); ++i)
         x[i] = std::uniform_real_distribution<double>(b[i].lo(), b[i].hi())(rng);
-      EXPECT_EQ(P->evaluate(x).free, kind == CellDecomposition::Free) << "box " << k << " sample " << j;
+      const bool free = P->evaluate(x).free;
+      EXPECT_EQ(free, kind == CellDecomposition::Free) << "box " << k << " sample " << j;
+      EXPECT_EQ(set->rhoAt(x.data()) > 0.0, free) << "box " << k << " sample " << j;  // the default rhoAt
     }
   }
   EXPECT_GT(blocked, 20);
@@ -193,10 +196,26 @@ protected:
 
 // The neighbour lists the search keeps per leaf are updated as cells split
 // and as built leaves are proven blocked; after queries that refine
-// thousands of cells each kept list equals a fresh walk of the tree.
+// a thousand cells and more each kept list equals a fresh walk of the tree.
+// Also on a build cancelled part way, whose unclassified leaves the search
+// classifies when it first splits them (one proves blocked and leaves its
+// neighbours' lists).
 TEST_F(CellRefinementQuery, KeptNeighbourListsMatchTheTreeWalk) {
   detail::CellRefiner refiner(*cd, qo);
   const CellQueryResult r1 = refiner.search(s, e, checker);
+  {
+    std::atomic<bool> stop{true};
+    CellOptions opt;
+    opt.maxDepth = 6;
+    opt.cancel = &stop;
+    const auto cut = CellDecomposition::build(P, opt, constraints::PrismForm::build(P));
+    EXPECT_TRUE(cut->stats().cancelled);
+    detail::CellRefiner again(*cut, qo);
+    again.search(s, e, checker);
+    const auto far = P->space().toCoordinates({-1.5, 0.3});
+    again.search(s, far, checker);
+    EXPECT_EQ(again.checkNeighbourLists(), "");
+  }
   EXPECT_EQ(r1.status, CellQueryStatus::PathFound) << r1.reason;
   // A second query across the arm's two components refines elsewhere.
   const auto far = P->space().toCoordinates({-1.5, 0.3});
@@ -205,6 +224,29 @@ TEST_F(CellRefinementQuery, KeptNeighbourListsMatchTheTreeWalk) {
   EXPECT_EQ(r2.status, CellQueryStatus::ProvenNoPath) << r2.reason;
   EXPECT_GT(refiner.cells(), 1000);
   EXPECT_GT(refiner.listedLeaves(), 500);
+  EXPECT_EQ(refiner.checkNeighbourLists(), "");
+}
+
+// The same in three coordinates (neighbours across faces, edges and
+// corners): the 3R arm, a query whose direct segment collides.
+TEST(CellRefinement, KeptNeighbourListsMatchTheTreeWalkIn3d) {
+  const auto P = loadProblem("planar_3r.urdf", "bench/planar_3r_open.yaml");
+  CellOptions opt;
+  opt.maxDepth = 5;
+  const auto cd = CellDecomposition::build(P, opt, constraints::PrismForm::build(P));
+  collision::PathChecker checker(P);
+  const auto s = P->space().toCoordinates({2.986380, 0.699116, -1.109773});
+  const auto e = P->space().toCoordinates({-1.353700, -0.612656, -1.674193});
+  ASSERT_TRUE(P->evaluate(s).free && P->evaluate(e).free);
+  ASSERT_TRUE(checker.checkCoordinates(s, e).colliding);
+  CellQueryOptions qo;
+  qo.maxSeconds = 600.0;
+  qo.maxRefineCells = 4000;  // the box count decides where it stops
+  detail::CellRefiner refiner(*cd, qo);
+  const CellQueryResult r = refiner.search(s, e, checker);
+  SCOPED_TRACE(r.reason);
+  EXPECT_GT(refiner.cells(), 800);
+  EXPECT_GT(refiner.listedLeaves(), 400);
   EXPECT_EQ(refiner.checkNeighbourLists(), "");
 }
 

@@ -115,8 +115,6 @@ TEST(SeparatingSlice, DefaultArmDemoQueriesThroughThePlanner) {
   EXPECT_TRUE(path.certified);
 }
 
-// A slice through free space is refuted (a free point), whatever the budget;
-// an exhausted budget proves nothing.
 // The Puma among boxes (the benchmark scene): across the base column that
 // splits joint2, a slice is found within the default box budget (candidates
 // sampled first, then tried dovetailed) and every dense sample of it is in
@@ -158,6 +156,8 @@ TEST(SeparatingSlice, Puma3BaseColumnSeparatesJoint2) {
   EXPECT_FALSE(findSeparatingSlice(*P, a, b, o).has_value());
 }
 
+// A slice through free space is refuted (a free point), whatever the budget;
+// an exhausted budget proves nothing.
 TEST(SeparatingSlice, FreeSliceAndExhaustedBudgetProveNothing) {
   auto P = loadProblem("default_arm.urdf", "two_rooms.yaml");
   auto set = roadmapSet(P);

@@ -103,7 +103,8 @@ public:
   /// Leaf value g_ij(x); x has dimension() entries.
   virtual double value(int group, int leaf, const double* x) const = 0;
   /// rho(x) in floating point (min over groups of max over leaves of
-  /// value()); sets that evaluate every group at once override it.
+  /// value(), over the groups candidateGroups() keeps at the point; +inf
+  /// when it keeps none); sets that evaluate every group at once override it.
   virtual double rhoAt(const double* x) const;
   /// Gradient of g_ij at x into grad (dimension() entries).
   virtual void gradient(int group, int leaf, const double* x, double* grad) const = 0;
