@@ -59,6 +59,12 @@ int gridIndex(const Interval& b, int depth, double x) {
   return static_cast<int>(k);
 }
 
+void candidateGroupSet(const constraints::MinMaxSet& P, const Interval* box, std::vector<int>& out) {
+  P.candidateGroups(box, out);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
 Kind classifyBox(const constraints::MinMaxSet& P, const Interval* box, const int* groups, int n, bool filter,
                  std::vector<int>& kept, BoxScratch& scratch) {
   kept.clear();
@@ -79,9 +85,15 @@ Kind classifyBox(const constraints::MinMaxSet& P, const Interval* box, const int
   // wider ones it seldom decides what the natural enclosure did not, and
   // costs as much again.
   std::unique_ptr<constraints::OwnMappedBox> centred;
-  double relative = 0.0;
-  for (int i = 0; i < P.dimension(); ++i) relative = std::max(relative, box[i].width() / P.box()[i].width());
-  const bool small = relative <= magic::kCentredWidth;
+  int small = -1;  // whether the box is that narrow, once asked
+  auto isSmall = [&] {
+    if (small < 0) {
+      double relative = 0.0;
+      for (int i = 0; i < P.dimension(); ++i) relative = std::max(relative, box[i].width() / P.box()[i].width());
+      small = relative <= magic::kCentredWidth;
+    }
+    return small == 1;
+  };
   for (int gi = 0; gi < n; ++gi) {
     const int g = groups[gi];
     if (filter && !std::binary_search(cand.begin(), cand.end(), g)) continue;
@@ -97,7 +109,7 @@ Kind classifyBox(const constraints::MinMaxSet& P, const Interval* box, const int
       return maxHi < 0.0 ? -1 : maxLo > 0.0 ? 1 : 0;
     };
     int sign = decide();
-    if (sign == 0 && small) {
+    if (sign == 0 && isSmall()) {
       if (!centred) centred = std::make_unique<constraints::OwnMappedBox>(box, P.dimension());
       scratch.centred.resize(leaves);
       P.groupBoundsMapped(g, centred->box, scratch.centred.data());
@@ -195,9 +207,7 @@ bool CellRefiner::split(int c) {
     // A built leaf: its undecided groups were not kept, so classify it once more.
     const std::vector<Interval> b = box(c);
     std::vector<int> all;
-    set_.candidateGroups(b.data(), all);
-    std::sort(all.begin(), all.end());
-    all.erase(std::unique(all.begin(), all.end()), all.end());
+    candidateGroupSet(set_, b.data(), all);
     const Kind k = classifyBox(set_, b.data(), all.data(), static_cast<int>(all.size()), false, kept, scratch_);
     ++classified_;
     cells_[c].groupsBegin = static_cast<int>(pool_.size());

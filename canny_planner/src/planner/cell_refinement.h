@@ -19,6 +19,9 @@ double gridCoord(const algebra::Interval& b, int depth, long k);
 /// Grid cell k (0 <= k < 2^depth) with gridCoord(k) <= x <= gridCoord(k + 1).
 int gridIndex(const algebra::Interval& b, int depth, double x);
 
+/// The groups candidateGroups() keeps over the box, sorted, each once.
+void candidateGroupSet(const constraints::MinMaxSet& P, const algebra::Interval* box, std::vector<int>& out);
+
 /// Scratch space of classifyBox() (reused across calls).
 struct BoxScratch {
   std::vector<int> candidates;

@@ -71,10 +71,7 @@ Outcome sliceBlockedSince(const constraints::MinMaxSet& set, int axis, double c,
   std::vector<Item> stack;
   stack.push_back({full, 0, {}});
   stack.back().box[axis] = Interval(c);
-  set.candidateGroups(stack.back().box.data(), stack.back().groups);
-  std::sort(stack.back().groups.begin(), stack.back().groups.end());
-  stack.back().groups.erase(std::unique(stack.back().groups.begin(), stack.back().groups.end()),
-                            stack.back().groups.end());
+  detail::candidateGroupSet(set, stack.back().box.data(), stack.back().groups);
   detail::BoxScratch scratch;
   std::vector<int> kept;
   std::vector<double> centre(d);

@@ -326,10 +326,7 @@ private:
           if (!faceNodes(lr, lx.at, w, f, small)) {
             // A corner of the smaller face undecided: its centre (inside R's
             // face) stands for it, joined to R's chord and to a junction.
-            double m[3];
-            for (int k = 0; k < 3; ++k) m[k] = gridLine(box_[k], 2 * lx.at[k] + w, 2 * n_);
-            m[ax] = gridLine(box_[ax], lx.at[ax] + (f % 2) * w, n_);
-            const int mid = addNode(m, VoronoiNode::Junction);
+            const int mid = faceCentre(lx.at, w, f);
             for (int end : big) addEdge(mid, end, none, none, false, lr.rhoLo);
             if (lx.junction) addEdge(centreOf(x), mid, none, none, false, lx.rhoLo);
             continue;
@@ -342,10 +339,7 @@ private:
         } else if (lr.junction && coarser && !lx.junction) {
           for (int end : faceNodes(lx, f)) addEdge(centreOf(r), end, none, none, false, lr.rhoLo);
         } else if (lr.junction && lx.junction && (coarser || f % 2 == 1)) {
-          double m[3];
-          for (int k = 0; k < 3; ++k) m[k] = gridLine(box_[k], 2 * lx.at[k] + w, 2 * n_);
-          m[ax] = gridLine(box_[ax], lx.at[ax] + (f % 2) * w, n_);
-          const int mid = addNode(m, VoronoiNode::Junction);
+          const int mid = faceCentre(lx.at, w, f);
           addEdge(centreOf(x), mid, none, none, false, lx.rhoLo);
           addEdge(centreOf(r), mid, none, none, false, lr.rhoLo);
         }
@@ -386,12 +380,22 @@ private:
     return ids;
   }
 
+  /// The centre of the box (at, w), or with face >= 0 the centre of that face.
+  void centrePoint(const Cell& at, long w, int face, double* m) const {
+    for (int k = 0; k < 3; ++k) m[k] = gridLine(box_[k], 2 * at[k] + w, 2 * n_);
+    if (face >= 0) m[face / 2] = gridLine(box_[face / 2], at[face / 2] + (face % 2) * w, n_);
+  }
+  /// A junction node at the centre of face f of the box (at, w).
+  int faceCentre(const Cell& at, long w, int f) {
+    double m[3];
+    centrePoint(at, w, f, m);
+    return addNode(m, VoronoiNode::Junction);
+  }
   int centreOf(size_t leaf) {
     Leaf& l = leaves_[leaf];
     if (l.centre < 0) {
-      const long w = n_ >> l.depth;
       double m[3];
-      for (int k = 0; k < 3; ++k) m[k] = gridLine(box_[k], 2 * l.at[k] + w, 2 * n_);
+      centrePoint(l.at, n_ >> l.depth, -1, m);
       l.centre = addNode(m, VoronoiNode::Junction);
     }
     return l.centre;

@@ -132,11 +132,7 @@ TEST(CellRefinement, CentredFormDecidesBoxesSoundly) {
   const auto P = loadProblem("planar_3r.urdf", "bench/planar_3r_open.yaml");
   const auto set = constraints::PrismForm::build(P);
   std::vector<int> all, kept;
-  auto groupsOf = [&](const std::vector<algebra::Interval>& b) {
-    set->candidateGroups(b.data(), all);
-    std::sort(all.begin(), all.end());
-    all.erase(std::unique(all.begin(), all.end()), all.end());
-  };
+  auto groupsOf = [&](const std::vector<algebra::Interval>& b) { detail::candidateGroupSet(*set, b.data(), all); };
   detail::BoxScratch scratch;
   const std::vector<algebra::Interval> deep{{0.234106, 0.247877}, {-0.041313, -0.027542}, {-0.151480, -0.137709}};
   groupsOf(deep);

@@ -250,16 +250,29 @@ TEST(VoronoiPlanner, ClearanceAtLeastTheSilhouetteRoadmapsOnATwoJointArm) {
   fixtures::expectExecutedSegmentsFree(checker, kept.waypoints, "diagram path");
 }
 
+/// The gantry's cube in a scene: its problem, the flood fill of its joint box
+/// (20 cells per axis) and its diagram.
+struct Gantry {
+  std::shared_ptr<const constraints::Constraints> P;
+  Grid g;
+  RoadmapHandle h;
+};
+Gantry gantryIn(const std::string& scene) {
+  Gantry c;
+  c.P = fixtures::loadProblem("gantry_box.urdf", scene);
+  c.g = fixtures::floodFill(*c.P, {-1.0, -1.0, 0.2}, {1.0, 1.0, 1.2}, 20);
+  c.h = voronoiOf(c.P);
+  return c;
+}
+
 // The gantry's cube (three prismatic joints: the diagram is a surface, built
 // by the octree) and a wall with a window (config/scenes/gantry_window.yaml):
 // the flood fill's one component, and from one side to the other the path
 // goes through the window keeping nearly its half gap (0.125 m) from the
 // frame, where the straight line would pass through the wall.
 TEST(VoronoiPlanner, GantryCubeThroughAWindowAgreesWithTheFloodFill) {
-  auto P = fixtures::loadProblem("gantry_box.urdf", "gantry_window.yaml");
-  const Grid g = fixtures::floodFill(*P, {-1.0, -1.0, 0.2}, {1.0, 1.0, 1.2}, 20);
+  const auto [P, g, h] = gantryIn("gantry_window.yaml");
   ASSERT_EQ(g.components, 1);
-  const RoadmapHandle h = voronoiOf(P);
   ASSERT_TRUE(h.voronoi);
   EXPECT_FALSE(h.voronoiChart);
   EXPECT_EQ(h.voronoi->dimension(), 3);
@@ -295,10 +308,8 @@ TEST(VoronoiPlanner, GantryCubeThroughAWindowAgreesWithTheFloodFill) {
 // The same wall without its window: two components, and the diagram joins
 // no query across them.
 TEST(VoronoiPlanner, GantryCubeBesideAWallAgreesWithTheFloodFill) {
-  auto P = fixtures::loadProblem("gantry_box.urdf", "gantry_wall.yaml");
-  const Grid g = fixtures::floodFill(*P, {-1.0, -1.0, 0.2}, {1.0, 1.0, 1.2}, 20);
+  const auto [P, g, h] = gantryIn("gantry_wall.yaml");
   ASSERT_EQ(g.components, 2);
-  const RoadmapHandle h = voronoiOf(P);
   ASSERT_TRUE(h.voronoi);
   EXPECT_FALSE(h.voronoi->stats().budgetSpent);
   // Edge pairs taken with the sign their leaves give them (-C is then the
