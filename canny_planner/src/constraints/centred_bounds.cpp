@@ -2,6 +2,7 @@
 // Constraints::centredPieceBounds in constraints.h and MappedBox in
 // min_max_set.h).
 #include <algorithm>
+#include <cstdint>
 #include <vector>
 
 #include "canny_planner/constraints/constraints.h"
@@ -71,8 +72,12 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
   // Faces and vertices of both pieces in the world frame over the hull and at
   // the centre, each placed once per call (a face is shared by the pieces of
   // its leaf, a vertex by the faces of the other piece).
+  // Every slot below is valid in the call that stamped it: nothing is reset
+  // per call, which matters for the one-piece calls of the event solver.
+  thread_local std::uint64_t call = 0;
+  ++call;
   struct Placed {
-    bool done = false;
+    std::uint64_t call = 0;
     Vec3<Interval> hull, centre;
     std::vector<Vec3<Interval>> turn;  // faces: N x w_i per coordinate (revolute)
   };
@@ -80,28 +85,26 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
   const size_t nf = P.faces.size() + Q.faces.size(), nv = P.vertices.size() + Q.vertices.size();
   faces.resize(std::max(faces.size(), nf));
   vertices.resize(std::max(vertices.size(), nv));
-  for (size_t f = 0; f < nf; ++f) faces[f].done = false;
-  for (size_t v = 0; v < nv; ++v) vertices[v].done = false;
   auto face = [&](bool ofP, int f) -> const Placed& {
     Placed& r = faces[ofP ? f : P.faces.size() + f];
-    if (!r.done) {
+    if (r.call != call) {
       const Eigen::Vector3d& nrm = (ofP ? P : Q).faces[f].normal;
       r.hull = (ofP ? XPh : XQh).rotate(nrm);
       r.centre = (ofP ? XPc : XQc).rotate(nrm);
       r.turn.resize(n);
       for (int i = 0; i < n; ++i)
         if (d.twist.revolute[i]) r.turn[i] = cross(r.hull, d.twist.axis[i]);
-      r.done = true;
+      r.call = call;
     }
     return r;
   };
   auto vertex = [&](bool ofP, int v) -> const Placed& {
     Placed& r = vertices[ofP ? v : P.vertices.size() + v];
-    if (!r.done) {
+    if (r.call != call) {
       const Eigen::Vector3d& x = (ofP ? P : Q).vertices[v];
       r.hull = (ofP ? XPh : XQh).apply(x);
       r.centre = (ofP ? XPc : XQc).apply(x);
-      r.done = true;
+      r.call = call;
     }
     return r;
   };
@@ -113,37 +116,24 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
   // a box's six faces take three evaluations per vertex, each the bits that
   // the face's own evaluation gives.
   struct Shared {
-    int face = -1;  // the face that computed it; -1: not yet in this call
+    std::uint64_t call = 0;
+    int face = -1;  // the face that computed it
     Interval hull, centre;
     std::vector<Interval> slope, term;
   };
   thread_local std::vector<Shared> shared;
-  thread_local std::vector<int> opposite;  // per face of P then Q: its opposite, or itself
+  // Vertex-face slots: a face's slot is that of its opposite face (found
+  // with the shapes, PairShapes), or its own; P's faces against the
+  // vertices of Q, then Q's against those of P.
   const size_t nfP = P.faces.size();
-  opposite.resize(nf);
-  auto findOpposites = [&](const geometry::Polyhedron& X, size_t base) {
-    for (size_t f = 0; f < X.faces.size(); ++f) {
-      opposite[base + f] = static_cast<int>(f);
-      for (size_t h = 0; h < f; ++h)
-        if (X.faces[h].normal == -X.faces[f].normal) {
-          opposite[base + f] = static_cast<int>(h);
-          break;
-        }
-    }
-  };
-  findOpposites(P, 0);
-  findOpposites(Q, nfP);
-  // Vertex-face slots: a face's slot is that of the first face with its
-  // normal negated (opposite, whose normal it is exactly minus), or its own;
-  // P's faces against the vertices of Q, then Q's against those of P.
-  auto flipped = [&](bool ofP, int f) { return opposite[(ofP ? 0 : nfP) + static_cast<size_t>(f)] != f; };
+  auto opposite = [&](bool ofP, int f) { return (ofP ? pair.oppositeP : pair.oppositeQ)[static_cast<size_t>(f)]; };
+  auto flipped = [&](bool ofP, int f) { return opposite(ofP, f) != f; };
   auto sharedIndex = [&](bool ofP, int f, int v) {
-    const int rep = opposite[(ofP ? 0 : nfP) + static_cast<size_t>(f)];
+    const int rep = opposite(ofP, f);
     return ofP ? rep * static_cast<int>(Q.vertices.size()) + v
                : static_cast<int>(nfP * Q.vertices.size()) + rep * static_cast<int>(P.vertices.size()) + v;
   };
   shared.resize(std::max(shared.size(), nfP * Q.vertices.size() + Q.faces.size() * P.vertices.size()));
-  for (size_t i = 0; i < nfP * Q.vertices.size() + Q.faces.size() * P.vertices.size(); ++i) shared[i].face = -1;
   thread_local std::vector<Interval> g;
   g.resize(n);
   for (int j = 0; j < count; ++j) {
@@ -161,7 +151,8 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
     const geometry::Face& fc = (a ? P : Q).faces[fi];
     const Interval offset(fc.offset);
     Shared& sh = shared[static_cast<size_t>(sharedIndex(a, fi, vi))];
-    if (sh.face < 0) {
+    if (sh.call != call) {
+      sh.call = call;
       const int F = a ? bP : bQ, V = a ? bQ : bP;
       const Placed& fp = face(a, fi);
       const Placed& vp = vertex(!a, vi);

@@ -78,6 +78,7 @@ std::shared_ptr<const Constraints> Constraints::withInnerShapes(const std::vecto
   };
   for (size_t i = 0; i < robot.size(); ++i) c->robot_[i].shape = replace(robot_[i].shape, robot[i]);
   for (size_t j = 0; j < obstacles.size(); ++j) c->obstacles_[j].shape = replace(obstacles_[j].shape, obstacles[j]);
+  c->indexOppositeFaces();  // the moved vertices may turn the faces
   // The hash names the scene (paths are certified on it), not this copy.
   return c;
 }
@@ -151,6 +152,7 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
     }
   }
   c->tree_ = AabbTree(boxes);
+  c->indexOppositeFaces();
 
   // Allowed collisions: both names must be links.
   std::set<std::pair<std::string, std::string>> allowed;
@@ -229,7 +231,28 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
 Constraints::PairShapes Constraints::pairShapes(int group) const {
   const PairSpec& p = pairs_.at(group);
   const RobotPiece& rp = robot_[p.robotPiece];
-  return {rp.shape, otherShape(p), rp.body, p.self ? robot_[p.other].body : -1};
+  return {rp.shape,           otherShape(p),
+          rp.body,            p.self ? robot_[p.other].body : -1,
+          robotOpposite_[p.robotPiece], p.self ? robotOpposite_[p.other] : obstacleOpposite_[p.other]};
+}
+
+void Constraints::indexOppositeFaces() {
+  auto opposites = [](const geometry::Polyhedron& X) {
+    std::vector<int> o(X.faces.size());
+    for (size_t f = 0; f < X.faces.size(); ++f) {
+      o[f] = static_cast<int>(f);
+      for (size_t h = 0; h < f; ++h)
+        if (X.faces[h].normal == -X.faces[f].normal) {
+          o[f] = static_cast<int>(h);
+          break;
+        }
+    }
+    return o;
+  };
+  robotOpposite_.clear();
+  obstacleOpposite_.clear();
+  for (const RobotPiece& rp : robot_) robotOpposite_.push_back(opposites(rp.shape));
+  for (const ObstaclePiece& op : obstacles_) obstacleOpposite_.push_back(opposites(op.shape));
 }
 
 const geometry::Polyhedron& Constraints::otherShape(const PairSpec& p) const {

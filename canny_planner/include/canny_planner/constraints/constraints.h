@@ -304,6 +304,10 @@ private:
     const geometry::Polyhedron& P;
     const geometry::Polyhedron& Q;
     int bodyP, bodyQ;
+    /// Per face of P and of Q: its opposite face (the first whose outward
+    /// normal is exactly its negation), or the face itself.
+    const std::vector<int>& oppositeP;
+    const std::vector<int>& oppositeQ;
   };
   PairShapes pairShapes(int group) const;
   std::string otherName(const PairSpec& p) const;
@@ -346,6 +350,10 @@ private:
   std::shared_ptr<const cspace::ConfigurationSpace> space_;
   std::vector<RobotPiece> robot_;
   std::vector<ObstaclePiece> obstacles_;
+  /// Opposite faces of every robot and obstacle piece (PairShapes), found
+  /// once for the shapes by indexOppositeFaces().
+  std::vector<std::vector<int>> robotOpposite_, obstacleOpposite_;
+  void indexOppositeFaces();
   std::vector<PairSpec> pairs_;
   std::vector<int> obstacleGroupBase_; ///< per robot piece: group of obstacle 0, or -1 (root body)
   AabbTree tree_;
