@@ -279,6 +279,10 @@ Row runOurs(const std::string& name, std::shared_ptr<const constraints::Constrai
     planner::PlanOptions popt;
     popt.cancel = &stop;
     popt.freewaySeconds = queryBudget;  // high-DOF tracing: the query's own budget, as OMPL's
+    // The cell refinement as the node runs it: its first 0.5 s, then most of
+    // what is left of the query's budget (planner_node.cpp).
+    popt.cellQueryExtraSeconds =
+        std::max(0.0, 0.8 * queryBudget - popt.cellQuery.maxSeconds - popt.sliceSearchSeconds);
     planner::PlanResult r;
     const auto q0 = std::chrono::steady_clock::now();
     try {

@@ -28,6 +28,9 @@ constexpr int kLinkCandidates = 96;
 constexpr int kLinkVisits = 4000;
 /// Widest box (relative to the space, per coordinate) bounded by centred forms too.
 constexpr double kCentredWidth = 0.25;
+/// A round of the query refinement splits the channel's undecided cells of
+/// at least 1/kSplitLevels of the largest one's edge (two levels).
+constexpr int kSplitLevels = 4;
 } // namespace magic
 
 double distance(const double* a, const double* b, int n) {
@@ -372,7 +375,6 @@ std::vector<int> CellRefiner::channel(int s, int g, const std::vector<double>& g
   std::priority_queue<QE, std::vector<QE>, std::greater<QE>> open;
   cost[s] = 0.0;
   open.emplace(distance(cells_[s].mid, goal.data(), dim_), s);
-  std::vector<int> next;
   int steps = 0;
   while (!open.empty()) {
     const int a = open.top().second;
@@ -381,7 +383,8 @@ std::vector<int> CellRefiner::channel(int s, int g, const std::vector<double>& g
     closed[a] = 1;
     if (a == g) break;
     if (++steps % magic::kClockStride == 0 && overBudget()) return {};
-    next = neighbours(a);
+    // A reference: nothing below lists neighbours (which may grow adj_).
+    const std::vector<int>& next = neighbours(a);
     grow();
     const double* ca = cells_[a].mid;
     for (int b : next) {
@@ -412,7 +415,7 @@ double CellRefiner::undecidedCost(int c) const {
 bool CellRefiner::connected(int s, int g) {
   // A proof: not cut by the budget, only by the cancel flag (then "connected", proving nothing).
   std::vector<char> seen(cells_.size(), 0);
-  std::vector<int> todo{s}, next;
+  std::vector<int> todo{s};
   seen[s] = 1;
   int steps = 0;
   while (!todo.empty()) {
@@ -420,7 +423,7 @@ bool CellRefiner::connected(int s, int g) {
     todo.pop_back();
     if (a == g) return true;
     if (++steps % magic::kClockStride == 0 && opt_.cancel && opt_.cancel->load()) return true;
-    next = neighbours(a);
+    const std::vector<int>& next = neighbours(a);
     if (seen.size() < cells_.size()) seen.resize(cells_.size(), 0);
     for (int b : next)
       if (!seen[b]) {
@@ -435,11 +438,11 @@ int CellRefiner::link(const std::vector<double>& x, int c, const collision::Path
   // Free cells around c, nearest first, each tried with one exact segment check.
   std::vector<std::pair<double, int>> found;
   std::vector<char> seen(cells_.size(), 0);
-  std::vector<int> todo{c}, next;
+  std::vector<int> todo{c};
   seen[c] = 1;
   for (size_t head = 0; head < todo.size() && static_cast<int>(head) < magic::kLinkVisits &&
                         static_cast<int>(found.size()) < magic::kLinkCandidates; ++head) {
-    next = neighbours(todo[head]);
+    const std::vector<int>& next = neighbours(todo[head]);
     if (seen.size() < cells_.size()) seen.resize(cells_.size(), 0);
     for (int b : next) {
       if (seen[b]) continue;
@@ -519,13 +522,20 @@ CellQueryResult CellRefiner::search(const std::vector<double>& start, const std:
                  std::to_string(depth_) + " of the box)";
       return r;
     }
-    // The largest undecided cells of the channel are split (coarse doubt first).
-    std::vector<int> undecided;
+    // The undecided cells of the channel within two levels of the largest
+    // are split. Coarse doubt first: a coarse cell may turn out mostly
+    // blocked and the channel move, so the finer ones wait. But not only the
+    // largest: every round searches all cells again, and a narrow passage
+    // holds a long chain of small undecided cells, which one size at a time
+    // would take a search each (planar_3r_narrow: 47 of 50 queries within
+    // their budget instead of 41; docs/cell_decomposition.md).
     int largest = 0;
     for (int c : ch)
       if (cells_[c].kind != CellDecomposition::Free) largest = std::max(largest, cells_[c].size);
+    std::vector<int> undecided;
     for (int c : ch)
-      if (cells_[c].kind != CellDecomposition::Free && cells_[c].size == largest) undecided.push_back(c);
+      if (cells_[c].kind != CellDecomposition::Free && cells_[c].size * magic::kSplitLevels >= largest)
+        undecided.push_back(c);
     if (undecided.empty()) {
       auto push = [&](const std::vector<double>& x) {
         if (r.path.empty() || r.path.back() != x) r.path.push_back(x);
