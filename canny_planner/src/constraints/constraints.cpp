@@ -421,8 +421,19 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify
   std::vector<Interval> xi(coords.begin(), coords.end());
   std::vector<HTransform<Interval>> XI;
   if (certify) space_->bodyTransformsAt(xi.data(), XI);
+  // A group the broad phase leaves out at the point has every leaf maximum
+  // above 0 there (candidateGroups(), from interval placements of the
+  // pieces' bounding spheres): it needs no interval evaluation of its own.
+  thread_local std::vector<int> near;
+  thread_local std::vector<char> isNear;
+  if (certify) {
+    candidateGroups(xi.data(), near);
+    isNear.assign(pairs_.size(), 0);
+    for (int g : near) isNear[g] = 1;
+  }
   bool allPositive = certify, someNegative = false;
   for (size_t g = 0; certify && g < pairs_.size(); ++g) {
+    if (!isNear[g] && values[g] > 0) continue;
     const Interval b = leafBound(static_cast<int>(g), best[g], XI, nullptr);
     if (!b.certainlyPositive()) allPositive = false;
     if (values[g] <= 0 && !someNegative) {
