@@ -474,6 +474,29 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify
   return ev;
 }
 
+bool Constraints::provenFree(const std::vector<double>& coords) const {
+  if (static_cast<int>(coords.size()) != dimension())
+    throw canny::Error("expected " + std::to_string(dimension()) + " coordinates, got " +
+                       std::to_string(coords.size()));
+  checkCoordinates(coords.data());
+  const std::vector<Interval> xi(coords.begin(), coords.end());
+  std::vector<int> near;
+  candidateGroups(xi.data(), near);
+  if (near.empty()) return true;
+  thread_local EvaluationWorkspace ws;  // its obstacles are placed once per constraint set
+  placeAll(coords.data(), ws);
+  std::vector<HTransform<Interval>> XI;
+  space_->bodyTransformsAt(xi.data(), XI);
+  for (int g : near) {
+    const PairSpec& p = pairs_[g];
+    const PlacedPiece& Q = p.self ? ws.placed[p.other] : ws.obstacles[p.other];
+    int best = -1;
+    if (!(pairValue(ws.placed[p.robotPiece], Q, ws.wedge, &best) > 0) || best < 0) return false;
+    if (!leafBound(g, best, XI, nullptr).certainlyPositive()) return false;
+  }
+  return true;
+}
+
 bool Constraints::isFree(const double* x, EvaluationWorkspace& ws) const {
   space_->bodyTransformsAt(x, ws.X);
   const int nR = static_cast<int>(robot_.size()), nG = static_cast<int>(pairs_.size());

@@ -419,6 +419,7 @@ PlanStatus validateState(const constraints::Constraints& c, const std::vector<do
     message = role + " state invalid: " + e.what();
     return PlanStatus::InvalidState;
   }
+  if (c.provenFree(coords)) return PlanStatus::Success;
   constraints::Evaluation ev = c.evaluate(coords);
   if (ev.free && ev.certainty == Certainty::Proven) return PlanStatus::Success;
   const PlanStatus bad = role == "goal" ? PlanStatus::GoalInCollision : PlanStatus::StartInCollision;

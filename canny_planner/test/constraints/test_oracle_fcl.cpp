@@ -119,6 +119,8 @@ TEST_P(Oracle, WedgeFormAgreesWithFclAndDisjunctiveForm) {
       if (ev.certainty != Certainty::Undecided) {
         EXPECT_EQ(ev.certainty == Certainty::Proven, fast);
       }
+      // The validation's quick test proves exactly what evaluate() proves.
+      EXPECT_EQ(con->provenFree(x), ev.certainty == Certainty::Proven) << name << " config " << it;
     }
   }
   // The scenes must exercise both answers, and the disjunctive form must

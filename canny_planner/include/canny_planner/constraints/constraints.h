@@ -174,6 +174,12 @@ public:
   /// \throws canny::Error for a wrong size or a NaN coordinate (naming it).
   Evaluation evaluate(const std::vector<double>& coords, bool certify = true,
                       EvaluationWorkspace* carried = nullptr) const;
+  /// \brief True only when coords are proven free: the groups the broad
+  /// phase keeps there each have their largest leaf certainly above 0 in
+  /// interval arithmetic, as evaluate() certifies, without rho over every
+  /// group and the critical leaves. False proves nothing (evaluate() tells
+  /// what is there). \throws canny::Error as evaluate().
+  bool provenFree(const std::vector<double>& coords) const;
   /// \brief Fast sign test (broad phase, early exits): true iff rho > 0.
   bool isFree(const double* coords, EvaluationWorkspace& ws) const;
   /// Same predicate through the disjunctive form (2.1)-(2.8), three-valued: Proven = free.
