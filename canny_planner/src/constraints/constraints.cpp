@@ -368,6 +368,24 @@ double Constraints::rhoValue(const double* x, EvaluationWorkspace& ws) const {
   return boundedGroupValues(x, ws, 0.0);
 }
 
+double Constraints::groupValuesNear(const double* x, EvaluationWorkspace& ws, double floor, double relative,
+                                    const std::vector<int>* exact) const {
+  const double least = boundedGroupValues(x, ws, 0.0);
+  const double top = least + std::max(floor, relative * std::fabs(least));
+  auto settle = [&](int g) {
+    if (ws.exact[g]) return;
+    const PairSpec& p = pairs_[g];
+    const PlacedPiece& Q = p.self ? ws.placed[p.other] : ws.obstacles[p.other];
+    ws.values[g] = pairValue(ws.placed[p.robotPiece], Q, ws.wedge, &ws.leafHints[g]);
+    ws.exact[g] = 1;
+  };
+  for (size_t g = 0; g < pairs_.size(); ++g)
+    if (ws.values[g] <= top) settle(static_cast<int>(g));
+  if (exact)
+    for (int g : *exact) settle(g);
+  return least;
+}
+
 double Constraints::value(int group, int leaf, const double* x) const {
   PlacedPiece P, Q;
   placePair(group, x, P, Q);

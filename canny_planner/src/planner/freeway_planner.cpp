@@ -186,9 +186,15 @@ private:
 
   /// The clearance the freeways maximize: the least of its terms, the groups
   /// of rho (Constraints) and each limited value's margin to its two limits.
-  double clearance(const Vec& x, std::vector<double>& values) {
+  /// A group's value is exact where it may be within the active band of the
+  /// least (ascend()) or where `exact` lists it, a lower bound above the band
+  /// elsewhere (Constraints::groupValuesNear): the band's top grows with the
+  /// least, and the limits only lower it, so the active terms and their
+  /// values are those of every group evaluated in full.
+  double clearance(const Vec& x, std::vector<double>& values, const std::vector<int>* exact = nullptr) {
     const std::vector<double> coords = space_.toCoordinates(toStd(x));
-    c_.groupValues(coords.data(), values, ws_);
+    c_.groupValuesNear(coords.data(), ws_, magic::kActiveBandFloor, magic::kActiveBandRelative, exact);
+    values.assign(ws_.values.begin(), ws_.values.end());
     values.resize(terms_);
     double r = std::numeric_limits<double>::infinity();
     for (int g = 0; g < c_.numGroups(); ++g) r = std::min(r, values[g]);
@@ -205,10 +211,7 @@ private:
   /// rho (free iff > 0).
   double rho(const Vec& x) {
     const std::vector<double> coords = space_.toCoordinates(toStd(x));
-    c_.groupValues(coords.data(), scratch_, ws_);
-    double r = std::numeric_limits<double>::infinity();
-    for (double v : scratch_) r = std::min(r, v);
-    return r;
+    return c_.rhoValue(coords.data(), ws_);
   }
 
   /// An orthonormal basis of the directions the ascent must not move along:
@@ -261,9 +264,12 @@ private:
       const double r = clearance(x, values);
       const std::vector<Vec> basis = frozen(x, fixed);
       const double band = std::max(magic::kActiveBandFloor, magic::kActiveBandRelative * std::fabs(r));
-      std::vector<int> active;
+      std::vector<int> active, activeGroups;
       for (int k = 0; k < terms_; ++k)
-        if (values[k] <= r + band) active.push_back(k);
+        if (values[k] <= r + band) {
+          active.push_back(k);
+          if (k < c_.numGroups()) activeGroups.push_back(k);
+        }
       // Forward differences, every term from one evaluation per value,
       // stepping inward at a limit.
       std::vector<Vec> grads(active.size(), Vec::Zero(n_));
@@ -273,7 +279,7 @@ private:
           if (l.value == i && x[i] + h > l.hi) h = -h;
         Vec y = x;
         y[i] += h;
-        clearance(y, moved);
+        clearance(y, moved, &activeGroups);
         for (size_t a = 0; a < active.size(); ++a) grads[a][i] = (moved[active[a]] - values[active[a]]) / h;
       }
       for (Vec& g : grads) g = project(g, basis);

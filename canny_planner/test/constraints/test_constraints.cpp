@@ -302,6 +302,50 @@ TEST(Constraints, RhoValueIsTheLeastGroupValueWithAnyCarriedHints) {
   }
 }
 
+TEST(Constraints, GroupValuesNearAreExactWithinTheBandAndLowerBoundsBeyond) {
+  // The freeway planner's clearance: every group within the band of rho, and
+  // every listed group, exactly as groupValues() gives it (the bits); every
+  // other group a lower bound above the band. Carried, scrambled and reset
+  // hints as in the test above; a band of 0 and a wide one.
+  std::mt19937 garbage(9);
+  for (const char* name : {"ur5_like", "puma3", "planar_3r", "free_box", "se2_polygon"}) {
+    auto cs = fixtures::loadSpace(name);
+    auto con = Constraints::build(cs, fixtures::oracleScene(name, 42));
+    EvaluationWorkspace ws, plain;
+    std::mt19937 rng(23);
+    std::vector<double> values, prev;
+    long lowerBounds = 0;
+    for (int it = 0; it < 120; ++it) {
+      std::vector<double> x = fixtures::randomCoordinates(*cs, rng);
+      if (it % 4 == 3 && !prev.empty() && con->space().numEqualities() == 0)
+        for (size_t i = 0; i < x.size(); ++i) x[i] = prev[i] + 1e-3 * (x[i] - prev[i]);
+      prev = x;
+      if (it % 7 == 6)
+        for (int& h : ws.leafHints) h = static_cast<int>(garbage() % 80) - 10;
+      if (it % 5 == 2) ws.leafHints.assign(ws.leafHints.size(), -1);
+      con->groupValues(x.data(), values, plain);
+      const double least = *std::min_element(values.begin(), values.end());
+      const double floor = it % 2 ? 0.0 : 2e-3, relative = it % 3 ? 0.25 : 1.0;
+      const std::vector<int> listed{0, con->numGroups() - 1};
+      EXPECT_EQ(least, con->groupValuesNear(x.data(), ws, floor, relative, it % 2 ? &listed : nullptr)) << name;
+      const double top = least + std::max(floor, relative * std::fabs(least));
+      ASSERT_EQ(ws.values.size(), values.size());
+      for (int g = 0; g < con->numGroups(); ++g) {
+        const bool mustBeExact = values[g] <= top || (it % 2 && (g == 0 || g == con->numGroups() - 1));
+        if (mustBeExact || ws.exact[g]) {
+          EXPECT_TRUE(ws.exact[g]) << name << " group " << g << " point " << it;
+          EXPECT_EQ(values[g], ws.values[g]) << name << " group " << g << " point " << it;
+        } else {
+          EXPECT_LE(ws.values[g], values[g]) << name << " group " << g;
+          EXPECT_GT(ws.values[g], top) << name << " group " << g;
+          ++lowerBounds;
+        }
+      }
+    }
+    EXPECT_GT(lowerBounds, 0) << name << ": the far groups went without their maximum somewhere";
+  }
+}
+
 TEST(Constraints, PairValueBelowTakesTheRememberedWedgeOrTheWholeMaximum) {
   // With a ceiling at or below the remembered wedge's value, pairValueBelow()
   // returns that wedge's value (wedgeValue(), bit for bit) and keeps the

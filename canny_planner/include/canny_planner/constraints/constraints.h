@@ -196,6 +196,14 @@ public:
   /// remembered best wedge (`ws.leafHints`) is already at or above the least
   /// value found so far.
   double rhoValue(const double* x, EvaluationWorkspace& ws) const;
+  /// \brief rho at x, and in ws.values every group's value where it is at
+  /// most rho + max(floor, relative |rho|) or the group is listed in
+  /// `exact`; elsewhere a lower bound above that (the remembered wedge's
+  /// value, as rhoValue() takes it; ws.exact[g] says which). The exact ones
+  /// are the bits groupValues() gives: what searches that follow the groups
+  /// near the minimum need, without the maximum over every far group.
+  double groupValuesNear(const double* x, EvaluationWorkspace& ws, double floor, double relative,
+                         const std::vector<int>* exact = nullptr) const;
   /// The critical primitive of a leaf at x.
   PrimitiveRef criticalPrimitive(int group, int leaf, const double* x) const;
   /// Placed pieces of a pair at x (for tests and oracles): first robot piece, then the other.
