@@ -20,6 +20,10 @@ namespace magic {
 /// direction (rho is a minimum: at a ridge several groups are the minimum).
 constexpr double kActiveBandRelative = 0.25;
 constexpr double kActiveBandFloor = 2e-3;
+// Tracer::clearance() relies on r + band(r) growing with r (a relative band
+// below 1), so that the band around the least group value covers the band
+// around the clearance, which the joint margins may lower.
+static_assert(kActiveBandRelative < 1.0, "the active band's top must grow with the clearance");
 /// Forward-difference step of group gradients, relative to max(1, |x_i|).
 constexpr double kDifferenceStep = 1e-7;
 /// An ascent direction shorter than this: a local maximum in the slice.
@@ -263,6 +267,7 @@ private:
     for (int it = 0; it < opt_.ascentIterations; ++it) {
       const double r = clearance(x, values);
       const std::vector<Vec> basis = frozen(x, fixed);
+      // The band clearance() evaluated exactly (the same constants).
       const double band = std::max(magic::kActiveBandFloor, magic::kActiveBandRelative * std::fabs(r));
       std::vector<int> active, activeGroups;
       for (int k = 0; k < terms_; ++k)

@@ -431,7 +431,7 @@ struct PlannerNode::Impl {
     }
     res.roadmap_source = st.handle.fromCache ? "cache" : "built";
     // The request's time: the first refinement (0.5 s) and the separating
-    // slice (0.1 s) as usual, then most of what is left for more refinement.
+    // slice (0.25 s) as usual, then most of what is left for more refinement.
     planner::PlanOptions po;
     po.cellQueryExtraSeconds = std::max(0.0, 0.8 * (budget - since(t0)) - po.cellQuery.maxSeconds - po.sliceSearchSeconds);
     po.freewaySeconds = std::max(0.01, 0.8 * (budget - since(t0)));

@@ -5,6 +5,7 @@
 // Default count: 1500 configurations per robot; CANNY_FULL=1 runs 100000
 // (see docs/cspace.md).
 #include <cstdlib>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +68,7 @@ TEST_P(Oracle, WedgeFormAgreesWithFclAndDisjunctiveForm) {
     std::vector<cspace::HTransform<double>> X;
     cs->bodyTransformsAt(x.data(), X);
     bool fclFreeAll = true, decidedAll = true;
+    double fclLeast = std::numeric_limits<double>::infinity();  // over the pairs FCL measured
     for (int g = 0; g < con->numGroups(); ++g) {
       const PairSpec& p = con->pairs()[g];
       PlacedPiece P, Q;
@@ -89,6 +91,7 @@ TEST_P(Oracle, WedgeFormAgreesWithFclAndDisjunctiveForm) {
                               p.self ? fixtures::toFclPose(X[con->robotPieces()[p.other].body])
                                      : fcl::Transform3d::Identity());
       const double sd = fclSignedDistance(a, b);
+      fclLeast = std::min(fclLeast, sd);
       if (sd < 0) fclFreeAll = false;
       if (std::fabs(sd) <= 1e-6) {
         ++st.skipped;
@@ -105,6 +108,12 @@ TEST_P(Oracle, WedgeFormAgreesWithFclAndDisjunctiveForm) {
       } else {
         EXPECT_EQ(dj == Certainty::Refuted, rhoPair > 0) << name << " pair " << g << " config " << it;
       }
+    }
+    // A configuration proven free (the broad phase's groups certified, the
+    // others skipped) is free for FCL too, within its accuracy: every
+    // configuration, not only those FCL decides.
+    if (con->provenFree(x)) {
+      EXPECT_GT(fclLeast, -1e-6) << name << " config " << it;
     }
     const bool fast = con->isFree(x.data(), ws);
     if (decidedAll) {
