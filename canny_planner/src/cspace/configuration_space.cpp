@@ -171,6 +171,24 @@ std::vector<std::string> ConfigurationSpace::jointNames() const {
   return n;
 }
 
+std::vector<std::string> ConfigurationSpace::valueNames() const {
+  std::vector<std::string> n;
+  for (const auto& g : group_) {
+    const std::string& name = robot_->joints()[g.joint].name;
+    switch (g.chart) {
+      case Chart::Planar:
+        for (const char* v : {"x", "y", "theta"}) n.push_back(name + "/" + v);
+        break;
+      case Chart::Floating:
+        for (const char* v : {"x", "y", "z", "qx", "qy", "qz", "qw"}) n.push_back(name + "/" + v);
+        break;
+      default:
+        n.push_back(name);
+    }
+  }
+  return n;
+}
+
 std::vector<double> ConfigurationSpace::toCoordinates(const std::vector<double>& v) const {
   if (static_cast<int>(v.size()) != numValues_)
     throw canny::Error("expected " + std::to_string(numValues_) + " joint values for joints [" +

@@ -384,7 +384,7 @@ struct PlannerNode::Impl {
       res.message = err;
       return;
     }
-    const auto names = p->space().jointNames();
+    const auto names = p->space().valueNames();
     std::vector<double> qs, qg;
     if (!groupValues(start, names, qs, err)) {
       res.error_code = PlanRes::INVALID_ROBOT_STATE;
@@ -473,7 +473,7 @@ struct PlannerNode::Impl {
         return true;
       }
       std::vector<double> q;
-      if (!groupValues(req.state, p->space().jointNames(), q, err)) {
+      if (!groupValues(req.state, p->space().valueNames(), q, err)) {
         res.error_code = R::INVALID_ROBOT_STATE;
         res.message = err;
         return true;
@@ -515,7 +515,7 @@ struct PlannerNode::Impl {
         res.message = err;
         return true;
       }
-      const auto names = p->space().jointNames();
+      const auto names = p->space().valueNames();
       std::vector<std::vector<double>> w;
       for (size_t i = 0; i < req.trajectory.points.size(); ++i) {
         sensor_msgs::JointState js;

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <random>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -82,6 +83,29 @@ TEST_P(RobotTable, DimensionsAndRoundTrip) {
     auto v2 = cs.toJointValues(x);
     auto x2 = cs.toCoordinates(v2);
     for (int i = 0; i < cs.dimension(); ++i) EXPECT_NEAR(x[i], x2[i], 1e-9);
+  }
+}
+
+TEST_P(RobotTable, OneDistinctNamePerJointValue) {
+  // What a sensor_msgs/JointState names: every value of a planar or floating
+  // joint by its own name, in the order toCoordinates() reads them.
+  const ConfigurationSpace cs = load(GetParam().name);
+  const std::vector<std::string> names = cs.valueNames();
+  ASSERT_EQ(static_cast<int>(names.size()), cs.numJointValues());
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
+  for (const auto& gj : cs.groupJoints()) {
+    const std::string& joint = cs.robot().joints()[gj.joint].name;
+    const std::string first = names[gj.firstValue];
+    if (gj.chart == Chart::Planar) {
+      EXPECT_EQ(first, joint + "/x");
+      EXPECT_EQ(names[gj.firstValue + 2], joint + "/theta");
+    } else if (gj.chart == Chart::Floating) {
+      EXPECT_EQ(first, joint + "/x");
+      EXPECT_EQ(names[gj.firstValue + 3], joint + "/qx");
+      EXPECT_EQ(names[gj.firstValue + 6], joint + "/qw");
+    } else {
+      EXPECT_EQ(first, joint);
+    }
   }
 }
 

@@ -110,6 +110,11 @@ public:
   const std::vector<Coordinate>& coordinates() const { return coords_; }
   const std::vector<GroupJoint>& groupJoints() const { return group_; }
   std::vector<std::string> jointNames() const;
+  /// One name per joint value (numJointValues()): the joint's name for a
+  /// joint of one value; "name/x", "name/y", "name/theta" for a planar joint;
+  /// "name/x", "name/y", "name/z", "name/qx", "name/qy", "name/qz",
+  /// "name/qw" for a floating one (the names of a sensor_msgs/JointState).
+  std::vector<std::string> valueNames() const;
   int numJointValues() const { return numValues_; }
   /// The coordinate box as intervals.
   const std::vector<algebra::Interval>& box() const { return box_; }
