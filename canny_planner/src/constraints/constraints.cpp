@@ -263,6 +263,17 @@ std::string Constraints::otherName(const PairSpec& p) const {
   return p.self ? robot_[p.other].link : obstacles_[p.other].obstacle;
 }
 
+void Constraints::checkPoint(const std::vector<double>& coords) const {
+  if (static_cast<int>(coords.size()) != dimension())
+    throw canny::Error("expected " + std::to_string(dimension()) + " coordinates, got " +
+                       std::to_string(coords.size()));
+  checkCoordinates(coords.data());
+}
+
+const PlacedPiece& Constraints::otherPlaced(const PairSpec& p, const EvaluationWorkspace& ws) const {
+  return p.self ? ws.placed[p.other] : ws.obstacles[p.other];
+}
+
 void Constraints::checkCoordinates(const double* x) const {
   for (int i = 0; i < dimension(); ++i)
     if (!std::isfinite(x[i]))
@@ -324,7 +335,7 @@ void Constraints::groupValues(const double* x, std::vector<double>& values, Eval
   if (bestLeaf) bestLeaf->resize(pairs_.size());
   for (size_t g = 0; g < pairs_.size(); ++g) {
     const PairSpec& p = pairs_[g];
-    const PlacedPiece& Q = p.self ? ws.placed[p.other] : ws.obstacles[p.other];
+    const PlacedPiece& Q = otherPlaced(p, ws);
     values[g] = pairValue(ws.placed[p.robotPiece], Q, ws.wedge, bestLeaf ? &(*bestLeaf)[g] : nullptr);
   }
 }
@@ -340,7 +351,7 @@ double Constraints::boundedGroupValues(const double* x, EvaluationWorkspace& ws,
   for (int k = 0; k < nG; ++k) {
     const int g = (first + k) % nG;
     const PairSpec& p = pairs_[g];
-    const PlacedPiece& Q = p.self ? ws.placed[p.other] : ws.obstacles[p.other];
+    const PlacedPiece& Q = otherPlaced(p, ws);
     const bool hinted = ws.leafHints[g] >= 0;
     const double v = pairValueBelow(ws.placed[p.robotPiece], Q, ws.wedge, least + margin, &ws.leafHints[g]);
     ws.values[g] = v;
@@ -375,7 +386,7 @@ double Constraints::groupValuesNear(const double* x, EvaluationWorkspace& ws, do
   auto settle = [&](int g) {
     if (ws.exact[g]) return;
     const PairSpec& p = pairs_[g];
-    const PlacedPiece& Q = p.self ? ws.placed[p.other] : ws.obstacles[p.other];
+    const PlacedPiece& Q = otherPlaced(p, ws);
     ws.values[g] = pairValue(ws.placed[p.robotPiece], Q, ws.wedge, &ws.leafHints[g]);
     ws.exact[g] = 1;
   };
@@ -405,10 +416,7 @@ PrimitiveRef Constraints::criticalPrimitive(int group, int leaf, const double* x
 }
 
 Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify, EvaluationWorkspace* carried) const {
-  if (static_cast<int>(coords.size()) != dimension())
-    throw canny::Error("expected " + std::to_string(dimension()) + " coordinates, got " +
-                       std::to_string(coords.size()));
-  checkCoordinates(coords.data());
+  checkPoint(coords);
   Evaluation ev;
   ev.rho = std::numeric_limits<double>::infinity();
   std::vector<double> values;
@@ -421,16 +429,9 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify
     // Uncertified, with remembered wedges: a group whose remembered wedge is
     // above rho + kCriticalTie is neither the minimum nor critical; those
     // within the tie are taken in full.
-    const double least = boundedGroupValues(coords.data(), ews, magic::kCriticalTie);
+    groupValuesNear(coords.data(), ews, magic::kCriticalTie, 0.0);
     values = ews.values;
     best = ews.leafHints;
-    for (size_t g = 0; g < pairs_.size(); ++g)
-      if (!ews.exact[g] && values[g] <= least + magic::kCriticalTie) {
-        const PairSpec& p = pairs_[g];
-        const PlacedPiece& Q = p.self ? ews.placed[p.other] : ews.obstacles[p.other];
-        values[g] = pairValue(ews.placed[p.robotPiece], Q, ews.wedge, &best[g]);
-        ews.leafHints[g] = best[g];
-      }
   }
   for (double v : values) ev.rho = std::min(ev.rho, v);
   WedgeWorkspace ws;
@@ -472,7 +473,7 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify
     if (values[g] > ev.rho + magic::kCriticalTie) continue;
     const PairSpec& pg = pairs_[g];
     const PlacedPiece& P = ews.placed[pg.robotPiece];
-    const PlacedPiece& Q = pg.self ? ews.placed[pg.other] : ews.obstacles[pg.other];
+    const PlacedPiece& Q = otherPlaced(pg, ews);
     fillVertexFaceTables(P, Q, ws);
     for (int l = 0; l < numLeaves(static_cast<int>(g)); ++l) {
       PrimitiveRef r;
@@ -493,10 +494,7 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify
 }
 
 bool Constraints::provenFree(const std::vector<double>& coords) const {
-  if (static_cast<int>(coords.size()) != dimension())
-    throw canny::Error("expected " + std::to_string(dimension()) + " coordinates, got " +
-                       std::to_string(coords.size()));
-  checkCoordinates(coords.data());
+  checkPoint(coords);
   const std::vector<Interval> xi(coords.begin(), coords.end());
   std::vector<int> near;
   candidateGroups(xi.data(), near);
@@ -507,7 +505,7 @@ bool Constraints::provenFree(const std::vector<double>& coords) const {
   space_->bodyTransformsAt(xi.data(), XI);
   for (int g : near) {
     const PairSpec& p = pairs_[g];
-    const PlacedPiece& Q = p.self ? ws.placed[p.other] : ws.obstacles[p.other];
+    const PlacedPiece& Q = otherPlaced(p, ws);
     int best = -1;
     if (!(pairValue(ws.placed[p.robotPiece], Q, ws.wedge, &best) > 0) || best < 0) return false;
     if (!leafBound(g, best, XI, nullptr).certainlyPositive()) return false;

@@ -326,6 +326,10 @@ private:
   PairShapes pairShapes(int group) const;
   std::string otherName(const PairSpec& p) const;
   void checkCoordinates(const double* x) const;
+  /// checkCoordinates() after the size (evaluate() and provenFree()).
+  void checkPoint(const std::vector<double>& coords) const;
+  /// The placed second piece of a pair: a robot piece of ws.placed, or an obstacle of ws.obstacles.
+  const PlacedPiece& otherPlaced(const PairSpec& p, const EvaluationWorkspace& ws) const;
   /// Wedge value over a box with primitive enclosures; `prims` (optional)
   /// receives every primitive of the leaf with its enclosure.
   algebra::Interval leafBound(int group, int leaf, const std::vector<cspace::HTransform<algebra::Interval>>& X,
