@@ -592,8 +592,9 @@ int main(int argc, char** argv) {
                                  [&](const std::function<void()>& built) { return runOmpl(p, con, qs, budget, built); }));
     }
     std::vector<std::string> ours{"cells", "roadmap"};
-    // Spaces of more than three coordinates: both names mean the freeway planner.
-    if (planner::effectivePlanner(*con, "cells") == "freeways") ours = {"freeways"};
+    // Spaces of more than three coordinates: both names mean one planner, the
+    // cells of the charted space (an SE(2) robot) or else the freeway planner.
+    if (con->dimension() > 3) ours = {planner::effectivePlanner(*con, "cells")};
     if (twoD) ours.push_back("voronoi");  // ch. 5: 2-D spaces
     for (const std::string& p : ours) {
       if (!wanted("canny_" + p)) continue;

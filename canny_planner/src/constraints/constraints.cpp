@@ -79,6 +79,7 @@ std::shared_ptr<const Constraints> Constraints::withInnerShapes(const std::vecto
   for (size_t i = 0; i < robot.size(); ++i) c->robot_[i].shape = replace(robot_[i].shape, robot[i]);
   for (size_t j = 0; j < obstacles.size(); ++j) c->obstacles_[j].shape = replace(obstacles_[j].shape, obstacles[j]);
   c->indexOppositeFaces();  // the moved vertices may turn the faces
+  c->indexWitnesses();
   // The hash names the scene (paths are certified on it), not this copy.
   return c;
 }
@@ -153,6 +154,7 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
   }
   c->tree_ = AabbTree(boxes);
   c->indexOppositeFaces();
+  c->indexWitnesses();
 
   // Allowed collisions: both names must be links.
   std::set<std::pair<std::string, std::string>> allowed;
@@ -253,6 +255,36 @@ void Constraints::indexOppositeFaces() {
   obstacleOpposite_.clear();
   for (const RobotPiece& rp : robot_) robotOpposite_.push_back(opposites(rp.shape));
   for (const ObstaclePiece& op : obstacles_) obstacleOpposite_.push_back(opposites(op.shape));
+}
+
+void Constraints::indexWitnesses() {
+  // Strictly inside a convex piece: below every face's plane by a margin.
+  auto inside = [](const geometry::Polyhedron& X, const Eigen::Vector3d& p) {
+    for (const geometry::Face& f : X.faces)
+      if (!(f.normal.dot(p) - f.offset < -1e-9)) return false;
+    return true;
+  };
+  witnesses_.assign(robot_.size(), {});
+  for (size_t i = 0; i < robot_.size(); ++i) {
+    const geometry::Polyhedron& X = robot_[i].shape;
+    if (!X.convex || X.vertices.empty()) continue;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& v : X.vertices) c += v;
+    c /= static_cast<double>(X.vertices.size());
+    std::vector<Eigen::Vector3d> candidates{c};
+    // A point of the rotation axis moves least when its joint turns.
+    const int joint = space_->robot().bodies()[robot_[i].body].joint;
+    if (joint >= 0) {
+      const cspace::JointModel& jm = space_->robot().joints()[joint];
+      if (jm.kind != cspace::JointKind::Prismatic && jm.kind != cspace::JointKind::Floating) {
+        const Eigen::Vector3d a = jm.axis * jm.axis.dot(c);
+        candidates.push_back(a);
+        candidates.push_back(0.5 * (a + c));
+      }
+    }
+    for (const auto& p : candidates)
+      if (inside(X, p)) witnesses_[i].push_back(p);
+  }
 }
 
 const geometry::Polyhedron& Constraints::otherShape(const PairSpec& p) const {

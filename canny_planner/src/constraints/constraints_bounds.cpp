@@ -603,6 +603,29 @@ using detail::seedValues;
 using detail::transformsAt;
 
 
+bool Constraints::provenOverlap(int group, const Interval* box) const {
+  const PairSpec& p = pairs_.at(group);
+  if (p.self || witnesses_.empty() || witnesses_[p.robotPiece].empty()) return false;
+  const geometry::Polyhedron& O = obstacles_[p.other].shape;
+  if (!O.convex) return false;
+  const HTransform<Interval>& X = transformsAt<Interval>(space_, box, dimension(), seedValues<Interval>)
+                                      [robot_[p.robotPiece].body];
+  for (const Eigen::Vector3d& w : witnesses_[p.robotPiece]) {
+    // n . (M w + t) / W < c  <=>  n . (M w + t) - c W < 0, as W > 0.
+    const cspace::Vec3<Interval> y = X.apply(w);
+    bool inside = true;
+    for (const geometry::Face& f : O.faces) {
+      const Interval s = y.x * f.normal.x() + y.y * f.normal.y() + y.z * f.normal.z() - X.w * f.offset;
+      if (!(s.hi() < 0.0)) {
+        inside = false;
+        break;
+      }
+    }
+    if (inside) return true;
+  }
+  return false;
+}
+
 void Constraints::candidatePieces(int group, int leaf, const Interval* box, std::vector<int>& out,
                                   bool* degenerate) const {
   const auto& X = transformsAt<Interval>(space_, box, dimension(), seedValues<Interval>);

@@ -247,6 +247,28 @@ std::vector<double> ConfigurationSpace::toCoordinates(const std::vector<double>&
   return x;
 }
 
+std::vector<double> ConfigurationSpace::toJointValuesNear(const std::vector<double>& x,
+                                                          const std::vector<double>& reference) const {
+  return windNear(toJointValues(x), reference);
+}
+
+std::vector<double> ConfigurationSpace::windNear(std::vector<double> q, const std::vector<double>& reference) const {
+  if (q.size() != static_cast<size_t>(numValues_) || reference.size() != q.size())
+    throw canny::Error("windNear: expected " + std::to_string(numValues_) + " joint values and as many reference "
+                       "values, got " + std::to_string(q.size()) + " and " + std::to_string(reference.size()));
+  for (const auto& gj : group_) {
+    if (gj.chart != Chart::Circle && gj.chart != Chart::Planar) continue;
+    const int j = gj.firstValue + (gj.chart == Chart::Planar ? 2 : 0);
+    if (!std::isfinite(reference[j])) continue;
+    const JointModel& jm = robot_->joints()[gj.joint];
+    const double turns = std::round((reference[j] - q[j]) / (2 * M_PI));
+    const double t = q[j] + 2 * M_PI * turns;
+    const bool limited = jm.hasLimits && gj.chart == Chart::Circle;
+    if (!limited || (t >= jm.lower && t <= jm.upper)) q[j] = t;
+  }
+  return q;
+}
+
 std::vector<double> ConfigurationSpace::toJointValues(const std::vector<double>& x) const {
   if (x.size() != coords_.size())
     throw canny::Error("expected " + std::to_string(coords_.size()) + " coordinates, got " +

@@ -57,7 +57,30 @@ CellDecomposition::CellDecomposition() {
 }
 
 double CellDecomposition::coord(int axis, long k) const {
-  return detail::gridCoord(problem_->box()[axis], depth_, k);
+  return detail::gridCoord(set_->box()[axis], depth_, k);
+}
+
+void CellDecomposition::adopt(std::shared_ptr<const constraints::Constraints> problem,
+                              std::shared_ptr<const constraints::MinMaxSet> set, const char* who) {
+  if (!set) set = problem;
+  chart_ = dynamic_cast<const constraints::ChartedSet*>(set.get());
+  if (chart_ ? chart_->baseDimension() != problem->dimension()
+             : set->dimension() != problem->dimension() || set->numEqualities() != problem->numEqualities())
+    throw Error(std::string("CellDecomposition::") + who + ": the set does not have the problem's coordinates" +
+                (chart_ ? " as its base" : ""));
+  problem_ = std::move(problem);
+  set_ = std::move(set);
+  dim_ = set_->dimension();
+  periodic_.assign(dim_, 0);
+  for (int i = 0; i < dim_; ++i) periodic_[i] = set_->periodic(i);
+}
+
+std::vector<double> CellDecomposition::fromProblem(const std::vector<double>& q) const {
+  return chart_ ? chart_->fromBase(q) : q;
+}
+
+std::vector<double> CellDecomposition::toProblem(const std::vector<double>& x) const {
+  return chart_ ? chart_->toBase(x) : x;
 }
 
 std::vector<double> CellDecomposition::centre(int leaf) const {
@@ -71,10 +94,9 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::build(
     std::shared_ptr<const constraints::Constraints> problem, const CellOptions& options,
     std::shared_ptr<const constraints::MinMaxSet> set) {
   if (!problem) throw Error("CellDecomposition::build: null problem");
-  if (!set) set = problem;
-  if (set->dimension() != problem->dimension() || set->numEqualities() != problem->numEqualities())
-    throw Error("CellDecomposition::build: the set does not have the problem's coordinates");
-  const int d = problem->dimension();
+  std::shared_ptr<CellDecomposition> cd(new CellDecomposition());
+  cd->adopt(std::move(problem), std::move(set), "build");
+  const int d = cd->dim_;
   if (d < 1 || d > 3)
     throw Error("CellDecomposition::build: configuration space of dimension " + std::to_string(d) +
                 " (certified cell decomposition supports 1 to 3 coordinates; use the roadmap planner)");
@@ -85,13 +107,9 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::build(
   if (options.maxCells < 1000 || options.maxCells > 100000000)
     throw Error("CellDecomposition::build: maxCells " + std::to_string(options.maxCells) + " outside [1e3, 1e8]");
   const auto t0 = std::chrono::steady_clock::now();
-  std::shared_ptr<CellDecomposition> cd(new CellDecomposition());
-  cd->problem_ = std::move(problem);
-  cd->set_ = set;
-  cd->dim_ = d;
   cd->depth_ = options.maxDepth;
   cd->linkAttempts_ = options.linkAttempts;
-  const constraints::MinMaxSet& P = *set;
+  const constraints::MinMaxSet& P = *cd->set_;
   const int nChildren = 1 << d;
 
   // Frontier of one level: node index, lower fine corner, groups still undecided.
@@ -219,7 +237,8 @@ void CellDecomposition::finish() {
   // Every pair of intersecting leaves is found from the smaller one (or both when
   // equal): along an axis where the two overlap, the larger contains the
   // smaller's range, so the probe at the smaller's lower corner lies in it; where
-  // they touch, the probe one unit beyond the smaller's face does.
+  // they touch, the probe one unit beyond the smaller's face does (on a
+  // periodic axis, beyond a face of the box is the first unit of the other).
   UnionFind freeUf(nl), openUf(nl);
   int nDirs = 1;
   for (int i = 0; i < dim_; ++i) nDirs *= 3;
@@ -235,6 +254,7 @@ void CellDecomposition::finish() {
         rest /= 3;
         if (delta != 0) ++nonzero;
         p[i] = delta < 0 ? A.lo[i] - 1 : delta > 0 ? A.lo[i] + A.size : A.lo[i];
+        if (periodic_[i]) p[i] = (p[i] + n) % n;  // across the seam: the opposite face
         if (p[i] < 0 || p[i] >= n) inside = false;
       }
       if (nonzero == 0 || !inside) continue;
@@ -266,32 +286,46 @@ void CellDecomposition::finish() {
 int CellDecomposition::locate(const std::vector<double>& x) const {
   int p[3] = {0, 0, 0};
   for (int i = 0; i < dim_; ++i) {
-    const Interval& b = problem_->box()[i];
+    const Interval& b = set_->box()[i];
     if (!(x[i] >= b.lo() && x[i] <= b.hi())) return -1;
     p[i] = detail::gridIndex(b, depth_, x[i]);
   }
   return locateFine(p);
 }
 
-CellQueryResult CellDecomposition::query(const std::vector<double>& start, const std::vector<double>& goal,
+CellQueryResult CellDecomposition::query(const std::vector<double>& startQ, const std::vector<double>& goalQ,
                                          const collision::PathChecker& checker,
                                          const CellQueryOptions& options, CellQueryWorkspace* workspace) const {
-  CellQueryResult r;
-  for (const auto* v : {&start, &goal}) {
-    const char* what = v == &start ? "start" : "goal";
-    if (static_cast<int>(v->size()) != dim_)
+  for (const auto* v : {&startQ, &goalQ}) {
+    const char* what = v == &startQ ? "start" : "goal";
+    if (static_cast<int>(v->size()) != problem_->dimension())
       throw Error(std::string("CellDecomposition::query: ") + what + " has " + std::to_string(v->size()) +
-                  " coordinates, expected " + std::to_string(dim_));
+                  " coordinates, expected " + std::to_string(problem_->dimension()));
     for (double x : *v)
       if (!std::isfinite(x)) throw Error(std::string("CellDecomposition::query: non-finite ") + what + " coordinate");
   }
+  CellQueryResult r = queryCells(startQ, goalQ, fromProblem(startQ), fromProblem(goalQ), checker, options, workspace);
+  // Paths come back in problem coordinates; their ends exactly the query's.
+  if (chart_ && r.path.size() >= 2) {
+    for (auto& x : r.path) x = toProblem(x);
+    r.path.front() = startQ;
+    r.path.back() = goalQ;
+  }
+  return r;
+}
+
+CellQueryResult CellDecomposition::queryCells(const std::vector<double>& startQ, const std::vector<double>& goalQ,
+                                              const std::vector<double>& start, const std::vector<double>& goal,
+                                              const collision::PathChecker& checker, const CellQueryOptions& options,
+                                              CellQueryWorkspace* workspace) const {
+  CellQueryResult r;
   const int ls = locate(start), lg = locate(goal);
   if (ls < 0 || lg < 0) {
     r.reason = std::string(ls < 0 ? "start" : "goal") + " lies outside the configuration box";
     return r;
   }
   for (int which = 0; which < 2; ++which) {
-    const constraints::Evaluation e = problem_->evaluate(which == 0 ? start : goal);
+    const constraints::Evaluation e = problem_->evaluate(which == 0 ? startQ : goalQ);
     if (!e.free) {
       r.reason = std::string(which == 0 ? "start" : "goal") + " configuration is in collision (rho = " +
                  std::to_string(e.rho) + ")";
@@ -309,7 +343,7 @@ CellQueryResult CellDecomposition::query(const std::vector<double>& start, const
                std::to_string(stats_.openComponents) + " components); every free configuration lies in them";
     return r;
   }
-  if (problem_->numEqualities() > 0) {
+  if (set_->numEqualities() > 0) {
     r.reason = "cell paths need a chart without equalities (circle or quaternion coordinates present)";
     return r;
   }
@@ -321,7 +355,7 @@ CellQueryResult CellDecomposition::query(const std::vector<double>& start, const
   }
   const bool startFree = leaves_[ls].kind == Free, goalFree = leaves_[lg].kind == Free;
   if (!startFree || !goalFree) {
-    if (checker.certifiedFreeCoordinates(start, goal)) {
+    if (checker.certifiedFreeCoordinates(startQ, goalQ)) {
       r.status = CellQueryStatus::PathFound;
       r.reason = "direct segment certified by the exact path checker";
       r.path = {start, goal};
@@ -368,8 +402,6 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::deserialize(
     const std::string& text, std::shared_ptr<const constraints::Constraints> problem,
     std::shared_ptr<const constraints::MinMaxSet> set) {
   if (!problem) throw Error("CellDecomposition::deserialize: null problem");
-  if (set && (set->dimension() != problem->dimension() || set->numEqualities() != problem->numEqualities()))
-    throw Error("CellDecomposition::deserialize: the set does not have the problem's coordinates");
   const size_t pos = text.rfind("checksum ");
   if (pos == std::string::npos || (pos > 0 && text[pos - 1] != '\n'))
     throw Error("CellDecomposition::deserialize: no checksum line");
@@ -383,6 +415,8 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::deserialize(
   std::getline(is, line);
   if (line != magic::kHeader) throw Error("CellDecomposition::deserialize: unknown header '" + line + "'");
   std::shared_ptr<CellDecomposition> cd(new CellDecomposition());
+  cd->adopt(problem, std::move(set), "deserialize");
+  const int setDim = cd->dim_;
   size_t nNodes = 0;
   int cancelled = 0;
   std::string k1, k2, k3;
@@ -395,13 +429,11 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::deserialize(
   if (!(is >> k1 >> cd->stats_.seconds >> k2 >> cancelled) || k1 != "seconds")
     throw Error("CellDecomposition::deserialize: bad statistics line");
   if (!(is >> k1 >> nNodes) || k1 != "nodes") throw Error("CellDecomposition::deserialize: bad node count");
-  if (cd->dim_ != problem->dimension() || cd->depth_ < 1 || cd->depth_ > 12)
+  if (cd->dim_ != setDim || cd->depth_ < 1 || cd->depth_ > 12)
     throw Error("CellDecomposition::deserialize: dimension or depth does not fit the problem");
   std::string codes, chunk;
   while (is >> chunk) codes += chunk;
   if (codes.size() != nNodes || nNodes == 0) throw Error("CellDecomposition::deserialize: node count mismatch");
-  cd->problem_ = std::move(problem);
-  cd->set_ = std::move(set);
   cd->stats_.cancelled = cancelled != 0;
   const int nChildren = 1 << cd->dim_;
   cd->nodes_.resize(nNodes);

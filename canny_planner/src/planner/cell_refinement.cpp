@@ -31,12 +31,17 @@ constexpr double kCentredWidth = 0.25;
 /// A round of the query refinement splits the channel's undecided cells of
 /// at least 1/kSplitLevels of the largest one's edge (two levels).
 constexpr int kSplitLevels = 4;
+/// Rounds over which the amortized split grows to its full size (measured:
+/// the SE(2) maze's sealed room proven in 8 s instead of 11 without the
+/// ramp's delay costing planar_3r_narrow's median query; docs/cell_decomposition.md).
+constexpr double kAmortizeRounds = 128;
 } // namespace magic
 
-double distance(const double* a, const double* b, int n) {
-  double s = 0.0;
-  for (int i = 0; i < n; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
-  return std::sqrt(s);
+/// Whether [alo, alo + asize] and [blo, blo + bsize] (grid units of an axis
+/// of n units) meet, across the seam too when the axis is periodic.
+bool axisMeets(int alo, int asize, int blo, int bsize, int n, bool periodic) {
+  if (alo <= blo + bsize && blo <= alo + asize) return true;
+  return periodic && ((alo == 0 && blo + bsize == n) || (blo == 0 && alo + asize == n));
 }
 
 void drop(std::vector<int>& list, int c) {
@@ -122,6 +127,7 @@ Kind classifyBox(const constraints::MinMaxSet& P, const Interval* box, const int
       }
       sign = decide();
     }
+    if (sign == 0 && P.provenOverlap(g, box)) sign = -1;  // a witness where the leaves' bounds are too wide
     if (sign < 0) return CellDecomposition::Blocked;  // this pair collides everywhere in the box
     if (sign == 0) kept.push_back(g);                 // undecided pair
   }
@@ -173,7 +179,17 @@ void CellRefiner::materialize(int c) {
   cells_[c].firstChild = first;
 }
 
-double CellRefiner::coord(int axis, long k) const { return gridCoord(cd_.problem_->box()[axis], depth_, k); }
+double CellRefiner::coord(int axis, long k) const { return gridCoord(cd_.box()[axis], depth_, k); }
+
+double CellRefiner::gap(const double* a, const double* b) const {
+  double s = 0.0;
+  for (int i = 0; i < dim_; ++i) {
+    double d = std::fabs(a[i] - b[i]);
+    if (cd_.periodic_[i]) d = std::min(d, cd_.box()[i].width() - d);  // the other way round
+    s += d * d;
+  }
+  return std::sqrt(s);
+}
 
 std::vector<Interval> CellRefiner::box(int c) const {
   std::vector<Interval> b(dim_);
@@ -186,13 +202,23 @@ std::vector<double> CellRefiner::centre(int c) const {
   return std::vector<double>(cells_[c].mid, cells_[c].mid + dim_);
 }
 
-std::vector<double> CellRefiner::meeting(int a, int b) const {
+std::vector<double> CellRefiner::meeting(int a, int b, std::vector<double>* inB) const {
   const Cell &A = cells_[a], &B = cells_[b];
+  const int n = 1 << depth_;
   std::vector<double> x(dim_);
+  if (inB) inB->resize(dim_);
   for (int i = 0; i < dim_; ++i) {
     const int lo = std::max(A.lo[i], B.lo[i]);
     const int hi = std::min(A.lo[i] + A.size, B.lo[i] + B.size);
-    x[i] = lo == hi ? coord(i, lo) : 0.5 * (coord(i, lo) + coord(i, hi));
+    if (lo <= hi) {
+      x[i] = lo == hi ? coord(i, lo) : 0.5 * (coord(i, lo) + coord(i, hi));
+      if (inB) (*inB)[i] = x[i];
+      continue;
+    }
+    // They meet across the seam of a periodic axis: A's face there, B's the other.
+    const bool low = A.lo[i] == 0;
+    x[i] = coord(i, low ? 0 : n);
+    if (inB) (*inB)[i] = coord(i, low ? n : 0);
   }
   return x;
 }
@@ -292,7 +318,7 @@ long CellRefiner::listedLeaves() const { return std::count(adjKnown_.begin(), ad
 bool CellRefiner::meets(int a, int b) const {
   const Cell &A = cells_[a], &B = cells_[b];
   for (int i = 0; i < dim_; ++i)
-    if (A.lo[i] > B.lo[i] + B.size || B.lo[i] > A.lo[i] + A.size) return false;
+    if (!axisMeets(A.lo[i], A.size, B.lo[i], B.size, 1 << depth_, cd_.periodic_[i])) return false;
   return true;
 }
 
@@ -322,7 +348,7 @@ const std::vector<int>& CellRefiner::neighbours(int c) {
 
 int CellRefiner::leafAt(const std::vector<double>& x) {
   int p[3] = {0, 0, 0};
-  for (int i = 0; i < dim_; ++i) p[i] = gridIndex(cd_.problem_->box()[i], depth_, x[i]);
+  for (int i = 0; i < dim_; ++i) p[i] = gridIndex(cd_.box()[i], depth_, x[i]);
   int c = 0;
   while (!isLeaf(c)) {
     if (cells_[c].firstChild < 0) materialize(c);
@@ -348,7 +374,7 @@ void CellRefiner::touching(int c, std::vector<int>& out) {
     stack.pop_back();
     bool meets = true;
     for (int i = 0; i < dim_ && meets; ++i)
-      meets = cells_[n].lo[i] <= hi[i] && lo[i] <= cells_[n].lo[i] + cells_[n].size;
+      meets = axisMeets(lo[i], hi[i] - lo[i], cells_[n].lo[i], cells_[n].size, 1 << depth_, cd_.periodic_[i]);
     if (!meets) continue;
     if (isLeaf(n)) {
       if (n != c && cells_[n].kind != CellDecomposition::Blocked) out.push_back(n);
@@ -374,7 +400,7 @@ std::vector<int> CellRefiner::channel(int s, int g, const std::vector<double>& g
   using QE = std::pair<double, int>;
   std::priority_queue<QE, std::vector<QE>, std::greater<QE>> open;
   cost[s] = 0.0;
-  open.emplace(distance(cells_[s].mid, goal.data(), dim_), s);
+  open.emplace(gap(cells_[s].mid, goal.data()), s);
   int steps = 0;
   while (!open.empty()) {
     const int a = open.top().second;
@@ -391,11 +417,11 @@ std::vector<int> CellRefiner::channel(int s, int g, const std::vector<double>& g
       const bool undecided = cells_[b].kind == CellDecomposition::Undecided;
       if (closed[b] || (undecided && !splittable(b))) continue;
       const double* cb = cells_[b].mid;
-      const double nc = cost[a] + distance(ca, cb, dim_) * (undecided ? undecidedCost(b) : 1.0);
+      const double nc = cost[a] + gap(ca, cb) * (undecided ? undecidedCost(b) : 1.0);
       if (nc < cost[b]) {
         cost[b] = nc;
         prev[b] = a;
-        open.emplace(nc + distance(cb, goal.data(), dim_), b);
+        open.emplace(nc + gap(cb, goal.data()), b);
       }
     }
   }
@@ -448,14 +474,14 @@ int CellRefiner::link(const std::vector<double>& x, int c, const collision::Path
       if (seen[b]) continue;
       seen[b] = 1;
       todo.push_back(b);
-      if (cells_[b].kind == CellDecomposition::Free) found.emplace_back(distance(x.data(), cells_[b].mid, dim_), b);
+      if (cells_[b].kind == CellDecomposition::Free) found.emplace_back(gap(x.data(), cells_[b].mid), b);
     }
   }
   std::sort(found.begin(), found.end());
   int attempts = 0;
   for (const auto& f : found) {
     if (attempts++ >= cd_.linkAttempts_) break;
-    if (checker.certifiedFreeCoordinates(x, centre(f.second))) return f.second;
+    if (checker.certifiedFreeCoordinates(cd_.toProblem(x), cd_.toProblem(centre(f.second)))) return f.second;
   }
   return -1;
 }
@@ -509,7 +535,9 @@ CellQueryResult CellRefiner::search(const std::vector<double>& start, const std:
                  std::to_string(cd_.linkAttempts_) + " attempts";
       return r;
     }
+    const auto tSearch = std::chrono::steady_clock::now();
     const std::vector<int> ch = channel(sFree, gFree, goal);
+    const double searchSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tSearch).count();
     if (ch.empty()) {
       if (overBudget()) return spent();
       if (!connected(s, g)) {
@@ -542,7 +570,11 @@ CellQueryResult CellRefiner::search(const std::vector<double>& start, const std:
       };
       push(start);
       if (linkedS) push(centre(ch.front()));
-      for (size_t i = 1; i < ch.size(); ++i) push(meeting(ch[i - 1], ch[i]));
+      std::vector<double> other;
+      for (size_t i = 1; i < ch.size(); ++i) {
+        push(meeting(ch[i - 1], ch[i], &other));
+        push(other);  // the same point from ch[i]'s face where they meet across a seam
+      }
       if (linkedG) push(centre(ch.back()));
       push(goal);
       r.status = CellQueryStatus::PathFound;
@@ -550,8 +582,49 @@ CellQueryResult CellRefiner::search(const std::vector<double>& start, const std:
                  std::to_string(classified_) + " boxes refined for this query)";
       return r;
     }
+    // Amortized: where a search costs more than classifying these cells'
+    // children (long channels through many cells, as through a maze, round
+    // after round), the round splits more, so that searching and classifying
+    // take about equal time once the query has run kAmortizeRounds rounds
+    // (less before: short queries split as they did): the other undecided
+    // cells of the channel, then the undecided neighbours of its undecided
+    // cells (the rest of a wall the channel tries to cross), largest first.
+    if (boxSeconds_ > 0.0) {
+      const double ramp = std::min(1.0, static_cast<double>(round) / magic::kAmortizeRounds);
+      const double want = ramp * searchSeconds / (boxSeconds_ * (1 << dim_));
+      if (want > static_cast<double>(undecided.size())) {
+        std::vector<int> more;
+        std::vector<char> taken(cells_.size(), 0);
+        for (int c : undecided) taken[c] = 1;
+        for (int c : ch)
+          if (cells_[c].kind != CellDecomposition::Free && !taken[c]) {
+            taken[c] = 1;
+            more.push_back(c);
+          }
+        for (int c : ch) {
+          if (cells_[c].kind == CellDecomposition::Free) continue;
+          const std::vector<int>& around = neighbours(c);  // may materialize cells
+          taken.resize(cells_.size(), 0);
+          for (int b : around)
+            if (!taken[b] && splittable(b)) {
+              taken[b] = 1;
+              more.push_back(b);
+            }
+        }
+        std::stable_sort(more.begin(), more.end(), [&](int a, int b) { return cells_[a].size > cells_[b].size; });
+        for (int c : more) {
+          if (static_cast<double>(undecided.size()) >= want) break;
+          if (splittable(c)) undecided.push_back(c);
+        }
+      }
+    }
+    const auto tSplit = std::chrono::steady_clock::now();
+    const long before = classified_;
     for (int c : undecided)
-      if (!split(c)) return spent();
+      if (splittable(c) && !split(c)) return spent();
+    if (classified_ > before)
+      boxSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - tSplit).count() /
+                    static_cast<double>(classified_ - before);
   }
 }
 

@@ -29,7 +29,8 @@ struct BoxScratch {
 };
 
 /// \brief Kind of the closed box for P: Blocked when an equality enclosure
-/// excludes 0 or some group has every leaf < 0, Free when every group has a
+/// excludes 0 or some group has every leaf < 0 (or a witness of overlap,
+/// MinMaxSet::provenOverlap), Free when every group has a
 /// leaf > 0, else Undecided. Only groups[0, n) are examined; with `filter`
 /// those the broad phase rules out over the box are skipped (proven free).
 /// `kept` receives the groups still undecided.
@@ -98,8 +99,12 @@ private:
   double coord(int axis, long k) const;
   std::vector<algebra::Interval> box(int c) const;
   std::vector<double> centre(int c) const;
-  /// A point of the intersection of two touching cells.
-  std::vector<double> meeting(int a, int b) const;
+  /// A point of the intersection of two touching cells, as a point of a;
+  /// with inB, the same point as a point of b (the other face of a seam they
+  /// meet across, else the same coordinates).
+  std::vector<double> meeting(int a, int b, std::vector<double>* inB = nullptr) const;
+  /// Distance between two points, the short way round periodic axes.
+  double gap(const double* a, const double* b) const;
   /// A* over free and splittable cells; the channel from s to g, or empty.
   std::vector<int> channel(int s, int g, const std::vector<double>& goal);
   /// Whether g is reachable from s through non-blocked cells (true when
@@ -125,6 +130,7 @@ private:
   std::vector<char> adjKnown_;
   BoxScratch scratch_;
   long classified_ = 0;
+  double boxSeconds_ = 0.0;  ///< classification time per box in the last round's splits
   std::chrono::steady_clock::time_point t0_;
 };
 

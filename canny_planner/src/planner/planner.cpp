@@ -172,11 +172,13 @@ public:
     return out;
   }
 
-  /// Appends the waypoints after `a` up to and including `b`.
+  /// Appends the waypoints after `a` up to and including `b`; out.back(),
+  /// when there is one, is `a` as reached (its winding kept: circles' angles
+  /// go on the short way from it, across +-pi too).
   bool append(const Eigen::VectorXd& ca, const Eigen::VectorXd& cb, int depth, std::vector<Joints>& out) {
     if (cancelled(opt_)) return false;
-    Joints qa = space_.toJointValues(toStd(ca));
-    Joints qb = space_.toJointValues(toStd(cb));
+    const Joints qa = out.empty() ? space_.toJointValues(toStd(ca)) : out.back();
+    const Joints qb = space_.toJointValuesNear(toStd(cb), qa);
     if (certified(qa, qb)) {
       out.push_back(qb);
       return true;
@@ -197,11 +199,12 @@ public:
     size_t i = 0;
     while (i + 1 < n) {
       if (cancelled(opt_)) return false;
-      const Joints qi = space_.toJointValues(toStd(path[i]));
+      // The reached point as reached (out.back(): its winding), wound on from there.
+      const Joints qi = out.empty() ? space_.toJointValues(toStd(path[i])) : out.back();
       size_t reached = 0;
       for (size_t j = n - 1; j > i + 1; j = i + (j - i) / 2) {
         if (cancelled(opt_)) return false;
-        const Joints qj = space_.toJointValues(toStd(path[j]));
+        const Joints qj = space_.toJointValuesNear(toStd(path[j]), qi);
         if (certified(qi, qj)) {
           out.push_back(qj);
           reached = j;
@@ -349,15 +352,7 @@ private:
     const Eigen::VectorXd x = toEigen(space_.toCoordinates(q));
     const Eigen::VectorXd y = pushInside(x, opt_.clearanceTarget);
     if (y == x) return false;
-    p = space_.toJointValues(toStd(y));
-    for (const auto& gj : space_.groupJoints()) {
-      const int j = gj.chart == cspace::Chart::Circle ? gj.firstValue
-                  : gj.chart == cspace::Chart::Planar ? gj.firstValue + 2
-                                                      : -1;
-      if (j < 0) continue;
-      while (p[j] - q[j] > M_PI) p[j] -= 2 * M_PI;
-      while (q[j] - p[j] > M_PI) p[j] += 2 * M_PI;
-    }
+    p = space_.toJointValuesNear(toStd(y), q);
     try {
       space_.toCoordinates(p);  // within the joint limits
     } catch (const Error&) {
@@ -387,21 +382,31 @@ void summarize(ExecutedPath& exec, PlanResult& r) {
   r.clearance = std::isfinite(minRho) ? minRho : 0.0;
 }
 
-/// "joint1 = 0.012 rad": the joint of coordinate `axis` at the slice (the
-/// other coordinates taken from x), for messages.
-std::string describeSlice(const constraints::Constraints& c, const SeparatingSlice& cut, std::vector<double> x) {
+/// "joint1 = 0.012 rad": the joint value of the slice's coordinate (the
+/// set's: a chart's coordinates name the base's they equal), the other
+/// coordinates taken from x (the set's coordinates, on the slice), for messages.
+std::string describeSlice(const constraints::Constraints& c, const constraints::MinMaxSet& set,
+                          const SeparatingSlice& cut, const std::vector<double>& x) {
   const auto& space = c.space();
-  x[cut.axis] = cut.value;
-  const std::vector<double> q = space.toJointValues(x);
+  const auto* chart = dynamic_cast<const constraints::ChartedSet*>(&set);
+  const int axis = chart ? chart->baseAxis(cut.axis) : cut.axis;
+  const std::vector<double> q = space.toJointValues(chart ? chart->toBase(x) : x);
+  const std::vector<std::string> names = space.valueNames();
   std::string name = "coordinate " + std::to_string(cut.axis), unit;
   double v = cut.value;
-  for (const auto& gj : space.groupJoints())
-    if (gj.numValues == 1 && gj.numCoordinates == 1 && gj.firstCoordinate == cut.axis) {
-      const auto& jm = space.robot().joints()[gj.joint];
-      name = jm.name;
-      v = q.at(gj.firstValue);
-      unit = jm.kind == cspace::JointKind::Prismatic ? " m" : " rad";
-    }
+  for (const auto& gj : space.groupJoints()) {
+    int value = -1;  // the joint value equal to the coordinate, if any
+    if (gj.numValues == 1 && gj.numCoordinates == 1 && gj.firstCoordinate == axis) value = gj.firstValue;
+    const bool positions = gj.chart == cspace::Chart::Planar || gj.chart == cspace::Chart::Floating;
+    const int nPositions = gj.chart == cspace::Chart::Planar ? 2 : 3;
+    if (positions && axis >= gj.firstCoordinate && axis < gj.firstCoordinate + nPositions)
+      value = gj.firstValue + (axis - gj.firstCoordinate);
+    if (value < 0) continue;
+    name = names.at(value);
+    v = q.at(value);
+    const auto kind = space.robot().joints()[gj.joint].kind;
+    unit = kind == cspace::JointKind::Prismatic || positions ? " m" : " rad";
+  }
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.4f", v);
   return "the slice " + name + " = " + buf + unit + " lies in the configuration obstacle (" + std::to_string(cut.boxes) +
@@ -487,6 +492,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   // would trade the clearance they were chosen for.
   bool followDiagram = false;
   bool cellsUnfinished = false;  // the refinement stopped on its budget
+  double tracingLeft = 0.0, traced = 0.0;  // beside cells: the tracer's allowance and its time
   std::string freewayStats;
   std::string method, why;
   if (structure.cells) {
@@ -502,6 +508,26 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     } else {
       why = cq.reason;
       cellsUnfinished = true;
+    }
+    // A charted space's tracer (RoadmapHandle::freeways) with the rest of
+    // the request's tracing time, less half the further refinement's (which
+    // keeps the other half, below): a path it finds is certified as executed
+    // like any; it proves nothing when it finds none.
+    if (cellsUnfinished && structure.freeways && !cancelled(opt)) {
+      const auto tTrace = Clock::now();
+      tracingLeft = std::max(0.0, opt.freewaySeconds - std::chrono::duration<double>(tTrace - t0).count());
+      const double seconds =
+          opt.freewaySeconds > 0.0 ? std::max(0.01, tracingLeft - 0.5 * opt.cellQueryExtraSeconds) : 0.0;
+      const FreewayResult fr = structure.freeways->query(start, goal, checker, opt.cancel, seconds);
+      traced = std::chrono::duration<double>(Clock::now() - tTrace).count();
+      if (fr.found) {
+        r.roadmapSegments = static_cast<int>(fr.path.size()) - 1;
+        succeed(exec.polish(fr.path),
+                "path found by the opportunistic freeway roadmap after the certified cell decomposition (" + why +
+                    "); every segment certified collision-free as executed (joint-linear)");
+        return finish(r);
+      }
+      why += "; freeway tracing: " + fr.reason;
     }
   } else if (structure.voronoi) {
     method = "simplified Voronoi diagram";
@@ -576,8 +602,11 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     if (ok) {
       // toJointValues round trip: end exactly at the requested goal, and start
       // exactly at the requested start (a joint beyond (-pi, pi] comes back
-      // wound differently: the first segment is certified again from it).
-      w.back() = goal;
+      // wound differently: the first segment is certified again from it). A
+      // path across a circle's seam ends at the goal's configuration whole
+      // turns from the requested angle (the same pose: going back to that
+      // angle would turn the long way).
+      w.back() = space.windNear(goal, w.back());
       if (w.size() >= 2 && !exec.certified(w[w.size() - 2], goal)) ok = false;
       const Joints from = space.toJointValues(toStd(path.front()));
       if (ok && w.size() >= 2 && distance(from, start) > 1e-12 && !exec.certified(start, w[1])) ok = false;
@@ -626,20 +655,28 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     SliceSearchOptions so;
     so.cancel = opt.cancel;
     so.maxSeconds = opt.sliceSearchSeconds;
+    // In the set's coordinates: a chart's (its periodic axes are not tried).
     const constraints::MinMaxSet& set = structure.set ? *structure.set : static_cast<const constraints::MinMaxSet&>(c);
-    if (auto cut = findSeparatingSlice(set, csv, cgv, so)) {
+    const auto* chart = dynamic_cast<const constraints::ChartedSet*>(&set);
+    const std::vector<double> ss = chart ? chart->fromBase(csv) : csv, sg = chart ? chart->fromBase(cgv) : cgv;
+    if (auto cut = findSeparatingSlice(set, ss, sg, so)) {
       r.status = PlanStatus::NoPathExists;
       r.certified = true;
-      r.message = "no path exists (certified by a separating slice): " + describeSlice(c, *cut, csv);
+      std::vector<double> at = ss;
+      at[cut->axis] = cut->value;
+      r.message = "no path exists (certified by a separating slice): " + describeSlice(c, set, *cut, at);
       return finish(r);
     }
   }
   // The refinement goes on with the rest of the request's time (it resumes
   // where the first query stopped: the workspace keeps the refined cells).
-  if (cellsUnfinished && opt.cellQueryExtraSeconds > 0.0 && !cancelled(opt)) {
+  // After a tracer beside the cells, what it took beyond its share of the time comes off.
+  const double extraSeconds =
+      opt.cellQueryExtraSeconds - std::max(0.0, traced - std::max(0.0, tracingLeft - opt.cellQueryExtraSeconds));
+  if (cellsUnfinished && extraSeconds > 0.0 && !cancelled(opt)) {
     CellQueryOptions qo = opt.cellQuery;
     qo.cancel = opt.cancel;
-    qo.maxSeconds = opt.cellQueryExtraSeconds;
+    qo.maxSeconds = extraSeconds;
     // The box cap grows with the time, from the default cap per default budget.
     const CellQueryOptions defaults;
     const double perSecond = std::max(qo.maxRefineCells, defaults.maxRefineCells) / defaults.maxSeconds;
@@ -656,7 +693,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       for (const auto& p : cq.path) path.push_back(toEigen(p));
       if (certifyPath(path)) return finish(r);
     }
-    why += "; refined further for " + std::to_string(opt.cellQueryExtraSeconds).substr(0, 5) + " s: " +
+    why += "; refined further for " + std::to_string(extraSeconds).substr(0, 5) + " s: " +
            (cq.reason.empty() ? "no certified path" : cq.reason);
   }
   r.status = PlanStatus::NotFound;

@@ -13,6 +13,7 @@
 
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/constraints/prism_form.h"
+#include "canny_planner/roadmap/angle_chart_set.h"
 
 namespace canny::planner {
 
@@ -128,6 +129,13 @@ std::shared_ptr<const roadmap::Roadmap> decode(const std::string& text, const st
   return roadmap::Roadmap::restore(std::move(set), opt, std::move(g), st, seconds);
 }
 
+/// Cells of a space charted down to three coordinates get the freeway tracer
+/// beside them (RoadmapHandle::freeways): the space had more than three.
+void addFreewayFallback(RoadmapHandle& h, const std::shared_ptr<const constraints::Constraints>& problem,
+                        const RoadmapServiceOptions& opt) {
+  if (h.cells && problem->dimension() > 3) h.freeways = std::make_shared<const FreewayPlanner>(problem, opt.freeways);
+}
+
 RoadmapHandle decodeAny(const std::string& text, const std::string& key,
                         std::shared_ptr<const constraints::Constraints> problem,
                         const RoadmapServiceOptions& opt, const std::string& source) {
@@ -135,7 +143,7 @@ RoadmapHandle decodeAny(const std::string& text, const std::string& key,
   h.key = key;
   h.fromCache = true;
   const bool cells = text.rfind(kCellMagic, 0) == 0;
-  h.set = roadmapSet(problem, cells ? "cells" : "roadmap");
+  h.set = cells ? cellSet(problem) : roadmapSet(problem, "roadmap");
   if (cells) {
     const std::string body = verified(text, source);
     std::istringstream in(body);
@@ -146,6 +154,7 @@ RoadmapHandle decodeAny(const std::string& text, const std::string& key,
     rest << in.rdbuf();
     h.cells = CellDecomposition::deserialize(rest.str(), problem, h.set);
     h.cellWorkspace = std::make_shared<CellQueryWorkspace>();
+    addFreewayFallback(h, problem, opt);
   } else {
     h.roadmap = decode(text, key, h.set, roadmapBuildOptions(*problem, opt.build), source);
   }
@@ -177,17 +186,20 @@ std::string RoadmapServiceOptions::defaultCacheDir() {
 }
 
 std::string roadmapKey(const constraints::Constraints& problem, const RoadmapServiceOptions& opt) {
-  std::string k = problem.contentHash() + "-" + opt.planner + "-s" + std::to_string(opt.build.seed);
+  // The planner the name resolves to ("roadmap" for an SE(2) robot is "cells").
+  const std::string planner = effectivePlanner(problem, opt.planner);
+  std::string k = problem.contentHash() + "-" + planner + "-s" + std::to_string(opt.build.seed);
   // The set a roadmap is built on is part of what it means.
-  if (constraints::PrismForm::applies(problem)) k += opt.planner == "roadmap" ? "-prism-exact" : "-prism";
+  if (constraints::PrismForm::applies(problem)) k += planner == "roadmap" ? "-prism-exact" : "-prism";
   // And the chart it is built in.
-  if (opt.planner == "roadmap") {
+  if (planner == "cells" && !circlePairs(problem).empty()) k += "-angles";
+  if (planner == "roadmap") {
     const std::vector<bool> q = roadmapBuildOptions(problem, opt.build).quarterAngle;
     if (std::find(q.begin(), q.end(), true) != q.end()) k += "-quarter";
   }
   // So are the cell budget and the version of the classification: a file from
   // an older build stays sound but may decide far fewer cells, and is rebuilt.
-  if (opt.planner == "cells")
+  if (planner == "cells")
     k += "-d" + std::to_string(opt.cells.maxDepth) + "c" + std::to_string(opt.cells.maxCells);
   k += "-v" + std::to_string(magic::kBuildVersion);
   for (char& c : k)
@@ -221,13 +233,36 @@ bool knownPlanner(const std::string& name) {
   return name == "roadmap" || name == "cells" || name == "voronoi" || name == "freeways";
 }
 
+std::vector<std::pair<int, int>> circlePairs(const constraints::Constraints& problem) {
+  std::vector<std::pair<int, int>> out;
+  for (const auto& gj : problem.space().groupJoints()) {
+    if (gj.chart == cspace::Chart::Floating) return {};  // a quaternion: not charted
+    if (gj.chart == cspace::Chart::Circle) out.emplace_back(gj.firstCoordinate, gj.firstCoordinate + 1);
+    if (gj.chart == cspace::Chart::Planar) out.emplace_back(gj.firstCoordinate + 2, gj.firstCoordinate + 3);
+  }
+  return out;
+}
+
+std::shared_ptr<const constraints::MinMaxSet> cellSet(std::shared_ptr<const constraints::Constraints> problem) {
+  std::shared_ptr<const constraints::MinMaxSet> set = roadmapSet(problem, "cells");
+  const std::vector<std::pair<int, int>> circles = circlePairs(*problem);
+  if (circles.empty() || static_cast<int>(circles.size()) != problem->numEqualities()) return set;
+  return std::make_shared<const roadmap::AngleChartSet>(set, circles);
+}
+
 std::string effectivePlanner(const constraints::Constraints& problem, const std::string& name) {
-  if ((name == "cells" || name == "roadmap") && problem.dimension() > 3) return "freeways";
-  return name;
+  if (name != "cells" && name != "roadmap") return name;
+  if (problem.dimension() <= 3) return name;
+  // Circles charted by one angle each: an SE(2) robot has three coordinates.
+  const std::vector<std::pair<int, int>> circles = circlePairs(problem);
+  const bool charted = !circles.empty() && static_cast<int>(circles.size()) == problem.numEqualities();
+  if (charted && problem.dimension() - static_cast<int>(circles.size()) <= 3) return "cells";
+  return "freeways";
 }
 
 bool RoadmapHandle::certified() const {
   if (roadmap) return roadmap->certified();
+  if (cells) return !cells->stats().cancelled;
   if (freeways) return false;
   // Its arcs are certified, but it never certifies "no path" (docs/voronoi.md).
   if (voronoi) return false;
@@ -307,7 +342,7 @@ void removeOrphanedTemporaries(const std::string& path) {
 void saveRoadmapFile(const RoadmapHandle& h, const std::string& path) {
   if (!h) throw Error("saveRoadmapFile: nothing to save");
   if (h.voronoi) throw Error("saveRoadmapFile: Voronoi diagrams are rebuilt, not saved");
-  if (h.freeways) throw Error("saveRoadmapFile: freeways are traced per query, there is nothing to save");
+  if (h.freeways && !h.cells) throw Error("saveRoadmapFile: freeways are traced per query, there is nothing to save");
   removeOrphanedTemporaries(path);
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
@@ -362,6 +397,11 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
     h.freeways = std::make_shared<const FreewayPlanner>(problem, opt.freeways);
     return h;
   }
+  if (effectivePlanner(*problem, opt.planner) != opt.planner) {
+    RoadmapServiceOptions named = opt;
+    named.planner = effectivePlanner(*problem, opt.planner);
+    return obtainRoadmap(problem, named);
+  }
   if (opt.planner == "voronoi") {
     RoadmapHandle h;
     h.key = roadmapKey(*problem, opt);
@@ -405,13 +445,14 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
   }
   RoadmapHandle h = loadCachedRoadmap(problem, opt);
   if (h) return h;
-  h.set = roadmapSet(problem, opt.planner);
+  h.set = opt.planner == "cells" ? cellSet(problem) : roadmapSet(problem, opt.planner);
   if (opt.planner == "cells") {
     CellOptions co = opt.cells;
     if (!co.progress) co.progress = opt.build.progress;
     if (!co.cancel) co.cancel = opt.build.cancel;
     h.cells = CellDecomposition::build(problem, co, h.set);
     h.cellWorkspace = std::make_shared<CellQueryWorkspace>();
+    addFreewayFallback(h, problem, opt);
   } else {
     h.roadmap = roadmap::Roadmap::build(h.set, roadmapBuildOptions(*problem, opt.build));
   }

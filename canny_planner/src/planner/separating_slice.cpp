@@ -178,6 +178,7 @@ std::optional<SeparatingSlice> findSeparatingSlice(const constraints::MinMaxSet&
   std::vector<Candidate> cands;
   for (int level = 0; level < opt.levels; ++level)
     for (int axis = 0; axis < d; ++axis) {
+      if (set.periodic(axis)) continue;  // a path goes round it: a slice separates nothing
       const double a = std::min(start[axis], goal[axis]), b = std::max(start[axis], goal[axis]);
       if (!(b > a)) continue;
       const long n = 1L << level;

@@ -673,11 +673,7 @@ QuarterAngleSet::Mapped QuarterAngleSet::mapped(const constraints::MappedBox& b)
     const Interval slope = chart_.slope(b.hull[i]);
     for (int k = 0; k < b.k; ++k) m.map[static_cast<size_t>(i) * b.k + k] = slope * m.map[static_cast<size_t>(i) * b.k + k];
   }
-  m.box.hull = m.hull.data();
-  m.box.centre = m.centre.data();
-  m.box.map = m.map.data();
-  m.box.radius = b.radius;
-  m.box.k = b.k;
+  m.bind(b.radius, b.k);
   return m;
 }
 

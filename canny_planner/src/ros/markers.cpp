@@ -216,7 +216,7 @@ MarkerArray cellMarkers(const constraints::Constraints& c, const planner::CellDe
     if (m.points.size() >= cap) return;
     std::vector<double> mid(lo.size());
     for (size_t i = 0; i < lo.size(); ++i) mid[i] = 0.5 * (lo[i] + hi[i]);
-    m.points.push_back(cspacePoint(c.space().toJointValues(mid), s.cspaceScale));
+    m.points.push_back(cspacePoint(c.space().toJointValues(cells.toProblem(mid)), s.cspaceScale));
   });
   if (!freeCells.points.empty()) out.markers.push_back(freeCells);
   if (!undecided.points.empty()) out.markers.push_back(undecided);

@@ -88,7 +88,7 @@ void RoadmapManager::run(std::shared_ptr<Job> job, std::shared_ptr<const constra
       buildOpt.cacheDir.clear();
       h = planner::obtainRoadmap(problem, buildOpt);
       // Diagrams are rebuilt; freeways are traced per request.
-      if (!h.cancelled() && !opt.cacheDir.empty() && !h.voronoi && !h.freeways) {
+      if (!h.cancelled() && !opt.cacheDir.empty() && !h.voronoi && (h.cells || !h.freeways)) {
         try {
           std::error_code ec;
           std::filesystem::create_directories(opt.cacheDir, ec);

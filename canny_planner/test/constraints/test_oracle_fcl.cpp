@@ -6,6 +6,7 @@
 // (see docs/cspace.md).
 #include <cstdlib>
 #include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -140,6 +141,56 @@ TEST_P(Oracle, WedgeFormAgreesWithFclAndDisjunctiveForm) {
   std::printf("[oracle] %s: configs %d, free %ld, pairs compared %ld (colliding %ld), skipped |d|<=1e-6 %ld, "
               "disjunctive undecided %ld\n",
               name.c_str(), n, st.configsFree, st.compared, st.collisions, st.skipped, st.disjunctiveUndecided);
+}
+
+// A witness of overlap over a box (Constraints::provenOverlap) holds at
+// every configuration of the box: FCL finds the pair colliding at the box's
+// centre and, where the coordinates have no equality, at points through it.
+TEST_P(Oracle, WitnessOfOverlapHoldsForFcl) {
+  const std::string name = GetParam();
+  auto cs = fixtures::loadSpace(name);
+  auto scene = fixtures::oracleScene(name, 42);
+  auto con = Constraints::build(cs, scene);
+  std::vector<std::shared_ptr<fcl::Convex<double>>> robotGeom, obstacleGeom;
+  for (const auto& rp : con->robotPieces()) robotGeom.push_back(fixtures::toFcl(rp.shape));
+  for (const auto& op : con->obstaclePieces()) obstacleGeom.push_back(fixtures::toFcl(op.shape));
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const int n = con->dimension();
+  long witnessed = 0, checked = 0;
+  for (int it = 0; it < configCount() / 3; ++it) {
+    const auto x = fixtures::randomCoordinates(*cs, rng);
+    const double w = it % 2 ? 0.002 : 0.02;
+    std::vector<algebra::Interval> box(n);
+    for (int i = 0; i < n; ++i) {
+      const auto& b = con->box()[i];
+      box[i] = algebra::Interval(std::max(b.lo(), x[i] - w), std::min(b.hi(), x[i] + w));
+    }
+    std::vector<std::vector<double>> points{x};
+    for (int k = 0; cs->numEqualities() == 0 && k < 4; ++k) {
+      std::vector<double> y(n);
+      for (int i = 0; i < n; ++i) y[i] = box[i].lo() + (box[i].hi() - box[i].lo()) * U(rng);
+      points.push_back(y);
+    }
+    for (int g = 0; g < con->numGroups(); ++g) {
+      if (!con->provenOverlap(g, box.data())) continue;
+      ++witnessed;
+      const PairSpec& p = con->pairs()[g];
+      ASSERT_FALSE(p.self);
+      for (const auto& y : points) {
+        std::vector<cspace::HTransform<double>> X;
+        cs->bodyTransformsAt(y.data(), X);
+        fcl::CollisionObjectd a(robotGeom[p.robotPiece], fixtures::toFclPose(X[con->robotPieces()[p.robotPiece].body]));
+        fcl::CollisionObjectd b(obstacleGeom[p.other], fcl::Transform3d::Identity());
+        EXPECT_LT(fclSignedDistance(a, b), 1e-6) << name << " " << con->leafName(g, 0) << " config " << it;
+        ++checked;
+      }
+    }
+  }
+  std::printf("[oracle] %s: witnessed overlaps %ld, FCL checks %ld\n", name.c_str(), witnessed, checked);
+  if (name == "se2_polygon" || name == "planar_2r") {
+    EXPECT_GT(witnessed, 0) << name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, Oracle,

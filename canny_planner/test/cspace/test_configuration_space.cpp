@@ -234,6 +234,36 @@ TEST(ConfigurationSpace, GradientOfChainByDualNumbers) {
   }
 }
 
+// Angles of circles wound by whole turns towards a reference: the same
+// configuration, the short way from the reference; other joints untouched.
+TEST_P(RobotTable, WindNearKeepsTheConfigurationAndTurnsTheShortWay) {
+  const ConfigurationSpace cs = load(GetParam().name);
+  std::mt19937 rng(5);
+  for (int k = 0; k < 50; ++k) {
+    const std::vector<double> q = randomJointValues(cs, rng), ref = randomJointValues(cs, rng);
+    std::vector<double> shifted = ref;
+    for (double& v : shifted) v += 2 * M_PI * ((k % 5) - 2);  // the reference wound on by whole turns
+    const std::vector<double> x = cs.toCoordinates(q);
+    const std::vector<double> w = cs.toJointValuesNear(x, shifted);
+    ASSERT_EQ(w, cs.windNear(cs.toJointValues(x), shifted));
+    const std::vector<double> y = cs.toCoordinates(w);
+    for (size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(y[i], x[i], 1e-9) << i;
+    const std::vector<double> plain = cs.toJointValues(x);
+    for (const auto& gj : cs.groupJoints()) {
+      const JointModel& jm = cs.robot().joints()[gj.joint];
+      const bool circle = gj.chart == Chart::Circle || gj.chart == Chart::Planar;
+      const int j = gj.firstValue + (gj.chart == Chart::Planar ? 2 : 0);
+      for (int v = gj.firstValue; v < gj.firstValue + gj.numValues; ++v)
+        if (!circle || v != j) EXPECT_EQ(w[v], plain[v]) << "value " << v;
+      if (circle && !(jm.hasLimits && gj.chart == Chart::Circle)) {
+        EXPECT_LE(std::fabs(w[j] - shifted[j]), M_PI + 1e-9) << "value " << j;
+        EXPECT_NEAR(std::remainder(w[j] - plain[j], 2 * M_PI), 0.0, 1e-9);
+      }
+    }
+  }
+  EXPECT_THROW(cs.windNear({}, {}), Error);
+}
+
 TEST(ConfigurationSpace, BadInput) {
   auto robot = std::make_shared<const RobotModel>(RobotModel::fromUrdfFile(robotPath("default_arm.urdf")));
   GroupSpec g;

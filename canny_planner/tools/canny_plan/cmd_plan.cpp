@@ -2,6 +2,7 @@
 // cached roadmap (built and cached when missing, or read from --roadmap).
 #include <sstream>
 
+#include "canny_planner/algebra/error.h"
 #include "canny_planner/collision/path_checker.h"
 #include "canny_planner/planner/planner.h"
 #include "canny_planner/planner/roadmap_service.h"
@@ -27,12 +28,21 @@ const char* cliStatus(planner::PlanStatus s) {
 
 int runPlan(const Args& args, std::ostream& out) {
   args.allowOnly({"urdf", "scene", "joints", "group", "bounds", "start", "goal", "roadmap", "cache-dir",
-                  "no-cache", "seed", "planner", "no-shorten"});
+                  "no-cache", "seed", "planner", "no-shorten", "query-seconds"});
   const std::vector<double> start = args.doubles("start");
   const std::vector<double> goal = args.doubles("goal");
   auto con = loadRobotAndScene(args, false);
   planner::PlanOptions popt;
   popt.shorten = !args.has("no-shorten");
+  if (args.has("query-seconds")) {
+    // The cell refinement's time, and its box cap at the default rate.
+    const double seconds = args.number("query-seconds", 0.5);
+    if (!(seconds > 0.0 && seconds <= 3600.0))
+      throw Error("--query-seconds: " + std::to_string(seconds) + " outside (0, 3600]");
+    const planner::CellQueryOptions defaults;
+    popt.cellQuery.maxSeconds = seconds;
+    popt.cellQuery.maxRefineCells = static_cast<long>(defaults.maxRefineCells * seconds / defaults.maxSeconds);
+  }
   // Planning needs free-or-not answers only (every returned segment is certified free).
   collision::PathCheckOptions decide;
   decide.stopAtFirstCollision = true;
@@ -65,7 +75,7 @@ int runPlan(const Args& args, std::ostream& out) {
 
 const bool reg = registerCommand(
     "plan",
-    {"plan --urdf R.urdf [--scene S.yaml] --start v1,... --goal w1,... [--planner roadmap|cells|voronoi|freeways] [--roadmap FILE] [--cache-dir D | --no-cache]",
+    {"plan --urdf R.urdf [--scene S.yaml] --start v1,... --goal w1,... [--planner roadmap|cells|voronoi|freeways] [--roadmap FILE] [--cache-dir D | --no-cache] [--query-seconds T]",
      {"no-cache", "no-shorten"},
      runPlan});
 

@@ -278,6 +278,12 @@ public:
   algebra::Interval equalityBound(int k, const algebra::Interval* box) const override;
   void equalityGradientBound(int k, const algebra::Interval* box, algebra::Interval* grad) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
+  /// A witness of overlap: a point fixed inside the robot piece (its vertex
+  /// centroid, the point of its body's joint axis nearest that, or the point
+  /// halfway between) whose position over the whole box lies strictly inside
+  /// the obstacle piece (below every face's plane, in interval arithmetic).
+  /// Robot/obstacle pairs of convex pieces; false for self pairs.
+  bool provenOverlap(int group, const algebra::Interval* box) const override;
   std::string leafName(int group, int leaf) const override;
   /// Name of a primitive of a group ("type A face 2 of link1/collision0, vertex 5 of table/box").
   std::string primitiveName(int group, const PrimitiveRef& p) const;
@@ -372,6 +378,9 @@ private:
   /// once for the shapes by indexOppositeFaces().
   std::vector<std::vector<int>> robotOpposite_, obstacleOpposite_;
   void indexOppositeFaces();
+  /// Per robot piece: the points provenOverlap() tries (body frame, strictly inside).
+  std::vector<std::vector<Eigen::Vector3d>> witnesses_;
+  void indexWitnesses();
   std::vector<PairSpec> pairs_;
   std::vector<int> obstacleGroupBase_; ///< per robot piece: group of obstacle 0, or -1 (root body)
   AabbTree tree_;

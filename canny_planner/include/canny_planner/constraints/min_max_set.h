@@ -51,6 +51,26 @@ struct OwnMappedBox {
   OwnMappedBox& operator=(const OwnMappedBox&) = delete;
 };
 
+/// A mapped box with the vectors it points into, for adapters that pass a
+/// mapped box on in their base set's coordinates (a chart, QuarterAngleSet,
+/// AngleChartSet). Moves keep the pointers valid; copies are not allowed.
+struct HeldMappedBox {
+  std::vector<algebra::Interval> hull, centre, map;
+  MappedBox box;
+  HeldMappedBox() = default;
+  HeldMappedBox(HeldMappedBox&&) = default;
+  HeldMappedBox(const HeldMappedBox&) = delete;
+  HeldMappedBox& operator=(const HeldMappedBox&) = delete;
+  /// Points `box` at hull, centre and map, with the given half-widths.
+  void bind(const double* radius, int k) {
+    box.hull = hull.data();
+    box.centre = centre.data();
+    box.map = map.data();
+    box.radius = radius;
+    box.k = k;
+  }
+};
+
 /// Enclosures of every piece of one group over one mapped box, with each
 /// piece's value at the centre and its slopes along the box's k directions:
 /// the per-thread table a set keeps for the group and box it was last asked
@@ -251,6 +271,36 @@ public:
 
   /// Human-readable name of a leaf for reports ("link2/obstacle box_3: type A v4-f2").
   virtual std::string leafName(int group, int leaf) const;
+
+  /// True only when every point of the box makes the group's pair overlap
+  /// (its leaves all below 0 there), proven otherwise than by the leaves'
+  /// bounds (a witness point of one piece inside the other): a box can then
+  /// be blocked where the leaves' enclosures, which lose the dependence
+  /// between a leaf's pieces, decide nothing. The default proves nothing.
+  virtual bool provenOverlap(int group, const algebra::Interval* box) const { return false; }
+
+  /// Whether the box's two faces normal to `axis` hold the same points (the
+  /// seam of an angle chart, ChartedSet): a path may leave through one and
+  /// come back through the other, so a slice normal to it separates nothing
+  /// and cells on its two faces are neighbours. False by default.
+  virtual bool periodic(int axis) const { return false; }
+};
+
+/// \brief A set presented in a chart of another set's coordinates (its base):
+/// the same points, in coordinates that suit a planner better (an angle as one
+/// coordinate instead of a circle's two with their equality). Points map both
+/// ways; toBase(fromBase(b)) is b up to rounding, and the two faces of a
+/// periodic() axis map to the same base points.
+class ChartedSet : public MinMaxSet {
+public:
+  /// Dimension of the base's coordinates.
+  virtual int baseDimension() const = 0;
+  /// The base point of a point of this set's coordinates (dimension() entries).
+  virtual std::vector<double> toBase(const std::vector<double>& x) const = 0;
+  /// This set's coordinates of a base point (baseDimension() entries).
+  virtual std::vector<double> fromBase(const std::vector<double>& base) const = 0;
+  /// The base coordinate this coordinate equals, or -1 when it is charted.
+  virtual int baseAxis(int axis) const = 0;
 };
 
 } // namespace canny::constraints

@@ -156,6 +156,10 @@ public:
   /// first vertex gives both curves.
   bool contactCurves(int group, int p, int q, std::vector<ContactCurve>& out) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
+  /// The pair's witness in the given pieces (Constraints::provenOverlap).
+  bool provenOverlap(int group, const algebra::Interval* box) const override {
+    return c_->provenOverlap(sourceGroup(group), box);
+  }
   std::string leafName(int group, int leaf) const override;
 
 private:

@@ -125,6 +125,15 @@ public:
   std::vector<double> toCoordinates(const std::vector<double>& jointValues) const;
   /// Coordinates -> joint values (circles via atan2, quaternions normalized).
   std::vector<double> toJointValues(const std::vector<double>& coords) const;
+  /// The same, with each circle's angle (continuous joints, planar rotations)
+  /// moved by whole turns to the one nearest its value in `reference` (joint
+  /// values) that stays within the joint's limits: consecutive points of a
+  /// path keep one winding, so the joint-linear motion between them is the
+  /// short way round, across +-pi too.
+  std::vector<double> toJointValuesNear(const std::vector<double>& coords, const std::vector<double>& reference) const;
+  /// Joint values q with each circle's angle moved by whole turns as
+  /// toJointValuesNear() moves it (the same configuration).
+  std::vector<double> windNear(std::vector<double> q, const std::vector<double>& reference) const;
 
   /// Equalities: one per circle chart (c^2 + s^2 - 1) and quaternion (|q|^2 - 1).
   int numEqualities() const { return static_cast<int>(equalities_.size()); }

@@ -11,7 +11,11 @@
 ///  - free when every group has a leaf whose lower bound is > 0 (so rho > 0
 ///    on the whole closed box),
 ///  - blocked when some group has every leaf's upper bound < 0 (rho < 0 on the
-///    closed box), or when an equality enclosure excludes 0 (no manifold point),
+///    closed box) or a witness of overlap over the box (MinMaxSet::
+///    provenOverlap: a point of the robot piece inside the obstacle, which
+///    decides the inside of a long wall that a turning robot crosses, where
+///    the leaves' enclosures stay wide), or when an equality enclosure
+///    excludes 0 (no manifold point),
 ///  - undecided otherwise, at maxDepth or when the leaf budget is spent.
 /// Groups proven free over a box are dropped for its children, so the work
 /// shrinks towards the C-obstacle boundary.
@@ -35,6 +39,19 @@
 /// where two cells are adjacent when they intersect at all (faces, edges,
 /// corners): every free configuration lies in that union, so a path would
 /// stay inside one component.
+///
+/// Charts: the decomposition may be built in the coordinates of a
+/// constraints::ChartedSet over the problem's (an SE(2) robot's (x, y, v) of
+/// roadmap::AngleChartSet instead of (x, y, c, s) with c^2 + s^2 = 1). Its
+/// box is the chart's; the two faces of a periodic axis (the angle's seam)
+/// are one, so cells on them are neighbours (for the components, the
+/// neighbour lists and the channels: a "no path" accounts for paths across
+/// the seam). Queries still take and return problem coordinates; a path that
+/// crosses the seam lists the crossing point twice, once from each face
+/// (the same configuration). Every chart coordinate of AngleChartSet is
+/// monotone in its joint value, so the joint-linear motion between two
+/// points of one box stays in the box: the path's segments are free as
+/// executed too (the planner certifies them again).
 ///
 /// This is NOT the silhouette roadmap of §4.5: it is complete only up to
 /// the resolution of the decomposition (an answer can be "not found" when
@@ -126,8 +143,11 @@ public:
   /// Complexity: O(leaves * candidate groups * leaves per group) bound
   /// evaluations, O(leaves * 3^d * maxDepth) for adjacency.
   /// `set` is the set whose bounds classify the boxes: the problem itself when
-  /// null, or an equivalent form of it (the same free set over the same
-  /// coordinates, e.g. constraints::PrismForm, whose bounds are tighter).
+  /// null, an equivalent form of it (the same free set over the same
+  /// coordinates, e.g. constraints::PrismForm, whose bounds are tighter), or
+  /// a constraints::ChartedSet whose base has the problem's coordinates (the
+  /// decomposition is then in the chart's; see the file comment). Its
+  /// dimension (1 to 3) is the decomposition's.
   static std::shared_ptr<const CellDecomposition> build(std::shared_ptr<const constraints::Constraints> problem,
                                                         const CellOptions& options = {},
                                                         std::shared_ptr<const constraints::MinMaxSet> set = nullptr);
@@ -151,8 +171,16 @@ public:
       std::shared_ptr<const constraints::Constraints> problem,
       std::shared_ptr<const constraints::MinMaxSet> set = nullptr);
 
-  /// Leaves for plotting: lower and upper corners and kind (0 free, 1 blocked, 2 undecided).
+  /// Leaves for plotting: lower and upper corners (the decomposition's
+  /// coordinates, toProblem()) and kind (0 free, 1 blocked, 2 undecided).
   void forEachCell(const std::function<void(const std::vector<double>&, const std::vector<double>&, int)>& f) const;
+
+  /// The decomposition's coordinates of problem coordinates, and back (the
+  /// same without a chart).
+  std::vector<double> fromProblem(const std::vector<double>& q) const;
+  std::vector<double> toProblem(const std::vector<double>& x) const;
+  /// The box it subdivides (the set's).
+  const std::vector<algebra::Interval>& box() const { return set_->box(); }
 
   /// Kind of leaf (0 free, 1 blocked, 2 undecided).
   enum Kind : std::uint8_t { Free = 0, Blocked = 1, Undecided = 2 };
@@ -170,6 +198,15 @@ private:
   };
 
   CellDecomposition();
+  /// Takes the set (null: the problem), checks its coordinates against the problem's.
+  void adopt(std::shared_ptr<const constraints::Constraints> problem,
+             std::shared_ptr<const constraints::MinMaxSet> set, const char* who);
+  /// query() in the decomposition's coordinates (start, goal; startQ, goalQ:
+  /// the same in the problem's); paths in the decomposition's.
+  CellQueryResult queryCells(const std::vector<double>& startQ, const std::vector<double>& goalQ,
+                             const std::vector<double>& start, const std::vector<double>& goal,
+                             const collision::PathChecker& checker, const CellQueryOptions& options,
+                             CellQueryWorkspace* workspace) const;
   /// Leaves, adjacency and components from nodes_ (after build or deserialize).
   void finish();
   double coord(int axis, long k) const;
@@ -180,7 +217,9 @@ private:
   int locate(const std::vector<double>& x) const;
 
   std::shared_ptr<const constraints::Constraints> problem_;
-  std::shared_ptr<const constraints::MinMaxSet> set_;  ///< classifies boxes (build's `set`)
+  std::shared_ptr<const constraints::MinMaxSet> set_;  ///< classifies boxes (build's `set`, never null)
+  const constraints::ChartedSet* chart_ = nullptr;     ///< set_ as a chart of the problem's coordinates
+  std::vector<char> periodic_;                          ///< per axis: set_->periodic()
   std::uint64_t id_;  ///< unique in the process (a workspace's owner, never an address)
   int dim_ = 0;
   int depth_ = 0;

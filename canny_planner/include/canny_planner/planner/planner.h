@@ -67,7 +67,10 @@ struct PlanOptions {
   /// allowed time, so cheap certificates come first [0, 3600].
   double cellQueryExtraSeconds = 0.0;
   /// High-DOF spaces (RoadmapHandle::freeways): the tracing's time cap (s;
-  /// 0 = the planner's own option) [0, 3600].
+  /// 0 = the planner's own option), counted from the start of plan(). Beside
+  /// a cell decomposition (a charted space) the tracer runs after the cells'
+  /// first refinement, with that cap less half of cellQueryExtraSeconds; the
+  /// further refinement keeps the other half [0, 3600].
   double freewaySeconds = 0.0;
   const std::atomic<bool>* cancel = nullptr;
 };

@@ -8,6 +8,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/planner/cell_decomposition.h"
@@ -27,7 +29,9 @@ struct RoadmapServiceOptions {
   /// simplified Voronoi diagram (ch. 5, two-dimensional spaces), for paths of
   /// maximum clearance; "freeways": the opportunistic freeway tracing of
   /// freeway_planner.h, which "roadmap" and "cells" become where the set has
-  /// more than three dimensions (6-7 joints, free bodies). Joins the key.
+  /// more than three dimensions (6-7 joints, free bodies) and charting its
+  /// circles does not bring it to three (an SE(2) robot gets "cells",
+  /// effectivePlanner()). Joins the key.
   std::string planner = "roadmap";
   roadmap::BuildOptions build;
   /// Cell decomposition defaults for services: a bounded build (about 1 ms per
@@ -46,7 +50,9 @@ struct RoadmapServiceOptions {
   static std::string defaultCacheDir();
 };
 
-/// \brief What a planner name builds: exactly one of the four is set.
+/// \brief What a planner name builds: one of the four structures; with
+/// `cells` over a charted space of more than three coordinates (an SE(2)
+/// robot), `freeways` as well, for what the cells leave undecided.
 struct RoadmapHandle {
   std::shared_ptr<const roadmap::Roadmap> roadmap;
   std::shared_ptr<const CellDecomposition> cells;
@@ -58,6 +64,10 @@ struct RoadmapHandle {
   /// then nearly equal in angle.
   std::shared_ptr<const roadmap::QuarterAngleSet> voronoiChart;
   /// Nothing built: traced per query (high-DOF spaces), never certified.
+  /// Beside `cells` of a charted space: traced within what is left of a
+  /// request's time when the cells' refinement stops on its budget (the
+  /// cells decide the certified answers, the tracer adds paths the
+  /// refinement did not reach in time; plan()).
   std::shared_ptr<const FreewayPlanner> freeways;
   /// The set it was built on (roadmapSet() of the problem; the diagram is
   /// built on voronoiChart over it when that is set); planning uses its
@@ -100,10 +110,21 @@ std::shared_ptr<const constraints::MinMaxSet> roadmapSet(std::shared_ptr<const c
 /// angle over the whole joint range. Used to build and to restore.
 roadmap::BuildOptions roadmapBuildOptions(const constraints::Constraints& problem, const roadmap::BuildOptions& base);
 
-/// The planner a name resolves to for a problem: "freeways" for "roadmap"
-/// and "cells" where the problem has more than three coordinates (both are
-/// built for dimension <= 3 only), else the name itself.
+/// The planner a name resolves to for a problem: for "roadmap" and "cells"
+/// where the problem has more than three coordinates (both are built for
+/// dimension <= 3 only), "cells" where charting its circles leaves three or
+/// fewer (an SE(2) robot: cellSet()), else "freeways"; otherwise the name
+/// itself.
 std::string effectivePlanner(const constraints::Constraints& problem, const std::string& name);
+
+/// The coordinate pairs (c, s) of the problem's circles (continuous joints,
+/// planar rotations); empty where it has a quaternion (a floating joint).
+std::vector<std::pair<int, int>> circlePairs(const constraints::Constraints& problem);
+
+/// The set the cell decomposition is built on: roadmapSet(problem, "cells"),
+/// in roadmap::AngleChartSet's chart where the problem has circles (each one
+/// angle coordinate v = tan(theta/4), periodic), else as it is.
+std::shared_ptr<const constraints::MinMaxSet> cellSet(std::shared_ptr<const constraints::Constraints> problem);
 
 /// Loads the cached roadmap or builds (and caches) it.
 /// \throws canny::Error if the cache folder cannot be created or written.

@@ -6,7 +6,8 @@
 ///
 /// On a space without equality constraints the coordinates range over a box
 /// and every path from x_i < c to x_i > c meets x_i = c (intermediate
-/// values). If rho < 0 on the whole slice {x in box, x_i = c}, no free path
+/// values), for every axis but a periodic one (MinMaxSet::periodic: a path
+/// may go round through the seam), which is never tried. If rho < 0 on the whole slice {x in box, x_i = c}, no free path
 /// crosses it, so start and goal lie in different components of free space.
 /// The slice is proven blocked by bisecting it (the other d - 1 coordinates)
 /// into boxes, each with some group whose every leaf has an upper bound

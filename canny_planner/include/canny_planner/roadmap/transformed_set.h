@@ -281,14 +281,7 @@ public:
 private:
   std::vector<algebra::Interval> baseBox(const algebra::Interval* box) const;
   /// A mapped box of v as the base set's mapped box (vectors held here).
-  struct Mapped {
-    std::vector<algebra::Interval> hull, centre, map;
-    constraints::MappedBox box;
-    Mapped() = default;
-    Mapped(Mapped&&) = default;
-    Mapped(const Mapped&) = delete;
-    Mapped& operator=(const Mapped&) = delete;
-  };
+  using Mapped = constraints::HeldMappedBox;
   Mapped mapped(const constraints::MappedBox& b) const;
   /// Point derivatives: the base's at u(v), composed (grad only when hess is null).
   void compose(const double* v, const double* gu, const double* hu, double* grad, double* hess) const;
