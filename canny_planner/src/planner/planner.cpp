@@ -510,14 +510,17 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       cellsUnfinished = true;
     }
     // A charted space's tracer (RoadmapHandle::freeways) with the rest of
-    // the request's tracing time, less half the further refinement's (which
-    // keeps the other half, below): a path it finds is certified as executed
-    // like any; it proves nothing when it finds none.
+    // the request's tracing time, less the separating slice's and half the
+    // further refinement's (which keeps the other half, below); without a
+    // tracing time, as long as the first refinement. A path it finds is
+    // certified as executed like any; it proves nothing when it finds none.
     if (cellsUnfinished && structure.freeways && !cancelled(opt)) {
       const auto tTrace = Clock::now();
       tracingLeft = std::max(0.0, opt.freewaySeconds - std::chrono::duration<double>(tTrace - t0).count());
-      const double seconds =
-          opt.freewaySeconds > 0.0 ? std::max(0.01, tracingLeft - 0.5 * opt.cellQueryExtraSeconds) : 0.0;
+      const double slice = opt.sliceSearch ? opt.sliceSearchSeconds : 0.0;
+      const double seconds = opt.freewaySeconds > 0.0
+                                 ? std::max(0.01, tracingLeft - slice - 0.5 * opt.cellQueryExtraSeconds)
+                                 : std::max(0.01, opt.cellQuery.maxSeconds);
       const FreewayResult fr = structure.freeways->query(start, goal, checker, opt.cancel, seconds);
       traced = std::chrono::duration<double>(Clock::now() - tTrace).count();
       if (fr.found) {
@@ -607,7 +610,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       // turns from the requested angle (the same pose: going back to that
       // angle would turn the long way).
       w.back() = space.windNear(goal, w.back());
-      if (w.size() >= 2 && !exec.certified(w[w.size() - 2], goal)) ok = false;
+      if (w.size() >= 2 && !exec.certified(w[w.size() - 2], w.back())) ok = false;
       const Joints from = space.toJointValues(toStd(path.front()));
       if (ok && w.size() >= 2 && distance(from, start) > 1e-12 && !exec.certified(start, w[1])) ok = false;
     }

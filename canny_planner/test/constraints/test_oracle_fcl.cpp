@@ -166,11 +166,20 @@ TEST_P(Oracle, WitnessOfOverlapHoldsForFcl) {
       const auto& b = con->box()[i];
       box[i] = algebra::Interval(std::max(b.lo(), x[i] - w), std::min(b.hi(), x[i] + w));
     }
+    // Points of the box on the manifold: sampled in the box, the circles and
+    // quaternions normalized, kept where they stay in the box.
     std::vector<std::vector<double>> points{x};
-    for (int k = 0; cs->numEqualities() == 0 && k < 4; ++k) {
+    for (int k = 0; k < 20 && points.size() < 5; ++k) {
       std::vector<double> y(n);
       for (int i = 0; i < n; ++i) y[i] = box[i].lo() + (box[i].hi() - box[i].lo()) * U(rng);
-      points.push_back(y);
+      for (int e = 0; e < cs->numEqualities(); ++e) {
+        double r = 0.0;
+        for (int i : cs->equalityCoordinates(e)) r += y[i] * y[i];
+        for (int i : cs->equalityCoordinates(e)) y[i] /= std::sqrt(r);
+      }
+      bool inBox = true;
+      for (int i = 0; i < n; ++i) inBox = inBox && box[i].contains(y[i]);
+      if (inBox) points.push_back(y);
     }
     for (int g = 0; g < con->numGroups(); ++g) {
       if (!con->provenOverlap(g, box.data())) continue;
@@ -182,7 +191,7 @@ TEST_P(Oracle, WitnessOfOverlapHoldsForFcl) {
         cs->bodyTransformsAt(y.data(), X);
         fcl::CollisionObjectd a(robotGeom[p.robotPiece], fixtures::toFclPose(X[con->robotPieces()[p.robotPiece].body]));
         fcl::CollisionObjectd b(obstacleGeom[p.other], fcl::Transform3d::Identity());
-        EXPECT_LT(fclSignedDistance(a, b), 1e-6) << name << " " << con->leafName(g, 0) << " config " << it;
+        EXPECT_LE(fclSignedDistance(a, b), 0.0) << name << " " << con->leafName(g, 0) << " config " << it;
         ++checked;
       }
     }

@@ -46,6 +46,18 @@ objects:
   - {id: wall, type: box, dimensions: [0.1, 2.0, 0.3], position: [0.0, 0.0, 0.15]}
 )";
 
+// The wall, and a pocket open to the west around (1, 0): the pentagon fits
+// in it only near theta = pi (its far corner pointing west, along the
+// pocket), so no turn by a whole turn happens inside.
+const char* kWallPostScene = R"(
+frame: world
+objects:
+  - {id: wall, type: box, dimensions: [0.1, 2.0, 0.3], position: [0.0, 0.0, 0.15]}
+  - {id: pocket_n, type: box, dimensions: [0.75, 0.1, 0.3], position: [0.975, 0.245, 0.15]}
+  - {id: pocket_s, type: box, dimensions: [0.75, 0.1, 0.3], position: [0.975, -0.265, 0.15]}
+  - {id: pocket_e, type: box, dimensions: [0.1, 0.4, 0.3], position: [1.27, -0.01, 0.15]}
+)";
+
 // A wall through the whole workspace (y beyond +-2): x = 0 cuts it in two.
 const char* kCutScene = R"(
 frame: world
@@ -127,7 +139,7 @@ TEST(AngleChartSet, IsTheProblemComposedWithTheChart) {
   EXPECT_EQ(chart->toBase({0.3, -0.2, 1.0}), chart->toBase({0.3, -0.2, -1.0}));  // the seam
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> X(-1.9, 1.9), V(-1.0, 1.0), H(0.001, 0.1);
-  int groupsChecked = 0;
+  int groupsChecked = 0, derivativesChecked = 0;
   for (int k = 0; k < 200; ++k) {
     const std::vector<double> x{X(rng), X(rng), V(rng)};
     const std::vector<double> b = chart->toBase(x);
@@ -138,31 +150,33 @@ TEST(AngleChartSet, IsTheProblemComposedWithTheChart) {
     const auto q = P->space().toJointValues(b);
     EXPECT_NEAR(q[2], 4 * std::atan(x[2]), 1e-12);
     EXPECT_EQ(set->rhoAt(x.data()), base.rhoAt(b.data()));
-    // Values, gradients (central differences) and Hessians (differences of gradients).
-    for (int g = 0; g < set->numGroups(); ++g)
-      for (int l = 0; l < set->numLeaves(g); ++l) {
-        EXPECT_EQ(set->value(g, l, x.data()), base.value(g, l, b.data()));
+    // Leaf values are the base's; the pieces (smooth) have the chain rule's
+    // gradients (central differences) and Hessians (differences of gradients).
+    for (int g = 0; g < set->numGroups(); ++g) {
+      for (int l = 0; l < set->numLeaves(g); ++l) EXPECT_EQ(set->value(g, l, x.data()), base.value(g, l, b.data()));
+      for (int p = 0; p < set->numPieces(g); ++p) {
+        ASSERT_EQ(set->pieceValue(g, p, x.data()), base.pieceValue(g, p, b.data()));
         double grad[3], hess[9];
-        set->gradient(g, l, x.data(), grad);
-        set->hessian(g, l, x.data(), hess);
+        set->pieceGradient(g, p, x.data(), grad);
+        set->pieceHessian(g, p, x.data(), hess);
         const double h = 1e-6;
         for (int i = 0; i < 3; ++i) {
           std::vector<double> xp = x, xm = x;
           xp[i] += h;
           xm[i] -= h;
-          const double fd = (set->value(g, l, xp.data()) - set->value(g, l, xm.data())) / (2 * h);
+          const double fd = (set->pieceValue(g, p, xp.data()) - set->pieceValue(g, p, xm.data())) / (2 * h);
+          EXPECT_NEAR(grad[i], fd, 1e-6 * (1 + std::fabs(fd))) << "group " << g << " piece " << p << " axis " << i;
           double gp[3], gm[3];
-          set->gradient(g, l, xp.data(), gp);
-          set->gradient(g, l, xm.data(), gm);
-          // Leaves are piecewise smooth: compare where no kink is near (the
-          // differences then agree with the gradient on both sides).
-          if (std::fabs(fd - grad[i]) > 1e-5) continue;
+          set->pieceGradient(g, p, xp.data(), gp);
+          set->pieceGradient(g, p, xm.data(), gm);
           for (int j = 0; j < 3; ++j) {
             const double fd2 = (gp[j] - gm[j]) / (2 * h);
-            EXPECT_NEAR(hess[j * 3 + i], fd2, 1e-3 * (1 + std::fabs(fd2)));
+            EXPECT_NEAR(hess[j * 3 + i], fd2, 1e-4 * (1 + std::fabs(fd2)));
           }
+          ++derivativesChecked;
         }
       }
+    }
     // Enclosures over boxes around x hold the values at sampled points of the box.
     const double w = H(rng);
     const std::vector<Interval> box{Interval(x[0] - w, x[0] + w), Interval(x[1] - w, x[1] + w),
@@ -196,6 +210,84 @@ TEST(AngleChartSet, IsTheProblemComposedWithTheChart) {
     }
   }
   EXPECT_GT(groupsChecked, 0);
+  EXPECT_GT(derivativesChecked, 1000);
+}
+
+// The mapped box passed on to a base with a centred form of its own: a
+// smooth function of (x, c, s) on the circle c^2 + s^2 = 1, bounded by the
+// mean-value form over mapped boxes. Through the chart (x, v) its enclosures
+// hold every sampled value, and on small boxes they are tighter than the
+// natural enclosure over the lifted box.
+class CircleField final : public constraints::MinMaxSet {
+public:
+  int dimension() const override { return 3; }
+  const std::vector<Interval>& box() const override { return box_; }
+  int numEqualities() const override { return 1; }
+  int numGroups() const override { return 1; }
+  int numLeaves(int) const override { return 1; }
+  // f = x c + 0.5 s - 0.2 x^2 s
+  double value(int, int, const double* y) const override {
+    return y[0] * y[1] + 0.5 * y[2] - 0.2 * y[0] * y[0] * y[2];
+  }
+  void gradient(int, int, const double* y, double* g) const override {
+    g[0] = y[1] - 0.4 * y[0] * y[2];
+    g[1] = y[0];
+    g[2] = 0.5 - 0.2 * y[0] * y[0];
+  }
+  void hessian(int, int, const double* y, double* h) const override {
+    const double H[9] = {-0.4 * y[2], 1.0, -0.4 * y[0], 1.0, 0.0, 0.0, -0.4 * y[0], 0.0, 0.0};
+    std::copy(H, H + 9, h);
+  }
+  Interval bound(int, int, const Interval* y) const override {
+    return y[0] * y[1] + 0.5 * y[2] - 0.2 * algebra::sqr(y[0]) * y[2];
+  }
+  void gradientBound(int, int, const Interval* y, Interval* g) const override {
+    g[0] = y[1] - 0.4 * y[0] * y[2];
+    g[1] = y[0];
+    g[2] = 0.5 - 0.2 * algebra::sqr(y[0]);
+  }
+  void groupBoundsMapped(int group, const constraints::MappedBox& b, Interval* out) const override {
+    Interval g[3];
+    gradientBound(group, 0, b.hull, g);
+    Interval v = bound(group, 0, b.centre);
+    for (int k = 0; k < b.k; ++k) {
+      Interval slope(0.0);
+      for (int i = 0; i < 3; ++i) slope = slope + g[i] * b.map[i * b.k + k];
+      v = v + slope * Interval(-b.radius[k], b.radius[k]);
+    }
+    out[0] = algebra::intersect(v, bound(group, 0, b.hull));
+  }
+
+private:
+  std::vector<Interval> box_{Interval(-2.0, 2.0), Interval(-1.0, 1.0), Interval(-1.0, 1.0)};
+};
+
+TEST(AngleChartSet, PassesMappedBoxesOnInTheMeanValueForm) {
+  const AngleChartSet set(std::make_shared<CircleField>(), {{1, 2}});
+  ASSERT_EQ(set.dimension(), 2);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> X(-1.8, 1.8), V(-1.0, 1.0), W(0.001, 0.2);
+  double widthMapped = 0.0, widthNatural = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double x = X(rng), v = V(rng), w = W(rng);
+    const std::vector<Interval> box{Interval(x - w, x + w), Interval(std::max(-1.0, v - w), std::min(1.0, v + w))};
+    const constraints::OwnMappedBox own(box.data(), 2);
+    Interval mapped, natural;
+    set.groupBoundsMapped(0, own.box, &mapped);
+    set.groupBounds(0, box.data(), &natural);
+    for (int j = 0; j <= 10; ++j)
+      for (int i = 0; i <= 10; ++i) {
+        const double y[2] = {box[0].lo() + box[0].width() * i / 10, box[1].lo() + box[1].width() * j / 10};
+        const double f = set.value(0, 0, y);
+        ASSERT_TRUE(mapped.contains(f)) << "box " << k;
+        ASSERT_TRUE(natural.contains(f)) << "box " << k;
+      }
+    if (w < 0.02) {
+      widthMapped += mapped.width();
+      widthNatural += natural.width();
+    }
+  }
+  EXPECT_LT(widthMapped, 0.8 * widthNatural);
 }
 
 TEST(AngleChartSet, RejectsWhatItCannotChart) {
@@ -263,9 +355,9 @@ TEST(Se2Cells, ClosedRoomMatchesFloodFill) {
 
 // theta from 3.0 to -3.0 round the wall's end: the short way turns through
 // pi (0.28 rad), the joint values run on past pi, and the trajectory ends at
-// the goal's pose, -3.0 + 2 pi.
+// the goal's pose, -3.0 + 2 pi (turning on to -3.0 itself would hit the post).
 TEST(Se2Cells, PathsTurnTheShortWayAcrossTheSeam) {
-  const auto P = se2(kWallScene, "wall");
+  const auto P = se2(kWallPostScene, "wall_post");
   RoadmapServiceOptions opt;
   opt.cacheDir.clear();
   opt.planner = "roadmap";  // resolves to the cells of the chart
@@ -274,6 +366,9 @@ TEST(Se2Cells, PathsTurnTheShortWayAcrossTheSeam) {
   collision::PathChecker checker(P);
   const std::vector<double> start{-1.0, 0.0, 3.0}, goal{1.0, 0.0, -3.0};
   EXPECT_TRUE(checker.checkJointValues(start, goal, collision::Interpolation::JointLinear).colliding);
+  const std::vector<double> wound{goal[0], goal[1], goal[2] + 2 * M_PI};
+  EXPECT_TRUE(checker.checkJointValues(wound, goal, collision::Interpolation::JointLinear).colliding)
+      << "the full turn at the goal must hit the post";
   PlanOptions po;
   po.cellQuery.maxSeconds = 10;
   po.cellQuery.maxRefineCells = 400000;

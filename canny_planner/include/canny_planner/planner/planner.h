@@ -69,8 +69,10 @@ struct PlanOptions {
   /// High-DOF spaces (RoadmapHandle::freeways): the tracing's time cap (s;
   /// 0 = the planner's own option), counted from the start of plan(). Beside
   /// a cell decomposition (a charted space) the tracer runs after the cells'
-  /// first refinement, with that cap less half of cellQueryExtraSeconds; the
-  /// further refinement keeps the other half [0, 3600].
+  /// first refinement, with that cap less the slice search's time and half
+  /// of cellQueryExtraSeconds (the further refinement keeps the other half),
+  /// so the request stays within the cap; with 0 there, as long as
+  /// cellQuery.maxSeconds [0, 3600].
   double freewaySeconds = 0.0;
   const std::atomic<bool>* cancel = nullptr;
 };

@@ -45,7 +45,9 @@ struct CircleChart {
 /// CircleChart's ranges) are the base's composed with the chart; a mapped box
 /// passes on as the base's mapped box whose map rows of c and s are the
 /// enclosures of c' and s' over the hull times the row of v (a mean-value
-/// form), so the base's centred forms apply. Each v axis is periodic().
+/// form), so a base's centred forms apply where it has them (the Constraints
+/// of a planar joint have none: they bound over the hull). Each v axis is
+/// periodic().
 class AngleChartSet final : public constraints::ChartedSet {
 public:
   /// `circles`: base coordinate pairs (c, s).
