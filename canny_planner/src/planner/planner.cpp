@@ -603,16 +603,14 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       ok = exec.cover(path, w);
     }
     if (ok) {
-      // toJointValues round trip: end exactly at the requested goal, and start
-      // exactly at the requested start (a joint beyond (-pi, pi] comes back
-      // wound differently: the first segment is certified again from it). A
-      // path across a circle's seam ends at the goal's configuration whole
+      // End exactly at the requested goal (the toJointValues round trip of
+      // its coordinates may differ in the last bits); the start is exact
+      // already (cover() and append() go on from w[0] = start as requested).
+      // A path across a circle's seam ends at the goal's configuration whole
       // turns from the requested angle (the same pose: going back to that
       // angle would turn the long way).
       w.back() = space.windNear(goal, w.back());
       if (w.size() >= 2 && !exec.certified(w[w.size() - 2], w.back())) ok = false;
-      const Joints from = space.toJointValues(toStd(path.front()));
-      if (ok && w.size() >= 2 && distance(from, start) > 1e-12 && !exec.certified(start, w[1])) ok = false;
     }
     if (!ok) return false;
     if (followDiagram && !cancelled(opt) && exec.certified(start, goal)) {

@@ -233,19 +233,35 @@ double AngleChartSet::rhoAt(const double* x) const {
   return base_->rhoAt(b.data());
 }
 
-void AngleChartSet::gradient(int group, int leaf, const double* x, double* grad) const {
+void AngleChartSet::gradientVia(PointDerivative g, int group, int j, const double* x, double* grad) const {
   const std::vector<double> b = lift(x);
   std::vector<double> gb(nb_);
-  base_->gradient(group, leaf, b.data(), gb.data());
+  (base_.get()->*g)(group, j, b.data(), gb.data());
   compose(x, gb.data(), nullptr, grad, nullptr);
 }
 
-void AngleChartSet::hessian(int group, int leaf, const double* x, double* hess) const {
+void AngleChartSet::hessianVia(PointDerivative g, PointDerivative h, int group, int j, const double* x,
+                               double* hess) const {
   const std::vector<double> b = lift(x);
   std::vector<double> gb(nb_), hb(static_cast<size_t>(nb_) * nb_), grad(n_);
-  base_->gradient(group, leaf, b.data(), gb.data());
-  base_->hessian(group, leaf, b.data(), hb.data());
+  (base_.get()->*g)(group, j, b.data(), gb.data());
+  (base_.get()->*h)(group, j, b.data(), hb.data());
   compose(x, gb.data(), hb.data(), grad.data(), hess);
+}
+
+void AngleChartSet::gradientBoundVia(BoxDerivative g, int group, int j, const Interval* box, Interval* grad) const {
+  const std::vector<Interval> b = lift(box);
+  std::vector<Interval> gb(nb_);
+  (base_.get()->*g)(group, j, b.data(), gb.data());
+  composeBound(box, gb.data(), grad);
+}
+
+void AngleChartSet::gradient(int group, int leaf, const double* x, double* grad) const {
+  gradientVia(&MinMaxSet::gradient, group, leaf, x, grad);
+}
+
+void AngleChartSet::hessian(int group, int leaf, const double* x, double* hess) const {
+  hessianVia(&MinMaxSet::gradient, &MinMaxSet::hessian, group, leaf, x, hess);
 }
 
 Interval AngleChartSet::bound(int group, int leaf, const Interval* box) const {
@@ -254,10 +270,7 @@ Interval AngleChartSet::bound(int group, int leaf, const Interval* box) const {
 }
 
 void AngleChartSet::gradientBound(int group, int leaf, const Interval* box, Interval* grad) const {
-  const std::vector<Interval> b = lift(box);
-  std::vector<Interval> gb(nb_);
-  base_->gradientBound(group, leaf, b.data(), gb.data());
-  composeBound(box, gb.data(), grad);
+  gradientBoundVia(&MinMaxSet::gradientBound, group, leaf, box, grad);
 }
 
 void AngleChartSet::groupBounds(int group, const Interval* box, Interval* out) const {
@@ -277,18 +290,11 @@ double AngleChartSet::pieceValue(int group, int piece, const double* x) const {
 }
 
 void AngleChartSet::pieceGradient(int group, int piece, const double* x, double* grad) const {
-  const std::vector<double> b = lift(x);
-  std::vector<double> gb(nb_);
-  base_->pieceGradient(group, piece, b.data(), gb.data());
-  compose(x, gb.data(), nullptr, grad, nullptr);
+  gradientVia(&MinMaxSet::pieceGradient, group, piece, x, grad);
 }
 
 void AngleChartSet::pieceHessian(int group, int piece, const double* x, double* hess) const {
-  const std::vector<double> b = lift(x);
-  std::vector<double> gb(nb_), hb(static_cast<size_t>(nb_) * nb_), grad(n_);
-  base_->pieceGradient(group, piece, b.data(), gb.data());
-  base_->pieceHessian(group, piece, b.data(), hb.data());
-  compose(x, gb.data(), hb.data(), grad.data(), hess);
+  hessianVia(&MinMaxSet::pieceGradient, &MinMaxSet::pieceHessian, group, piece, x, hess);
 }
 
 Interval AngleChartSet::pieceBound(int group, int piece, const Interval* box) const {
@@ -297,10 +303,7 @@ Interval AngleChartSet::pieceBound(int group, int piece, const Interval* box) co
 }
 
 void AngleChartSet::pieceGradientBound(int group, int piece, const Interval* box, Interval* grad) const {
-  const std::vector<Interval> b = lift(box);
-  std::vector<Interval> gb(nb_);
-  base_->pieceGradientBound(group, piece, b.data(), gb.data());
-  composeBound(box, gb.data(), grad);
+  gradientBoundVia(&MinMaxSet::pieceGradientBound, group, piece, box, grad);
 }
 
 void AngleChartSet::groupBoundsMapped(int group, const constraints::MappedBox& b, Interval* out) const {

@@ -102,6 +102,13 @@ private:
   /// hess is not null) at lift(x).
   void compose(const double* x, const double* gb, const double* hb, double* grad, double* hess) const;
   void composeBound(const algebra::Interval* box, const algebra::Interval* gb, algebra::Interval* grad) const;
+  /// The chain rule over one of the base's derivatives of leaf or piece j
+  /// (gradient / hessian, or their piece forms; gradient bounds).
+  using PointDerivative = void (constraints::MinMaxSet::*)(int, int, const double*, double*) const;
+  using BoxDerivative = void (constraints::MinMaxSet::*)(int, int, const algebra::Interval*, algebra::Interval*) const;
+  void gradientVia(PointDerivative g, int group, int j, const double* x, double* grad) const;
+  void hessianVia(PointDerivative g, PointDerivative h, int group, int j, const double* x, double* hess) const;
+  void gradientBoundVia(BoxDerivative g, int group, int j, const algebra::Interval* box, algebra::Interval* grad) const;
 
   std::shared_ptr<const constraints::MinMaxSet> base_;
   std::vector<std::pair<int, int>> circles_;
