@@ -62,8 +62,9 @@ inline void expectExecutedSegmentsFree(const collision::PathChecker& checker,
 
 /// Brute-force components of a grid of joint values (flood fill over the
 /// cells whose centre is free, neighbours across faces: 4 in two joints, 6
-/// in three); labels per cell, -1 when not free. Cells are numbered with the
-/// last joint fastest.
+/// in three; across [lo, hi] on the axes marked `periodic`, a whole turn);
+/// labels per cell, -1 when not free. Cells are numbered with the last joint
+/// fastest.
 struct Grid {
   int n = 0;
   std::vector<std::vector<double>> joints;  // per cell
@@ -71,7 +72,8 @@ struct Grid {
   int components = 0;
 };
 
-inline Grid floodFill(const constraints::Constraints& P, const std::vector<double>& lo, const std::vector<double>& hi, int n) {
+inline Grid floodFill(const constraints::Constraints& P, const std::vector<double>& lo, const std::vector<double>& hi, int n,
+                      const std::vector<bool>& periodic = {}) {
   const int d = static_cast<int>(lo.size());
   int cells = 1;
   for (int k = 0; k < d; ++k) cells *= n;
@@ -80,11 +82,13 @@ inline Grid floodFill(const constraints::Constraints& P, const std::vector<doubl
   g.joints.resize(cells);
   g.label.assign(cells, -1);
   std::vector<char> free(cells, 0);
+  constraints::EvaluationWorkspace ws;
   for (int c = 0; c < cells; ++c) {
     std::vector<double> q(d);
     for (int k = d - 1, r = c; k >= 0; --k, r /= n) q[k] = lo[k] + (hi[k] - lo[k]) * (r % n + 0.5) / n;
     g.joints[c] = q;
-    free[c] = P.evaluate(P.space().toCoordinates(q)).free;
+    const std::vector<double> x = P.space().toCoordinates(q);
+    free[c] = P.isFree(x.data(), ws);
   }
   for (int s = 0; s < cells; ++s) {
     if (!free[s] || g.label[s] >= 0) continue;
@@ -95,9 +99,12 @@ inline Grid floodFill(const constraints::Constraints& P, const std::vector<doubl
       stack.pop_back();
       for (int k = 0, stride = cells / n; k < d; ++k, stride /= n) {
         const int at = c / stride % n;
+        const bool wraps = k < static_cast<int>(periodic.size()) && periodic[k];
         for (int step : {-1, 1}) {
-          if (at + step < 0 || at + step >= n) continue;
-          const int nb = c + step * stride;
+          int to = at + step;
+          if (wraps) to = (to + n) % n;
+          if (to < 0 || to >= n) continue;
+          const int nb = c + (to - at) * stride;
           if (free[nb] && g.label[nb] < 0) {
             g.label[nb] = g.components;
             stack.push_back(nb);

@@ -305,15 +305,15 @@ TEST(AngleChartSet, RejectsWhatItCannotChart) {
   EXPECT_EQ(effectivePlanner(*P, "roadmap"), "cells");
 }
 
-// Components against a flood fill of an (x, y, theta) grid: "no path" between
-// the room and the outside, paths within each (certified, as executed).
-TEST(Se2Cells, ClosedRoomMatchesFloodFill) {
-  const auto P = se2(kRoomScene, "room");
-  const Grid g = floodFill(*P, {-2.0, -2.0, -M_PI}, {2.0, 2.0, M_PI}, 40);
-  ASSERT_EQ(g.components, 2);
-  // The room's component is the one at the centre.
-  const int room = g.label[(20 * 40 + 20) * 40 + 20];
-  ASSERT_GE(room, 0);
+// Components against a flood fill of an (x, y, theta) grid, theta periodic:
+// the grid's component count, then for every pair of its components (a
+// component with itself included) queries between random cells of them: a
+// certified path inside one (certified again as executed, wound across the
+// seam by the planner), "no path" across.
+void expectComponentsOfFloodFill(const std::shared_ptr<const constraints::Constraints>& P, const std::string& what,
+                                 int n, int components, int queriesPerPair, unsigned seed) {
+  const Grid g = floodFill(*P, {-2.0, -2.0, -M_PI}, {2.0, 2.0, M_PI}, n, {false, false, true});
+  ASSERT_EQ(g.components, components);
   RoadmapServiceOptions opt;
   opt.cacheDir.clear();
   opt.planner = "cells";
@@ -324,33 +324,48 @@ TEST(Se2Cells, ClosedRoomMatchesFloodFill) {
   CellQueryOptions qo;
   qo.maxSeconds = 60;
   qo.maxRefineCells = 2000000;
-  std::mt19937 rng(3);
-  std::vector<int> in, out;
-  for (int c : freeCells(g)) (g.label[c] == room ? in : out).push_back(c);
-  ASSERT_FALSE(in.empty());
+  std::mt19937 rng(seed);
+  std::vector<std::vector<int>> of(components);
+  for (int c : freeCells(g)) of[g.label[c]].push_back(c);
   auto any = [&](const std::vector<int>& from) {
     return from[std::uniform_int_distribution<size_t>(0, from.size() - 1)(rng)];
   };
-  // Two queries inside the room, two out of it, two within the outside.
-  for (int k = 0; k < 6; ++k) {
-    const int a = k < 4 ? any(in) : any(out), b = k < 2 ? any(in) : any(out);
-    const bool ra = g.label[a] == room, rb = g.label[b] == room;
-    SCOPED_TRACE((ra && rb ? "inside" : ra != rb ? "across" : "outside") + std::string(" query ") + std::to_string(k));
-    const auto s = P->space().toCoordinates(g.joints[a]), t = P->space().toCoordinates(g.joints[b]);
-    const CellQueryResult r = h.cells->query(s, t, checker, qo, h.cellWorkspace.get());
-    if (ra != rb) {
-      EXPECT_EQ(r.status, CellQueryStatus::ProvenNoPath) << r.reason;
-      continue;
-    }
-    ASSERT_EQ(r.status, CellQueryStatus::PathFound) << r.reason;
-    EXPECT_EQ(r.path.front(), s);
-    EXPECT_EQ(r.path.back(), t);
-    // The planner's certification as executed, wound across the seam.
-    const PlanResult pr = plan(*P, h, checker, g.joints[a], g.joints[b], PlanOptions{});
-    ASSERT_EQ(pr.status, PlanStatus::Success) << pr.message;
-    EXPECT_TRUE(pr.certified);
-    expectExecutedSegmentsFree(checker, pr.waypoints, "room");
-  }
+  for (int i = 0; i < components; ++i)
+    for (int j = i; j < components; ++j)
+      for (int k = 0; k < queriesPerPair; ++k) {
+        const int a = any(of[i]), b = any(of[j]);
+        SCOPED_TRACE("components " + std::to_string(i) + " and " + std::to_string(j) + ", query " + std::to_string(k));
+        const auto s = P->space().toCoordinates(g.joints[a]), t = P->space().toCoordinates(g.joints[b]);
+        const CellQueryResult r = h.cells->query(s, t, checker, qo, h.cellWorkspace.get());
+        if (i != j) {
+          EXPECT_EQ(r.status, CellQueryStatus::ProvenNoPath) << r.reason;
+          continue;
+        }
+        ASSERT_EQ(r.status, CellQueryStatus::PathFound) << r.reason;
+        EXPECT_EQ(r.path.front(), s);
+        EXPECT_EQ(r.path.back(), t);
+        const PlanResult pr = plan(*P, h, checker, g.joints[a], g.joints[b], PlanOptions{});
+        ASSERT_EQ(pr.status, PlanStatus::Success) << pr.message;
+        EXPECT_TRUE(pr.certified);
+        expectExecutedSegmentsFree(checker, pr.waypoints, what);
+      }
+}
+
+// The closed room: the room and the outside, resolved by a 0.1 m grid.
+TEST(Se2Cells, ClosedRoomMatchesFloodFill) {
+  expectComponentsOfFloodFill(se2(kRoomScene, "room"), "room", 40, 2, 2, 3);
+}
+
+// The bench's maze and bug trap (config/scenes/bench): the corridors or the
+// trap with the world round them, and the sealed room. Their gaps are either
+// closed or wider than the pentagon, so grids from 40 to 240 cells a side
+// all find these two components.
+TEST(Se2Cells, BenchMazeMatchesFloodFill) {
+  expectComponentsOfFloodFill(loadProblem("se2_polygon.urdf", "bench/se2_maze.yaml"), "maze", 64, 2, 3, 5);
+}
+
+TEST(Se2Cells, BenchBugTrapMatchesFloodFill) {
+  expectComponentsOfFloodFill(loadProblem("se2_polygon.urdf", "bench/se2_bugtrap.yaml"), "bug trap", 64, 2, 3, 7);
 }
 
 // theta from 3.0 to -3.0 round the wall's end: the short way turns through
