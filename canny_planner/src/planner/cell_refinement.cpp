@@ -21,6 +21,14 @@ constexpr int kMaxDepth = 20;
 /// already proven free and stay off the thin undecided band along the
 /// C-obstacle boundary, which refinement narrows but never clears.
 constexpr double kUndecidedCost = 2.0;
+/// ... and this many times that again when rho <= 0 at its centre (in
+/// floating point: it only steers). Such a cell mostly lies across a wall;
+/// without this the channel crossed walls round after round, each crossing
+/// refined away before the search went round (measured with `make bench`'s
+/// queries within 1 s: the SE(2) bug trap 28 of 37 feasible instead of 37,
+/// median 0.35 s instead of 0.006 s; planar_3r_narrow 43 of 50 instead of
+/// 50; factors 10 and 100 less good; docs/cell_decomposition.md).
+constexpr double kBlockedCentreCost = 30.0;
 /// Search steps between looks at the clock and the cancel flag.
 constexpr int kClockStride = 128;
 /// Free cells gathered around a point before the nearest are tried as links.
@@ -174,6 +182,7 @@ void CellRefiner::materialize(int c) {
     Cell ch = child(parent, k);
     ch.built = cd_.nodes_[parent.built].firstChild + k;
     if (cd_.nodes_[ch.built].firstChild < 0) ch.kind = cd_.leaves_[cd_.nodes_[ch.built].leaf].kind;
+    if (ch.kind == CellDecomposition::Undecided) ch.midBlocked = !(set_.rhoAt(ch.mid) > 0.0);
     cells_.push_back(ch);
   }
   cells_[c].firstChild = first;
@@ -268,6 +277,8 @@ bool CellRefiner::split(int c) {
     const Kind kind = classifyBox(set_, b.data(), groups.data(), static_cast<int>(groups.size()), true, kept, scratch_);
     ++classified_;
     cells_[id].kind = kind;
+    if (kind == CellDecomposition::Undecided)
+      cells_[id].midBlocked = !(centreValue(cells_[id], kept.data(), static_cast<int>(kept.size())) > 0.0);
     cells_[id].groupsBegin = static_cast<int>(pool_.size());
     pool_.insert(pool_.end(), kept.begin(), kept.end());
     cells_[id].groupsEnd = static_cast<int>(pool_.size());
@@ -432,10 +443,22 @@ std::vector<int> CellRefiner::channel(int s, int g, const std::vector<double>& g
   return path;
 }
 
+double CellRefiner::centreValue(const Cell& x, const int* groups, int count) const {
+  double rho = HUGE_VAL;
+  for (int k = 0; k < count; ++k) {
+    const int g = groups[k];
+    double best = -HUGE_VAL;
+    for (int l = 0; l < set_.numLeaves(g) && !(best > rho); ++l) best = std::max(best, set_.value(g, l, x.mid));
+    rho = std::min(rho, best);
+  }
+  return rho;
+}
+
 double CellRefiner::undecidedCost(int c) const {
   int level = depth_;
   for (int size = cells_[c].size; size > 1; size >>= 1) --level;
-  return magic::kUndecidedCost + std::max(0, level - cd_.depth_);
+  return (magic::kUndecidedCost + std::max(0, level - cd_.depth_)) *
+         (cells_[c].midBlocked ? magic::kBlockedCentreCost : 1.0);
 }
 
 bool CellRefiner::connected(int s, int g) {

@@ -74,6 +74,7 @@ private:
     int groupsBegin = 0, groupsEnd = 0;  ///< undecided groups (into pool_)
     bool groupsKnown = false;
     double mid[3] = {0, 0, 0};  ///< centre (algebraic coordinates)
+    bool midBlocked = false;    ///< undecided, with rho <= 0 at the centre (floating point: steers only)
   };
 
   bool isLeaf(int c) const;
@@ -113,6 +114,8 @@ private:
   /// A free cell near the point of cell c reached by a certified segment, or -1.
   int link(const std::vector<double>& x, int c, const collision::PathChecker& checker);
   bool overBudget() const;
+  /// rho at the centre over the given groups (the others are proven positive there), floating point.
+  double centreValue(const Cell& x, const int* groups, int count) const;
   /// Cost per unit length of crossing an undecided cell (deeper costs more).
   double undecidedCost(int c) const;
 
