@@ -284,6 +284,10 @@ void Constraints::indexWitnesses() {
     }
     for (const auto& p : candidates)
       if (inside(X, p)) witnesses_[i].push_back(p);
+    // The vertices, ends of chords (a vertex inside an obstacle means the
+    // piece's interior near it is inside too).
+    if (!witnesses_[i].empty())
+      for (const auto& v : X.vertices) witnesses_[i].push_back(v);
   }
 }
 

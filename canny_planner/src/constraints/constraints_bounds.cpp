@@ -1,6 +1,7 @@
 // Derivatives, interval bounds, equalities and the broad phase of
 // Constraints (the MinMaxSet side; see constraints.h).
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 
 #include "canny_planner/algebra/dual.h"
@@ -605,23 +606,48 @@ using detail::transformsAt;
 
 bool Constraints::provenOverlap(int group, const Interval* box) const {
   const PairSpec& p = pairs_.at(group);
-  if (p.self || witnesses_.empty() || witnesses_[p.robotPiece].empty()) return false;
+  if (p.self || witnesses_.empty()) return false;
+  const std::vector<Eigen::Vector3d>& points = witnesses_[p.robotPiece];
+  if (points.empty()) return false;
   const geometry::Polyhedron& O = obstacles_[p.other].shape;
-  if (!O.convex) return false;
+  const int nf = static_cast<int>(O.faces.size());
+  if (!O.convex || nf == 0 || nf > 63) return false;
   const HTransform<Interval>& X = transformsAt<Interval>(space_, box, dimension(), seedValues<Interval>)
                                       [robot_[p.robotPiece].body];
-  for (const Eigen::Vector3d& w : witnesses_[p.robotPiece]) {
-    // n . (M w + t) / W < c  <=>  n . (M w + t) - c W < 0, as W > 0.
-    const cspace::Vec3<Interval> y = X.apply(w);
-    bool inside = true;
-    for (const geometry::Face& f : O.faces) {
-      const Interval s = y.x * f.normal.x() + y.y * f.normal.y() + y.z * f.normal.z() - X.w * f.offset;
-      if (!(s.hi() < 0.0)) {
-        inside = false;
-        break;
-      }
+  // Per point, the faces it is strictly below over the whole box:
+  // n . (M w + t) / W < c  <=>  n . (M w + t) - c W < 0, as W > 0.
+  const std::uint64_t all = (std::uint64_t{1} << nf) - 1;
+  std::uint64_t below[64];
+  const int np = std::min<int>(static_cast<int>(points.size()), 64);
+  for (int k = 0; k < np; ++k) {
+    const cspace::Vec3<Interval> y = X.apply(points[k]);
+    std::uint64_t m = 0;
+    for (int f = 0; f < nf; ++f) {
+      const geometry::Face& F = O.faces[f];
+      const Interval s = y.x * F.normal.x() + y.y * F.normal.y() + y.z * F.normal.z() - X.w * F.offset;
+      if (s.hi() < 0.0) m |= std::uint64_t{1} << f;
     }
-    if (inside) return true;
+    if (m == all) return true;  // the point itself
+    below[k] = m;
+  }
+  // A chord: for opposite faces f, h (n_h = -n_f), a point below every face
+  // but h and another below every face but f. At each configuration the
+  // segment between them lies in the robot piece (convex) and below every
+  // other face (linear), and s_f + s_h = -(c_f + c_h) W < 0 along it, while
+  // s_f < 0 at the first end and s_h < 0 at the second: s_f passes through
+  // (-(c_f + c_h) W, 0), where both are < 0, so a point of the segment is
+  // strictly inside the obstacle (a robot straddling a wall).
+  const std::vector<int>& opposite = obstacleOpposite_[p.other];
+  for (int h = 0; h < nf; ++h) {
+    const int f = opposite[h];
+    if (f == h) continue;
+    const std::uint64_t butH = all & ~(std::uint64_t{1} << h), butF = all & ~(std::uint64_t{1} << f);
+    bool first = false, second = false;
+    for (int k = 0; k < np && !(first && second); ++k) {
+      first = first || (below[k] & butH) == butH;
+      second = second || (below[k] & butF) == butF;
+    }
+    if (first && second) return true;
   }
   return false;
 }

@@ -34,8 +34,9 @@ namespace magic {
 /// critical values at joins of silhouette curves; 7: joins marked as such, no
 /// second critical point at a trace's end event; 8: centred forms of the
 /// wedge form's pieces over mapped boxes; 9: cells classified with the
-/// centred form where the natural enclosure leaves a pair undecided).
-constexpr int kBuildVersion = 9;
+/// centred form where the natural enclosure leaves a pair undecided; 10:
+/// cells blocked by chords of the robot across an obstacle).
+constexpr int kBuildVersion = 10;
 } // namespace magic
 
 std::string hex(std::uint64_t v) {

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "canny_planner/constraints/disjunctive_form.h"
+#include "canny_planner/geometry/scene_loader.h"
 #include "oracle_scene.h"
 
 using namespace canny;
@@ -200,6 +201,59 @@ TEST_P(Oracle, WitnessOfOverlapHoldsForFcl) {
   if (name == "se2_polygon" || name == "planar_2r") {
     EXPECT_GT(witnessed, 0) << name;
   }
+}
+
+// A chord of the robot across a thin wall: the pentagon (x from -0.2 to 0.25
+// about its centre at theta = 0) over boxes of configurations around a wall
+// 0.02 thick at x = 0. Across a box 0.06 wide in x every point of the robot
+// moves 0.06, more than the wall is thick, so no point stays inside it:
+// only a chord proves the overlap. FCL confirms it at points of the box; a
+// box where the robot clears the wall at some configurations is not proven.
+TEST(Witness, ChordOfARobotAcrossAThinWall) {
+  auto cs = fixtures::loadSpace("se2_polygon");
+  const geometry::Scene scene = geometry::loadSceneString(R"(
+frame: world
+objects:
+  - {id: wall, type: box, dimensions: [0.02, 2.0, 0.3], position: [0.0, 0.0, 0.15]}
+)", ".", "thin_wall");
+  auto con = Constraints::build(cs, scene);
+  ASSERT_EQ(con->numGroups(), 1);
+  auto robotGeom = fixtures::toFcl(con->robotPieces()[0].shape);
+  auto wallGeom = fixtures::toFcl(con->obstaclePieces()[0].shape);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  // The coordinate box of joint values x in [x0, x1], |y| <= 0.01, |theta| <= 0.05, and points of it.
+  auto proven = [&](double x0, double x1, bool expectOverlap) {
+    std::vector<std::vector<double>> points;
+    for (int k = 0; k < 200; ++k) {
+      const double th = k == 0 ? 0.0 : -0.05 + 0.1 * U(rng);
+      points.push_back(cs->toCoordinates({x0 + (x1 - x0) * U(rng), -0.01 + 0.02 * U(rng), th}));
+    }
+    for (double x : {x0, x1})
+      for (double y : {-0.01, 0.01})
+        for (double th : {-0.05, 0.05}) points.push_back(cs->toCoordinates({x, y, th}));
+    const int n = con->dimension();
+    std::vector<algebra::Interval> box(n);
+    for (int i = 0; i < n; ++i) {
+      double lo = points[0][i], hi = lo;
+      for (const auto& q : points) lo = std::min(lo, q[i]), hi = std::max(hi, q[i]);
+      box[i] = algebra::Interval(lo, hi);
+    }
+    const bool overlap = con->provenOverlap(0, box.data());
+    EXPECT_EQ(overlap, expectOverlap) << "x in [" << x0 << ", " << x1 << "]";
+    if (!overlap) return;
+    for (const auto& q : points) {
+      std::vector<cspace::HTransform<double>> X;
+      cs->bodyTransformsAt(q.data(), X);
+      fcl::CollisionObjectd a(robotGeom, fixtures::toFclPose(X[con->robotPieces()[0].body]));
+      fcl::CollisionObjectd b(wallGeom, fcl::Transform3d::Identity());
+      EXPECT_LT(fclSignedDistance(a, b), 0.0);
+    }
+  };
+  proven(-0.03, 0.03, true);  // straddling, centred
+  proven(0.12, 0.18, true);   // the west vertices beyond the wall, the centre east of it
+  proven(0.15, 0.30, false);  // at x = 0.3 the robot clears the wall
+  proven(0.5, 0.56, false);   // beside it
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, Oracle,

@@ -278,11 +278,14 @@ public:
   algebra::Interval equalityBound(int k, const algebra::Interval* box) const override;
   void equalityGradientBound(int k, const algebra::Interval* box, algebra::Interval* grad) const override;
   void candidateGroups(const algebra::Interval* box, std::vector<int>& out) const override;
-  /// A witness of overlap: a point fixed inside the robot piece (its vertex
-  /// centroid, the point of its body's joint axis nearest that, or the point
-  /// halfway between) whose position over the whole box lies strictly inside
-  /// the obstacle piece (below every face's plane, in interval arithmetic).
-  /// Robot/obstacle pairs of convex pieces; false for self pairs.
+  /// A witness of overlap, in interval arithmetic over the whole box: a
+  /// point fixed in the robot piece (its vertex centroid, the point of its
+  /// body's joint axis nearest that, the point halfway between, a vertex)
+  /// strictly inside the obstacle piece (below every face's plane); or a
+  /// chord, two such points on either side of a pair of opposite faces and
+  /// strictly below all the others, which then crosses the obstacle (a
+  /// robot straddling a wall). Robot/obstacle pairs of convex pieces; false
+  /// for self pairs.
   bool provenOverlap(int group, const algebra::Interval* box) const override;
   std::string leafName(int group, int leaf) const override;
   /// Name of a primitive of a group ("type A face 2 of link1/collision0, vertex 5 of table/box").
@@ -378,7 +381,8 @@ private:
   /// once for the shapes by indexOppositeFaces().
   std::vector<std::vector<int>> robotOpposite_, obstacleOpposite_;
   void indexOppositeFaces();
-  /// Per robot piece: the points provenOverlap() tries (body frame, strictly inside).
+  /// Per robot piece: the points provenOverlap() tries (body frame): those
+  /// strictly inside, then the vertices (none when nothing is inside).
   std::vector<std::vector<Eigen::Vector3d>> witnesses_;
   void indexWitnesses();
   std::vector<PairSpec> pairs_;

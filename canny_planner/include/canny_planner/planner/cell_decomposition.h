@@ -12,9 +12,10 @@
 ///    on the whole closed box),
 ///  - blocked when some group has every leaf's upper bound < 0 (rho < 0 on the
 ///    closed box) or a witness of overlap over the box (MinMaxSet::
-///    provenOverlap: a point of the robot piece inside the obstacle, which
-///    decides the inside of a long wall that a turning robot crosses, where
-///    the leaves' enclosures stay wide), or when an equality enclosure
+///    provenOverlap: a point of the robot piece inside the obstacle, or a
+///    chord of the piece crossing it, which decides the inside of a long
+///    wall that a turning robot crosses, where the leaves' enclosures stay
+///    wide), or when an equality enclosure
 ///    excludes 0 (no manifold point),
 ///  - undecided otherwise, at maxDepth or when the leaf budget is spent.
 /// Groups proven free over a box are dropped for its children, so the work
