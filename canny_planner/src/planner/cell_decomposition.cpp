@@ -62,6 +62,13 @@ double CellDecomposition::coord(int axis, long k) const {
 
 void CellDecomposition::adopt(std::shared_ptr<const constraints::Constraints> problem,
                               std::shared_ptr<const constraints::MinMaxSet> set, const char* who) {
+  if (!problem) {  // a set alone (buildSet)
+    set_ = std::move(set);
+    dim_ = set_->dimension();
+    periodic_.assign(dim_, 0);
+    for (int i = 0; i < dim_; ++i) periodic_[i] = set_->periodic(i);
+    return;
+  }
   if (!set) set = problem;
   chart_ = dynamic_cast<const constraints::ChartedSet*>(set.get());
   if (chart_ ? chart_->baseDimension() != problem->dimension()
@@ -94,6 +101,24 @@ std::shared_ptr<const CellDecomposition> CellDecomposition::build(
     std::shared_ptr<const constraints::Constraints> problem, const CellOptions& options,
     std::shared_ptr<const constraints::MinMaxSet> set) {
   if (!problem) throw Error("CellDecomposition::build: null problem");
+  return construct(std::move(problem), options, std::move(set));
+}
+
+std::shared_ptr<const CellDecomposition> CellDecomposition::buildSet(std::shared_ptr<const constraints::MinMaxSet> set,
+                                                                     const CellOptions& options) {
+  if (!set) throw Error("CellDecomposition::buildSet: null set");
+  return construct(nullptr, options, std::move(set));
+}
+
+int CellDecomposition::openComponent(const std::vector<double>& x) const {
+  if (static_cast<int>(x.size()) != dim_) return -1;
+  const int leaf = locate(x);
+  return leaf < 0 ? -1 : openComp_[leaf];
+}
+
+std::shared_ptr<const CellDecomposition> CellDecomposition::construct(
+    std::shared_ptr<const constraints::Constraints> problem, const CellOptions& options,
+    std::shared_ptr<const constraints::MinMaxSet> set) {
   std::shared_ptr<CellDecomposition> cd(new CellDecomposition());
   cd->adopt(std::move(problem), std::move(set), "build");
   const int d = cd->dim_;
@@ -296,6 +321,7 @@ int CellDecomposition::locate(const std::vector<double>& x) const {
 CellQueryResult CellDecomposition::query(const std::vector<double>& startQ, const std::vector<double>& goalQ,
                                          const collision::PathChecker& checker,
                                          const CellQueryOptions& options, CellQueryWorkspace* workspace) const {
+  if (!problem_) throw Error("CellDecomposition::query: a decomposition of a set alone (buildSet) has no problem");
   for (const auto* v : {&startQ, &goalQ}) {
     const char* what = v == &startQ ? "start" : "goal";
     if (static_cast<int>(v->size()) != problem_->dimension())
@@ -381,6 +407,7 @@ long CellQueryWorkspace::cells() const {
 }
 
 std::string CellDecomposition::serialize() const {
+  if (!problem_) throw Error("CellDecomposition::serialize: a decomposition of a set alone (buildSet) has no problem");
   std::ostringstream os;
   os << magic::kHeader << "\n";
   os << "hash " << problem_->contentHash() << "\n";

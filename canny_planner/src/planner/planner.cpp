@@ -1,5 +1,6 @@
 #include "canny_planner/planner/planner.h"
 #include "canny_planner/planner/separating_slice.h"
+#include "canny_planner/planner/workspace_separation.h"
 
 #include <algorithm>
 #include <chrono>
@@ -382,6 +383,14 @@ void summarize(ExecutedPath& exec, PlanResult& r) {
   r.clearance = std::isfinite(minRho) ? minRho : 0.0;
 }
 
+/// "(x, y, z)" in metres, millimetre precision.
+std::string formatPoint(const Eigen::Vector3d& p) {
+  char buf[96];
+  auto v = [](double x) { return std::abs(x) < 5e-4 ? 0.0 : x; };  // no "-0.000"
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", v(p.x()), v(p.y()), v(p.z()));
+  return buf;
+}
+
 /// "joint1 = 0.012 rad": the joint value of the slice's coordinate (the
 /// set's: a chart's coordinates name the base's they equal), the other
 /// coordinates taken from x (the set's coordinates, on the slice), for messages.
@@ -485,6 +494,38 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     succeed(exec.polish({start, goal}), "direct segment certified collision-free as executed (joint-linear)");
     return finish(r);
   }
+  // A robot point the obstacles keep apart (workspace_separation.h): cheap
+  // once the handle's decompositions are built, so tried before the
+  // structure with 40 % of its time, and after it with all of it.
+  std::shared_ptr<const WorkspaceSeparator> separator = structure.workspaceSeparator;
+  if (!separator && opt.workspaceSeparation)  // a handle made by hand: for this call (c outlives it)
+    separator = std::make_shared<const WorkspaceSeparator>(std::shared_ptr<const constraints::Constraints>(
+        std::shared_ptr<const constraints::Constraints>(), &c));
+  auto workspaceCut = [&](double seconds) {
+    if (!opt.workspaceSeparation || cancelled(opt)) return false;
+    WorkspaceSeparationOptions wo;
+    wo.maxSeconds = seconds;
+    wo.cancel = opt.cancel;
+    const auto cut = separator->separate(csv, cgv, wo);
+    if (!cut) return false;
+    std::vector<cspace::HTransform<double>> Xs, Xg;
+    space.bodyTransformsAt(csv.data(), Xs);
+    space.bodyTransformsAt(cgv.data(), Xg);
+    const int body = space.robot().bodyOfLink(cut->link);
+    auto at = [&](const std::vector<cspace::HTransform<double>>& X) {
+      const cspace::Vec3<double> y = X[body].apply(cut->point);
+      return formatPoint(Eigen::Vector3d(y.x / X[body].w, y.y / X[body].w, y.z / X[body].w));
+    };
+    r.status = PlanStatus::NoPathExists;
+    r.certified = true;
+    r.message = "no path exists (certified in the workspace): the point " + formatPoint(cut->point) + " of " +
+                cut->link + ", inside it, is at " + at(Xs) + " at the start and at " + at(Xg) +
+                " at the goal, and the obstacles separate those positions (a certified decomposition of "
+                "every position the point can take, depth " + std::to_string(cut->depth) + ", " +
+                std::to_string(cut->cells) + " cells)";
+    return true;
+  };
+  if (workspaceCut(0.4 * opt.workspaceSeparationSeconds)) return finish(r);
   // Ask the structure: a coordinate path, a certified "none", or a reason.
   std::vector<Eigen::VectorXd> coordPath;
   bool provenNone = false;
@@ -651,6 +692,7 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     succeed({start, goal}, "direct segment certified collision-free as executed; " + why);
     return finish(r);
   }
+  if (workspaceCut(opt.workspaceSeparationSeconds)) return finish(r);
   // A hyperplane of C-obstacle between start and goal proves that none exists.
   if (!cancelled(opt) && opt.sliceSearch) {
     SliceSearchOptions so;

@@ -1,4 +1,5 @@
 #include "canny_planner/planner/roadmap_service.h"
+#include "canny_planner/planner/workspace_separation.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -384,8 +385,9 @@ RoadmapHandle loadCachedRoadmap(std::shared_ptr<const constraints::Constraints> 
   return h;
 }
 
-RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> problem,
-                            const RoadmapServiceOptions& opt) {
+namespace {
+RoadmapHandle obtainStructure(std::shared_ptr<const constraints::Constraints> problem,
+                              const RoadmapServiceOptions& opt) {
   if (!knownPlanner(opt.planner))
     throw Error("unknown planner '" + opt.planner + "' (use 'roadmap', 'cells', 'voronoi' or 'freeways')");
   if (effectivePlanner(*problem, opt.planner) == "freeways") {
@@ -464,6 +466,14 @@ RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> prob
     if (ec) throw Error("cannot create cache folder '" + opt.cacheDir + "': " + ec.message());
     saveRoadmapFile(h, cachePath(opt, h.key));
   }
+  return h;
+}
+} // namespace
+
+RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> problem,
+                            const RoadmapServiceOptions& opt) {
+  RoadmapHandle h = obtainStructure(problem, opt);
+  h.workspaceSeparator = std::make_shared<const WorkspaceSeparator>(problem);
   return h;
 }
 

@@ -153,6 +153,19 @@ public:
                                                         const CellOptions& options = {},
                                                         std::shared_ptr<const constraints::MinMaxSet> set = nullptr);
 
+  /// \brief The same subdivision of a set alone, without a problem: its
+  /// cells and their components, asked through openComponent() (query()
+  /// and serialize() need a problem and throw canny::Error). Used for sets
+  /// other than a configuration space's (WorkspaceSeparation's obstacle
+  /// complement). \throws canny::Error as build() (a null set).
+  static std::shared_ptr<const CellDecomposition> buildSet(std::shared_ptr<const constraints::MinMaxSet> set,
+                                                           const CellOptions& options = {});
+  /// Open component (non-blocked cells, intersection adjacency) of a leaf
+  /// whose closed box holds x (the decomposition's coordinates), -1 when
+  /// that leaf is blocked or x lies outside the box. Two points of different
+  /// components: no path in the set joins them (the proof of query()).
+  int openComponent(const std::vector<double>& x) const;
+
   const CellStats& stats() const { return stats_; }
   int maxDepth() const { return depth_; }
 
@@ -199,6 +212,10 @@ private:
   };
 
   CellDecomposition();
+  /// build() and buildSet(): problem null for a set alone.
+  static std::shared_ptr<const CellDecomposition> construct(std::shared_ptr<const constraints::Constraints> problem,
+                                                            const CellOptions& options,
+                                                            std::shared_ptr<const constraints::MinMaxSet> set);
   /// Takes the set (null: the problem), checks its coordinates against the problem's.
   void adopt(std::shared_ptr<const constraints::Constraints> problem,
              std::shared_ptr<const constraints::MinMaxSet> set, const char* who);

@@ -50,6 +50,16 @@ struct PlanOptions {
   /// never safety; 0 turns it off [0, 0.2].
   double clearanceTarget = 0.02;
   int maxClearanceChecks = 60;    ///< segment checks spent on raising the clearance [0, 10000]
+  /// Look for a point of the robot that the obstacles keep apart between
+  /// start and goal (workspace_separation.h; any space, free bodies
+  /// included): before the structure with 40 % of the time below (the
+  /// handle keeps the decompositions, so later queries are answered from
+  /// them), and after it when neither a path nor a certified "none" came
+  /// [on/off].
+  bool workspaceSeparation = true;
+  /// Its wall-clock cap after the structure (s), looked at between
+  /// decompositions [0.001, 3600].
+  double workspaceSeparationSeconds = 0.25;
   /// When neither a path nor a certified "none" comes from the structure, look
   /// for a coordinate slice of C-obstacle between start and goal
   /// (separating_slice.h) [on/off].

@@ -53,6 +53,8 @@ struct RoadmapServiceOptions {
 /// \brief What a planner name builds: one of the four structures; with
 /// `cells` over a charted space of more than three coordinates (an SE(2)
 /// robot), `freeways` as well, for what the cells leave undecided.
+class WorkspaceSeparator;  // workspace_separation.h
+
 struct RoadmapHandle {
   std::shared_ptr<const roadmap::Roadmap> roadmap;
   std::shared_ptr<const CellDecomposition> cells;
@@ -75,6 +77,10 @@ struct RoadmapHandle {
   std::shared_ptr<const constraints::MinMaxSet> set;
   /// With `cells`: the refinement its queries share (CellQueryWorkspace).
   std::shared_ptr<CellQueryWorkspace> cellWorkspace;
+  /// The workspace certificate's decompositions, kept for every query
+  /// (workspace_separation.h); set by obtainRoadmap(), null in handles made
+  /// by hand (plan() then makes one per query).
+  std::shared_ptr<const WorkspaceSeparator> workspaceSeparator;
   bool fromCache = false;
   std::string key;          ///< cache key (hash of problem, planner and build seed)
   std::string cacheNote;    ///< why a cached file was not used, if one was rejected

@@ -1,0 +1,91 @@
+#pragma once
+/// \file
+/// \brief A certificate that no path joins two configurations, from the
+/// workspace: a point fixed inside a robot piece that the obstacles keep
+/// apart.
+///
+/// Let p be a point strictly inside a convex piece of the robot (its vertex
+/// centroid). At every free configuration p lies outside every obstacle's
+/// closure: were it on or in an obstacle, the piece's interior near p would
+/// meet the obstacle's interior (touching counts as collision). A path of
+/// free configurations therefore moves p along a path in W = B \ (union of
+/// the obstacles), where the box B encloses every position of p (interval
+/// forward kinematics over the whole configuration box). If p at the start
+/// and p at the goal lie in different components of W, no path exists.
+///
+/// W is a min-max set in three coordinates (a group per convex obstacle
+/// piece, a leaf per face: n . p - c, positive outside; rho > 0 outside
+/// every obstacle), so the certified cell decomposition decides it
+/// (CellDecomposition::buildSet): the two points in different components of
+/// the non-blocked cells. Decompositions are built one level deeper at a
+/// time, until one separates the points, none is left undecided, or the
+/// budget is spent.
+///
+/// This holds on every configuration space, free bodies (quaternions) and
+/// arms included, where a separating slice does not apply: a robot in a
+/// closed cage or room is cut off in the workspace, whatever it turns. It
+/// proves nothing when the obstacles leave a way round in the workspace that
+/// the robot cannot take (then the configuration space's own certificates
+/// are needed); non-convex obstacle pieces are left out, which keeps it
+/// sound (less obstacle, more W).
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "canny_planner/constraints/constraints.h"
+
+namespace canny::planner {
+
+struct WorkspaceSeparationOptions {
+  int minDepth = 4;          ///< first decomposition's depth [1, 12]
+  int maxDepth = 9;          ///< deepest decomposition [minDepth, 12]
+  /// Wall-clock budget of one search (s), looked at between decompositions
+  /// (one may run past it); only whether a proof is found depends on it.
+  double maxSeconds = 0.1;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct WorkspaceSeparation {
+  std::string link;         ///< the robot piece's link
+  Eigen::Vector3d point;    ///< the point, in the link's frame
+  int depth = 0;            ///< depth of the decomposition that separates
+  long cells = 0;           ///< its leaves
+};
+
+/// \brief The decompositions of one problem's workspace, kept from query to
+/// query: W and its box depend on the robot piece, not on the query, so a
+/// decomposition once built answers every later query in two point
+/// locations, and a deeper one is built only when a query needs it.
+/// Thread-safe (one mutex).
+class WorkspaceSeparator {
+public:
+  explicit WorkspaceSeparator(std::shared_ptr<const constraints::Constraints> problem);
+  ~WorkspaceSeparator();
+  /// \brief A robot point that the obstacles keep apart between start and
+  /// goal (coordinates of the problem), or nothing. Pieces are tried in the
+  /// order of how far their point moves between start and goal, farthest
+  /// first; each from its deepest kept decomposition on.
+  /// \throws canny::Error for coordinates of the wrong size.
+  std::optional<WorkspaceSeparation> separate(const std::vector<double>& start, const std::vector<double>& goal,
+                                              const WorkspaceSeparationOptions& opt = {}) const;
+
+private:
+  struct Piece;
+  std::shared_ptr<const constraints::Constraints> problem_;
+  mutable std::mutex mutex_;
+  mutable std::vector<std::unique_ptr<Piece>> pieces_;  ///< per robot piece (null: no inner point)
+};
+
+/// \brief WorkspaceSeparator(problem).separate(start, goal, opt), nothing kept.
+std::optional<WorkspaceSeparation> findWorkspaceSeparation(std::shared_ptr<const constraints::Constraints> problem,
+                                                           const std::vector<double>& start,
+                                                           const std::vector<double>& goal,
+                                                           const WorkspaceSeparationOptions& opt = {});
+
+} // namespace canny::planner
