@@ -611,9 +611,21 @@ bool Constraints::provenOverlap(int group, const Interval* box) const {
   if (points.empty()) return false;
   const geometry::Polyhedron& O = obstacles_[p.other].shape;
   const int nf = static_cast<int>(O.faces.size());
-  if (!O.convex || nf == 0 || nf > 63) return false;
+  if (!O.convex || nf == 0) return false;
   const HTransform<Interval>& X = transformsAt<Interval>(space_, box, dimension(), seedValues<Interval>)
                                       [robot_[p.robotPiece].body];
+  if (nf > 63) {  // no face masks: points only
+    for (const Eigen::Vector3d& w : points) {
+      const cspace::Vec3<Interval> y = X.apply(w);
+      bool inside = true;
+      for (int f = 0; f < nf && inside; ++f) {
+        const geometry::Face& F = O.faces[f];
+        inside = (y.x * F.normal.x() + y.y * F.normal.y() + y.z * F.normal.z() - X.w * F.offset).hi() < 0.0;
+      }
+      if (inside) return true;
+    }
+    return false;
+  }
   // Per point, the faces it is strictly below over the whole box:
   // n . (M w + t) / W < c  <=>  n . (M w + t) - c W < 0, as W > 0.
   const std::uint64_t all = (std::uint64_t{1} << nf) - 1;

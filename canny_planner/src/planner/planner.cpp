@@ -518,8 +518,8 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     };
     r.status = PlanStatus::NoPathExists;
     r.certified = true;
-    r.message = "no path exists (certified in the workspace): the point " + formatPoint(cut->point) + " of " +
-                cut->link + ", inside it, is at " + at(Xs) + " at the start and at " + at(Xg) +
+    r.message = "no path exists (certified in the workspace): a point inside " + cut->link + " is at " + at(Xs) +
+                " at the start and at " + at(Xg) +
                 " at the goal, and the obstacles separate those positions (a certified decomposition of "
                 "every position the point can take, depth " + std::to_string(cut->depth) + ", " +
                 std::to_string(cut->cells) + " cells)";

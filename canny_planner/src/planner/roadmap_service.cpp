@@ -160,6 +160,7 @@ RoadmapHandle decodeAny(const std::string& text, const std::string& key,
   } else {
     h.roadmap = decode(text, key, h.set, roadmapBuildOptions(*problem, opt.build), source);
   }
+  h.workspaceSeparator = std::make_shared<const WorkspaceSeparator>(problem);
   return h;
 }
 
@@ -473,7 +474,7 @@ RoadmapHandle obtainStructure(std::shared_ptr<const constraints::Constraints> pr
 RoadmapHandle obtainRoadmap(std::shared_ptr<const constraints::Constraints> problem,
                             const RoadmapServiceOptions& opt) {
   RoadmapHandle h = obtainStructure(problem, opt);
-  h.workspaceSeparator = std::make_shared<const WorkspaceSeparator>(problem);
+  if (!h.workspaceSeparator) h.workspaceSeparator = std::make_shared<const WorkspaceSeparator>(problem);
   return h;
 }
 

@@ -26,6 +26,8 @@ namespace {
 /// pairs of mutually orthogonal normals.
 bool isBox(const geometry::Polyhedron& X) {
   if (X.faces.size() != 6) return false;
+  for (const geometry::Face& f : X.faces)
+    if (!(std::abs(f.normal.norm() - 1.0) < 1e-12)) return false;  // the growth is in units of the normal
   for (size_t f = 0; f < 6; ++f) {
     int opposite = 0, orthogonal = 0;
     for (size_t h = 0; h < 6; ++h) {

@@ -78,8 +78,8 @@ struct RoadmapHandle {
   /// With `cells`: the refinement its queries share (CellQueryWorkspace).
   std::shared_ptr<CellQueryWorkspace> cellWorkspace;
   /// The workspace certificate's decompositions, kept for every query
-  /// (workspace_separation.h); set by obtainRoadmap(), null in handles made
-  /// by hand (plan() then makes one per query).
+  /// (workspace_separation.h); set by obtainRoadmap() and the loaders, null
+  /// in handles made by hand (plan() then makes one per query).
   std::shared_ptr<const WorkspaceSeparator> workspaceSeparator;
   bool fromCache = false;
   std::string key;          ///< cache key (hash of problem, planner and build seed)

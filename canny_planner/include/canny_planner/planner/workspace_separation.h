@@ -53,7 +53,7 @@ struct WorkspaceSeparationOptions {
 
 struct WorkspaceSeparation {
   std::string link;         ///< the robot piece's link
-  Eigen::Vector3d point;    ///< the point, in the link's frame
+  Eigen::Vector3d point;    ///< the point, in the frame of the body that carries the link
   int depth = 0;            ///< depth of the decomposition that separates
   long cells = 0;           ///< its leaves
 };
