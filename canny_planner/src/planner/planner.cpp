@@ -508,18 +508,10 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     wo.cancel = opt.cancel;
     const auto cut = separator->separate(csv, cgv, wo);
     if (!cut) return false;
-    std::vector<cspace::HTransform<double>> Xs, Xg;
-    space.bodyTransformsAt(csv.data(), Xs);
-    space.bodyTransformsAt(cgv.data(), Xg);
-    const int body = space.robot().bodyOfLink(cut->link);
-    auto at = [&](const std::vector<cspace::HTransform<double>>& X) {
-      const cspace::Vec3<double> y = X[body].apply(cut->point);
-      return formatPoint(Eigen::Vector3d(y.x / X[body].w, y.y / X[body].w, y.z / X[body].w));
-    };
     r.status = PlanStatus::NoPathExists;
     r.certified = true;
-    r.message = "no path exists (certified in the workspace): a point inside " + cut->link + " is at " + at(Xs) +
-                " at the start and at " + at(Xg) +
+    r.message = "no path exists (certified in the workspace): a point inside " + cut->link + " is at " +
+                formatPoint(cut->atStart) + " at the start and at " + formatPoint(cut->atGoal) +
                 " at the goal, and the obstacles separate those positions (a certified decomposition of "
                 "every position the point can take, depth " + std::to_string(cut->depth) + ", " +
                 std::to_string(cut->cells) + " cells)";

@@ -263,17 +263,23 @@ std::optional<WorkspaceSeparation> WorkspaceSeparator::separate(const std::vecto
     return std::vector<double>{y.x / X.w, y.y / X.w, y.z / X.w};
   };
   std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<std::pair<double, int>> order;
+  struct Candidate {
+    double moved;
+    int piece;
+    std::vector<double> a, b;  ///< the point at the start and at the goal
+  };
+  std::vector<Candidate> order;
   for (int i = 0; i < static_cast<int>(pieces_.size()); ++i) {
     if (!pieces_[i]) continue;
-    const std::vector<double> a = at(Xs[pieces_[i]->body], pieces_[i]->point), b = at(Xg[pieces_[i]->body], pieces_[i]->point);
+    std::vector<double> a = at(Xs[pieces_[i]->body], pieces_[i]->point), b = at(Xg[pieces_[i]->body], pieces_[i]->point);
     const double moved = std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-    if (moved > 1e-9) order.emplace_back(-moved, i);
+    if (moved > 1e-9) order.push_back({moved, i, std::move(a), std::move(b)});
   }
-  std::stable_sort(order.begin(), order.end());
-  for (const auto& o : order) {
-    Piece& k = *pieces_[o.second];
-    const std::vector<double> a = at(Xs[k.body], k.point), b = at(Xg[k.body], k.point);
+  std::stable_sort(order.begin(), order.end(), [](const Candidate& x, const Candidate& y) { return x.moved > y.moved; });
+  for (const Candidate& o : order) {
+    Piece& k = *pieces_[o.piece];
+    const std::vector<double>& a = o.a;
+    const std::vector<double>& b = o.b;
     for (;;) {
       if (k.deepest) {
         const int ca = k.deepest->openComponent(a), cb = k.deepest->openComponent(b);
@@ -281,6 +287,8 @@ std::optional<WorkspaceSeparation> WorkspaceSeparator::separate(const std::vecto
           WorkspaceSeparation r;
           r.link = k.link;
           r.point = k.point;
+          r.atStart = Eigen::Vector3d(a[0], a[1], a[2]);
+          r.atGoal = Eigen::Vector3d(b[0], b[1], b[2]);
           r.depth = k.deepest->maxDepth();
           const CellStats& st = k.deepest->stats();
           r.cells = st.freeCells + st.blockedCells + st.undecidedCells;

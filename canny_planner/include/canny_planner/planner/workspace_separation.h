@@ -54,6 +54,7 @@ struct WorkspaceSeparationOptions {
 struct WorkspaceSeparation {
   std::string link;         ///< the robot piece's link
   Eigen::Vector3d point;    ///< the point, in the frame of the body that carries the link
+  Eigen::Vector3d atStart, atGoal;  ///< where it is at the start and at the goal (root frame)
   int depth = 0;            ///< depth of the decomposition that separates
   long cells = 0;           ///< its leaves
 };
