@@ -1,7 +1,9 @@
 #pragma once
 // Shared fixtures of the planner tests: problems from config/, the 2R arm
 // trapped between two boxes, and a brute-force flood fill of a 2-DOF joint grid.
+#include <functional>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -10,7 +12,9 @@
 #include "canny_planner/collision/path_checker.h"
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/geometry/scene_loader.h"
+#include "canny_planner/planner/planner.h"
 #include "canny_planner/planner/problem.h"
+#include "canny_planner/planner/roadmap_service.h"
 
 namespace canny::planner::fixtures {
 
@@ -123,6 +127,41 @@ inline std::vector<int> freeCells(const Grid& g) {
   for (size_t k = 0; k < g.label.size(); ++k)
     if (g.label[k] >= 0) out.push_back(static_cast<int>(k));
   return out;
+}
+
+/// Queries through the planner between random free cells of every pair of
+/// the grid's components (a component with itself included): a certified
+/// path inside one, replayed as executed; a certified NO_PATH_EXISTS across.
+/// `also` runs first on each query's coordinates (same: one component), for
+/// a caller's checks of a planner's own answer.
+inline void expectPlansFollowFloodFill(
+    const std::shared_ptr<const constraints::Constraints>& P, const RoadmapHandle& h, const Grid& g,
+    const std::string& what, int queriesPerPair, unsigned seed, const PlanOptions& po = {},
+    const std::function<void(const std::vector<double>&, const std::vector<double>&, bool)>& also = {}) {
+  collision::PathChecker checker(P);
+  std::mt19937 rng(seed);
+  std::vector<std::vector<int>> of(g.components);
+  for (int c : freeCells(g)) of[g.label[c]].push_back(c);
+  auto any = [&](const std::vector<int>& from) {
+    return from[std::uniform_int_distribution<size_t>(0, from.size() - 1)(rng)];
+  };
+  for (int i = 0; i < g.components; ++i)
+    for (int j = i; j < g.components; ++j)
+      for (int k = 0; k < queriesPerPair; ++k) {
+        const int a = any(of[i]), b = any(of[j]);
+        SCOPED_TRACE(what + ": components " + std::to_string(i) + " and " + std::to_string(j) + ", query " +
+                     std::to_string(k));
+        if (also) also(P->space().toCoordinates(g.joints[a]), P->space().toCoordinates(g.joints[b]), i == j);
+        const PlanResult pr = plan(*P, h, checker, g.joints[a], g.joints[b], po);
+        if (i != j) {
+          EXPECT_EQ(pr.status, PlanStatus::NoPathExists) << pr.message;
+          EXPECT_TRUE(pr.certified) << pr.message;
+          continue;
+        }
+        ASSERT_EQ(pr.status, PlanStatus::Success) << pr.message;
+        EXPECT_TRUE(pr.certified);
+        expectExecutedSegmentsFree(checker, pr.waypoints, what);
+      }
 }
 
 } // namespace canny::planner::fixtures

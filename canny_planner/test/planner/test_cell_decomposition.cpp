@@ -155,6 +155,25 @@ TEST(CellDecomposition, DISABLED_DefaultArmDefaultScenePathAndRoundTrip) {
   EXPECT_THROW(CellDecomposition::deserialize(text, loadProblem("default_arm.urdf", "two_rooms.yaml")), Error);
 }
 
+// The first three joints of the Puma 560 among the bench's boxes
+// (config/scenes/bench/puma3_boxes.yaml): the wall in the plane y = 0 splits
+// joint1 by its sign and the base column splits joint2 at -90 deg, four
+// components. Flood fills uniform in angle over the joint limits find four at
+// 32, 48, 64 and 96 cells a side. Through the planner on the cells every
+// query inside a component gets a certified path and every query across a
+// certified NO_PATH_EXISTS.
+TEST(CellDecomposition, Puma3BenchBoxesAnswersFollowTheFloodFill) {
+  const auto P = loadProblem("puma3.urdf", "bench/puma3_boxes.yaml");
+  const Grid g = floodFill(*P, {-2.7925, -3.927, -0.7854}, {2.7925, 0.7854, 3.927}, 48);
+  ASSERT_EQ(g.components, 4);
+  RoadmapServiceOptions opt;
+  opt.cacheDir.clear();
+  opt.planner = "cells";
+  const RoadmapHandle h = obtainRoadmap(P, opt);
+  ASSERT_TRUE(h.cells);
+  expectPlansFollowFloodFill(P, h, g, "puma3 boxes", 2, 11);
+}
+
 TEST(CellDecomposition, Planar2rRoundTrip) {
   const auto P = loadProblem("planar_2r.urdf", "planar_2r_demo.yaml");
   CellOptions opt;

@@ -324,31 +324,18 @@ void expectComponentsOfFloodFill(const std::shared_ptr<const constraints::Constr
   CellQueryOptions qo;
   qo.maxSeconds = 60;
   qo.maxRefineCells = 2000000;
-  std::mt19937 rng(seed);
-  std::vector<std::vector<int>> of(components);
-  for (int c : freeCells(g)) of[g.label[c]].push_back(c);
-  auto any = [&](const std::vector<int>& from) {
-    return from[std::uniform_int_distribution<size_t>(0, from.size() - 1)(rng)];
-  };
-  for (int i = 0; i < components; ++i)
-    for (int j = i; j < components; ++j)
-      for (int k = 0; k < queriesPerPair; ++k) {
-        const int a = any(of[i]), b = any(of[j]);
-        SCOPED_TRACE("components " + std::to_string(i) + " and " + std::to_string(j) + ", query " + std::to_string(k));
-        const auto s = P->space().toCoordinates(g.joints[a]), t = P->space().toCoordinates(g.joints[b]);
-        const CellQueryResult r = h.cells->query(s, t, checker, qo, h.cellWorkspace.get());
-        if (i != j) {
-          EXPECT_EQ(r.status, CellQueryStatus::ProvenNoPath) << r.reason;
-          continue;
-        }
-        ASSERT_EQ(r.status, CellQueryStatus::PathFound) << r.reason;
-        EXPECT_EQ(r.path.front(), s);
-        EXPECT_EQ(r.path.back(), t);
-        const PlanResult pr = plan(*P, h, checker, g.joints[a], g.joints[b], PlanOptions{});
-        ASSERT_EQ(pr.status, PlanStatus::Success) << pr.message;
-        EXPECT_TRUE(pr.certified);
-        expectExecutedSegmentsFree(checker, pr.waypoints, what);
-      }
+  // The cells' own answer first, then the planner's.
+  expectPlansFollowFloodFill(P, h, g, what, queriesPerPair, seed, PlanOptions{},
+                             [&](const std::vector<double>& s, const std::vector<double>& t, bool same) {
+                               const CellQueryResult r = h.cells->query(s, t, checker, qo, h.cellWorkspace.get());
+                               if (!same) {
+                                 EXPECT_EQ(r.status, CellQueryStatus::ProvenNoPath) << r.reason;
+                                 return;
+                               }
+                               ASSERT_EQ(r.status, CellQueryStatus::PathFound) << r.reason;
+                               EXPECT_EQ(r.path.front(), s);
+                               EXPECT_EQ(r.path.back(), t);
+                             });
 }
 
 // The closed room: the room and the outside, resolved by a 0.1 m grid.
