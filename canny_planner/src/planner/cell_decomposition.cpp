@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <sstream>
 
@@ -255,16 +257,40 @@ void CellDecomposition::finish() {
     }
   }
   const int nl = static_cast<int>(leaves_.size());
-  const int n = 1 << depth_;
   stats_.freeCells = stats_.blockedCells = stats_.undecidedCells = 0;
   for (const Leaf& L : leaves_)
     (L.kind == Free ? stats_.freeCells : L.kind == Blocked ? stats_.blockedCells : stats_.undecidedCells)++;
+  UnionFind freeUf(nl), openUf(nl);
+  forEachTouchingPair([&](int a, int b, bool face) {
+    openUf.unite(a, b);
+    if (face && leaves_[a].kind == Free && leaves_[b].kind == Free) freeUf.unite(a, b);
+  });
+  freeComp_.assign(nl, -1);
+  openComp_.assign(nl, -1);
+  std::vector<int> freeLabel(nl, -1), openLabel(nl, -1);
+  int nf = 0, no = 0;
+  for (int a = 0; a < nl; ++a) {
+    if (leaves_[a].kind == Blocked) continue;
+    const int ro = openUf.find(a);
+    if (openLabel[ro] < 0) openLabel[ro] = no++;
+    openComp_[a] = openLabel[ro];
+    if (leaves_[a].kind != Free) continue;
+    const int rf = freeUf.find(a);
+    if (freeLabel[rf] < 0) freeLabel[rf] = nf++;
+    freeComp_[a] = freeLabel[rf];
+  }
+  stats_.freeComponents = nf;
+  stats_.openComponents = no;
+}
+
+void CellDecomposition::forEachTouchingPair(const std::function<void(int, int, bool)>& f) const {
   // Every pair of intersecting leaves is found from the smaller one (or both when
   // equal): along an axis where the two overlap, the larger contains the
   // smaller's range, so the probe at the smaller's lower corner lies in it; where
   // they touch, the probe one unit beyond the smaller's face does (on a
   // periodic axis, beyond a face of the box is the first unit of the other).
-  UnionFind freeUf(nl), openUf(nl);
+  const int nl = static_cast<int>(leaves_.size());
+  const int n = 1 << depth_;
   int nDirs = 1;
   for (int i = 0; i < dim_; ++i) nDirs *= 3;
   for (int a = 0; a < nl; ++a) {
@@ -286,26 +312,37 @@ void CellDecomposition::finish() {
       const int b = locateFine(p);
       const Leaf& B = leaves_[b];
       if (B.size < A.size || B.kind == Blocked) continue;
-      openUf.unite(a, b);
-      if (nonzero == 1 && A.kind == Free && B.kind == Free) freeUf.unite(a, b);
+      f(a, b, nonzero == 1);
     }
   }
-  freeComp_.assign(nl, -1);
-  openComp_.assign(nl, -1);
-  std::vector<int> freeLabel(nl, -1), openLabel(nl, -1);
-  int nf = 0, no = 0;
-  for (int a = 0; a < nl; ++a) {
-    if (leaves_[a].kind == Blocked) continue;
-    const int ro = openUf.find(a);
-    if (openLabel[ro] < 0) openLabel[ro] = no++;
-    openComp_[a] = openLabel[ro];
-    if (leaves_[a].kind != Free) continue;
-    const int rf = freeUf.find(a);
-    if (freeLabel[rf] < 0) freeLabel[rf] = nf++;
-    freeComp_[a] = freeLabel[rf];
+}
+
+std::optional<std::vector<double>> CellDecomposition::widestPassage(
+    const std::vector<double>& x0, const std::vector<double>& x1,
+    const std::function<double(const std::vector<double>&)>& score) const {
+  if (static_cast<int>(x0.size()) != dim_ || static_cast<int>(x1.size()) != dim_) return std::nullopt;
+  const int a = locate(x0), b = locate(x1);
+  if (a < 0 || b < 0 || a == b || openComp_[a] < 0 || openComp_[a] != openComp_[b]) return std::nullopt;
+  // Kruskal's order on the touching pairs, widest first: the pair that first
+  // joins the two leaves holds the least score of a widest chain. The end
+  // leaves count as infinitely wide, so the passage is never one of them.
+  const int nl = static_cast<int>(leaves_.size());
+  std::vector<double> w(nl, -HUGE_VAL);
+  for (int k = 0; k < nl; ++k)
+    if (leaves_[k].kind != Blocked) w[k] = k == a || k == b ? HUGE_VAL : score(centre(k));
+  struct Pair {
+    double w;
+    int a, b;
+  };
+  std::vector<Pair> pairs;
+  forEachTouchingPair([&](int p, int q, bool) { pairs.push_back({std::min(w[p], w[q]), p, q}); });
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.w > y.w; });
+  UnionFind uf(nl);
+  for (const Pair& e : pairs) {
+    uf.unite(e.a, e.b);
+    if (uf.find(a) == uf.find(b)) return centre(w[e.a] <= w[e.b] ? e.a : e.b);
   }
-  stats_.freeComponents = nf;
-  stats_.openComponents = no;
+  return std::nullopt;
 }
 
 int CellDecomposition::locate(const std::vector<double>& x) const {

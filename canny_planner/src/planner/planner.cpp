@@ -1,4 +1,5 @@
 #include "canny_planner/planner/planner.h"
+#include "canny_planner/planner/passage_guide.h"
 #include "canny_planner/planner/separating_slice.h"
 #include "canny_planner/planner/workspace_separation.h"
 
@@ -583,12 +584,17 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
     }
   } else if (structure.freeways) {
     method = "opportunistic freeway roadmap (high-DOF mode: not complete, a failure proves nothing)";
-    const FreewayResult fr = structure.freeways->query(start, goal, checker, opt.cancel, opt.freewaySeconds);
+    const GuidedFreeway guided = guidedFreewayQuery(*structure.freeways, opt.workspaceSeparation ? separator.get() : nullptr,
+                                                    c, start, goal, checker, opt.cancel, opt.freewaySeconds);
+    const FreewayResult& fr = guided.result;
     freewayStats = "; " + std::to_string(fr.stats.sweeps) + (fr.stats.sweeps == 1 ? " sweep, " : " sweeps, ") +
                    std::to_string(fr.stats.freeways) +
                    " freeways, " + std::to_string(fr.stats.events) + " events, " + std::to_string(fr.stats.nodes) +
                    " points, " + std::to_string(fr.stats.checks) + " exact segment checks, traced in " +
                    std::to_string(fr.stats.seconds).substr(0, 5) + " s";
+    if (guided.throughPassage)
+      freewayStats += "; through the workspace's narrowest passage of " + guided.passage->link + " at " +
+                      formatPoint(guided.passage->at);
     if (fr.found) {
       // Its waypoints are joint values whose joint-linear segments were
       // certified as they were traced: kept as they are, then shortened.

@@ -54,7 +54,8 @@ bool isBox(const geometry::Polyhedron& X) {
 /// reach at their edges).
 class ObstacleComplement final : public constraints::MinMaxSet {
 public:
-  ObstacleComplement(const constraints::Constraints& P, std::vector<Interval> box, double s) : box_(std::move(box)) {
+  ObstacleComplement(const constraints::Constraints& P, std::vector<Interval> box, double s)
+      : box_(std::move(box)), s_(s) {
     for (const constraints::ObstaclePiece& o : P.obstaclePieces())
       if (o.shape.convex && !o.shape.faces.empty()) {
         pieces_.push_back(&o);
@@ -98,9 +99,30 @@ public:
   std::string leafName(int group, int leaf) const override {
     return "obstacle " + pieces_[group]->obstacle + " face " + std::to_string(leaf);
   }
+  double growth() const { return s_; }  ///< how far box obstacles' faces move out
+  /// How far x is from the nearest grown obstacle, over every obstacle
+  /// (rhoAt() leaves out those whose bounding box is far, and is infinite
+  /// away from all): for a box the Euclidean distance (outside, the root of
+  /// the sum of its positive face values squared; inside, its largest face
+  /// value), for another piece its largest face value (a lower bound). A
+  /// guide's measure, not a bound the decomposition uses.
+  double clearance(const double* x) const {
+    double rho = HUGE_VAL;
+    for (int g = 0; g < numGroups(); ++g) {
+      double best = -HUGE_VAL, outside = 0.0;
+      for (int l = 0; l < numLeaves(g); ++l) {
+        const double v = value(g, l, x);
+        best = std::max(best, v);
+        if (v > 0.0) outside += v * v;
+      }
+      rho = std::min(rho, grow_[g] > 0.0 && best > 0.0 ? std::sqrt(outside) : best);
+    }
+    return rho;
+  }
 
 private:
   std::vector<Interval> box_;
+  double s_ = 0.0;
   std::vector<const constraints::ObstaclePiece*> pieces_;
   std::vector<double> grow_;
 };
@@ -170,6 +192,12 @@ std::optional<std::array<int, 3>> floatingRootPosition(const cspace::Configurati
     if (out[0] >= 0 && out[1] >= 0 && out[2] >= 0) return out;
   }
   return std::nullopt;
+}
+
+/// Where a body's point p (its own frame) is under the body's transform X.
+Eigen::Vector3d pointAt(const cspace::HTransform<double>& X, const Eigen::Vector3d& p) {
+  const cspace::Vec3<double> y = X.apply(p);
+  return Eigen::Vector3d(y.x / X.w, y.y / X.w, y.z / X.w);
 }
 
 /// The vertex centroid of a convex piece when it lies strictly inside.
@@ -259,8 +287,8 @@ std::optional<WorkspaceSeparation> WorkspaceSeparator::separate(const std::vecto
   P.space().bodyTransformsAt(start.data(), Xs);
   P.space().bodyTransformsAt(goal.data(), Xg);
   auto at = [](const cspace::HTransform<double>& X, const Eigen::Vector3d& p) {
-    const cspace::Vec3<double> y = X.apply(p);
-    return std::vector<double>{y.x / X.w, y.y / X.w, y.z / X.w};
+    const Eigen::Vector3d y = pointAt(X, p);
+    return std::vector<double>{y.x(), y.y(), y.z()};
   };
   std::lock_guard<std::mutex> lock(mutex_);
   struct Candidate {
@@ -295,25 +323,83 @@ std::optional<WorkspaceSeparation> WorkspaceSeparator::separate(const std::vecto
           return r;
         }
       }
-      if (k.exhausted || spent()) break;
-      // The next depth only when it fits the budget: about four times the
-      // cells of the last (the obstacles' surfaces are refined), at the rate
-      // measured on the bench's scenes.
-      const long last = k.deepest ? k.deepest->stats().freeCells + k.deepest->stats().blockedCells +
-                                        k.deepest->stats().undecidedCells
-                                  : 0;
-      if (last > 0 && 4.0 * static_cast<double>(last) > magic::kCellsPerSecond * opt.maxSeconds) break;
-      CellOptions co;
-      co.maxDepth = k.deepest ? k.deepest->maxDepth() + 1 : opt.minDepth;
-      co.cancel = opt.cancel;
-      auto cd = CellDecomposition::buildSet(k.set, co);
-      if (cd->stats().cancelled) return std::nullopt;
-      k.exhausted = cd->stats().undecidedCells == 0 || co.maxDepth >= opt.maxDepth;
-      k.deepest = std::move(cd);
+      if (spent() || !deepen(k, opt, opt.maxSeconds)) break;
     }
     if (spent()) break;
   }
   return std::nullopt;
+}
+
+bool WorkspaceSeparator::deepen(Piece& k, const WorkspaceSeparationOptions& opt, double secondsLeft) const {
+  if (k.exhausted) return false;
+  // The next depth only when it fits the budget: about four times the
+  // cells of the last (the obstacles' surfaces are refined), at the rate
+  // measured on the bench's scenes.
+  const long last = k.deepest ? k.deepest->stats().freeCells + k.deepest->stats().blockedCells +
+                                    k.deepest->stats().undecidedCells
+                              : 0;
+  if (last > 0 && 4.0 * static_cast<double>(last) > magic::kCellsPerSecond * secondsLeft) return false;
+  CellOptions co;
+  co.maxDepth = k.deepest ? k.deepest->maxDepth() + 1 : opt.minDepth;
+  co.cancel = opt.cancel;
+  auto cd = CellDecomposition::buildSet(k.set, co);
+  if (cd->stats().cancelled) return false;
+  k.exhausted = cd->stats().undecidedCells == 0 || co.maxDepth >= opt.maxDepth;
+  k.deepest = std::move(cd);
+  return true;
+}
+
+std::optional<WorkspacePassage> WorkspaceSeparator::passage(const std::vector<double>& start,
+                                                            const std::vector<double>& goal, int depth,
+                                                            const WorkspaceSeparationOptions& opt) const {
+  const constraints::Constraints& P = *problem_;
+  const int n = P.dimension();
+  if (static_cast<int>(start.size()) != n || static_cast<int>(goal.size()) != n)
+    throw Error("WorkspaceSeparator::passage: expected " + std::to_string(n) + " coordinates for start and goal");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<cspace::HTransform<double>> Xs, Xg;
+  P.space().bodyTransformsAt(start.data(), Xs);
+  P.space().bodyTransformsAt(goal.data(), Xg);
+  std::lock_guard<std::mutex> lock(mutex_);
+  int best = -1;
+  double moved = 1e-9;
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+  for (int i = 0; i < static_cast<int>(pieces_.size()); ++i) {
+    if (!pieces_[i]) continue;
+    const Eigen::Vector3d pa = pointAt(Xs[pieces_[i]->body], pieces_[i]->point);
+    const Eigen::Vector3d pb = pointAt(Xg[pieces_[i]->body], pieces_[i]->point);
+    if ((pa - pb).norm() > moved) {
+      best = i;
+      moved = (pa - pb).norm();
+      a = pa;
+      b = pb;
+    }
+  }
+  if (best < 0) return std::nullopt;
+  Piece& k = *pieces_[best];
+  while (!k.deepest || k.deepest->maxDepth() < depth) {
+    const double left = opt.maxSeconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if ((opt.cancel && opt.cancel->load()) || left <= 0.0 || !deepen(k, opt, left)) break;
+  }
+  if (!k.deepest) return std::nullopt;
+  const ObstacleComplement& W = *k.set;
+  const auto at = k.deepest->widestPassage({a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()},
+                                           [&](const std::vector<double>& x) { return W.clearance(x.data()); });
+  if (!at) return std::nullopt;
+  WorkspacePassage r;
+  r.body = k.body;
+  r.link = k.link;
+  r.point = k.point;
+  r.at = Eigen::Vector3d((*at)[0], (*at)[1], (*at)[2]);
+  r.clearance = W.clearance(at->data());
+  r.depth = k.deepest->maxDepth();
+  // Samples a tenth of the growth apart (at least 16): a guide's test.
+  const int steps = std::max(16, static_cast<int>(std::ceil((b - a).norm() / (0.1 * W.growth()))));
+  for (int s = 0; s <= steps && !r.straightBlocked; ++s) {
+    const Eigen::Vector3d x = a + (b - a) * (static_cast<double>(s) / steps);
+    r.straightBlocked = !(W.clearance(x.data()) > 0.0);
+  }
+  return r;
 }
 
 std::optional<WorkspaceSeparation> findWorkspaceSeparation(std::shared_ptr<const constraints::Constraints> problem,

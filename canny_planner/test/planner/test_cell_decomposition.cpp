@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "canny_planner/constraints/prism_form.h"
 #include "canny_planner/planner/cell_decomposition.h"
 #include "canny_planner/planner/problem.h"
+#include "canny_planner/roadmap/test_sets.h"
 #include "planner_fixtures.h"
 
 namespace canny::planner {
@@ -161,7 +163,7 @@ TEST(CellDecomposition, DISABLED_DefaultArmDefaultScenePathAndRoundTrip) {
 // components. Flood fills uniform in angle over the joint limits find four at
 // 32, 48, 64 and 96 cells a side. Through the planner on the cells every
 // query inside a component gets a certified path and every query across a
-// certified NO_PATH_EXISTS.
+// certified NO_PATH_EXISTS (by a separating slice, its box budget deciding).
 TEST(CellDecomposition, Puma3BenchBoxesAnswersFollowTheFloodFill) {
   const auto P = loadProblem("puma3.urdf", "bench/puma3_boxes.yaml");
   const Grid g = floodFill(*P, {-2.7925, -3.927, -0.7854}, {2.7925, 0.7854, 3.927}, 48);
@@ -171,7 +173,50 @@ TEST(CellDecomposition, Puma3BenchBoxesAnswersFollowTheFloodFill) {
   opt.planner = "cells";
   const RoadmapHandle h = obtainRoadmap(P, opt);
   ASSERT_TRUE(h.cells);
-  expectPlansFollowFloodFill(P, h, g, "puma3 boxes", 2, 11);
+  // The slice search's box budget decides, not the machine's speed (the
+  // refinement's 0.5 s is five times what the paths here take alone).
+  PlanOptions po;
+  po.sliceSearchSeconds = 60;
+  expectPlansFollowFloodFill(P, h, g, "puma3 boxes", 2, 11, po);
+}
+
+// A wall of three discs across the unit square at x = 0.5 with two gaps:
+// 0.03 wide between the lower two, 0.09 between the upper two. The widest
+// way from the left to the right goes through the wider gap, and its
+// narrowest cell lies in it, on the line of the discs' centres; the
+// narrower gap is never chosen. Its score is the distance to the nearest
+// disc (the caller's measure).
+TEST(CellDecomposition, WidestPassageLiesInTheWiderGap) {
+  const std::vector<Eigen::Vector3d> discs{{0.5, 0.1, 0.12}, {0.5, 0.45, 0.2}, {0.5, 0.9, 0.16}};
+  const auto t = roadmap::squareWithDiscs(discs, 1);
+  CellOptions opt;
+  opt.maxDepth = 8;
+  const auto cd = CellDecomposition::buildSet(t.set, opt);
+  auto distance = [&](const std::vector<double>& x) {
+    double d = HUGE_VAL;
+    for (const auto& c : discs) d = std::min(d, std::hypot(x[0] - c[0], x[1] - c[1]) - c[2]);
+    return d;
+  };
+  for (const double y : {0.05, 0.3, 0.6, 0.95}) {
+    SCOPED_TRACE("from height " + std::to_string(y));
+    const auto at = cd->widestPassage({0.1, y}, {0.9, 1.0 - y}, distance);
+    ASSERT_TRUE(at.has_value());
+    EXPECT_NEAR((*at)[0], 0.5, 0.02);
+    EXPECT_GT((*at)[1], 0.65);
+    EXPECT_LT((*at)[1], 0.74);
+    EXPECT_GT(distance(*at), 0.03);
+  }
+  // Both ends in one leaf, or a point outside the box: no passage.
+  EXPECT_FALSE(cd->widestPassage({0.1, 0.5}, {0.1, 0.5}, distance).has_value());
+  EXPECT_FALSE(cd->widestPassage({-0.1, 0.5}, {0.9, 0.5}, distance).has_value());
+  // The wider gap closed (the upper disc grown onto the middle one): the
+  // narrow gap is the passage.
+  const std::vector<Eigen::Vector3d> closed{{0.5, 0.1, 0.12}, {0.5, 0.45, 0.2}, {0.5, 0.9, 0.26}};
+  const auto cdClosed = CellDecomposition::buildSet(roadmap::squareWithDiscs(closed, 1).set, opt);
+  const auto narrow = cdClosed->widestPassage({0.1, 0.5}, {0.9, 0.5}, distance);
+  ASSERT_TRUE(narrow.has_value());
+  EXPECT_GT((*narrow)[1], 0.2);
+  EXPECT_LT((*narrow)[1], 0.27);
 }
 
 TEST(CellDecomposition, Planar2rRoundTrip) {

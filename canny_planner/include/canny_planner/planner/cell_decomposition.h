@@ -66,6 +66,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -165,6 +166,15 @@ public:
   /// that leaf is blocked or x lies outside the box. Two points of different
   /// components: no path in the set joins them (the proof of query()).
   int openComponent(const std::vector<double>& x) const;
+  /// \brief The narrowest place on the widest way from x0 to x1: of all
+  /// chains of touching non-blocked leaves between the leaves that hold them,
+  /// one whose least `score` (at a leaf's centre) is largest, and the centre
+  /// of the leaf where it attains that least value (never x0's or x1's own
+  /// leaf). Nothing when either point is in no non-blocked leaf, both are in
+  /// one leaf, or they lie in different components. A guide, no proof: the
+  /// chain may hold undecided leaves.
+  std::optional<std::vector<double>> widestPassage(const std::vector<double>& x0, const std::vector<double>& x1,
+                                                   const std::function<double(const std::vector<double>&)>& score) const;
 
   const CellStats& stats() const { return stats_; }
   int maxDepth() const { return depth_; }
@@ -227,6 +237,9 @@ private:
                              CellQueryWorkspace* workspace) const;
   /// Leaves, adjacency and components from nodes_ (after build or deserialize).
   void finish();
+  /// f(a, b, sharesFace) once or twice for every pair of non-blocked leaves
+  /// whose closed boxes intersect (from the smaller, or from both when equal).
+  void forEachTouchingPair(const std::function<void(int, int, bool)>& f) const;
   double coord(int axis, long k) const;
   std::vector<double> centre(int leaf) const;
   /// Leaf containing the fine unit cell p (each in [0, 2^maxDepth)).

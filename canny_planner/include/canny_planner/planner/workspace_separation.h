@@ -59,6 +59,18 @@ struct WorkspaceSeparation {
   long cells = 0;           ///< its leaves
 };
 
+/// Where a robot point must squeeze through on its way (a guide for the
+/// planners that search, no proof).
+struct WorkspacePassage {
+  int body = -1;            ///< the body that carries the point
+  std::string link;         ///< the robot piece's link
+  Eigen::Vector3d point;    ///< the point, in the body's frame
+  Eigen::Vector3d at;       ///< root frame: the centre of the narrowest cell of the widest way
+  double clearance = 0.0;   ///< W's rho there (the obstacles' faces pushed out by the growth)
+  bool straightBlocked = false;  ///< the straight segment between the point's ends meets the grown obstacles
+  int depth = 0;            ///< depth of the decomposition it was found in
+};
+
 /// \brief The decompositions of one problem's workspace, kept from query to
 /// query: W and its box depend on the robot piece, not on the query, so a
 /// decomposition once built answers every later query in two point
@@ -76,8 +88,21 @@ public:
   std::optional<WorkspaceSeparation> separate(const std::vector<double>& start, const std::vector<double>& goal,
                                               const WorkspaceSeparationOptions& opt = {}) const;
 
+  /// \brief The narrowest place of the widest way of the point of the robot
+  /// piece that moves farthest between start and goal (coordinates of the
+  /// problem), through W's decomposition of at least `depth` (deeper ones
+  /// built as the budget allows): CellDecomposition::widestPassage with W's
+  /// rho as the width. Nothing when no piece has an inner point, the point
+  /// does not move, or no passage exists in the decomposition (it then
+  /// separates, or both ends share a leaf).
+  std::optional<WorkspacePassage> passage(const std::vector<double>& start, const std::vector<double>& goal,
+                                          int depth = 7, const WorkspaceSeparationOptions& opt = {}) const;
+
 private:
   struct Piece;
+  /// The piece's next deeper decomposition, when the budget allows one.
+  /// False when none was built (exhausted, spent, or too large for it).
+  bool deepen(Piece& k, const WorkspaceSeparationOptions& opt, double secondsLeft) const;
   std::shared_ptr<const constraints::Constraints> problem_;
   mutable std::mutex mutex_;
   mutable std::vector<std::unique_ptr<Piece>> pieces_;  ///< per robot piece (null: no inner point)
