@@ -376,7 +376,7 @@ void Constraints::groupValues(const double* x, std::vector<double>& values, Eval
   }
 }
 
-double Constraints::boundedGroupValues(const double* x, EvaluationWorkspace& ws, double margin) const {
+double Constraints::boundedGroupValues(const double* x, EvaluationWorkspace& ws, double margin, double cap) const {
   placeAll(x, ws);
   const int nG = static_cast<int>(pairs_.size());
   if (static_cast<int>(ws.leafHints.size()) != nG) ws.leafHints.assign(nG, -1);
@@ -389,9 +389,13 @@ double Constraints::boundedGroupValues(const double* x, EvaluationWorkspace& ws,
     const PairSpec& p = pairs_[g];
     const PlacedPiece& Q = otherPlaced(p, ws);
     const bool hinted = ws.leafHints[g] >= 0;
-    const double v = pairValueBelow(ws.placed[p.robotPiece], Q, ws.wedge, least + margin, &ws.leafHints[g]);
+    // Below rho + margin (and the cap): exact; at or above it, possibly the
+    // remembered wedge alone (a lower bound of the group's value). Where rho
+    // is below the cap its group is below too, so it comes out exact.
+    const double ceiling = std::min(least + margin, cap);
+    const double v = pairValueBelow(ws.placed[p.robotPiece], Q, ws.wedge, ceiling, &ws.leafHints[g]);
     ws.values[g] = v;
-    ws.exact[g] = !hinted || v < least + margin;  // else possibly the remembered wedge alone
+    ws.exact[g] = !hinted || v < ceiling;
     if (v < least) {
       least = v;
       ws.lowest = g;
@@ -413,6 +417,10 @@ double Constraints::rhoAt(const double* x) const {
 
 double Constraints::rhoValue(const double* x, EvaluationWorkspace& ws) const {
   return boundedGroupValues(x, ws, 0.0);
+}
+
+double Constraints::rhoValueBelow(const double* x, EvaluationWorkspace& ws, double cap) const {
+  return boundedGroupValues(x, ws, 0.0, cap);
 }
 
 double Constraints::groupValuesNear(const double* x, EvaluationWorkspace& ws, double floor, double relative,

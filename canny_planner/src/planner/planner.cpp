@@ -64,9 +64,10 @@ Joints lerp(const Joints& a, const Joints& b, double t) {
 class RhoProbe {
 public:
   explicit RhoProbe(const constraints::Constraints& c) : c_(c) {}
-  double operator()(const Joints& q) {
+  /// rho at q where it is below `cap`, a value at or above `cap` elsewhere.
+  double operator()(const Joints& q, double cap = std::numeric_limits<double>::infinity()) {
     const std::vector<double> x = c_.space().toCoordinates(q);
-    return c_.rhoValue(x.data(), ws_);
+    return c_.rhoValueBelow(x.data(), ws_, cap);
   }
 
 private:
@@ -81,8 +82,9 @@ struct LowPoint {
   double rho = std::numeric_limits<double>::infinity();
   double t = 0.0;
 };
-/// With `stopBelow`, it returns at the first sample below it. `rhoAt` maps
-/// joint values to a generalized distance (RhoProbe, or the Voronoi diagram's).
+/// With `stopBelow`, it returns at the first sample below it. `rhoAt(q, cap)`
+/// maps joint values to a generalized distance (RhoProbe, or the Voronoi
+/// diagram's), exact where it is below `cap`.
 template <class Rho>
 LowPoint lowestRho(Rho& rhoAt, const Joints& a, const Joints& b, int samples, bool withEnd,
                    double stopBelow = -std::numeric_limits<double>::infinity()) {
@@ -91,7 +93,9 @@ LowPoint lowestRho(Rho& rhoAt, const Joints& a, const Joints& b, int samples, bo
   const int last = withEnd ? n : n - 1;
   for (int k = 0; k <= last; ++k) {
     const double t = static_cast<double>(k) / n;
-    const double rho = rhoAt(lerp(a, b, t));
+    // Exact below the least so far, which is all the search needs (a sample
+    // at or above it changes nothing, and the least is never below stopBelow).
+    const double rho = rhoAt(lerp(a, b, t), low.rho);
     if (rho < low.rho) low = {rho, t};
     if (rho < stopBelow) break;
   }
@@ -102,7 +106,7 @@ LowPoint lowestRho(Rho& rhoAt, const Joints& a, const Joints& b, int samples, bo
 /// paths maximize) at the lowest sample of the joint-linear segments of w,
 /// sampled as lowestRho samples. Chooses between answers; it certifies nothing.
 double diagramClearance(const constraints::Constraints& c, const RoadmapHandle& h, const std::vector<Joints>& w) {
-  auto rhoAt = [&](const Joints& q) {
+  auto rhoAt = [&](const Joints& q, double /*cap*/) {
     const std::vector<double> x = h.toDiagram(c.space().toCoordinates(q));
     return h.voronoi->rho(x.data());
   };

@@ -302,6 +302,46 @@ TEST(Constraints, RhoValueIsTheLeastGroupValueWithAnyCarriedHints) {
   }
 }
 
+TEST(Constraints, RhoValueBelowIsExactBelowItsCapAndAtLeastTheCapAbove) {
+  // The clearance search along a path asks each sample only whether it is
+  // below the least so far: below the cap the number is rhoValue()'s, bit for
+  // bit; at or above it, a value at or above the cap. Caps just below, at and
+  // just above rho, far from it and infinite; hints carried, scrambled and
+  // reset as above.
+  std::mt19937 garbage(7);
+  for (const char* name : {"ur5_like", "puma3", "planar_3r", "free_box"}) {
+    auto cs = fixtures::loadSpace(name);
+    auto con = Constraints::build(cs, fixtures::oracleScene(name, 42));
+    EvaluationWorkspace ws, plain;
+    std::mt19937 rng(23);
+    std::vector<double> prev;
+    int below = 0, above = 0;
+    for (int it = 0; it < 120; ++it) {
+      std::vector<double> x = fixtures::randomCoordinates(*cs, rng);
+      if (it % 4 == 3 && !prev.empty() && con->space().numEqualities() == 0)
+        for (size_t i = 0; i < x.size(); ++i) x[i] = prev[i] + 1e-3 * (x[i] - prev[i]);
+      prev = x;
+      if (it % 7 == 6)
+        for (int& h : ws.leafHints) h = static_cast<int>(garbage() % 80) - 10;
+      if (it % 5 == 2) ws.leafHints.assign(ws.leafHints.size(), -1);
+      const double rho = con->rhoValue(x.data(), plain);
+      const double d = 1e-3 * (1.0 + std::fabs(rho));
+      for (const double cap : {rho - d, rho, rho + d, rho - 1.0, rho + 1.0, HUGE_VAL}) {
+        const double got = con->rhoValueBelow(x.data(), ws, cap);
+        if (rho < cap) {
+          EXPECT_EQ(got, rho) << name << " point " << it << " cap " << cap;
+          ++below;
+        } else {
+          EXPECT_GE(got, cap) << name << " point " << it << " cap " << cap;
+          ++above;
+        }
+      }
+    }
+    EXPECT_GT(below, 0);
+    EXPECT_GT(above, 0);
+  }
+}
+
 TEST(Constraints, GroupValuesNearAreExactWithinTheBandAndLowerBoundsBeyond) {
   // The freeway planner's clearance: every group within the band of rho, and
   // every listed group, exactly as groupValues() gives it (the bits); every

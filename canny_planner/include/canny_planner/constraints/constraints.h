@@ -30,6 +30,7 @@
 /// space for the fast path lives in EvaluationWorkspace.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -196,6 +197,11 @@ public:
   /// remembered best wedge (`ws.leafHints`) is already at or above the least
   /// value found so far.
   double rhoValue(const double* x, EvaluationWorkspace& ws) const;
+  /// \brief rhoValue() where it is below `cap` (the same number), and a
+  /// value at or above `cap` where rho is: a group whose remembered wedge is
+  /// at or above `cap` is not evaluated further. For searches of a least
+  /// value, which need no sample above the least found so far.
+  double rhoValueBelow(const double* x, EvaluationWorkspace& ws, double cap) const;
   /// \brief rho at x, and in ws.values every group's value where it is at
   /// most rho + max(floor, relative |rho|) or the group is listed in
   /// `exact`; elsewhere a lower bound above that (the remembered wedge's
@@ -321,7 +327,9 @@ private:
   /// remembered wedge is at or above the least value so far plus `margin`
   /// keeps that wedge's value (ws.exact[g] = 0); the least value, which is
   /// rho. rhoValue() with margin 0, the uncertified evaluate() with the tie.
-  double boundedGroupValues(const double* x, EvaluationWorkspace& ws, double margin) const;
+  /// With a finite `cap`, that bound is at most `cap` (rhoValueBelow()).
+  double boundedGroupValues(const double* x, EvaluationWorkspace& ws, double margin,
+                            double cap = std::numeric_limits<double>::infinity()) const;
   /// The two pieces of a group and their bodies (-1 for an obstacle: the fixed world).
   struct PairShapes {
     const geometry::Polyhedron& P;
