@@ -302,6 +302,21 @@ TEST(Constraints, RhoValueIsTheLeastGroupValueWithAnyCarriedHints) {
   }
 }
 
+/// The i-th point of a walk that tests carried hints: random, every fourth
+/// one near the last (the hints hold); the workspace's hints scrambled every
+/// seventh and reset every fifth.
+std::vector<double> carriedPoint(const Constraints& con, int i, std::mt19937& rng, std::mt19937& garbage,
+                                 std::vector<double>& prev, EvaluationWorkspace& ws) {
+  std::vector<double> x = fixtures::randomCoordinates(con.space(), rng);
+  if (i % 4 == 3 && !prev.empty() && con.space().numEqualities() == 0)
+    for (size_t k = 0; k < x.size(); ++k) x[k] = prev[k] + 1e-3 * (x[k] - prev[k]);
+  prev = x;
+  if (i % 7 == 6)
+    for (int& h : ws.leafHints) h = static_cast<int>(garbage() % 80) - 10;
+  if (i % 5 == 2) ws.leafHints.assign(ws.leafHints.size(), -1);
+  return x;
+}
+
 TEST(Constraints, RhoValueBelowIsExactBelowItsCapAndAtLeastTheCapAbove) {
   // The clearance search along a path asks each sample only whether it is
   // below the least so far: below the cap the number is rhoValue()'s, bit for
@@ -317,13 +332,7 @@ TEST(Constraints, RhoValueBelowIsExactBelowItsCapAndAtLeastTheCapAbove) {
     std::vector<double> prev;
     int below = 0, above = 0;
     for (int it = 0; it < 120; ++it) {
-      std::vector<double> x = fixtures::randomCoordinates(*cs, rng);
-      if (it % 4 == 3 && !prev.empty() && con->space().numEqualities() == 0)
-        for (size_t i = 0; i < x.size(); ++i) x[i] = prev[i] + 1e-3 * (x[i] - prev[i]);
-      prev = x;
-      if (it % 7 == 6)
-        for (int& h : ws.leafHints) h = static_cast<int>(garbage() % 80) - 10;
-      if (it % 5 == 2) ws.leafHints.assign(ws.leafHints.size(), -1);
+      const std::vector<double> x = carriedPoint(*con, it, rng, garbage, prev, ws);
       const double rho = con->rhoValue(x.data(), plain);
       const double d = 1e-3 * (1.0 + std::fabs(rho));
       for (const double cap : {rho - d, rho, rho + d, rho - 1.0, rho + 1.0, HUGE_VAL}) {
@@ -356,13 +365,7 @@ TEST(Constraints, GroupValuesNearAreExactWithinTheBandAndLowerBoundsBeyond) {
     std::vector<double> values, prev;
     long lowerBounds = 0;
     for (int it = 0; it < 120; ++it) {
-      std::vector<double> x = fixtures::randomCoordinates(*cs, rng);
-      if (it % 4 == 3 && !prev.empty() && con->space().numEqualities() == 0)
-        for (size_t i = 0; i < x.size(); ++i) x[i] = prev[i] + 1e-3 * (x[i] - prev[i]);
-      prev = x;
-      if (it % 7 == 6)
-        for (int& h : ws.leafHints) h = static_cast<int>(garbage() % 80) - 10;
-      if (it % 5 == 2) ws.leafHints.assign(ws.leafHints.size(), -1);
+      const std::vector<double> x = carriedPoint(*con, it, rng, garbage, prev, ws);
       con->groupValues(x.data(), values, plain);
       const double least = *std::min_element(values.begin(), values.end());
       const double floor = it % 2 ? 0.0 : 2e-3, relative = it % 3 ? 0.25 : 1.0;
