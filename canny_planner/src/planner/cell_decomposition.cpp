@@ -329,18 +329,25 @@ std::optional<std::vector<double>> CellDecomposition::widestPassage(
   const int nl = static_cast<int>(leaves_.size());
   std::vector<double> w(nl, -HUGE_VAL);
   for (int k = 0; k < nl; ++k)
-    if (leaves_[k].kind != Blocked) w[k] = k == a || k == b ? HUGE_VAL : score(centre(k));
+    if (openComp_[k] == openComp_[a]) {
+      const double v = k == a || k == b ? HUGE_VAL : score(centre(k));
+      w[k] = std::isnan(v) ? -HUGE_VAL : v;  // a NaN would break the order
+    }
   struct Pair {
     double w;
     int a, b;
   };
   std::vector<Pair> pairs;
-  forEachTouchingPair([&](int p, int q, bool) { pairs.push_back({std::min(w[p], w[q]), p, q}); });
+  forEachTouchingPair([&](int p, int q, bool) {
+    if (openComp_[p] == openComp_[a]) pairs.push_back({std::min(w[p], w[q]), p, q});
+  });
   std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.w > y.w; });
   UnionFind uf(nl);
   for (const Pair& e : pairs) {
     uf.unite(e.a, e.b);
-    if (uf.find(a) == uf.find(b)) return centre(w[e.a] <= w[e.b] ? e.a : e.b);
+    if (uf.find(a) != uf.find(b)) continue;
+    if (e.w == HUGE_VAL) return std::nullopt;  // the ends' own leaves touch
+    return centre(w[e.a] <= w[e.b] ? e.a : e.b);
   }
   return std::nullopt;
 }

@@ -1,30 +1,43 @@
 #include "canny_planner/planner/passage_guide.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include <Eigen/Geometry>
 
 #include "canny_planner/algebra/error.h"
+#include "canny_planner/planner/planner.h"
 
 namespace canny::planner {
 
 namespace {
 
 namespace magic {
-/// Depth of W's decomposition the passage is looked for in: 2^-7 of the
-/// workspace box per axis (2.3 cm of the bench's 3 m), enough to hold a
-/// hole a body passes with some cells across.
+// Depth of W's decomposition the passage is looked for in: 2^-7 of the
+// workspace box per axis (2.3 cm of the bench's 3 m), enough to hold a hole
+// a body passes with some cells across.
 constexpr int kPassageDepth = 7;
-/// Turns of the refinement (rad), halved down to the last.
+// The passage search's share of the query's time.
+constexpr double kSearchShare = 0.1;
+// Turns of the refinement (rad): the first, halved while at least the last;
+// at most this many improvements per turn.
 constexpr double kFirstTurn = 0.3, kLastTurn = 0.01;
+constexpr int kImprovementsPerTurn = 20;
+// The share of the time left that the first way tried gets when the other
+// way may follow.
+constexpr double kFirstWayShare = 0.5;
+// The share of a way through the passage that its first half (to it) gets.
+constexpr double kToPassageShare = 0.5;
+// Less time than this (s) is no time: the tracer reads 0 as its own cap.
+constexpr double kNoTime = 1e-3;
 } // namespace magic
 
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-/// The 24 rotations that map the coordinate axes onto each other.
+// The 24 rotations that map the coordinate axes onto each other.
 std::vector<Eigen::Quaterniond> axisTurns() {
   std::vector<Eigen::Quaterniond> out;
   const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
@@ -43,6 +56,7 @@ void addStats(FreewayStats& to, const FreewayStats& s) {
   to.freeways += s.freeways;
   to.events += s.events;
   to.links += s.links;
+  to.bridgeSteps += s.bridgeSteps;
   to.checks += s.checks;
   to.seconds += s.seconds;
 }
@@ -53,49 +67,40 @@ std::optional<std::vector<double>> passageConfiguration(const constraints::Const
                                                         const std::vector<double>& start,
                                                         const std::vector<double>& goal) {
   const cspace::ConfigurationSpace& space = c.space();
-  const auto& bodies = space.robot().bodies();
-  if (p.body < 0 || p.body >= static_cast<int>(bodies.size())) return std::nullopt;
-  const auto& b = bodies[p.body];
-  if (b.joint < 0 || space.robot().joints()[b.joint].kind != cspace::JointKind::Floating) return std::nullopt;
-  if (b.parent < 0 || bodies[b.parent].parent >= 0) return std::nullopt;  // not from the root
-  const cspace::GroupJoint* gj = nullptr;
-  for (const cspace::GroupJoint& g : space.groupJoints())
-    if (g.joint == b.joint && g.chart == cspace::Chart::Floating) gj = &g;
+  const cspace::GroupJoint* gj = floatingRootJoint(space, p.body);
   if (!gj) return std::nullopt;
-  const int v = gj->firstValue;  // x, y, z, qx, qy, qz, qw
-  const Eigen::Matrix3d J = b.X_PJ.linear();
-  std::vector<cspace::HTransform<double>> X;
-  // The joint values with orientation Q and the point at p.at, or nothing
-  // outside the limits; rho there.
-  auto place = [&](const Eigen::Quaterniond& Q, std::vector<double>& q) -> std::optional<double> {
+  const int v = gj->firstValue;          // joint values x, y, z, qx, qy, qz, qw
+  const int xc = gj->firstCoordinate;    // coordinates x, y, z, qw, qx, qy, qz
+  const Eigen::Matrix3d R_PJ = space.robot().bodies()[p.body].X_PJ.linear();
+  const Eigen::Quaterniond Qs = Eigen::Quaterniond(start[v + 6], start[v + 3], start[v + 4], start[v + 5]).normalized();
+  const Eigen::Quaterniond Qg = Eigen::Quaterniond(goal[v + 6], goal[v + 3], goal[v + 4], goal[v + 5]).normalized();
+  std::vector<cspace::HTransform<double>> X_WB;
+  // The joint values with orientation Q and the point at p.at, and rho
+  // there; nothing where the position leaves the joint's box. The
+  // quaternion is taken on the start's side (Q and -Q are one turn), so the
+  // joint-linear motion from the start turns the short way.
+  auto place = [&](Eigen::Quaterniond Q, std::vector<double>& q) -> std::optional<double> {
+    if (Q.dot(Qs) < 0.0) Q.coeffs() = -Q.coeffs();
     q = start;
     q[v] = q[v + 1] = q[v + 2] = 0.0;
     q[v + 3] = Q.x();
     q[v + 4] = Q.y();
     q[v + 5] = Q.z();
     q[v + 6] = Q.w();
-    std::vector<double> x;
-    try {
-      x = space.toCoordinates(q);
-    } catch (const Error&) {
-      return std::nullopt;
+    std::vector<double> x = space.toCoordinates(q);
+    space.bodyTransformsAt(x.data(), X_WB);
+    const cspace::Vec3<double> y = X_WB[p.body].apply(p.point);
+    const double w = X_WB[p.body].w;
+    // At t = 0 the point is at R_PJ R p + t_PJ; a position t adds R_PJ t.
+    const Eigen::Vector3d t = R_PJ.transpose() * (p.at - Eigen::Vector3d(y.x / w, y.y / w, y.z / w));
+    for (int i = 0; i < 3; ++i) {
+      if (!space.box()[xc + i].contains(t[i])) return std::nullopt;
+      q[v + i] = t[i];
     }
-    space.bodyTransformsAt(x.data(), X);
-    const cspace::Vec3<double> y = X[p.body].apply(p.point);
-    const Eigen::Vector3d at0(y.x / X[p.body].w, y.y / X[p.body].w, y.z / X[p.body].w);
-    const Eigen::Vector3d t = J.transpose() * (p.at - at0);
-    for (int i = 0; i < 3; ++i) q[v + i] = t[i];
-    try {
-      x = space.toCoordinates(q);
-    } catch (const Error&) {
-      return std::nullopt;  // the position is beyond the joint's limits
-    }
+    x = space.toCoordinates(q);
     return c.rhoAt(x.data());
   };
-  auto quat = [&](const std::vector<double>& q) {
-    return Eigen::Quaterniond(q[v + 6], q[v + 3], q[v + 4], q[v + 5]).normalized();
-  };
-  std::vector<Eigen::Quaterniond> tries{quat(start), quat(goal)};
+  std::vector<Eigen::Quaterniond> tries{Qs, Qg};
   for (const auto& Q : axisTurns()) tries.push_back(Q);
   std::vector<double> q, bestQ;
   Eigen::Quaterniond best = Eigen::Quaterniond::Identity();
@@ -109,8 +114,10 @@ std::optional<std::vector<double>> passageConfiguration(const constraints::Const
     }
   }
   if (bestQ.empty()) return std::nullopt;
+  // Turns about the joint frame's axes while rho grows.
   for (double turn = magic::kFirstTurn; turn >= magic::kLastTurn; turn *= 0.5) {
-    for (bool better = true; better;) {
+    bool better = true;
+    for (int round = 0; better && round < magic::kImprovementsPerTurn; ++round) {
       better = false;
       for (int axis = 0; axis < 3; ++axis)
         for (double sign : {-1.0, 1.0}) {
@@ -126,7 +133,8 @@ std::optional<std::vector<double>> passageConfiguration(const constraints::Const
         }
     }
   }
-  if (!(bestRho > 0.0) || !c.evaluate(space.toCoordinates(bestQ)).free) return std::nullopt;
+  std::string why;
+  if (validateState(c, bestQ, "passage", why) != PlanStatus::Success) return std::nullopt;  // proven free only
   return bestQ;
 }
 
@@ -138,30 +146,33 @@ GuidedFreeway guidedFreewayQuery(const FreewayPlanner& freeways, const Workspace
   const double total = seconds > 0.0 ? std::min(seconds, freeways.options().maxSeconds) : freeways.options().maxSeconds;
   GuidedFreeway out;
   FreewayStats stats;
-  auto left = [&] { return std::max(0.0, total - since(t0)); };
-  auto stopped = [&] { return (cancel && cancel->load()) || left() <= 0.0; };
+  auto left = [&] { return total - since(t0); };
+  auto stopped = [&] { return (cancel && cancel->load()) || left() < magic::kNoTime; };
   if (separator) {
     WorkspaceSeparationOptions wo;
-    wo.maxSeconds = 0.1 * total;
+    wo.maxSeconds = magic::kSearchShare * total;
     wo.cancel = cancel;
     out.passage = separator->passage(c.space().toCoordinates(start), c.space().toCoordinates(goal),
                                      magic::kPassageDepth, wo);
     if (out.passage) out.via = passageConfiguration(c, *out.passage, start, goal);
   }
+  FreewayResult none;
+  none.reason = "no time left";
+  // Each call gets at least kNoTime: the tracer reads 0 as its own cap.
   auto plain = [&](double secs) {
-    FreewayResult r = freeways.query(start, goal, checker, cancel, secs);
+    FreewayResult r = freeways.query(start, goal, checker, cancel, std::max(magic::kNoTime, secs));
     addStats(stats, r.stats);
     return r;
   };
   auto through = [&](double secs) {
     const auto t1 = Clock::now();
-    FreewayResult a = freeways.query(start, *out.via, checker, cancel, 0.5 * secs);
+    FreewayResult a = freeways.query(start, *out.via, checker, cancel, std::max(magic::kNoTime, magic::kToPassageShare * secs));
     addStats(stats, a.stats);
     if (!a.found) {
       a.reason = "to the passage: " + a.reason;
       return a;
     }
-    FreewayResult b = freeways.query(*out.via, goal, checker, cancel, std::max(1e-3, secs - since(t1)));
+    FreewayResult b = freeways.query(*out.via, goal, checker, cancel, std::max(magic::kNoTime, secs - since(t1)));
     addStats(stats, b.stats);
     if (!b.found) {
       b.reason = "from the passage: " + b.reason;
@@ -171,7 +182,9 @@ GuidedFreeway guidedFreewayQuery(const FreewayPlanner& freeways, const Workspace
     return a;
   };
   const bool viaFirst = out.via && out.passage->straightBlocked;
-  FreewayResult r = viaFirst ? through(0.5 * left()) : plain(out.via ? 0.5 * left() : left());
+  FreewayResult r = none;
+  if (!stopped())
+    r = viaFirst ? through(magic::kFirstWayShare * left()) : plain(out.via ? magic::kFirstWayShare * left() : left());
   out.throughPassage = viaFirst && r.found;
   if (!r.found && out.via && !stopped()) {
     const std::string firstReason = r.reason;

@@ -18,7 +18,20 @@ namespace magic {
 /// machine (48,224 at depth 6 of the SE(2) maze with depths 4 and 5 in
 /// 0.096 s).
 constexpr double kCellsPerSecond = 5e5;
+/// A point that moves less than this (m) between start and goal separates nothing.
+constexpr double kMinMotion = 1e-9;
 } // namespace magic
+
+const cspace::GroupJoint* floatingRootJoint(const cspace::ConfigurationSpace& space, int body) {
+  const auto& bodies = space.robot().bodies();
+  if (body < 0 || body >= static_cast<int>(bodies.size())) return nullptr;
+  const auto& b = bodies[body];
+  if (b.joint < 0 || space.robot().joints()[b.joint].kind != cspace::JointKind::Floating) return nullptr;
+  if (b.parent < 0 || bodies[b.parent].parent >= 0) return nullptr;  // not from the root
+  for (const cspace::GroupJoint& gj : space.groupJoints())
+    if (gj.joint == b.joint && gj.chart == cspace::Chart::Floating) return &gj;
+  return nullptr;
+}
 
 namespace {
 
@@ -177,20 +190,16 @@ std::optional<std::array<Interval, 3>> pointRange(const constraints::Constraints
 /// The coordinates x, y, z of the floating joint that moves a body from the
 /// root, when that is how the body moves.
 std::optional<std::array<int, 3>> floatingRootPosition(const cspace::ConfigurationSpace& space, int body) {
-  const auto& b = space.robot().bodies()[body];
-  if (b.joint < 0 || space.robot().joints()[b.joint].kind != cspace::JointKind::Floating) return std::nullopt;
-  if (b.parent < 0 || space.robot().bodies()[b.parent].parent >= 0) return std::nullopt;
-  for (const cspace::GroupJoint& gj : space.groupJoints()) {
-    if (gj.joint != b.joint) continue;
-    std::array<int, 3> out{-1, -1, -1};
-    for (int k = 0; k < gj.numCoordinates; ++k) {
-      const std::string& name = space.coordinates()[gj.firstCoordinate + k].name;
-      for (int i = 0; i < 3; ++i)
-        if (name.size() >= 2 && name.compare(name.size() - 2, 2, std::string("/") + "xyz"[i]) == 0)
-          out[i] = gj.firstCoordinate + k;
-    }
-    if (out[0] >= 0 && out[1] >= 0 && out[2] >= 0) return out;
+  const cspace::GroupJoint* gj = floatingRootJoint(space, body);
+  if (!gj) return std::nullopt;
+  std::array<int, 3> out{-1, -1, -1};
+  for (int k = 0; k < gj->numCoordinates; ++k) {
+    const std::string& name = space.coordinates()[gj->firstCoordinate + k].name;
+    for (int i = 0; i < 3; ++i)
+      if (name.size() >= 2 && name.compare(name.size() - 2, 2, std::string("/") + "xyz"[i]) == 0)
+        out[i] = gj->firstCoordinate + k;
   }
+  if (out[0] >= 0 && out[1] >= 0 && out[2] >= 0) return out;
   return std::nullopt;
 }
 
@@ -301,7 +310,7 @@ std::optional<WorkspaceSeparation> WorkspaceSeparator::separate(const std::vecto
     if (!pieces_[i]) continue;
     std::vector<double> a = at(Xs[pieces_[i]->body], pieces_[i]->point), b = at(Xg[pieces_[i]->body], pieces_[i]->point);
     const double moved = std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-    if (moved > 1e-9) order.push_back({moved, i, std::move(a), std::move(b)});
+    if (moved > magic::kMinMotion) order.push_back({moved, i, std::move(a), std::move(b)});
   }
   std::stable_sort(order.begin(), order.end(), [](const Candidate& x, const Candidate& y) { return x.moved > y.moved; });
   for (const Candidate& o : order) {
@@ -360,44 +369,50 @@ std::optional<WorkspacePassage> WorkspaceSeparator::passage(const std::vector<do
   std::vector<cspace::HTransform<double>> Xs, Xg;
   P.space().bodyTransformsAt(start.data(), Xs);
   P.space().bodyTransformsAt(goal.data(), Xg);
-  std::lock_guard<std::mutex> lock(mutex_);
-  int best = -1;
-  double moved = 1e-9;
-  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
-  for (int i = 0; i < static_cast<int>(pieces_.size()); ++i) {
-    if (!pieces_[i]) continue;
-    const Eigen::Vector3d pa = pointAt(Xs[pieces_[i]->body], pieces_[i]->point);
-    const Eigen::Vector3d pb = pointAt(Xg[pieces_[i]->body], pieces_[i]->point);
-    if ((pa - pb).norm() > moved) {
-      best = i;
-      moved = (pa - pb).norm();
-      a = pa;
-      b = pb;
-    }
-  }
-  if (best < 0) return std::nullopt;
-  Piece& k = *pieces_[best];
-  while (!k.deepest || k.deepest->maxDepth() < depth) {
-    const double left = opt.maxSeconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if ((opt.cancel && opt.cancel->load()) || left <= 0.0 || !deepen(k, opt, left)) break;
-  }
-  if (!k.deepest) return std::nullopt;
-  const ObstacleComplement& W = *k.set;
-  const auto at = k.deepest->widestPassage({a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()},
-                                           [&](const std::vector<double>& x) { return W.clearance(x.data()); });
-  if (!at) return std::nullopt;
+  std::shared_ptr<const ObstacleComplement> W;
+  std::shared_ptr<const CellDecomposition> cd;
   WorkspacePassage r;
-  r.body = k.body;
-  r.link = k.link;
-  r.point = k.point;
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    int best = -1;
+    double moved = magic::kMinMotion;
+    for (int i = 0; i < static_cast<int>(pieces_.size()); ++i) {
+      if (!pieces_[i] || !floatingRootJoint(P.space(), pieces_[i]->body)) continue;
+      const Eigen::Vector3d pa = pointAt(Xs[pieces_[i]->body], pieces_[i]->point);
+      const Eigen::Vector3d pb = pointAt(Xg[pieces_[i]->body], pieces_[i]->point);
+      if ((pa - pb).norm() > moved) {
+        best = i;
+        moved = (pa - pb).norm();
+        a = pa;
+        b = pb;
+      }
+    }
+    if (best < 0) return std::nullopt;
+    Piece& k = *pieces_[best];
+    while (!k.deepest || k.deepest->maxDepth() < depth) {
+      const double left =
+          opt.maxSeconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if ((opt.cancel && opt.cancel->load()) || left <= 0.0 || !deepen(k, opt, left)) break;
+    }
+    if (!k.deepest) return std::nullopt;
+    W = k.set;
+    cd = k.deepest;
+    r.body = k.body;
+    r.link = k.link;
+    r.point = k.point;
+  }
+  const auto at = cd->widestPassage({a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()},
+                                    [&](const std::vector<double>& x) { return W->clearance(x.data()); });
+  if (!at) return std::nullopt;
   r.at = Eigen::Vector3d((*at)[0], (*at)[1], (*at)[2]);
-  r.clearance = W.clearance(at->data());
-  r.depth = k.deepest->maxDepth();
-  // Samples a tenth of the growth apart (at least 16): a guide's test.
-  const int steps = std::max(16, static_cast<int>(std::ceil((b - a).norm() / (0.1 * W.growth()))));
-  for (int s = 0; s <= steps && !r.straightBlocked; ++s) {
-    const Eigen::Vector3d x = a + (b - a) * (static_cast<double>(s) / steps);
-    r.straightBlocked = !(W.clearance(x.data()) > 0.0);
+  r.clearance = W->clearance(at->data());
+  r.depth = cd->maxDepth();
+  // Samples a tenth of the growth apart, at least 16 and at most 4096: a guide's test.
+  const double steps = std::clamp(std::ceil((b - a).norm() / (0.1 * W->growth())), 16.0, 4096.0);
+  for (int s = 0; s <= static_cast<int>(steps) && !r.straightBlocked; ++s) {
+    const Eigen::Vector3d x = a + (b - a) * (s / steps);
+    r.straightBlocked = !(W->clearance(x.data()) > 0.0);
   }
   return r;
 }

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../collision/path_fixtures.h"
 #include "canny_planner/collision/path_checker.h"
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/geometry/scene_loader.h"
@@ -62,6 +63,19 @@ inline void expectExecutedSegmentsFree(const collision::PathChecker& checker,
     const auto rep = checker.checkJointValues(waypoints[i], waypoints[i + 1], collision::Interpolation::JointLinear);
     EXPECT_TRUE(!rep.colliding && rep.certified) << what << " segment " << i;
   }
+}
+
+/// Dense samples of every joint-linear segment (step 1e-3 of the segment)
+/// under the static predicate: an oracle independent of the path checker.
+inline void expectSampledFree(const constraints::Constraints& P, const std::vector<std::vector<double>>& w,
+                              const std::string& what) {
+  constraints::EvaluationWorkspace ws;
+  for (size_t i = 0; i + 1 < w.size(); ++i)
+    for (int k = 0; k <= 1000; ++k) {
+      const auto q = collision::testing::jointLinearPoint(P.space(), w[i], w[i + 1], k / 1000.0);
+      const auto x = P.space().toCoordinates(q);
+      ASSERT_TRUE(P.isFree(x.data(), ws)) << what << ": segment " << i << " collides at s = " << k / 1000.0;
+    }
 }
 
 /// Brute-force components of a grid of joint values (flood fill over the

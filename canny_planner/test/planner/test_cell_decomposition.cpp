@@ -163,7 +163,7 @@ TEST(CellDecomposition, DISABLED_DefaultArmDefaultScenePathAndRoundTrip) {
 // components. Flood fills uniform in angle over the joint limits find four at
 // 32, 48, 64 and 96 cells a side. Through the planner on the cells every
 // query inside a component gets a certified path and every query across a
-// certified NO_PATH_EXISTS (by a separating slice, its box budget deciding).
+// certified NO_PATH_EXISTS.
 TEST(CellDecomposition, Puma3BenchBoxesAnswersFollowTheFloodFill) {
   const auto P = loadProblem("puma3.urdf", "bench/puma3_boxes.yaml");
   const Grid g = floodFill(*P, {-2.7925, -3.927, -0.7854}, {2.7925, 0.7854, 3.927}, 48);
@@ -173,9 +173,12 @@ TEST(CellDecomposition, Puma3BenchBoxesAnswersFollowTheFloodFill) {
   opt.planner = "cells";
   const RoadmapHandle h = obtainRoadmap(P, opt);
   ASSERT_TRUE(h.cells);
-  // The slice search's box budget decides, not the machine's speed (the
-  // refinement's 0.5 s is five times what the paths here take alone).
+  // Budgets of boxes decide, not the machine's speed: the refinement's
+  // (the paths here need at most 150 boxes; across, it runs out and the
+  // slice search answers) and the slice search's own.
   PlanOptions po;
+  po.cellQuery.maxSeconds = 60;
+  po.cellQuery.maxRefineCells = 5000;
   po.sliceSearchSeconds = 60;
   expectPlansFollowFloodFill(P, h, g, "puma3 boxes", 2, 11, po);
 }
@@ -187,16 +190,18 @@ TEST(CellDecomposition, Puma3BenchBoxesAnswersFollowTheFloodFill) {
 // narrower gap is never chosen. Its score is the distance to the nearest
 // disc (the caller's measure).
 TEST(CellDecomposition, WidestPassageLiesInTheWiderGap) {
-  const std::vector<Eigen::Vector3d> discs{{0.5, 0.1, 0.12}, {0.5, 0.45, 0.2}, {0.5, 0.9, 0.16}};
-  const auto t = roadmap::squareWithDiscs(discs, 1);
+  auto distanceTo = [](const std::vector<Eigen::Vector3d>& discs) {
+    return [discs](const std::vector<double>& x) {
+      double d = HUGE_VAL;
+      for (const auto& c : discs) d = std::min(d, std::hypot(x[0] - c[0], x[1] - c[1]) - c[2]);
+      return d;
+    };
+  };
   CellOptions opt;
   opt.maxDepth = 8;
-  const auto cd = CellDecomposition::buildSet(t.set, opt);
-  auto distance = [&](const std::vector<double>& x) {
-    double d = HUGE_VAL;
-    for (const auto& c : discs) d = std::min(d, std::hypot(x[0] - c[0], x[1] - c[1]) - c[2]);
-    return d;
-  };
+  const std::vector<Eigen::Vector3d> discs{{0.5, 0.1, 0.12}, {0.5, 0.45, 0.2}, {0.5, 0.9, 0.16}};
+  const auto cd = CellDecomposition::buildSet(roadmap::squareWithDiscs(discs, 1).set, opt);
+  const auto distance = distanceTo(discs);
   for (const double y : {0.05, 0.3, 0.6, 0.95}) {
     SCOPED_TRACE("from height " + std::to_string(y));
     const auto at = cd->widestPassage({0.1, y}, {0.9, 1.0 - y}, distance);
@@ -206,17 +211,24 @@ TEST(CellDecomposition, WidestPassageLiesInTheWiderGap) {
     EXPECT_LT((*at)[1], 0.74);
     EXPECT_GT(distance(*at), 0.03);
   }
-  // Both ends in one leaf, or a point outside the box: no passage.
+  // Both ends in one leaf or in touching leaves, or a point outside the box:
+  // no passage.
   EXPECT_FALSE(cd->widestPassage({0.1, 0.5}, {0.1, 0.5}, distance).has_value());
+  EXPECT_FALSE(cd->widestPassage({0.25 - 1e-4, 0.5}, {0.25 + 1e-4, 0.5}, distance).has_value());  // across x = 1/4
   EXPECT_FALSE(cd->widestPassage({-0.1, 0.5}, {0.9, 0.5}, distance).has_value());
   // The wider gap closed (the upper disc grown onto the middle one): the
   // narrow gap is the passage.
   const std::vector<Eigen::Vector3d> closed{{0.5, 0.1, 0.12}, {0.5, 0.45, 0.2}, {0.5, 0.9, 0.26}};
   const auto cdClosed = CellDecomposition::buildSet(roadmap::squareWithDiscs(closed, 1).set, opt);
-  const auto narrow = cdClosed->widestPassage({0.1, 0.5}, {0.9, 0.5}, distance);
+  const auto narrow = cdClosed->widestPassage({0.1, 0.5}, {0.9, 0.5}, distanceTo(closed));
   ASSERT_TRUE(narrow.has_value());
   EXPECT_GT((*narrow)[1], 0.2);
   EXPECT_LT((*narrow)[1], 0.27);
+  // Both gaps closed: the sides are different components, no passage.
+  const std::vector<Eigen::Vector3d> sealed{{0.5, 0.1, 0.2}, {0.5, 0.45, 0.2}, {0.5, 0.9, 0.26}};
+  const auto cdSealed = CellDecomposition::buildSet(roadmap::squareWithDiscs(sealed, 2).set, opt);
+  ASSERT_NE(cdSealed->openComponent({0.1, 0.5}), cdSealed->openComponent({0.9, 0.5}));
+  EXPECT_FALSE(cdSealed->widestPassage({0.1, 0.5}, {0.9, 0.5}, distanceTo(sealed)).has_value());
 }
 
 TEST(CellDecomposition, Planar2rRoundTrip) {

@@ -9,12 +9,9 @@
 #include <cstdio>
 #include <random>
 
-#include "../collision/path_fixtures.h"
 #include "../constraints/oracle_scene.h"
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/planner/freeway_planner.h"
-#include "canny_planner/planner/passage_guide.h"
-#include "canny_planner/planner/workspace_separation.h"
 #include "canny_planner/planner/planner.h"
 #include "canny_planner/planner/roadmap_service.h"
 #include "planner_fixtures.h"
@@ -52,19 +49,6 @@ objects:
   return fixtures::problemWithScene("free_box.urdf", yaml, kSrc + "/config/scenes", "wall");
 }
 
-/// Dense samples of every joint-linear segment (step 1e-3 of the segment)
-/// under the static predicate: an oracle independent of the path checker.
-void expectSampledFree(const constraints::Constraints& P, const std::vector<std::vector<double>>& w,
-                       const std::string& what) {
-  constraints::EvaluationWorkspace ws;
-  for (size_t i = 0; i + 1 < w.size(); ++i)
-    for (int k = 0; k <= 1000; ++k) {
-      const auto q = collision::testing::jointLinearPoint(P.space(), w[i], w[i + 1], k / 1000.0);
-      const auto x = P.space().toCoordinates(q);
-      ASSERT_TRUE(P.isFree(x.data(), ws)) << what << ": segment " << i << " collides at s = " << k / 1000.0;
-    }
-}
-
 PlanResult planWith(std::shared_ptr<const constraints::Constraints> P, const std::vector<double>& qs,
                     const std::vector<double>& qg) {
   RoadmapServiceOptions so;
@@ -79,7 +63,7 @@ PlanResult planWith(std::shared_ptr<const constraints::Constraints> P, const std
   const PlanResult r = plan(*P, h, checker, qs, qg);
   if (r.status == PlanStatus::Success) {
     fixtures::expectExecutedSegmentsFree(checker, r.waypoints, "freeway path");
-    expectSampledFree(*P, r.waypoints, "freeway path");
+    fixtures::expectSampledFree(*P, r.waypoints, "freeway path");
     EXPECT_EQ(r.waypoints.front(), qs);
     EXPECT_EQ(r.waypoints.back(), qg);
   }
@@ -145,45 +129,6 @@ TEST(FreewayPlanner, FreeBoxThroughAHoleInAWall) {
     }
   }
   EXPECT_EQ(planned, 5);
-}
-
-/// The bench's wall with a 0.32 m hole (config/scenes/bench/free_box_hole.yaml)
-/// and three of its queries across the wall that the tracer alone did not
-/// solve within 1.5 s (60 events spent each). The narrowest place of the
-/// box centre's widest way lies in the hole; the configuration put there is
-/// free and holds the box's centre inside the hole; through the planner
-/// every query gets a path by way of it, each segment replayed exact and
-/// by dense samples.
-TEST(FreewayPlanner, TheWorkspacePassageGuidesTheFreeBoxThroughTheBenchHole) {
-  const auto P = fixtures::loadProblem("free_box.urdf", "bench/free_box_hole.yaml");
-  const std::vector<std::pair<std::vector<double>, std::vector<double>>> queries{
-      {{-0.441433, -0.520887, 0.978546, -0.076899, -0.184025, 0.973801, 0.109236},
-       {1.081694, 0.564124, 1.041196, -0.728967, -0.565234, 0.333497, -0.194671}},
-      {{-1.216656, -0.462121, 0.344090, 0.022826, 0.579037, -0.070739, -0.811906},
-       {0.309110, -1.016157, 0.203477, 0.252389, -0.064722, 0.866546, 0.425687}},
-      {{-0.806781, 1.433325, 1.226486, 0.238194, -0.573309, 0.770559, 0.144287},
-       {0.843924, 1.392683, 0.483058, -0.067990, 0.973790, 0.215773, -0.023499}}};
-  const WorkspaceSeparator separator(P);
-  for (const auto& [qs, qg] : queries) {
-    const auto passage =
-        separator.passage(P->space().toCoordinates(qs), P->space().toCoordinates(qg));
-    ASSERT_TRUE(passage.has_value());
-    EXPECT_TRUE(passage->straightBlocked);
-    // Within the hole's square (|y|, |z - 0.75| < 0.16), at the wall (its
-    // faces at x = +-0.03, grown by less than 0.03).
-    EXPECT_LT(std::fabs(passage->at.x()), 0.09);
-    EXPECT_LT(std::fabs(passage->at.y()), 0.16);
-    EXPECT_LT(std::fabs(passage->at.z() - 0.75), 0.16);
-    EXPECT_GT(passage->clearance, 0.0);
-    const auto via = passageConfiguration(*P, *passage, qs, qg);
-    ASSERT_TRUE(via.has_value());
-    EXPECT_TRUE(P->evaluate(P->space().toCoordinates(*via)).free);
-    const auto poses = P->space().bodyPoses(P->space().toCoordinates(*via));
-    EXPECT_LT((poses.back().translation() - passage->at).norm(), 1e-9);  // the box's centre
-    const PlanResult r = planWith(P, qs, qg);
-    ASSERT_EQ(r.status, PlanStatus::Success) << r.message;
-    EXPECT_NE(r.message.find("narrowest passage of body"), std::string::npos) << r.message;
-  }
 }
 
 /// A goal sealed inside a closed box of walls: the trace gives up within its

@@ -171,8 +171,9 @@ public:
   /// one whose least `score` (at a leaf's centre) is largest, and the centre
   /// of the leaf where it attains that least value (never x0's or x1's own
   /// leaf). Nothing when either point is in no non-blocked leaf, both are in
-  /// one leaf, or they lie in different components. A guide, no proof: the
-  /// chain may hold undecided leaves.
+  /// one leaf or in touching ones, or they lie in different components. A
+  /// guide, no proof: the chain may hold undecided leaves. O(L log L) for the
+  /// L touching pairs of the component, one `score` per leaf of it.
   std::optional<std::vector<double>> widestPassage(const std::vector<double>& x0, const std::vector<double>& x1,
                                                    const std::function<double(const std::vector<double>&)>& score) const;
 

@@ -11,7 +11,7 @@
 /// widest way of that point from its start to its goal position, and the
 /// narrowest cell of that way is the passage
 /// (CellDecomposition::widestPassage). A body whose position is its own
-/// coordinates (a floating joint from the root) is put there, turned to the
+/// coordinates (a floating joint from the root; arms are not searched) is put there, turned to the
 /// orientation of most clearance, and the freeways run from the start to that
 /// configuration and from it to the goal: two queries inside open space.
 ///
@@ -32,12 +32,14 @@
 namespace canny::planner {
 
 /// \brief Joint values that put the passage's point at `p.at`, for a body on
-/// a floating joint from the root: of the start's orientation, the goal's
-/// and the 24 turns that map the coordinate axes onto each other, the one
-/// of largest rho there, then refined by turns about the root's axes while
-/// rho grows. The other joints keep the start's values. Nothing when the
-/// body moves otherwise, the position leaves the joint's limits, or no
-/// orientation tried is free.
+/// a floating joint from the root (floatingRootJoint()): of the start's
+/// orientation, the goal's and the 24 turns that map the coordinate axes
+/// onto each other, the one of largest rho there, then refined by turns about
+/// the joint frame's axes (0.3 rad, halved while at least 0.01) while rho grows;
+/// the quaternion on the start's side. The other joints keep the start's
+/// values. Nothing when the body moves otherwise, the position leaves the
+/// joint's coordinate box, or the configuration found is not proven free
+/// (validateState()).
 std::optional<std::vector<double>> passageConfiguration(const constraints::Constraints& c, const WorkspacePassage& p,
                                                         const std::vector<double>& start,
                                                         const std::vector<double>& goal);
@@ -54,7 +56,8 @@ struct GuidedFreeway {
 /// intermediate goal: first through it when the straight segment of the
 /// point meets the obstacles (the plain query otherwise), then the other way
 /// with the time left. `seconds` > 0 caps the whole (the planner's own cap
-/// otherwise); the passage search takes at most a tenth of it. Joint values.
+/// otherwise); the passage search gets a tenth of it, looked at between its
+/// decompositions (one may run past it). Joint values.
 GuidedFreeway guidedFreewayQuery(const FreewayPlanner& freeways, const WorkspaceSeparator* separator,
                                  const constraints::Constraints& c, const std::vector<double>& start,
                                  const std::vector<double>& goal, const collision::PathChecker& checker,

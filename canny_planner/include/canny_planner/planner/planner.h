@@ -54,8 +54,9 @@ struct PlanOptions {
   /// start and goal (workspace_separation.h; any space, free bodies
   /// included): before the structure with 40 % of the time below (the
   /// handle keeps the decompositions, so later queries are answered from
-  /// them), and after it when neither a path nor a certified "none" came
-  /// [on/off].
+  /// them), and after it when neither a path nor a certified "none" came.
+  /// The same decompositions guide the freeway tracer of a free body through
+  /// the workspace's narrowest passage (passage_guide.h) [on/off].
   bool workspaceSeparation = true;
   /// Its wall-clock cap after the structure (s), looked at between
   /// decompositions [0.001, 3600].

@@ -88,13 +88,16 @@ public:
   std::optional<WorkspaceSeparation> separate(const std::vector<double>& start, const std::vector<double>& goal,
                                               const WorkspaceSeparationOptions& opt = {}) const;
 
-  /// \brief The narrowest place of the widest way of the point of the robot
-  /// piece that moves farthest between start and goal (coordinates of the
-  /// problem), through W's decomposition of at least `depth` (deeper ones
-  /// built as the budget allows): CellDecomposition::widestPassage with W's
-  /// rho as the width. Nothing when no piece has an inner point, the point
-  /// does not move, or no passage exists in the decomposition (it then
-  /// separates, or both ends share a leaf).
+  /// \brief The narrowest place of the widest way of a point between start
+  /// and goal (coordinates of the problem): of the pieces on a body that a
+  /// floating joint moves from the root (floatingRootJoint()), the one whose
+  /// point moves farthest; CellDecomposition::widestPassage through W's
+  /// decomposition, built down to `depth` as far as opt.maxSeconds allows
+  /// (checked between decompositions; otherwise the deepest kept), with the
+  /// distance to the nearest grown obstacle as the width. Nothing when no
+  /// such piece has an inner point, its point does not move, or the
+  /// decomposition holds no passage (it separates the ends, or they share a
+  /// leaf or touching leaves).
   std::optional<WorkspacePassage> passage(const std::vector<double>& start, const std::vector<double>& goal,
                                           int depth = 7, const WorkspaceSeparationOptions& opt = {}) const;
 
@@ -107,6 +110,11 @@ private:
   mutable std::mutex mutex_;
   mutable std::vector<std::unique_ptr<Piece>> pieces_;  ///< per robot piece (null: no inner point)
 };
+
+/// The group joint of a floating joint that moves `body` from the root, or
+/// null when the body moves otherwise (its position coordinates are then not
+/// its position).
+const cspace::GroupJoint* floatingRootJoint(const cspace::ConfigurationSpace& space, int body);
 
 /// \brief WorkspaceSeparator(problem).separate(start, goal, opt), nothing kept.
 std::optional<WorkspaceSeparation> findWorkspaceSeparation(std::shared_ptr<const constraints::Constraints> problem,

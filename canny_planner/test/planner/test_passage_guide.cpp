@@ -1,0 +1,104 @@
+// The freeway tracer guided through the workspace's narrowest passage
+// (passage_guide.h): where the passage lies, the configuration put there,
+// and the planner's paths through it, replayed exact and by dense samples.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "canny_planner/planner/passage_guide.h"
+#include "canny_planner/planner/planner.h"
+#include "canny_planner/planner/roadmap_service.h"
+#include "canny_planner/planner/workspace_separation.h"
+#include "planner_fixtures.h"
+
+namespace canny::planner {
+namespace {
+
+using Query = std::pair<std::vector<double>, std::vector<double>>;
+
+// Three queries of the bench's free_box_hole across its wall that the tracer
+// alone did not solve within their 1.5 s (60 events spent each).
+const std::vector<Query> kAcrossTheWall{
+    {{-0.441433, -0.520887, 0.978546, -0.076899, -0.184025, 0.973801, 0.109236},
+     {1.081694, 0.564124, 1.041196, -0.728967, -0.565234, 0.333497, -0.194671}},
+    {{-1.216656, -0.462121, 0.344090, 0.022826, 0.579037, -0.070739, -0.811906},
+     {0.309110, -1.016157, 0.203477, 0.252389, -0.064722, 0.866546, 0.425687}},
+    {{-0.806781, 1.433325, 1.226486, 0.238194, -0.573309, 0.770559, 0.144287},
+     {0.843924, 1.392683, 0.483058, -0.067990, 0.973790, 0.215773, -0.023499}}};
+
+// The decompositions' budget decides, not the machine's speed.
+WorkspaceSeparationOptions generous() {
+  WorkspaceSeparationOptions o;
+  o.maxSeconds = 60;
+  return o;
+}
+
+/// The passage and the configuration put there lie in the bench's 0.32 m
+/// hole (config/scenes/bench/free_box_hole.yaml); through the planner every
+/// query gets a path by way of it.
+TEST(PassageGuide, FreeBoxThroughTheBenchHole) {
+  const auto P = fixtures::loadProblem("free_box.urdf", "bench/free_box_hole.yaml");
+  const WorkspaceSeparator separator(P);
+  RoadmapServiceOptions so;
+  so.cacheDir.clear();
+  const RoadmapHandle h = obtainRoadmap(P, so);
+  ASSERT_TRUE(h.freeways);
+  const collision::PathChecker checker(P);
+  for (const auto& [qs, qg] : kAcrossTheWall) {
+    const auto passage =
+        separator.passage(P->space().toCoordinates(qs), P->space().toCoordinates(qg), 7, generous());
+    ASSERT_TRUE(passage.has_value());
+    EXPECT_EQ(passage->depth, 7);
+    EXPECT_EQ(passage->link, "body");
+    EXPECT_TRUE(passage->straightBlocked);
+    // Within the hole's square (|y|, |z - 0.75| < 0.16), at the wall (its
+    // faces at x = +-0.03, grown by less than 0.03).
+    EXPECT_LT(std::fabs(passage->at.x()), 0.07);
+    EXPECT_LT(std::fabs(passage->at.y()), 0.16);
+    EXPECT_LT(std::fabs(passage->at.z() - 0.75), 0.16);
+    EXPECT_GT(passage->clearance, 0.0);
+    const auto via = passageConfiguration(*P, *passage, qs, qg);
+    ASSERT_TRUE(via.has_value());
+    std::string why;
+    EXPECT_EQ(validateState(*P, *via, "via", why), PlanStatus::Success) << why;
+    const auto poses = P->space().bodyPoses(P->space().toCoordinates(*via));
+    EXPECT_LT((poses.back().translation() - passage->at).norm(), 1e-9);  // the box's centre
+    double dot = 0.0;  // the quaternion on the start's side
+    for (int i = 3; i < 7; ++i) dot += (*via)[i] * qs[i];
+    EXPECT_GE(dot, 0.0);
+    PlanOptions po;
+    po.freewaySeconds = 30;
+    const PlanResult r = plan(*P, h, checker, qs, qg, po);
+    ASSERT_EQ(r.status, PlanStatus::Success) << r.message;
+    EXPECT_NE(r.message.find("narrowest passage of body"), std::string::npos) << r.message;
+    fixtures::expectExecutedSegmentsFree(checker, r.waypoints, "guided path");
+    fixtures::expectSampledFree(*P, r.waypoints, "guided path");
+    EXPECT_EQ(r.waypoints.front(), qs);
+    EXPECT_EQ(r.waypoints.back(), qg);
+  }
+}
+
+/// A passage point beyond the floating joint's box (its position limits)
+/// gives no configuration; an arm, whose link positions are no coordinates,
+/// is not searched at all.
+TEST(PassageGuide, OnlyFreeBodiesWithinTheirBox) {
+  const auto P = fixtures::loadProblem("free_box.urdf", "bench/free_box_hole.yaml");
+  const WorkspaceSeparator separator(P);
+  const auto& [qs, qg] = kAcrossTheWall.front();
+  auto passage = separator.passage(P->space().toCoordinates(qs), P->space().toCoordinates(qg), 7, generous());
+  ASSERT_TRUE(passage.has_value());
+  passage->at.x() = 5.0;
+  EXPECT_FALSE(passageConfiguration(*P, *passage, qs, qg).has_value());
+  const auto arm = fixtures::loadProblem("ur5_like.urdf", "bench/ur5_like_boxes.yaml");
+  const std::vector<double> a{1.0, -1.2, 1.0, -0.5, 1.2, 0.0}, b{-1.0, -1.2, 1.0, -0.5, 1.2, 0.0};
+  EXPECT_FALSE(WorkspaceSeparator(arm)
+                   .passage(arm->space().toCoordinates(a), arm->space().toCoordinates(b), 7, generous())
+                   .has_value());
+  EXPECT_EQ(floatingRootJoint(arm->space(), 1), nullptr);
+}
+
+} // namespace
+} // namespace canny::planner
