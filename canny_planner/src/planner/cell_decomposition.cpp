@@ -1,6 +1,7 @@
 #include "canny_planner/planner/cell_decomposition.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -317,38 +318,69 @@ void CellDecomposition::forEachTouchingPair(const std::function<void(int, int, b
   }
 }
 
+std::shared_ptr<const CellDecomposition::WidthOrder> CellDecomposition::widthOrder(
+    const std::function<double(const std::vector<double>&)>& score) const {
+  auto order = std::make_shared<WidthOrder>();
+  order->owner = id_;
+  const int nl = static_cast<int>(leaves_.size());
+  order->width.assign(nl, -HUGE_VAL);
+  for (int k = 0; k < nl; ++k)
+    if (leaves_[k].kind != Blocked) {
+      const double v = score(centre(k));
+      order->width[k] = std::isnan(v) ? -HUGE_VAL : v;  // a NaN would break the order
+    }
+  const std::vector<double>& w = order->width;
+  forEachTouchingPair([&](int p, int q, bool) { order->pairs.push_back({p, q}); });
+  auto key = [&](const std::array<int, 2>& e) { return std::min(w[e[0]], w[e[1]]); };
+  std::sort(order->pairs.begin(), order->pairs.end(),
+            [&](const std::array<int, 2>& x, const std::array<int, 2>& y) { return key(x) > key(y); });
+  return order;
+}
+
 std::optional<std::vector<double>> CellDecomposition::widestPassage(
     const std::vector<double>& x0, const std::vector<double>& x1,
     const std::function<double(const std::vector<double>&)>& score) const {
+  return widestPassage(x0, x1, *widthOrder(score));
+}
+
+std::optional<std::vector<double>> CellDecomposition::widestPassage(const std::vector<double>& x0,
+                                                                    const std::vector<double>& x1,
+                                                                    const WidthOrder& order) const {
+  if (order.owner != id_) throw Error("CellDecomposition::widestPassage: a width order of another decomposition");
   if (static_cast<int>(x0.size()) != dim_ || static_cast<int>(x1.size()) != dim_) return std::nullopt;
   const int a = locate(x0), b = locate(x1);
   if (a < 0 || b < 0 || a == b || openComp_[a] < 0 || openComp_[a] != openComp_[b]) return std::nullopt;
   // Kruskal's order on the touching pairs, widest first: the pair that first
-  // joins the two leaves holds the least score of a widest chain. The end
-  // leaves count as infinitely wide, so the passage is never one of them.
-  const int nl = static_cast<int>(leaves_.size());
-  std::vector<double> w(nl, -HUGE_VAL);
-  for (int k = 0; k < nl; ++k)
-    if (openComp_[k] == openComp_[a]) {
-      const double v = k == a || k == b ? HUGE_VAL : score(centre(k));
-      w[k] = std::isnan(v) ? -HUGE_VAL : v;  // a NaN would break the order
-    }
-  struct Pair {
-    double w;
-    int a, b;
-  };
-  std::vector<Pair> pairs;
-  forEachTouchingPair([&](int p, int q, bool) {
-    if (openComp_[p] == openComp_[a]) pairs.push_back({std::min(w[p], w[q]), p, q});
+  // joins the two leaves holds the least width of a widest chain. The end
+  // leaves count as infinitely wide, so the passage is never one of them:
+  // their pairs take the other leaf's width, and go first where that puts them.
+  const std::vector<double>& w = order.width;
+  auto isEnd = [&](int k) { return k == a || k == b; };
+  auto width = [&](int p, int q) { return isEnd(p) ? (isEnd(q) ? HUGE_VAL : w[q]) : isEnd(q) ? w[p] : std::min(w[p], w[q]); };
+  std::vector<std::array<int, 2>> ends;
+  for (const auto& e : order.pairs)
+    if (isEnd(e[0]) || isEnd(e[1])) ends.push_back(e);
+  std::stable_sort(ends.begin(), ends.end(), [&](const std::array<int, 2>& x, const std::array<int, 2>& y) {
+    return width(x[0], x[1]) > width(y[0], y[1]);
   });
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.w > y.w; });
-  UnionFind uf(nl);
-  for (const Pair& e : pairs) {
-    uf.unite(e.a, e.b);
-    if (uf.find(a) != uf.find(b)) continue;
-    if (e.w == HUGE_VAL) return std::nullopt;  // the ends' own leaves touch
-    return centre(w[e.a] <= w[e.b] ? e.a : e.b);
+  UnionFind uf(leaves_.size());
+  size_t next = 0;  // into ends
+  auto join = [&](const std::array<int, 2>& e) -> std::optional<std::optional<std::vector<double>>> {
+    uf.unite(e[0], e[1]);
+    if (uf.find(a) != uf.find(b)) return std::nullopt;
+    if (isEnd(e[0]) && isEnd(e[1])) return std::optional<std::vector<double>>();  // the ends' own leaves touch
+    const int narrower = isEnd(e[0]) ? e[1] : isEnd(e[1]) ? e[0] : w[e[0]] <= w[e[1]] ? e[0] : e[1];
+    return std::optional<std::vector<double>>(centre(narrower));
+  };
+  for (const auto& e : order.pairs) {
+    if (isEnd(e[0]) || isEnd(e[1])) continue;
+    const double here = std::min(w[e[0]], w[e[1]]);
+    for (; next < ends.size() && width(ends[next][0], ends[next][1]) >= here; ++next)
+      if (auto done = join(ends[next])) return *done;
+    if (auto done = join(e)) return *done;
   }
+  for (; next < ends.size(); ++next)
+    if (auto done = join(ends[next])) return *done;
   return std::nullopt;
 }
 

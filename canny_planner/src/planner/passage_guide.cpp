@@ -31,6 +31,9 @@ constexpr double kFirstWayShare = 0.5;
 constexpr double kToPassageShare = 0.5;
 // Less time than this (s) is no time: the tracer reads 0 as its own cap.
 constexpr double kNoTime = 1e-3;
+// Levels of passages: the way through one is guided again on each side, so
+// up to 2^kLevels - 1 passages in a row (two walls with holes, a maze).
+constexpr int kLevels = 2;
 } // namespace magic
 
 using Clock = std::chrono::steady_clock;
@@ -138,62 +141,95 @@ std::optional<std::vector<double>> passageConfiguration(const constraints::Const
   return bestQ;
 }
 
+namespace {
+
+// The guided query of one leg, from `from` to `to`, within `seconds`; with
+// levels left, a leg through a passage is itself guided on each side.
+class Guide {
+public:
+  Guide(const FreewayPlanner& freeways, const WorkspaceSeparator* separator, const constraints::Constraints& c,
+        const collision::PathChecker& checker, const std::atomic<bool>* cancel)
+      : freeways_(freeways), separator_(separator), c_(c), checker_(checker), cancel_(cancel) {}
+
+  // The path (or the last reason) and the passages it goes through, in order.
+  FreewayResult leg(const std::vector<double>& from, const std::vector<double>& to, int levels, double seconds,
+                    std::vector<WorkspacePassage>& through) {
+    const auto t0 = Clock::now();
+    auto left = [&] { return seconds - since(t0); };
+    auto stopped = [&] { return (cancel_ && cancel_->load()) || left() < magic::kNoTime; };
+    std::optional<WorkspacePassage> passage;
+    std::optional<std::vector<double>> via;
+    if (separator_ && levels > 0) {
+      WorkspaceSeparationOptions wo;
+      wo.maxSeconds = magic::kSearchShare * seconds;
+      wo.cancel = cancel_;
+      passage = separator_->passage(c_.space().toCoordinates(from), c_.space().toCoordinates(to),
+                                    magic::kPassageDepth, wo);
+      if (passage) via = passageConfiguration(c_, *passage, from, to);
+    }
+    // Through the passage: each side a leg of its own, one level down.
+    auto viaPassage = [&](double secs) {
+      const auto t1 = Clock::now();
+      std::vector<WorkspacePassage> before, after;
+      FreewayResult a = leg(from, *via, levels - 1, magic::kToPassageShare * secs, before);
+      if (!a.found) {
+        a.reason = "to the passage: " + a.reason;
+        return a;
+      }
+      FreewayResult b = leg(*via, to, levels - 1, secs - since(t1), after);
+      if (!b.found) {
+        b.reason = "from the passage: " + b.reason;
+        return b;
+      }
+      a.path.insert(a.path.end(), b.path.begin() + 1, b.path.end());
+      through.insert(through.end(), before.begin(), before.end());
+      through.push_back(*passage);
+      through.insert(through.end(), after.begin(), after.end());
+      return a;
+    };
+    FreewayResult none;
+    none.reason = "no time left";
+    if (stopped()) return none;
+    const bool viaFirst = via && passage->straightBlocked;
+    FreewayResult r = viaFirst ? viaPassage(magic::kFirstWayShare * left())
+                               : plain(from, to, via ? magic::kFirstWayShare * left() : left());
+    if (!r.found && via && !stopped()) {
+      const std::string firstReason = r.reason;
+      r = viaFirst ? plain(from, to, left()) : viaPassage(left());
+      if (!r.found) r.reason = firstReason + "; then " + r.reason;
+    }
+    return r;
+  }
+
+  const FreewayStats& stats() const { return stats_; }
+
+private:
+  // The tracer alone; it gets at least kNoTime (it reads 0 as its own cap).
+  FreewayResult plain(const std::vector<double>& from, const std::vector<double>& to, double secs) {
+    FreewayResult r = freeways_.query(from, to, checker_, cancel_, std::max(magic::kNoTime, secs));
+    addStats(stats_, r.stats);
+    return r;
+  }
+
+  const FreewayPlanner& freeways_;
+  const WorkspaceSeparator* separator_;
+  const constraints::Constraints& c_;
+  const collision::PathChecker& checker_;
+  const std::atomic<bool>* cancel_;
+  FreewayStats stats_;
+};
+
+} // namespace
+
 GuidedFreeway guidedFreewayQuery(const FreewayPlanner& freeways, const WorkspaceSeparator* separator,
                                  const constraints::Constraints& c, const std::vector<double>& start,
                                  const std::vector<double>& goal, const collision::PathChecker& checker,
                                  const std::atomic<bool>* cancel, double seconds) {
-  const auto t0 = Clock::now();
   const double total = seconds > 0.0 ? std::min(seconds, freeways.options().maxSeconds) : freeways.options().maxSeconds;
+  Guide guide(freeways, separator, c, checker, cancel);
   GuidedFreeway out;
-  FreewayStats stats;
-  auto left = [&] { return total - since(t0); };
-  auto stopped = [&] { return (cancel && cancel->load()) || left() < magic::kNoTime; };
-  if (separator) {
-    WorkspaceSeparationOptions wo;
-    wo.maxSeconds = magic::kSearchShare * total;
-    wo.cancel = cancel;
-    out.passage = separator->passage(c.space().toCoordinates(start), c.space().toCoordinates(goal),
-                                     magic::kPassageDepth, wo);
-    if (out.passage) out.via = passageConfiguration(c, *out.passage, start, goal);
-  }
-  FreewayResult none;
-  none.reason = "no time left";
-  // Each call gets at least kNoTime: the tracer reads 0 as its own cap.
-  auto plain = [&](double secs) {
-    FreewayResult r = freeways.query(start, goal, checker, cancel, std::max(magic::kNoTime, secs));
-    addStats(stats, r.stats);
-    return r;
-  };
-  auto through = [&](double secs) {
-    const auto t1 = Clock::now();
-    FreewayResult a = freeways.query(start, *out.via, checker, cancel, std::max(magic::kNoTime, magic::kToPassageShare * secs));
-    addStats(stats, a.stats);
-    if (!a.found) {
-      a.reason = "to the passage: " + a.reason;
-      return a;
-    }
-    FreewayResult b = freeways.query(*out.via, goal, checker, cancel, std::max(magic::kNoTime, secs - since(t1)));
-    addStats(stats, b.stats);
-    if (!b.found) {
-      b.reason = "from the passage: " + b.reason;
-      return b;
-    }
-    a.path.insert(a.path.end(), b.path.begin() + 1, b.path.end());
-    return a;
-  };
-  const bool viaFirst = out.via && out.passage->straightBlocked;
-  FreewayResult r = none;
-  if (!stopped())
-    r = viaFirst ? through(magic::kFirstWayShare * left()) : plain(out.via ? magic::kFirstWayShare * left() : left());
-  out.throughPassage = viaFirst && r.found;
-  if (!r.found && out.via && !stopped()) {
-    const std::string firstReason = r.reason;
-    r = viaFirst ? plain(left()) : through(left());
-    out.throughPassage = !viaFirst && r.found;
-    if (!r.found) r.reason = firstReason + "; then " + r.reason;
-  }
-  r.stats = stats;
-  out.result = std::move(r);
+  out.result = guide.leg(start, goal, magic::kLevels, total, out.passages);
+  out.result.stats = guide.stats();
   return out;
 }
 

@@ -596,9 +596,14 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
                    " freeways, " + std::to_string(fr.stats.events) + " events, " + std::to_string(fr.stats.nodes) +
                    " points, " + std::to_string(fr.stats.checks) + " exact segment checks, traced in " +
                    std::to_string(fr.stats.seconds).substr(0, 5) + " s";
-    if (guided.throughPassage)
-      freewayStats += "; through the workspace's narrowest passage of " + guided.passage->link + " at " +
-                      formatPoint(guided.passage->at);
+    if (!guided.passages.empty()) {
+      freewayStats += guided.passages.size() == 1 ? "; through the workspace's narrowest passage of "
+                                                  : "; through the workspace's narrowest passages of ";
+      freewayStats += guided.passages.front().link + " at ";
+      for (size_t i = 0; i < guided.passages.size(); ++i)
+        freewayStats += (i == 0 ? "" : i + 1 == guided.passages.size() ? " and " : ", ") +
+                        formatPoint(guided.passages[i].at);
+    }
     if (fr.found) {
       // Its waypoints are joint values whose joint-linear segments were
       // certified as they were traced: kept as they are, then shortened.

@@ -231,6 +231,8 @@ struct WorkspaceSeparator::Piece {
   std::shared_ptr<const ObstacleComplement> set;
   std::shared_ptr<const CellDecomposition> deepest;
   bool exhausted = false;  ///< nothing left undecided, or the deepest allowed built
+  /// The deepest's leaves ordered by their clearance (passage()), made when first asked.
+  std::shared_ptr<const CellDecomposition::WidthOrder> order;
 };
 
 WorkspaceSeparator::WorkspaceSeparator(std::shared_ptr<const constraints::Constraints> problem)
@@ -371,6 +373,7 @@ std::optional<WorkspacePassage> WorkspaceSeparator::passage(const std::vector<do
   P.space().bodyTransformsAt(goal.data(), Xg);
   std::shared_ptr<const ObstacleComplement> W;
   std::shared_ptr<const CellDecomposition> cd;
+  std::shared_ptr<const CellDecomposition::WidthOrder> order;
   WorkspacePassage r;
   Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
   {
@@ -398,12 +401,14 @@ std::optional<WorkspacePassage> WorkspaceSeparator::passage(const std::vector<do
     if (!k.deepest) return std::nullopt;
     W = k.set;
     cd = k.deepest;
+    if (!k.order || k.order->owner != cd->id())
+      k.order = cd->widthOrder([&](const std::vector<double>& x) { return W->clearance(x.data()); });
+    order = k.order;
     r.body = k.body;
     r.link = k.link;
     r.point = k.point;
   }
-  const auto at = cd->widestPassage({a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()},
-                                    [&](const std::vector<double>& x) { return W->clearance(x.data()); });
+  const auto at = cd->widestPassage({a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()}, *order);
   if (!at) return std::nullopt;
   r.at = Eigen::Vector3d((*at)[0], (*at)[1], (*at)[2]);
   r.clearance = W->clearance(at->data());

@@ -211,6 +211,10 @@ TEST(CellDecomposition, WidestPassageLiesInTheWiderGap) {
     EXPECT_LT((*at)[1], 0.74);
     EXPECT_GT(distance(*at), 0.03);
   }
+  // A kept order answers as the score does; another decomposition's is refused.
+  const auto order = cd->widthOrder(distance);
+  for (const double y : {0.05, 0.6})
+    EXPECT_EQ(cd->widestPassage({0.1, y}, {0.9, 1.0 - y}, *order), cd->widestPassage({0.1, y}, {0.9, 1.0 - y}, distance));
   // Both ends in one leaf or in touching leaves, or a point outside the box:
   // no passage.
   EXPECT_FALSE(cd->widestPassage({0.1, 0.5}, {0.1, 0.5}, distance).has_value());
@@ -229,6 +233,7 @@ TEST(CellDecomposition, WidestPassageLiesInTheWiderGap) {
   const auto cdSealed = CellDecomposition::buildSet(roadmap::squareWithDiscs(sealed, 2).set, opt);
   ASSERT_NE(cdSealed->openComponent({0.1, 0.5}), cdSealed->openComponent({0.9, 0.5}));
   EXPECT_FALSE(cdSealed->widestPassage({0.1, 0.5}, {0.9, 0.5}, distanceTo(sealed)).has_value());
+  EXPECT_THROW(cdSealed->widestPassage({0.1, 0.5}, {0.9, 0.5}, *order), Error);
 }
 
 TEST(CellDecomposition, Planar2rRoundTrip) {

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -12,6 +15,7 @@
 #include "canny_planner/planner/planner.h"
 #include "canny_planner/planner/roadmap_service.h"
 #include "canny_planner/planner/workspace_separation.h"
+#include "../constraints/oracle_scene.h"
 #include "planner_fixtures.h"
 
 namespace canny::planner {
@@ -34,6 +38,25 @@ WorkspaceSeparationOptions generous() {
   WorkspaceSeparationOptions o;
   o.maxSeconds = 60;
   return o;
+}
+
+/// plan() with time for the tracer: a path whose message names the passage
+/// (`says`), replayed exact and by dense samples, from exactly qs to qg.
+PlanResult guidedPlan(const std::shared_ptr<const constraints::Constraints>& P, const RoadmapHandle& h,
+                      const collision::PathChecker& checker, const std::vector<double>& qs,
+                      const std::vector<double>& qg, const std::string& says) {
+  PlanOptions po;
+  po.freewaySeconds = 30;
+  const PlanResult r = plan(*P, h, checker, qs, qg, po);
+  EXPECT_EQ(r.status, PlanStatus::Success) << r.message;
+  EXPECT_NE(r.message.find(says), std::string::npos) << r.message;
+  fixtures::expectExecutedSegmentsFree(checker, r.waypoints, "guided path");
+  fixtures::expectSampledFree(*P, r.waypoints, "guided path");
+  if (!r.waypoints.empty()) {
+    EXPECT_EQ(r.waypoints.front(), qs);
+    EXPECT_EQ(r.waypoints.back(), qg);
+  }
+  return r;
 }
 
 /// The passage and the configuration put there lie in the bench's 0.32 m
@@ -69,15 +92,56 @@ TEST(PassageGuide, FreeBoxThroughTheBenchHole) {
     double dot = 0.0;  // the quaternion on the start's side
     for (int i = 3; i < 7; ++i) dot += (*via)[i] * qs[i];
     EXPECT_GE(dot, 0.0);
-    PlanOptions po;
-    po.freewaySeconds = 30;
-    const PlanResult r = plan(*P, h, checker, qs, qg, po);
-    ASSERT_EQ(r.status, PlanStatus::Success) << r.message;
-    EXPECT_NE(r.message.find("narrowest passage of body"), std::string::npos) << r.message;
-    fixtures::expectExecutedSegmentsFree(checker, r.waypoints, "guided path");
-    fixtures::expectSampledFree(*P, r.waypoints, "guided path");
-    EXPECT_EQ(r.waypoints.front(), qs);
-    EXPECT_EQ(r.waypoints.back(), qg);
+    guidedPlan(P, h, checker, qs, qg, "narrowest passage");
+  }
+}
+
+// Two walls across the free box's workspace, at x = -0.5 and x = 0.5, each
+// with a 0.32 m hole, the holes far apart (y 0.5, z 0.5 and y -0.5, z 1.0).
+const char* kTwoWalls = R"(
+frame: world
+objects:
+  - {id: wa_s, type: box, dimensions: [0.06, 2.04, 1.9], position: [-0.5, -0.68, 0.75]}
+  - {id: wa_n, type: box, dimensions: [0.06, 1.04, 1.9], position: [-0.5, 1.18, 0.75]}
+  - {id: wa_b, type: box, dimensions: [0.06, 0.32, 0.54], position: [-0.5, 0.5, 0.07]}
+  - {id: wa_a, type: box, dimensions: [0.06, 0.32, 1.04], position: [-0.5, 0.5, 1.18]}
+  - {id: wb_s, type: box, dimensions: [0.06, 1.04, 1.9], position: [0.5, -1.18, 0.75]}
+  - {id: wb_n, type: box, dimensions: [0.06, 2.04, 1.9], position: [0.5, 0.68, 0.75]}
+  - {id: wb_b, type: box, dimensions: [0.06, 0.32, 1.04], position: [0.5, -0.5, 0.32]}
+  - {id: wb_a, type: box, dimensions: [0.06, 0.32, 0.54], position: [0.5, -0.5, 1.43]}
+)";
+
+/// Seeded free poses west of the first wall and east of the second: the way
+/// passes both holes, and each side of the first passage is guided again
+/// (the tracer with one passage alone solved 5 of 12 such queries within
+/// 3 s). Every path passes both holes: where it crosses a wall's plane, the
+/// box's centre is inside that wall's hole.
+TEST(PassageGuide, FreeBoxThroughTwoWallsOneHoleAfterTheOther) {
+  const auto P = fixtures::problemWithScene("free_box.urdf", kTwoWalls, fixtures::kSrc + "/config/scenes", "walls");
+  RoadmapServiceOptions so;
+  so.cacheDir.clear();
+  const RoadmapHandle h = obtainRoadmap(P, so);
+  const collision::PathChecker checker(P);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (int n = 0; n < 4;) {
+    const auto a = canny::fixtures::randomQuaternion(rng), b = canny::fixtures::randomQuaternion(rng);
+    const std::vector<double> qs{-1.3 + 0.6 * U(rng), -1.2 + 2.4 * U(rng), 0.2 + 1.1 * U(rng), a.x(), a.y(), a.z(), a.w()};
+    const std::vector<double> qg{0.7 + 0.6 * U(rng), -1.2 + 2.4 * U(rng), 0.2 + 1.1 * U(rng), b.x(), b.y(), b.z(), b.w()};
+    std::string why;
+    if (validateState(*P, qs, "start", why) != PlanStatus::Success ||
+        validateState(*P, qg, "goal", why) != PlanStatus::Success)
+      continue;
+    SCOPED_TRACE("query " + std::to_string(n++));
+    const PlanResult r = guidedPlan(P, h, checker, qs, qg, "narrowest passages of body");
+    for (size_t i = 0; i + 1 < r.waypoints.size(); ++i)
+      for (const auto& [x, hy, hz] : {std::array<double, 3>{-0.5, 0.5, 0.5}, std::array<double, 3>{0.5, -0.5, 1.0}}) {
+        const auto &p = r.waypoints[i], &q = r.waypoints[i + 1];
+        if ((p[0] < x) == (q[0] < x)) continue;
+        const auto m = collision::testing::jointLinearPoint(P->space(), p, q, (x - p[0]) / (q[0] - p[0]));
+        EXPECT_LT(std::fabs(m[1] - hy), 0.16) << "wall at x " << x;
+        EXPECT_LT(std::fabs(m[2] - hz), 0.16) << "wall at x " << x;
+      }
   }
 }
 

@@ -61,6 +61,7 @@
 ///
 /// Immutable once built; query() is const and thread-safe.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -176,9 +177,24 @@ public:
   /// L touching pairs of the component, one `score` per leaf of it.
   std::optional<std::vector<double>> widestPassage(const std::vector<double>& x0, const std::vector<double>& x1,
                                                    const std::function<double(const std::vector<double>&)>& score) const;
+  /// The touching pairs of non-blocked leaves sorted by the narrower leaf's
+  /// width, widest first, with each leaf's width (`score` at its centre):
+  /// what widestPassage() needs beside the two ends, kept for many queries.
+  struct WidthOrder {
+    std::uint64_t owner = 0;                 ///< the decomposition's id
+    std::vector<double> width;               ///< per leaf (-inf for blocked ones and NaN scores)
+    std::vector<std::array<int, 2>> pairs;   ///< leaf pairs, widest first
+  };
+  std::shared_ptr<const WidthOrder> widthOrder(const std::function<double(const std::vector<double>&)>& score) const;
+  /// widestPassage() with a kept order (O(pairs) per call: no score, no sort).
+  /// \throws canny::Error for an order of another decomposition.
+  std::optional<std::vector<double>> widestPassage(const std::vector<double>& x0, const std::vector<double>& x1,
+                                                   const WidthOrder& order) const;
 
   const CellStats& stats() const { return stats_; }
   int maxDepth() const { return depth_; }
+  /// Unique in the process (never an address): what a WidthOrder was made for.
+  std::uint64_t id() const { return id_; }
 
   /// \brief start/goal in algebraic coordinates (problem->space().toCoordinates(jointValues)).
   /// \throws canny::Error for a wrong size or a non-finite entry.

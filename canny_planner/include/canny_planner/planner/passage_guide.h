@@ -47,17 +47,17 @@ std::optional<std::vector<double>> passageConfiguration(const constraints::Const
 /// What guidedFreewayQuery did beside the result.
 struct GuidedFreeway {
   FreewayResult result;   ///< the path or the last reason; stats summed over every query run
-  bool throughPassage = false;  ///< the path runs through the passage configuration
-  std::optional<WorkspacePassage> passage;
-  std::optional<std::vector<double>> via;  ///< the passage configuration, when one was found
+  std::vector<WorkspacePassage> passages;  ///< the passages the path goes through, in order
 };
 
 /// \brief FreewayPlanner::query(start, goal) with the passage as an
 /// intermediate goal: first through it when the straight segment of the
 /// point meets the obstacles (the plain query otherwise), then the other way
-/// with the time left. `seconds` > 0 caps the whole (the planner's own cap
-/// otherwise); the passage search gets a tenth of it, looked at between its
-/// decompositions (one may run past it). Joint values.
+/// with the time left. Each side of a passage is guided the same way, two
+/// levels deep (up to three passages in a row). `seconds` > 0 caps the whole
+/// (the planner's own cap otherwise); each passage search gets a tenth of
+/// its leg's time, looked at between its decompositions (one may run past
+/// it). Joint values.
 GuidedFreeway guidedFreewayQuery(const FreewayPlanner& freeways, const WorkspaceSeparator* separator,
                                  const constraints::Constraints& c, const std::vector<double>& start,
                                  const std::vector<double>& goal, const collision::PathChecker& checker,
