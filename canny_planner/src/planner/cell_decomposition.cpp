@@ -339,23 +339,38 @@ std::shared_ptr<const CellDecomposition::WidthOrder> CellDecomposition::widthOrd
 
 std::optional<std::vector<double>> CellDecomposition::widestPassage(
     const std::vector<double>& x0, const std::vector<double>& x1,
-    const std::function<double(const std::vector<double>&)>& score) const {
-  return widestPassage(x0, x1, *widthOrder(score));
+    const std::function<double(const std::vector<double>&)>& score, double endRadius) const {
+  return widestPassage(x0, x1, *widthOrder(score), endRadius);
 }
 
 std::optional<std::vector<double>> CellDecomposition::widestPassage(const std::vector<double>& x0,
                                                                     const std::vector<double>& x1,
-                                                                    const WidthOrder& order) const {
+                                                                    const WidthOrder& order, double endRadius) const {
   if (order.owner != id_) throw Error("CellDecomposition::widestPassage: a width order of another decomposition");
   if (static_cast<int>(x0.size()) != dim_ || static_cast<int>(x1.size()) != dim_) return std::nullopt;
   const int a = locate(x0), b = locate(x1);
   if (a < 0 || b < 0 || a == b || openComp_[a] < 0 || openComp_[a] != openComp_[b]) return std::nullopt;
   // Kruskal's order on the touching pairs, widest first: the pair that first
   // joins the two leaves holds the least width of a widest chain. The end
-  // leaves count as infinitely wide, so the passage is never one of them:
-  // their pairs take the other leaf's width, and go first where that puts them.
+  // leaves (those of x0 and x1, and those whose centre lies within endRadius
+  // of either) count as infinitely wide, so the passage is never one of
+  // them: their pairs take the other leaf's width, and go first where that
+  // puts them.
   const std::vector<double>& w = order.width;
-  auto isEnd = [&](int k) { return k == a || k == b; };
+  std::vector<char> end(leaves_.size(), 0);
+  end[a] = end[b] = 1;
+  if (endRadius > 0.0)
+    for (size_t k = 0; k < leaves_.size(); ++k) {
+      if (openComp_[k] != openComp_[a]) continue;
+      const std::vector<double> c = centre(static_cast<int>(k));
+      double d0 = 0.0, d1 = 0.0;
+      for (int i = 0; i < dim_; ++i) {
+        d0 += (c[i] - x0[i]) * (c[i] - x0[i]);
+        d1 += (c[i] - x1[i]) * (c[i] - x1[i]);
+      }
+      if (std::min(d0, d1) <= endRadius * endRadius) end[k] = 1;
+    }
+  auto isEnd = [&](int k) { return end[k] != 0; };
   auto width = [&](int p, int q) { return isEnd(p) ? (isEnd(q) ? HUGE_VAL : w[q]) : isEnd(q) ? w[p] : std::min(w[p], w[q]); };
   std::vector<std::array<int, 2>> ends;
   for (const auto& e : order.pairs)
@@ -368,7 +383,7 @@ std::optional<std::vector<double>> CellDecomposition::widestPassage(const std::v
   auto join = [&](const std::array<int, 2>& e) -> std::optional<std::optional<std::vector<double>>> {
     uf.unite(e[0], e[1]);
     if (uf.find(a) != uf.find(b)) return std::nullopt;
-    if (isEnd(e[0]) && isEnd(e[1])) return std::optional<std::vector<double>>();  // the ends' own leaves touch
+    if (isEnd(e[0]) && isEnd(e[1])) return std::optional<std::vector<double>>();  // the ends' leaves touch
     const int narrower = isEnd(e[0]) ? e[1] : isEnd(e[1]) ? e[0] : w[e[0]] <= w[e[1]] ? e[0] : e[1];
     return std::optional<std::vector<double>>(centre(narrower));
   };

@@ -157,6 +157,9 @@ public:
     const auto t0 = Clock::now();
     auto left = [&] { return seconds - since(t0); };
     auto stopped = [&] { return (cancel_ && cancel_->load()) || left() < magic::kNoTime; };
+    FreewayResult none;
+    none.reason = "no time left";
+    if (stopped()) return none;
     std::optional<WorkspacePassage> passage;
     std::optional<std::vector<double>> via;
     if (separator_ && levels > 0) {
@@ -187,8 +190,6 @@ public:
       through.insert(through.end(), after.begin(), after.end());
       return a;
     };
-    FreewayResult none;
-    none.reason = "no time left";
     if (stopped()) return none;
     const bool viaFirst = via && passage->straightBlocked;
     FreewayResult r = viaFirst ? viaPassage(magic::kFirstWayShare * left())

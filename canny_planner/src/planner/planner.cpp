@@ -597,12 +597,11 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
                    " points, " + std::to_string(fr.stats.checks) + " exact segment checks, traced in " +
                    std::to_string(fr.stats.seconds).substr(0, 5) + " s";
     if (!guided.passages.empty()) {
-      freewayStats += guided.passages.size() == 1 ? "; through the workspace's narrowest passage of "
-                                                  : "; through the workspace's narrowest passages of ";
-      freewayStats += guided.passages.front().link + " at ";
+      freewayStats += guided.passages.size() == 1 ? "; through the workspace's narrowest passage: "
+                                                  : "; through the workspace's narrowest passages on the way: ";
       for (size_t i = 0; i < guided.passages.size(); ++i)
-        freewayStats += (i == 0 ? "" : i + 1 == guided.passages.size() ? " and " : ", ") +
-                        formatPoint(guided.passages[i].at);
+        freewayStats += (i == 0 ? "" : i + 1 == guided.passages.size() ? " and " : ", ") + guided.passages[i].link +
+                        " at " + formatPoint(guided.passages[i].at);
     }
     if (fr.found) {
       // Its waypoints are joint values whose joint-linear segments were

@@ -228,6 +228,7 @@ struct WorkspaceSeparator::Piece {
   int body = -1;
   std::string link;
   Eigen::Vector3d point;
+  double reach = 0.0;  ///< the farthest vertex of the piece from the point
   std::shared_ptr<const ObstacleComplement> set;
   std::shared_ptr<const CellDecomposition> deepest;
   bool exhausted = false;  ///< nothing left undecided, or the deepest allowed built
@@ -270,6 +271,7 @@ WorkspaceSeparator::WorkspaceSeparator(std::shared_ptr<const constraints::Constr
     piece->body = rp.body;
     piece->link = rp.link;
     piece->point = *c;
+    for (const auto& v : rp.shape.vertices) piece->reach = std::max(piece->reach, (v - *c).norm());
     // The ball about the point inside the piece: its distance to the nearest
     // face plane (unit normals), a little less for rounding.
     double r = HUGE_VAL;
@@ -375,6 +377,8 @@ std::optional<WorkspacePassage> WorkspaceSeparator::passage(const std::vector<do
   std::shared_ptr<const CellDecomposition> cd;
   std::shared_ptr<const CellDecomposition::WidthOrder> order;
   WorkspacePassage r;
+  double reach = 0.0;
+  int piece = -1;
   Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -401,17 +405,27 @@ std::optional<WorkspacePassage> WorkspaceSeparator::passage(const std::vector<do
     if (!k.deepest) return std::nullopt;
     W = k.set;
     cd = k.deepest;
-    if (!k.order || k.order->owner != cd->id())
-      k.order = cd->widthOrder([&](const std::vector<double>& x) { return W->clearance(x.data()); });
-    order = k.order;
+    if (k.order && k.order->owner == cd->id()) order = k.order;
     r.body = k.body;
     r.link = k.link;
     r.point = k.point;
+    reach = k.reach;
+    piece = best;
   }
-  const auto at = cd->widestPassage({a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()}, *order);
+  if (!order) {  // made outside the lock, kept if the decomposition is still the deepest
+    order = cd->widthOrder([&](const std::vector<double>& x) { return W->clearance(x.data()); });
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (pieces_[piece]->deepest == cd) pieces_[piece]->order = order;
+  }
+  // Narrow places within twice the piece's reach of an end (where the piece
+  // at that end may be) are the end's own surroundings: a wall beside the
+  // start, the hole a leg starts in.
+  const auto at = cd->widestPassage({a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()}, *order, 2.0 * reach);
   if (!at) return std::nullopt;
   r.at = Eigen::Vector3d((*at)[0], (*at)[1], (*at)[2]);
   r.clearance = W->clearance(at->data());
+  // As wide as the piece's reach: the piece turns freely there, no passage.
+  if (!(r.clearance < reach)) return std::nullopt;
   r.depth = cd->maxDepth();
   // Samples a tenth of the growth apart, at least 16 and at most 4096: a guide's test.
   const double steps = std::clamp(std::ceil((b - a).norm() / (0.1 * W->growth())), 16.0, 4096.0);

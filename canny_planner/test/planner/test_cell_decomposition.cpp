@@ -211,10 +211,15 @@ TEST(CellDecomposition, WidestPassageLiesInTheWiderGap) {
     EXPECT_LT((*at)[1], 0.74);
     EXPECT_GT(distance(*at), 0.03);
   }
-  // A kept order answers as the score does; another decomposition's is refused.
+  // The ends' surroundings left out: from beside the wider gap, within 0.1
+  // of its mouth, the narrow gap is not chosen, and the passage lies beyond
+  // that radius; with the radius reaching past the wider gap, nothing.
   const auto order = cd->widthOrder(distance);
-  for (const double y : {0.05, 0.6})
-    EXPECT_EQ(cd->widestPassage({0.1, y}, {0.9, 1.0 - y}, *order), cd->widestPassage({0.1, y}, {0.9, 1.0 - y}, distance));
+  const auto beside = cd->widestPassage({0.38, 0.695}, {0.9, 0.3}, *order, 0.1);
+  ASSERT_TRUE(beside.has_value());
+  EXPECT_GT(std::hypot((*beside)[0] - 0.38, (*beside)[1] - 0.695), 0.1);
+  EXPECT_GT((*beside)[1], 0.25);
+  EXPECT_FALSE(cd->widestPassage({0.38, 0.695}, {0.62, 0.695}, *order, 0.2).has_value());
   // Both ends in one leaf or in touching leaves, or a point outside the box:
   // no passage.
   EXPECT_FALSE(cd->widestPassage({0.1, 0.5}, {0.1, 0.5}, distance).has_value());

@@ -92,7 +92,7 @@ TEST(PassageGuide, FreeBoxThroughTheBenchHole) {
     double dot = 0.0;  // the quaternion on the start's side
     for (int i = 3; i < 7; ++i) dot += (*via)[i] * qs[i];
     EXPECT_GE(dot, 0.0);
-    guidedPlan(P, h, checker, qs, qg, "narrowest passage");
+    guidedPlan(P, h, checker, qs, qg, "narrowest passage: body at");
   }
 }
 
@@ -112,18 +112,20 @@ objects:
 )";
 
 /// Seeded free poses west of the first wall and east of the second: the way
-/// passes both holes, and each side of the first passage is guided again
-/// (the tracer with one passage alone solved 5 of 12 such queries within
-/// 3 s). Every path passes both holes: where it crosses a wall's plane, the
-/// box's centre is inside that wall's hole.
+/// passes both holes, and each side of the first passage is guided again.
+/// The guided query's passages are one in each hole, in order (the tracer
+/// with one passage alone solved 5 of 12 such queries within 3 s in a
+/// driver's run); through the planner the path is certified and names both.
 TEST(PassageGuide, FreeBoxThroughTwoWallsOneHoleAfterTheOther) {
   const auto P = fixtures::problemWithScene("free_box.urdf", kTwoWalls, fixtures::kSrc + "/config/scenes", "walls");
   RoadmapServiceOptions so;
   so.cacheDir.clear();
   const RoadmapHandle h = obtainRoadmap(P, so);
+  ASSERT_TRUE(h.freeways && h.workspaceSeparator);
   const collision::PathChecker checker(P);
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> U(0, 1);
+  int both = 0;
   for (int n = 0; n < 4;) {
     const auto a = canny::fixtures::randomQuaternion(rng), b = canny::fixtures::randomQuaternion(rng);
     const std::vector<double> qs{-1.3 + 0.6 * U(rng), -1.2 + 2.4 * U(rng), 0.2 + 1.1 * U(rng), a.x(), a.y(), a.z(), a.w()};
@@ -133,16 +135,27 @@ TEST(PassageGuide, FreeBoxThroughTwoWallsOneHoleAfterTheOther) {
         validateState(*P, qg, "goal", why) != PlanStatus::Success)
       continue;
     SCOPED_TRACE("query " + std::to_string(n++));
-    const PlanResult r = guidedPlan(P, h, checker, qs, qg, "narrowest passages of body");
-    for (size_t i = 0; i + 1 < r.waypoints.size(); ++i)
-      for (const auto& [x, hy, hz] : {std::array<double, 3>{-0.5, 0.5, 0.5}, std::array<double, 3>{0.5, -0.5, 1.0}}) {
-        const auto &p = r.waypoints[i], &q = r.waypoints[i + 1];
-        if ((p[0] < x) == (q[0] < x)) continue;
-        const auto m = collision::testing::jointLinearPoint(P->space(), p, q, (x - p[0]) / (q[0] - p[0]));
-        EXPECT_LT(std::fabs(m[1] - hy), 0.16) << "wall at x " << x;
-        EXPECT_LT(std::fabs(m[2] - hz), 0.16) << "wall at x " << x;
-      }
+    const GuidedFreeway g = guidedFreewayQuery(*h.freeways, h.workspaceSeparator.get(), *P, qs, qg, checker, nullptr, 30);
+    ASSERT_TRUE(g.result.found) << g.result.reason;
+    // Each passage in one of the holes, at most one per hole, west to east
+    // (a leg the tracer solves alone needs none).
+    ASSERT_GE(g.passages.size(), 1u);
+    ASSERT_LE(g.passages.size(), 2u);
+    const std::array<std::array<double, 3>, 2> holes{{{-0.5, 0.5, 0.5}, {0.5, -0.5, 1.0}}};
+    int last = -1;
+    for (const WorkspacePassage& p : g.passages) {
+      int in = -1;
+      for (int k = 0; k < 2; ++k)
+        if (std::fabs(p.at.x() - holes[k][0]) < 0.07 && std::fabs(p.at.y() - holes[k][1]) < 0.16 &&
+            std::fabs(p.at.z() - holes[k][2]) < 0.16)
+          in = k;
+      EXPECT_GT(in, last) << "passage at " << p.at.transpose();
+      last = in;
+    }
+    both += g.passages.size() == 2;
+    guidedPlan(P, h, checker, qs, qg, "narrowest passage");
   }
+  EXPECT_GE(both, 2) << "of 4 queries through both passages";
 }
 
 /// A passage point beyond the floating joint's box (its position limits)

@@ -170,13 +170,16 @@ public:
   /// \brief The narrowest place on the widest way from x0 to x1: of all
   /// chains of touching non-blocked leaves between the leaves that hold them,
   /// one whose least `score` (at a leaf's centre) is largest, and the centre
-  /// of the leaf where it attains that least value (never x0's or x1's own
-  /// leaf). Nothing when either point is in no non-blocked leaf, both are in
-  /// one leaf or in touching ones, or they lie in different components. A
-  /// guide, no proof: the chain may hold undecided leaves. O(L log L) for the
-  /// L touching pairs of the component, one `score` per leaf of it.
+  /// of the leaf where it attains that least value. The ends' own leaves, and
+  /// the leaves whose centre lies within `endRadius` of x0 or x1 (the ends'
+  /// own surroundings), count as infinitely wide and are never the answer.
+  /// Nothing when either point is in no non-blocked leaf, both are in one
+  /// leaf, the ends' leaves touch, or they lie in different components. A
+  /// guide, no proof: the chain may hold undecided leaves. O(P log P) for the
+  /// P touching pairs of the decomposition, one `score` per leaf.
   std::optional<std::vector<double>> widestPassage(const std::vector<double>& x0, const std::vector<double>& x1,
-                                                   const std::function<double(const std::vector<double>&)>& score) const;
+                                                   const std::function<double(const std::vector<double>&)>& score,
+                                                   double endRadius = 0.0) const;
   /// The touching pairs of non-blocked leaves sorted by the narrower leaf's
   /// width, widest first, with each leaf's width (`score` at its centre):
   /// what widestPassage() needs beside the two ends, kept for many queries.
@@ -189,7 +192,7 @@ public:
   /// widestPassage() with a kept order (O(pairs) per call: no score, no sort).
   /// \throws canny::Error for an order of another decomposition.
   std::optional<std::vector<double>> widestPassage(const std::vector<double>& x0, const std::vector<double>& x1,
-                                                   const WidthOrder& order) const;
+                                                   const WidthOrder& order, double endRadius = 0.0) const;
 
   const CellStats& stats() const { return stats_; }
   int maxDepth() const { return depth_; }

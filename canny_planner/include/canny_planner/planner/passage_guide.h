@@ -57,7 +57,9 @@ struct GuidedFreeway {
 /// levels deep (up to three passages in a row). `seconds` > 0 caps the whole
 /// (the planner's own cap otherwise); each passage search gets a tenth of
 /// its leg's time, looked at between its decompositions (one may run past
-/// it). Joint values.
+/// it; the first search of a decomposition also orders its leaves, outside
+/// that share). The tracer's caps of checks and events hold per tracer call,
+/// of which a guided query makes at most seven. Joint values.
 GuidedFreeway guidedFreewayQuery(const FreewayPlanner& freeways, const WorkspaceSeparator* separator,
                                  const constraints::Constraints& c, const std::vector<double>& start,
                                  const std::vector<double>& goal, const collision::PathChecker& checker,

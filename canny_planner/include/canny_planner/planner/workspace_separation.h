@@ -94,7 +94,12 @@ public:
   /// point moves farthest; CellDecomposition::widestPassage through W's
   /// decomposition, built down to `depth` as far as opt.maxSeconds allows
   /// (checked between decompositions; otherwise the deepest kept), with the
-  /// distance to the nearest grown obstacle as the width. Nothing when no
+  /// distance to the nearest grown obstacle as the width, and the places
+  /// within twice the piece's reach (its farthest vertex from the point) of
+  /// an end left out. The widths are ordered once per decomposition (the first
+  /// search pays it, about 0.1-0.4 s at depth 7 of the bench's scenes,
+  /// outside opt.maxSeconds) and kept. Nothing when the narrowest place is
+  /// as wide as the piece's reach (it turns freely there), when no
   /// such piece has an inner point, its point does not move, or the
   /// decomposition holds no passage (it separates the ends, or they share a
   /// leaf or touching leaves).
