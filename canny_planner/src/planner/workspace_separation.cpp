@@ -284,43 +284,43 @@ WorkspaceSeparator::WorkspaceSeparator(std::shared_ptr<const constraints::Constr
 
 WorkspaceSeparator::~WorkspaceSeparator() = default;
 
-std::optional<WorkspaceSeparation> WorkspaceSeparator::separate(const std::vector<double>& start,
-                                                                const std::vector<double>& goal,
-                                                                const WorkspaceSeparationOptions& opt) const {
+std::vector<WorkspaceSeparator::Moving> WorkspaceSeparator::movingPoints(const std::vector<double>& start,
+                                                                         const std::vector<double>& goal,
+                                                                         const char* who) const {
   const constraints::Constraints& P = *problem_;
   const int n = P.dimension();
   if (static_cast<int>(start.size()) != n || static_cast<int>(goal.size()) != n)
-    throw Error("WorkspaceSeparator::separate: expected " + std::to_string(n) + " coordinates for start and goal");
+    throw Error(std::string("WorkspaceSeparator::") + who + ": expected " + std::to_string(n) +
+                " coordinates for start and goal");
+  std::vector<cspace::HTransform<double>> Xs, Xg;
+  P.space().bodyTransformsAt(start.data(), Xs);
+  P.space().bodyTransformsAt(goal.data(), Xg);
+  // A piece's body and point never change after construction: read without the lock.
+  std::vector<Moving> out;
+  for (int i = 0; i < static_cast<int>(pieces_.size()); ++i) {
+    if (!pieces_[i]) continue;
+    const Eigen::Vector3d a = pointAt(Xs[pieces_[i]->body], pieces_[i]->point);
+    const Eigen::Vector3d b = pointAt(Xg[pieces_[i]->body], pieces_[i]->point);
+    const double moved = (b - a).norm();
+    if (moved > magic::kMinMotion) out.push_back({i, moved, a, b});
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Moving& x, const Moving& y) { return x.moved > y.moved; });
+  return out;
+}
+
+std::optional<WorkspaceSeparation> WorkspaceSeparator::separate(const std::vector<double>& start,
+                                                                const std::vector<double>& goal,
+                                                                const WorkspaceSeparationOptions& opt) const {
+  const std::vector<Moving> order = movingPoints(start, goal, "separate");
   const auto t0 = std::chrono::steady_clock::now();
   auto spent = [&] {
     return (opt.cancel && opt.cancel->load()) ||
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > opt.maxSeconds;
   };
-  std::vector<cspace::HTransform<double>> Xs, Xg;
-  P.space().bodyTransformsAt(start.data(), Xs);
-  P.space().bodyTransformsAt(goal.data(), Xg);
-  auto at = [](const cspace::HTransform<double>& X, const Eigen::Vector3d& p) {
-    const Eigen::Vector3d y = pointAt(X, p);
-    return std::vector<double>{y.x(), y.y(), y.z()};
-  };
   std::lock_guard<std::mutex> lock(mutex_);
-  struct Candidate {
-    double moved;
-    int piece;
-    std::vector<double> a, b;  ///< the point at the start and at the goal
-  };
-  std::vector<Candidate> order;
-  for (int i = 0; i < static_cast<int>(pieces_.size()); ++i) {
-    if (!pieces_[i]) continue;
-    std::vector<double> a = at(Xs[pieces_[i]->body], pieces_[i]->point), b = at(Xg[pieces_[i]->body], pieces_[i]->point);
-    const double moved = std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-    if (moved > magic::kMinMotion) order.push_back({moved, i, std::move(a), std::move(b)});
-  }
-  std::stable_sort(order.begin(), order.end(), [](const Candidate& x, const Candidate& y) { return x.moved > y.moved; });
-  for (const Candidate& o : order) {
+  for (const Moving& o : order) {
     Piece& k = *pieces_[o.piece];
-    const std::vector<double>& a = o.a;
-    const std::vector<double>& b = o.b;
+    const std::vector<double> a{o.a.x(), o.a.y(), o.a.z()}, b{o.b.x(), o.b.y(), o.b.z()};
     for (;;) {
       if (k.deepest) {
         const int ca = k.deepest->openComponent(a), cb = k.deepest->openComponent(b);
@@ -366,36 +366,21 @@ std::optional<WorkspacePassage> WorkspaceSeparator::passage(const std::vector<do
                                                             const std::vector<double>& goal, int depth,
                                                             const WorkspaceSeparationOptions& opt) const {
   const constraints::Constraints& P = *problem_;
-  const int n = P.dimension();
-  if (static_cast<int>(start.size()) != n || static_cast<int>(goal.size()) != n)
-    throw Error("WorkspaceSeparator::passage: expected " + std::to_string(n) + " coordinates for start and goal");
+  const std::vector<Moving> moving = movingPoints(start, goal, "passage");
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<cspace::HTransform<double>> Xs, Xg;
-  P.space().bodyTransformsAt(start.data(), Xs);
-  P.space().bodyTransformsAt(goal.data(), Xg);
+  // The farthest-moving point of a body whose position is its coordinates.
+  const auto it = std::find_if(moving.begin(), moving.end(),
+                               [&](const Moving& m) { return floatingRootJoint(P.space(), pieces_[m.piece]->body); });
+  if (it == moving.end()) return std::nullopt;
+  const int best = it->piece;
+  const Eigen::Vector3d a = it->a, b = it->b;
   std::shared_ptr<const ObstacleComplement> W;
   std::shared_ptr<const CellDecomposition> cd;
   std::shared_ptr<const CellDecomposition::WidthOrder> order;
   WorkspacePassage r;
   double reach = 0.0;
-  int piece = -1;
-  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    int best = -1;
-    double moved = magic::kMinMotion;
-    for (int i = 0; i < static_cast<int>(pieces_.size()); ++i) {
-      if (!pieces_[i] || !floatingRootJoint(P.space(), pieces_[i]->body)) continue;
-      const Eigen::Vector3d pa = pointAt(Xs[pieces_[i]->body], pieces_[i]->point);
-      const Eigen::Vector3d pb = pointAt(Xg[pieces_[i]->body], pieces_[i]->point);
-      if ((pa - pb).norm() > moved) {
-        best = i;
-        moved = (pa - pb).norm();
-        a = pa;
-        b = pb;
-      }
-    }
-    if (best < 0) return std::nullopt;
     Piece& k = *pieces_[best];
     while (!k.deepest || k.deepest->maxDepth() < depth) {
       const double left =
@@ -410,12 +395,11 @@ std::optional<WorkspacePassage> WorkspaceSeparator::passage(const std::vector<do
     r.link = k.link;
     r.point = k.point;
     reach = k.reach;
-    piece = best;
   }
   if (!order) {  // made outside the lock, kept if the decomposition is still the deepest
     order = cd->widthOrder([&](const std::vector<double>& x) { return W->clearance(x.data()); });
     std::lock_guard<std::mutex> lock(mutex_);
-    if (pieces_[piece]->deepest == cd) pieces_[piece]->order = order;
+    if (pieces_[best]->deepest == cd) pieces_[best]->order = order;
   }
   // Narrow places within twice the piece's reach of an end (where the piece
   // at that end may be) are the end's own surroundings: a wall beside the

@@ -55,6 +55,15 @@ inline std::shared_ptr<const constraints::Constraints> trap2r() {
   return problemWithScene("planar_2r.urdf", kTrapScene, kSrc + "/config/scenes", "trap");
 }
 
+/// The structure a planner builds for P, nothing cached.
+inline RoadmapHandle handleFor(const std::shared_ptr<const constraints::Constraints>& P,
+                               const std::string& planner = "roadmap") {
+  RoadmapServiceOptions opt;
+  opt.cacheDir.clear();
+  opt.planner = planner;
+  return obtainRoadmap(P, opt);
+}
+
 /// Every segment of a returned path, replayed as executed (joint-linear) by
 /// the exact checker: proven free.
 inline void expectExecutedSegmentsFree(const collision::PathChecker& checker,

@@ -168,10 +168,7 @@ TEST(CellDecomposition, Puma3BenchBoxesAnswersFollowTheFloodFill) {
   const auto P = loadProblem("puma3.urdf", "bench/puma3_boxes.yaml");
   const Grid g = floodFill(*P, {-2.7925, -3.927, -0.7854}, {2.7925, 0.7854, 3.927}, 48);
   ASSERT_EQ(g.components, 4);
-  RoadmapServiceOptions opt;
-  opt.cacheDir.clear();
-  opt.planner = "cells";
-  const RoadmapHandle h = obtainRoadmap(P, opt);
+  const RoadmapHandle h = handleFor(P, "cells");
   ASSERT_TRUE(h.cells);
   // Budgets of boxes decide, not the machine's speed: the refinement's
   // (the paths here need at most 150 boxes; across, it runs out and the

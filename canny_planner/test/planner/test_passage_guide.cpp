@@ -65,9 +65,7 @@ PlanResult guidedPlan(const std::shared_ptr<const constraints::Constraints>& P, 
 TEST(PassageGuide, FreeBoxThroughTheBenchHole) {
   const auto P = fixtures::loadProblem("free_box.urdf", "bench/free_box_hole.yaml");
   const WorkspaceSeparator separator(P);
-  RoadmapServiceOptions so;
-  so.cacheDir.clear();
-  const RoadmapHandle h = obtainRoadmap(P, so);
+  const RoadmapHandle h = fixtures::handleFor(P);
   ASSERT_TRUE(h.freeways);
   const collision::PathChecker checker(P);
   for (const auto& [qs, qg] : kAcrossTheWall) {
@@ -118,9 +116,7 @@ objects:
 /// driver's run); through the planner the path is certified and names both.
 TEST(PassageGuide, FreeBoxThroughTwoWallsOneHoleAfterTheOther) {
   const auto P = fixtures::problemWithScene("free_box.urdf", kTwoWalls, fixtures::kSrc + "/config/scenes", "walls");
-  RoadmapServiceOptions so;
-  so.cacheDir.clear();
-  const RoadmapHandle h = obtainRoadmap(P, so);
+  const RoadmapHandle h = fixtures::handleFor(P);
   ASSERT_TRUE(h.freeways && h.workspaceSeparator);
   const collision::PathChecker checker(P);
   std::mt19937 rng(4);

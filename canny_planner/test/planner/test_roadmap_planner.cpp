@@ -283,10 +283,7 @@ objects:
   EXPECT_FALSE(P->evaluate(P->space().toCoordinates(inWall)).free);
   const fixtures::Grid g = fixtures::floodFill(*P, {-2.0, -2.0}, {2.0, 2.0}, 80);
   EXPECT_EQ(g.components, 1);
-  RoadmapServiceOptions opt;
-  opt.cacheDir.clear();
-  opt.planner = "cells";
-  const RoadmapHandle h = obtainRoadmap(P, opt);
+  const RoadmapHandle h = fixtures::handleFor(P, "cells");
   ASSERT_TRUE(h.cells);
   collision::PathChecker checker(P);
   const PlanResult r = plan(*P, h, checker, inSlot, outside, PlanOptions{});

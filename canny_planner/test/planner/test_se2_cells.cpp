@@ -314,10 +314,7 @@ void expectComponentsOfFloodFill(const std::shared_ptr<const constraints::Constr
                                  int n, int components, int queriesPerPair, unsigned seed) {
   const Grid g = floodFill(*P, {-2.0, -2.0, -M_PI}, {2.0, 2.0, M_PI}, n, {false, false, true});
   ASSERT_EQ(g.components, components);
-  RoadmapServiceOptions opt;
-  opt.cacheDir.clear();
-  opt.planner = "cells";
-  const RoadmapHandle h = obtainRoadmap(P, opt);
+  const RoadmapHandle h = handleFor(P, "cells");
   ASSERT_TRUE(h.cells);
   EXPECT_EQ(h.cells->box().size(), 3u);
   collision::PathChecker checker(P);

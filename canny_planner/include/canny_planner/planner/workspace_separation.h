@@ -108,6 +108,16 @@ public:
 
 private:
   struct Piece;
+  /// A piece's point at the start and at the goal (root frame).
+  struct Moving {
+    int piece;
+    double moved;  ///< |b - a|
+    Eigen::Vector3d a, b;
+  };
+  /// The pieces whose point moves between start and goal (coordinates of the
+  /// problem), farthest first. \throws canny::Error for a wrong size, naming `who`.
+  std::vector<Moving> movingPoints(const std::vector<double>& start, const std::vector<double>& goal,
+                                   const char* who) const;
   /// The piece's next deeper decomposition, when the budget allows one.
   /// False when none was built (exhausted, spent, or too large for it).
   bool deepen(Piece& k, const WorkspaceSeparationOptions& opt, double secondsLeft) const;
