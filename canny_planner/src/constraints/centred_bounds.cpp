@@ -60,7 +60,7 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
   const HTransform<Interval>& XQh = bQ >= 0 ? d.hull[bQ] : fixed;
   if (!d.usable) {
     for (int j = 0; j < count; ++j) {
-      out[j] = primitiveFraction(pieceRef(group, pieces[j]), P, XPh, Q, XQh).value();
+      out[j] = primitiveValue(pieceRef(group, pieces[j]), P, XPh, Q, XQh, options_.normalizeTypeC);
       if (centres) centres[j] = out[j];
       if (slopes) std::fill(slopes + j * b.k, slopes + (j + 1) * b.k, Interval::entire());
     }
@@ -139,7 +139,7 @@ void Constraints::centredPieceBounds(int group, const int* pieces, int count, co
   for (int j = 0; j < count; ++j) {
     const PrimitiveRef ref = pieceRef(group, pieces[j]);
     if (ref.type == PrimitiveType::C) {
-      out[j] = primitiveFraction(ref, P, XPh, Q, XQh).value();
+      out[j] = primitiveValue(ref, P, XPh, Q, XQh, options_.normalizeTypeC);
       if (centres) centres[j] = out[j];
       if (slopes) std::fill(slopes + j * b.k, slopes + (j + 1) * b.k, Interval::entire());
       continue;

@@ -84,6 +84,33 @@ std::shared_ptr<const Constraints> Constraints::withInnerShapes(const std::vecto
   return c;
 }
 
+namespace {
+constexpr const char* kNormalizedTypeCHash = "type C normalized";
+}
+
+std::shared_ptr<const Constraints> Constraints::withNormalizedTypeC(bool normalize) const {
+  if (normalize == options_.normalizeTypeC) return std::shared_ptr<const Constraints>(new Constraints(*this));
+  std::shared_ptr<Constraints> c(new Constraints(*this));
+  c->instance_ = nextInstance();  // per-thread tables of one set are not the other's
+  c->options_.normalizeTypeC = normalize;
+  c->hash_ = c->hashWithOptions();
+  return c;
+}
+
+std::string Constraints::hashWithOptions() const {
+  if (!options_.normalizeTypeC) return baseHash_;
+  cspace::ContentHash h;
+  h.add(baseHash_);
+  h.add(std::string(kNormalizedTypeCHash));
+  return h.hex();
+}
+
+WedgeWorkspace Constraints::wedgeWorkspace() const {
+  WedgeWorkspace ws;
+  ws.normalizeC = options_.normalizeTypeC;
+  return ws;
+}
+
 std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspace::ConfigurationSpace> space,
                                                       const geometry::Scene& scene,
                                                       const ConstraintsOptions& options) {
@@ -213,7 +240,8 @@ std::shared_ptr<const Constraints> Constraints::build(std::shared_ptr<const cspa
     for (const auto& rp : c->robot_)
       for (const auto& v : rp.shape.vertices) h.add(v);
   }
-  c->hash_ = h.hex();
+  c->baseHash_ = h.hex();
+  c->hash_ = c->hashWithOptions();
   // Centred forms: coordinates of revolute (tan-half) and prismatic joints, no mimics.
   const int n = space->dimension();
   c->centred_ = std::none_of(robot.joints().begin(), robot.joints().end(),
@@ -342,11 +370,12 @@ void Constraints::placePair(int group, const double* x, PlacedPiece& P, PlacedPi
 double Constraints::groupValue(int group, const double* x) const {
   PlacedPiece P, Q;
   placePair(group, x, P, Q);
-  WedgeWorkspace ws;
+  WedgeWorkspace ws = wedgeWorkspace();
   return pairValue(P, Q, ws);
 }
 
 void Constraints::placeAll(const double* x, EvaluationWorkspace& ws) const {
+  ws.wedge.normalizeC = options_.normalizeTypeC;
   space_->bodyTransformsAt(x, ws.X);
   const int nR = static_cast<int>(robot_.size());
   ws.placed.resize(nR);
@@ -444,7 +473,7 @@ double Constraints::groupValuesNear(const double* x, EvaluationWorkspace& ws, do
 double Constraints::value(int group, int leaf, const double* x) const {
   PlacedPiece P, Q;
   placePair(group, x, P, Q);
-  WedgeWorkspace ws;
+  WedgeWorkspace ws = wedgeWorkspace();
   fillVertexFaceTables(P, Q, ws);
   return wedgeValue(P, Q, ws, leaf);
 }
@@ -452,7 +481,7 @@ double Constraints::value(int group, int leaf, const double* x) const {
 PrimitiveRef Constraints::criticalPrimitive(int group, int leaf, const double* x) const {
   PlacedPiece P, Q;
   placePair(group, x, P, Q);
-  WedgeWorkspace ws;
+  WedgeWorkspace ws = wedgeWorkspace();
   fillVertexFaceTables(P, Q, ws);
   PrimitiveRef r;
   wedgeValue(P, Q, ws, leaf, &r);
@@ -478,7 +507,7 @@ Evaluation Constraints::evaluate(const std::vector<double>& coords, bool certify
     best = ews.leafHints;
   }
   for (double v : values) ev.rho = std::min(ev.rho, v);
-  WedgeWorkspace ws;
+  WedgeWorkspace ws = wedgeWorkspace();
   ev.free = ev.rho > 0;
   // Certified sign from interval evaluation at the point.
   std::vector<Interval> xi(coords.begin(), coords.end());

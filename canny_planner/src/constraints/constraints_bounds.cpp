@@ -48,7 +48,7 @@ void Constraints::gradient(int group, int leaf, const double* x, double* grad) c
   HTransform<D> XP, XQ;
   const PairSpec& p = pairs_.at(group);
   pairTransforms(p, robot_, X, XP, XQ);
-  const D v = primitiveFraction(r, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
+  const D v = primitiveValue(r, robot_[p.robotPiece].shape, XP, otherShape(p), XQ, options_.normalizeTypeC);
   for (int i = 0; i < n; ++i) grad[i] = v.grad(i);
 }
 
@@ -62,7 +62,7 @@ void Constraints::hessian(int group, int leaf, const double* x, double* hess) co
   HTransform<DD> XP, XQ;
   const PairSpec& p = pairs_.at(group);
   pairTransforms(p, robot_, X, XP, XQ);
-  const DD v = primitiveFraction(r, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
+  const DD v = primitiveValue(r, robot_[p.robotPiece].shape, XP, otherShape(p), XQ, options_.normalizeTypeC);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) hess[i * n + j] = v.grad(i).grad(j);
 }
@@ -81,7 +81,7 @@ Interval Constraints::leafBound(int group, int leaf, const std::vector<HTransfor
   const int e = inP ? leaf : leaf - eP;
   const geometry::Edge& we = W.edges.at(e);
   const int faces[2] = {we.leftFace, we.rightFace};
-  auto eval = [&](const PrimitiveRef& r) { return primitiveFraction(r, P, XP, Q, XQ).value(); };
+  auto eval = [&](const PrimitiveRef& r) { return primitiveValue(r, P, XP, Q, XQ, options_.normalizeTypeC); };
   // A values of every vertex of O against L and R, computed once.
   std::vector<Interval> a(2 * O.vertices.size());
   for (size_t v = 0; v < O.vertices.size(); ++v)
@@ -141,7 +141,7 @@ void Constraints::gradientBound(int group, int leaf, const Interval* box, Interv
   for (const auto& pr : prims) {
     // Only a primitive whose range meets the leaf's range can be critical in the box.
     if (!algebra::overlaps(pr.second, lb)) continue;
-    const DI v = primitiveFraction(pr.first, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
+    const DI v = primitiveValue(pr.first, robot_[p.robotPiece].shape, XP, otherShape(p), XQ, options_.normalizeTypeC);
     for (int i = 0; i < n; ++i) grad[i] = any ? algebra::hull(grad[i], v.grad(i)) : v.grad(i);
     any = true;
   }
@@ -298,21 +298,28 @@ void Constraints::pieceTable(int group, const std::vector<HTransform<Interval>>&
     classify(Q, repQ, sgnQ);
   }
   thread_local std::vector<char> haveCross;
+  thread_local std::vector<Interval> crossSq;
+  const bool normalizeC = options_.normalizeTypeC;
   crossTab.resize(dedupe ? EP * EQ : 0);
+  crossSq.resize(normalizeC ? crossTab.size() : 0);
   haveCross.assign(crossTab.size(), 0);
   for (size_t a = 0; a < EP; ++a)
     for (size_t b = 0; b < EQ; ++b) {
       const V3 diff = sQ[b] - sP[a];
       if (!dedupe) {
-        cv[a * EQ + b] = dot(diff, cross(dP[a], dQ[b])) / cden;
+        const V3 n = cross(dP[a], dQ[b]);
+        const Interval c = dot(diff, n) / cden;
+        cv[a * EQ + b] = normalizeC ? normalizedTypeC(c, dot(n, n), w2) : c;
         continue;
       }
       const size_t k = static_cast<size_t>(repP[a]) * EQ + static_cast<size_t>(repQ[b]);
       if (!haveCross[k]) {
         crossTab[k] = cross(dP[repP[a]], dQ[repQ[b]]);
+        if (normalizeC) crossSq[k] = dot(crossTab[k], crossTab[k]);
         haveCross[k] = 1;
       }
-      const Interval c = dot(diff, crossTab[k]) / cden;
+      Interval c = dot(diff, crossTab[k]) / cden;
+      if (normalizeC) c = normalizedTypeC(c, crossSq[k], w2);
       cv[a * EQ + b] = sgnP[a] * sgnQ[b] > 0.0 ? c : -c;
     }
 }
@@ -530,7 +537,7 @@ void Constraints::hessianBound(int group, int leaf, const Interval* box, Interva
   HTransform<DDI> XP, XQ;
   const PairSpec& p = pairs_.at(group);
   pairTransforms(p, robot_, XD, XP, XQ);
-  const DDI v = primitiveFraction(*only, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
+  const DDI v = primitiveValue(*only, robot_[p.robotPiece].shape, XP, otherShape(p), XQ, options_.normalizeTypeC);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) hess[i * n + j] = v.grad(i).grad(j);
 }
@@ -594,7 +601,7 @@ S Constraints::primitiveAt(int group, const PrimitiveRef& r, const std::vector<H
   HTransform<S> XP, XQ;
   const PairSpec& p = pairs_.at(group);
   pairTransforms(p, robot_, X, XP, XQ);
-  return primitiveFraction(r, robot_[p.robotPiece].shape, XP, otherShape(p), XQ).value();
+  return primitiveValue(r, robot_[p.robotPiece].shape, XP, otherShape(p), XQ, options_.normalizeTypeC);
 }
 
 using detail::appendKey;

@@ -1,5 +1,7 @@
 #include "canny_planner/constraints/wedge_form.h"
 
+#include "canny_planner/constraints/primitive_forms.h"
+
 #include <algorithm>
 #include <limits>
 
@@ -52,10 +54,13 @@ void fillVertexFaceTables(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorks
     for (size_t f = 0; f < fQ; ++f) ws.aPQ[v * fQ + f] = Q.normals[f].dot(P.vertices[v]) - Q.offsets[f];
 }
 
-double typeC(const PlacedPiece& P, int eP, const PlacedPiece& Q, int eQ) {
+double typeC(const PlacedPiece& P, int eP, const PlacedPiece& Q, int eQ, bool normalized) {
   const Eigen::Vector3d& qP = P.vertices[P.shape->edges[eP].v0];
   const Eigen::Vector3d& qQ = Q.vertices[Q.shape->edges[eQ].v0];
-  return (qQ - qP).dot(P.directions[eP].cross(Q.directions[eQ]));
+  const Eigen::Vector3d n = P.directions[eP].cross(Q.directions[eQ]);
+  const double c = (qQ - qP).dot(n);
+  // The placed directions are unit vectors (w = 1).
+  return normalized ? normalizedTypeC(c, n.squaredNorm(), 1.0) : c;
 }
 
 namespace {
@@ -76,7 +81,7 @@ inline Pick maxOf(std::initializer_list<Pick> l) {
 /// vertex-of-O vs face-of-W values; `wIsP` says whether W is the first piece.
 template <bool kTrack>
 double wedgeOf(const PlacedPiece& W, const PlacedPiece& O, const std::vector<double>& aOW, int e, bool wIsP,
-               PrimitiveRef* critical) {
+               bool normalizeC, PrimitiveRef* critical) {
   const geometry::Edge& we = W.shape->edges[e];
   const size_t nF = W.normals.size();
   const int L = we.leftFace, R = we.rightFace;
@@ -105,7 +110,8 @@ double wedgeOf(const PlacedPiece& W, const PlacedPiece& O, const std::vector<dou
     if (kTrack || std::min(need3, need4) < std::min(f, best)) {
       // With geometry::Edge's leftFace (the face whose ccw loop runs v0 -> v1)
       // as L, the thesis's C+ of (2.12) is -C in our orientation.
-      const double c = -(wIsP ? typeC(W, e, O, static_cast<int>(g)) : typeC(O, static_cast<int>(g), W, e));
+      const double c = -(wIsP ? typeC(W, e, O, static_cast<int>(g), normalizeC)
+                               : typeC(O, static_cast<int>(g), W, e, normalizeC));
       f = std::min(f, std::min(std::max(need3, c), std::max(need4, -c)));
       if (kTrack && f < best) {
         // c holds -C (see the note at typeC's use): clause 3 takes -C, clause 4 +C.
@@ -136,8 +142,8 @@ double wedgeOf(const PlacedPiece& W, const PlacedPiece& O, const std::vector<dou
 double wedgeValue(const PlacedPiece& P, const PlacedPiece& Q, const WedgeWorkspace& ws, int leaf,
                   PrimitiveRef* critical) {
   const int eP = static_cast<int>(P.shape->edges.size());
-  if (leaf < eP) return wedgeOf<true>(P, Q, ws.aQP, leaf, true, critical);
-  return wedgeOf<true>(Q, P, ws.aPQ, leaf - eP, false, critical);
+  if (leaf < eP) return wedgeOf<true>(P, Q, ws.aQP, leaf, true, ws.normalizeC, critical);
+  return wedgeOf<true>(Q, P, ws.aPQ, leaf - eP, false, ws.normalizeC, critical);
 }
 
 double pairValue(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, int* bestLeaf) {
@@ -147,8 +153,8 @@ double pairValue(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws,
   double best = -std::numeric_limits<double>::infinity();
   int arg = 0;
   for (int l = 0; l < n; ++l) {
-    const double v = l < eP ? wedgeOf<false>(P, Q, ws.aQP, l, true, nullptr)
-                            : wedgeOf<false>(Q, P, ws.aPQ, l - eP, false, nullptr);
+    const double v = l < eP ? wedgeOf<false>(P, Q, ws.aQP, l, true, ws.normalizeC, nullptr)
+                            : wedgeOf<false>(Q, P, ws.aPQ, l - eP, false, ws.normalizeC, nullptr);
     if (v > best) {
       best = v;
       arg = l;
@@ -175,7 +181,7 @@ double pairValueBelow(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace
     const geometry::Edge& we = W.shape->edges[e];
     for (size_t v = 0; v < O.vertices.size(); ++v)
       for (const int f : {we.leftFace, we.rightFace}) a[v * nF + f] = W.normals[f].dot(O.vertices[v]) - W.offsets[f];
-    const double v = wedgeOf<false>(W, O, a, e, wIsP, nullptr);
+    const double v = wedgeOf<false>(W, O, a, e, wIsP, ws.normalizeC, nullptr);
     if (v >= ceiling) return v;
   }
   return pairValue(P, Q, ws, hint);

@@ -29,6 +29,30 @@ inline std::shared_ptr<const cspace::ConfigurationSpace> loadSpace(const std::st
                                                             cspace::loadGroupSpecFile(robotFile(name + ".yaml")));
 }
 
+/// A test parameter naming a robot of config/robots, optionally with
+/// ":normalized" for its constraints with type C normalized
+/// (ConstraintsOptions::normalizeTypeC).
+struct RobotParam {
+  std::string robot;
+  constraints::ConstraintsOptions options;
+};
+
+inline RobotParam robotParam(const std::string& param) {
+  RobotParam r;
+  const auto colon = param.find(':');
+  r.robot = param.substr(0, colon);
+  r.options.normalizeTypeC = colon != std::string::npos && param.substr(colon + 1) == "normalized";
+  return r;
+}
+
+/// The gtest name of such a parameter.
+inline std::string robotParamName(const std::string& param) {
+  std::string s = param;
+  for (char& c : s)
+    if (c == ':') c = '_';
+  return s;
+}
+
 /// Where obstacles go: an annulus [rMin, rMax] around `center` in xy, heights in [zMin, zMax].
 struct SceneRegion {
   double rMin, rMax, zMin, zMax;

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+
+#include <Eigen/QR>
 
 #include "canny_planner/algebra/error.h"
 #include "canny_planner/constraints/disjunctive_form.h"
@@ -124,9 +127,10 @@ TEST(Degenerate, FacesParallelToTheMotionGiveConstantPrimitives) {
 class Properties : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Properties, GradientsMatchFiniteDifferencesAndBoundsEnclose) {
+  const fixtures::RobotParam param = fixtures::robotParam(GetParam());
   const std::string name = GetParam();
-  auto cs = fixtures::loadSpace(name);
-  auto con = Constraints::build(cs, fixtures::oracleScene(name, 42));
+  auto cs = fixtures::loadSpace(param.robot);
+  auto con = Constraints::build(cs, fixtures::oracleScene(param.robot, 42), param.options);
   std::mt19937 rng(99);
   std::uniform_int_distribution<int> G(0, con->numGroups() - 1);
   const int n = con->dimension();
@@ -198,8 +202,10 @@ TEST_P(Properties, GradientsMatchFiniteDifferencesAndBoundsEnclose) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Robots, Properties, ::testing::Values("planar_3r", "ur5_like", "free_box", "se2_polygon"),
-                         [](const auto& info) { return std::string(info.param); });
+INSTANTIATE_TEST_SUITE_P(Robots, Properties,
+                         ::testing::Values("planar_3r", "ur5_like", "free_box", "se2_polygon", "ur5_like:normalized",
+                                           "free_box:normalized", "gantry_box:normalized"),
+                         [](const auto& info) { return fixtures::robotParamName(info.param); });
 
 TEST(Constraints, SeparationHintsAndReusedWorkspacesKeepTheAnswer) {
   // pairSeparated() with any hint (none, carried from the previous call,
@@ -433,6 +439,123 @@ TEST(Constraints, PairValueBelowTakesTheRememberedWedgeOrTheWholeMaximum) {
   }
   EXPECT_GT(early, 0);  // some remembered wedges were not the maximum
   EXPECT_GT(whole, 0);  // and some hints moved to the arg max
+}
+
+// ConstraintsOptions::normalizeTypeC. Against the plain constraints of the
+// same scene: the same sign of every piece, group and rho, so the same free
+// space; every normalized type C piece is, in magnitude, the distance between
+// its two edges' lines (least squares on the placed edges, an independent
+// computation); for the translating gantry its gradient has length one
+// while the plain one's is the sine of the edges' angle; edges parallel
+// throughout (an axis-aligned box against the gantry's cube) stay exactly 0.
+TEST(Constraints, NormalizedTypeCIsTheDistanceOfTheEdgeLinesWithTheSameSigns) {
+  for (const char* name : {"ur5_like", "free_box", "gantry_box"}) {
+    auto cs = fixtures::loadSpace(name);
+    auto plain = Constraints::build(cs, fixtures::oracleScene(name, 42));
+    ConstraintsOptions o;
+    o.normalizeTypeC = true;
+    auto normalized = Constraints::build(cs, fixtures::oracleScene(name, 42), o);
+    EXPECT_TRUE(normalized->typeCNormalized());
+    EXPECT_NE(plain->contentHash(), normalized->contentHash());
+    EXPECT_EQ(plain->withNormalizedTypeC(true)->contentHash(), normalized->contentHash());
+    EXPECT_EQ(normalized->withNormalizedTypeC(false)->contentHash(), plain->contentHash());
+    const bool translating = std::string(name) == "gantry_box";
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> G(0, plain->numGroups() - 1);
+    const int n = plain->dimension();
+    int lines = 0, unitGradients = 0, shorter = 0, changedRho = 0, freeCount = 0;
+    for (int it = 0; it < 150; ++it) {
+      const auto x = fixtures::randomCoordinates(*cs, rng);
+      EvaluationWorkspace wa, wb;
+      const bool isFree = plain->isFree(x.data(), wa);
+      EXPECT_EQ(isFree, normalized->isFree(x.data(), wb)) << name;
+      const double ra = plain->rhoAt(x.data()), rb = normalized->rhoAt(x.data());
+      EXPECT_EQ(ra > 0, rb > 0) << name;
+      EXPECT_EQ(ra < 0, rb < 0) << name;
+      freeCount += isFree;
+      changedRho += ra != rb;
+      const int g = G(rng);
+      const double ga = plain->groupValue(g, x.data()), gb = normalized->groupValue(g, x.data());
+      EXPECT_EQ(ga > 0, gb > 0) << name;
+      EXPECT_EQ(ga < 0, gb < 0) << name;
+      PlacedPiece P, Q;
+      plain->placePair(g, x.data(), P, Q);
+      for (int p = 0; p < plain->numPieces(g); ++p) {
+        const PrimitiveRef r = plain->pieceRef(g, p);
+        const double a = plain->pieceValue(g, p, x.data()), b = normalized->pieceValue(g, p, x.data());
+        EXPECT_EQ(a > 0, b > 0) << name;
+        EXPECT_EQ(a < 0, b < 0) << name;
+        if (r.type != PrimitiveType::C) {
+          EXPECT_EQ(a, b) << name;
+          continue;
+        }
+        const Eigen::Vector3d qP = P.vertices[P.shape->edges[r.a].v0], qQ = Q.vertices[Q.shape->edges[r.b].v0];
+        const Eigen::Vector3d dP = P.directions[r.a], dQ = Q.directions[r.b];
+        const double sine = dP.cross(dQ).norm();
+        if (sine < 1e-3) continue;
+        Eigen::Matrix<double, 3, 2> M;
+        M << dP, -dQ;
+        const Eigen::Vector2d st = M.colPivHouseholderQr().solve(qQ - qP);
+        const double distance = (qP + st[0] * dP - qQ - st[1] * dQ).norm();
+        EXPECT_NEAR(std::fabs(b), distance, 1e-9 * (1 + distance)) << name << " " << plain->pieceName(g, p);
+        EXPECT_NEAR(std::fabs(a), sine * distance, 1e-9 * (1 + distance)) << name;
+        ++lines;
+        shorter += sine < 0.99 && std::fabs(a) < std::fabs(b);
+        if (translating) {
+          std::vector<double> da(n), db(n);
+          plain->pieceGradient(g, p, x.data(), da.data());
+          normalized->pieceGradient(g, p, x.data(), db.data());
+          double na = 0, nb = 0;
+          for (int i = 0; i < n; ++i) {
+            na += da[i] * da[i];
+            nb += db[i] * db[i];
+          }
+          EXPECT_NEAR(std::sqrt(nb), 1.0, 1e-12) << name;
+          EXPECT_NEAR(std::sqrt(na), sine, 1e-12) << name;
+          ++unitGradients;
+        }
+      }
+    }
+    std::printf("%s: %d free of 150, rho changed at %d, %d type C pieces against their lines (%d shorter plain)\n", name,
+                freeCount, changedRho, lines, shorter);
+    EXPECT_GT(lines, 100) << name;
+    EXPECT_GT(shorter, 10) << name;
+    EXPECT_GT(changedRho, 0) << name;
+    if (translating) EXPECT_GT(unitGradients, 100);
+  }
+  // Parallel throughout: the gantry's cube against an axis-aligned box. Every
+  // type C piece of parallel edges is 0 with a [0, 0] enclosure, as plain.
+  auto cs = fixtures::loadSpace("gantry_box");
+  geometry::Scene scene;
+  geometry::Obstacle ob;
+  ob.id = "block";
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.3, 0.2, 0.4);
+  ob.pieces.push_back(geometry::transformed(geometry::makeBox({0.3, 0.2, 0.4}, "block/box"), X));
+  scene.obstacles.push_back(ob);
+  ConstraintsOptions o;
+  o.normalizeTypeC = true;
+  auto plain = Constraints::build(cs, scene), normalized = Constraints::build(cs, scene, o);
+  const std::vector<double> x = {0.1, -0.2, 0.5};
+  std::vector<Interval> box = {Interval(0.0, 0.2), Interval(-0.3, -0.1), Interval(0.4, 0.6)};
+  int parallel = 0;
+  for (int p = 0; p < plain->numPieces(0); ++p) {
+    if (plain->pieceRef(0, p).type != PrimitiveType::C) continue;
+    const Interval a = plain->pieceBound(0, p, box.data()), b = normalized->pieceBound(0, p, box.data());
+    if (a.lo() == 0.0 && a.hi() == 0.0) {
+      ++parallel;
+      EXPECT_EQ(b.lo(), 0.0);
+      EXPECT_EQ(b.hi(), 0.0);
+      EXPECT_EQ(normalized->pieceValue(0, p, x.data()), 0.0);
+    } else {
+      // Perpendicular edges: a sine of 1, the same enclosure (up to the rounding of the sine).
+      EXPECT_TRUE(b.isFinite());
+      EXPECT_NEAR(a.lo(), b.lo(), 1e-12);
+      EXPECT_NEAR(a.hi(), b.hi(), 1e-12);
+      EXPECT_EQ(plain->pieceValue(0, p, x.data()), normalized->pieceValue(0, p, x.data()));
+    }
+  }
+  EXPECT_GT(parallel, 0);
 }
 
 TEST(Constraints, CriticalLeavesNameTheirFeatures) {

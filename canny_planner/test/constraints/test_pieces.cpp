@@ -30,9 +30,12 @@ class Pieces : public ::testing::TestWithParam<const char*> {};
 // a direction match central differences; the piece numbering round-trips
 // through pieceRef / pieceIndex.
 TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
+  const fixtures::RobotParam param = fixtures::robotParam(GetParam());
   const std::string name = GetParam();
-  auto cs = fixtures::loadSpace(name);
-  auto con = Constraints::build(cs, fixtures::oracleScene(name, 7));
+  auto cs = fixtures::loadSpace(param.robot);
+  auto con = Constraints::build(cs, fixtures::oracleScene(param.robot, 7), param.options);
+  auto plain = con->withNormalizedTypeC(false);
+  int bounded = 0, unbounded = 0;  // normalized type C candidates with and without a finite Hessian bound
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> G(0, con->numGroups() - 1);
   std::uniform_real_distribution<double> W(0.001, 0.03), U(0, 1);
@@ -74,7 +77,27 @@ TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
       std::vector<Interval> gb(n), hb(n * n);
       con->pieceGradientBound(g, p, box.data(), gb.data());
       con->pieceHessianBound(g, p, box.data(), hb.data());
-      for (const auto& h : hb) EXPECT_TRUE(h.isFinite()) << name << " piece Hessian bound not finite";
+      // A normalized type C piece is divided by the sine of its edges' angle:
+      // where that may vanish over the box its enclosures are only signed
+      // (the function has no bounded derivatives there). The sine is the
+      // ratio of the plain piece to the normalized one.
+      const bool divided = param.options.normalizeTypeC && con->pieceRef(g, p).type == PrimitiveType::C;
+      bool finite = true;
+      for (const auto& h : hb) finite = finite && h.isFinite();
+      if (divided && !finite) {
+        double leastSine = 1.0;
+        for (int s = 0; s < 200; ++s) {
+          std::vector<double> y(n);
+          for (int i = 0; i < n; ++i) y[i] = box[i].lo() + box[i].width() * U(rng);
+          const double normalized = con->pieceValue(g, p, y.data());
+          if (normalized != 0.0) leastSine = std::min(leastSine, std::fabs(plain->pieceValue(g, p, y.data()) / normalized));
+        }
+        EXPECT_LT(leastSine, 0.1) << name << " " << con->pieceName(g, p) << ": no finite Hessian bound";
+        ++unbounded;
+      } else {
+        EXPECT_TRUE(finite) << name << " piece Hessian bound not finite";
+        if (divided) ++bounded;
+      }
       std::vector<double> y(n), gy(n), hy(n * n);
       for (int i = 0; i < n; ++i) y[i] = box[i].lo() + box[i].width() * U(rng);
       EXPECT_TRUE(b.contains(con->pieceValue(g, p, y.data()))) << name;
@@ -133,6 +156,11 @@ TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
       }
     }
   }
+  if (param.options.normalizeTypeC) {
+    std::printf("%s: normalized type C candidates with a finite Hessian bound %d, without %d\n", name.c_str(), bounded,
+                unbounded);
+    EXPECT_GT(bounded, 10 * unbounded) << name;
+  }
 }
 
 // Over a rotated box (x = c + M y, M orthogonal, |y_k| <= r_k, as the
@@ -142,9 +170,10 @@ TEST_P(Pieces, LeafEqualsACandidatePieceAndBoundsEnclose) {
 // the sign of their difference; a piece bounded alone encloses its samples;
 // and groupBounds over a plain box equals the leaves bounded one by one.
 TEST_P(Pieces, MappedBoundsEncloseAndKeepTheCandidates) {
+  const fixtures::RobotParam param = fixtures::robotParam(GetParam());
   const std::string name = GetParam();
-  auto cs = fixtures::loadSpace(name);
-  auto con = Constraints::build(cs, fixtures::oracleScene(name, 7));
+  auto cs = fixtures::loadSpace(param.robot);
+  auto con = Constraints::build(cs, fixtures::oracleScene(param.robot, 7), param.options);
   const int n = con->dimension();
   std::mt19937 rng(23);
   std::normal_distribution<double> Gauss(0, 1);
@@ -249,8 +278,9 @@ TEST_P(Pieces, MappedBoundsEncloseAndKeepTheCandidates) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, Pieces,
-                         ::testing::Values("planar_2r", "planar_3r", "puma3", "default_arm", "planar_slider"),
-                         [](const auto& info) { return std::string(info.param); });
+                         ::testing::Values("planar_2r", "planar_3r", "puma3", "default_arm", "planar_slider",
+                                           "puma3:normalized", "gantry_box:normalized", "free_box:normalized"),
+                         [](const auto& info) { return fixtures::robotParamName(info.param); });
 
 // Piece evaluations reuse the body transforms of the last point or box per
 // thread. Calls alternating between two configuration spaces of the same

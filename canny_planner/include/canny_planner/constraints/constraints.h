@@ -134,6 +134,17 @@ struct ConstraintsOptions {
   /// scene; paths must be certified against unperturbed constraints.
   double perturbation = 0.0;
   std::uint64_t perturbationSeed = 1;
+  /// Type C primitives divided by the sine of their edges' angle (thesis
+  /// §5.1, normalizedTypeC()): every primitive is then a signed distance in
+  /// metres with a gradient of length one in the translation of either body,
+  /// as the completeness proof of the simplified Voronoi diagram assumes.
+  /// The sign of every primitive, and so the free space and every decision
+  /// about it, is the same; the values of rho and its critical constraints
+  /// change. For bodies that turn against each other the factor is the
+  /// square root of a polynomial in the coordinates (the thesis' degree ten),
+  /// and where two edges become parallel it vanishes: enclosures over such
+  /// boxes are only signed. Off by default, as the thesis suggests.
+  bool normalizeTypeC = false;
 };
 
 class Constraints final : public MinMaxSet {
@@ -151,6 +162,12 @@ public:
   /// phase of this object stays valid). A new object for the workspace caches.
   /// \throws canny::Error naming the piece whose new shape differs in its
   /// features or has a vertex not certified inside the old shape's faces.
+  /// \brief A copy whose type C primitives are normalized or not
+  /// (ConstraintsOptions::normalizeTypeC); the same pieces and free space, a
+  /// content hash of its own (its rho differs).
+  std::shared_ptr<const Constraints> withNormalizedTypeC(bool normalize) const;
+  bool typeCNormalized() const { return options_.normalizeTypeC; }
+
   std::shared_ptr<const Constraints> withInnerShapes(const std::vector<geometry::Polyhedron>& robot,
                                                      const std::vector<geometry::Polyhedron>& obstacles) const;
 
@@ -399,6 +416,10 @@ private:
   std::vector<std::string> staticCollisions_;
   long long numPrimitives_ = 0;
   std::string hash_;
+  std::string baseHash_;  ///< of robot, group and scene, before the options that change rho
+  std::string hashWithOptions() const;
+  /// A pair workspace whose values follow options_ (normalizeTypeC).
+  WedgeWorkspace wedgeWorkspace() const;
   std::uint64_t instance_ = 0;  ///< unique per built object (workspace caches)
   bool centred_ = false;        ///< see hasCentredForms()
   /// Per body: the coordinates whose joint moves it (row-major bodies x dimension).

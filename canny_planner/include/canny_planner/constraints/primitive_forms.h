@@ -20,6 +20,10 @@
 /// factors: type A is w_P * [Q N Q* (...)] style, homogeneous of even degree
 /// in Q, so signs are independent of |Q| as §2.3.1 requires.
 
+#include <cmath>
+
+#include "canny_planner/algebra/dual.h"
+#include "canny_planner/algebra/interval.h"
 #include "canny_planner/constraints/wedge_form.h"
 #include "canny_planner/cspace/homogeneous_transform.h"
 #include "canny_planner/geometry/polyhedron.h"
@@ -31,6 +35,45 @@ struct Fraction {
   S num, den;
   S value() const { return num / den; }
 };
+
+/// The terms of a type C primitive: diff = w_P q_Q - w_Q q_P (the edges'
+/// first vertices), cross = M_P d_P x M_Q d_Q (of length w_P w_Q |d_P x d_Q|
+/// for unit directions d), w2 = w_P w_Q.
+template <class S>
+struct EdgePairTerms {
+  cspace::Vec3<S> diff, cross;
+  S w2;
+};
+
+template <class S>
+EdgePairTerms<S> edgePairTerms(const PrimitiveRef& ref, const geometry::Polyhedron& P,
+                               const cspace::HTransform<S>& X_P, const geometry::Polyhedron& Q,
+                               const cspace::HTransform<S>& X_Q) {
+  const geometry::Edge& eP = P.edges[ref.a];
+  const geometry::Edge& eQ = Q.edges[ref.b];
+  const cspace::Vec3<S> qP = X_P.apply(P.vertices[eP.v0]);
+  const cspace::Vec3<S> qQ = X_Q.apply(Q.vertices[eQ.v0]);
+  return {scale(qQ, X_P.w) - scale(qP, X_Q.w), cross(X_P.rotate(eP.direction), X_Q.rotate(eQ.direction)),
+          X_P.w * X_Q.w};
+}
+
+namespace detail {
+inline bool surelyPositive(double x) { return x > 0.0; }
+inline bool surelyPositive(const algebra::Interval& x) { return x.lo() > 0.0; }
+template <class T, int N>
+bool surelyPositive(const algebra::Dual<T, N>& x) { return surelyPositive(x.v); }
+inline bool surelyZero(double x) { return x == 0.0; }
+inline bool surelyZero(const algebra::Interval& x) { return x.lo() == 0.0 && x.hi() == 0.0; }
+template <class T, int N>
+bool surelyZero(const algebra::Dual<T, N>& x) { return surelyZero(x.v); }
+inline void fillEntire(algebra::Interval& x) { x = algebra::Interval::entire(); }
+inline void fillEntire(double&) {}
+template <class T, int N>
+void fillEntire(algebra::Dual<T, N>& x) {
+  fillEntire(x.v);
+  for (int i = 0; i < x.d.size(); ++i) fillEntire(x.d[i]);
+}
+} // namespace detail
 
 /// \brief Primitive `ref` of pieces P (on a body at X_P) and Q (at X_Q),
 /// each given in its own body frame.
@@ -56,20 +99,62 @@ Fraction<S> primitiveFraction(const PrimitiveRef& ref, const geometry::Polyhedro
       return vertexFace(P.vertices[ref.a], X_P, Q.faces[ref.b], X_Q);
     case PrimitiveType::C:
     default: {
-      const geometry::Edge& eP = P.edges[ref.a];
-      const geometry::Edge& eQ = Q.edges[ref.b];
-      const Vec3<S> qP = X_P.apply(P.vertices[eP.v0]);
-      const Vec3<S> qQ = X_Q.apply(Q.vertices[eQ.v0]);
-      const Vec3<S> diff = scale(qQ, X_P.w) - scale(qP, X_Q.w);
-      const Vec3<S> dP = X_P.rotate(eP.direction), dQ = X_Q.rotate(eQ.direction);
+      const EdgePairTerms<S> t = edgePairTerms(ref, P, X_P, Q, X_Q);
       Fraction<S> r;
-      r.num = dot(diff, cross(dP, dQ));
+      r.num = dot(t.diff, t.cross);
       if (ref.sign < 0) r.num = r.num * -1.0;
-      const S w2 = X_P.w * X_Q.w;
-      r.den = w2 * w2;
+      r.den = t.w2 * t.w2;
       return r;
     }
   }
+}
+
+/// \brief A type C value divided by |d_P x d_Q| (unit directions), the
+/// sine of the angle of the two edges: then it is the signed distance of the
+/// two edges' lines along their common normal, in metres, with a gradient
+/// of length one in the translation of either body (thesis §5.1). `cross2`
+/// is |d_P x d_Q|^2 and `w2` = w_P w_Q, in the homogeneous scale of
+/// edgePairTerms(). The sign is kept everywhere, so the set where a
+/// primitive is positive is the same. Where the edges are parallel the
+/// factor is 0 and the value (then 0 as well) is returned as it is; an
+/// enclosure over a box where the factor may vanish but need not is only
+/// signed ([c / h, inf), (-inf, c / h] or everything).
+inline double normalizedTypeC(double value, double cross2, double w2) {
+  return cross2 > 0.0 ? value / (std::sqrt(cross2) / w2) : value;
+}
+
+inline algebra::Interval normalizedTypeC(const algebra::Interval& value, const algebra::Interval& cross2,
+                                         const algebra::Interval& w2) {
+  if (cross2.hi() <= 0.0) return value;  // parallel throughout: C is 0 there
+  // |d_P x d_Q| of unit directions is at most 1.
+  const algebra::Interval len = algebra::intersect(sqrt(cross2) / w2, algebra::Interval(0.0, 1.0));
+  return value / (len.isEmpty() ? algebra::Interval(0.0, 1.0) : len);
+}
+
+/// Derivatives (at a point, or over a box): the quotient where the factor is
+/// away from 0; at a point of parallel edges the unnormalized value (0, its
+/// derivatives those of C); over a box where the factor may vanish,
+/// everything.
+template <class T, int N>
+algebra::Dual<T, N> normalizedTypeC(const algebra::Dual<T, N>& value, const algebra::Dual<T, N>& cross2,
+                                    const algebra::Dual<T, N>& w2) {
+  if (detail::surelyPositive(cross2)) return value / (sqrt(cross2) / w2);
+  if (detail::surelyZero(cross2)) return value;
+  algebra::Dual<T, N> all = value;
+  detail::fillEntire(all);
+  return all;
+}
+
+/// \brief The value of primitive `ref` (primitiveFraction().value()), with a
+/// type C primitive normalized by normalizedTypeC() when `normalizeC`.
+template <class S>
+S primitiveValue(const PrimitiveRef& ref, const geometry::Polyhedron& P, const cspace::HTransform<S>& X_P,
+                 const geometry::Polyhedron& Q, const cspace::HTransform<S>& X_Q, bool normalizeC) {
+  if (!normalizeC || ref.type != PrimitiveType::C) return primitiveFraction(ref, P, X_P, Q, X_Q).value();
+  const EdgePairTerms<S> t = edgePairTerms(ref, P, X_P, Q, X_Q);
+  S num = dot(t.diff, t.cross);
+  if (ref.sign < 0) num = num * -1.0;
+  return normalizedTypeC(num / (t.w2 * t.w2), dot(t.cross, t.cross), t.w2);
 }
 
 } // namespace canny::constraints

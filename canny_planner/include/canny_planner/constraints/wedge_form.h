@@ -76,6 +76,10 @@ struct WedgeWorkspace {
   std::vector<Eigen::Vector3d> turnedP, turnedQ;
   std::vector<char> knownTurnedP, knownTurnedQ;
   int killer = 0; ///< edge that last showed a wedge non-positive (scan starts there)
+  /// Values with type C primitives normalized (normalizedTypeC(), thesis
+  /// §5.1; ConstraintsOptions::normalizeTypeC). Signs, and so
+  /// pairSeparated(), do not depend on it.
+  bool normalizeC = false;
 };
 
 /// Number of leaves (wedges) of a pair: edges of P plus edges of Q.
@@ -118,7 +122,8 @@ bool pairSeparated(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& w
 /// obstacle piece stored in the common frame), without copying it.
 bool pairSeparated(const PlacedPiece& P, const geometry::Polyhedron& Q, WedgeWorkspace& ws, int* hint = nullptr);
 
-/// \brief Type C value of edges eP of P and eQ of Q.
-double typeC(const PlacedPiece& P, int eP, const PlacedPiece& Q, int eQ);
+/// \brief Type C value of edges eP of P and eQ of Q; divided by the sine of
+/// the edges' angle when `normalized` (normalizedTypeC()).
+double typeC(const PlacedPiece& P, int eP, const PlacedPiece& Q, int eQ, bool normalized = false);
 
 } // namespace canny::constraints
