@@ -4,6 +4,7 @@ default_planning_time: 30.0     # s, when a request gives 0
 velocity_scale: 1.0             # fraction of the URDF velocity limits used for timing
 build_on_start: true            # build (or load) the roadmap when the node starts
 roadmap_seed: 1                 # seed of the generic rotation (reproducible builds)
+voronoi_normalize_type_c: false # planner voronoi: type C constraints normalized (docs/voronoi.md)
 cspace_scale: 0.25              # m per rad in the configuration-space view
 cspace_offset_x: 2.5            # where the canny_cspace frame sits in the world frame
 cspace_offset_y: 0.0

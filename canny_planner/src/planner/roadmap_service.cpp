@@ -204,6 +204,7 @@ std::string roadmapKey(const constraints::Constraints& problem, const RoadmapSer
   // an older build stays sound but may decide far fewer cells, and is rebuilt.
   if (planner == "cells")
     k += "-d" + std::to_string(opt.cells.maxDepth) + "c" + std::to_string(opt.cells.maxCells);
+  if (planner == "voronoi" && opt.normalizeTypeC) k += "-normalized_c";
   k += "-v" + std::to_string(magic::kBuildVersion);
   for (char& c : k)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
@@ -409,7 +410,7 @@ RoadmapHandle obtainStructure(std::shared_ptr<const constraints::Constraints> pr
   if (opt.planner == "voronoi") {
     RoadmapHandle h;
     h.key = roadmapKey(*problem, opt);
-    h.set = roadmapSet(problem);
+    h.set = roadmapSet(opt.normalizeTypeC ? problem->withNormalizedTypeC(true) : problem);
     voronoi::VoronoiOptions vo = opt.voronoi;
     if (!vo.cancel) vo.cancel = opt.build.cancel;
     // Three coordinates: the octree resolves the bisector sheets of linear

@@ -751,6 +751,7 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : impl_(new 
   int seed = 1;
   pnh.param("roadmap_seed", seed, 1);
   ro.build.seed = static_cast<std::uint64_t>(seed);
+  pnh.param("voronoi_normalize_type_c", ro.normalizeTypeC, false);
   m.roadmaps = std::make_unique<RoadmapManager>(ro);
   m.tfBuffer = std::make_unique<tf2_ros::Buffer>();
   m.tfListener = std::make_unique<tf2_ros::TransformListener>(*m.tfBuffer);

@@ -98,4 +98,14 @@ TEST(CliVoronoi, PlanPlotAndRefusal) {
   const CliRun r = run("roadmap --urdf " + kRobots + "default_arm.urdf --no-cache --planner voronoi");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.out.find("revolute"), std::string::npos) << r.out;
+  // Type C normalized: the same answer on the slider (its constraints have
+  // no type C), a key of its own; refused with another planner, naming it.
+  const CliRun n = run("plan " + robot + " --normalize-type-c --start -1.7,-1.5 --goal 1.6,1.6");
+  EXPECT_EQ(n.status, 0) << n.out;
+  EXPECT_NE(n.out.find("\"status\": \"success\""), std::string::npos) << n.out;
+  EXPECT_NE(n.out.find("normalized_c"), std::string::npos) << n.out;
+  EXPECT_EQ(p.out.find("normalized_c"), std::string::npos) << p.out;
+  const CliRun bad = run("roadmap --urdf " + kRobots + "planar_slider.urdf --no-cache --planner cells --normalize-type-c");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("'cells'"), std::string::npos) << bad.out;
 }

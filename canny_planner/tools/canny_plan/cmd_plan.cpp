@@ -28,7 +28,7 @@ const char* cliStatus(planner::PlanStatus s) {
 
 int runPlan(const Args& args, std::ostream& out) {
   args.allowOnly({"urdf", "scene", "joints", "group", "bounds", "start", "goal", "roadmap", "cache-dir",
-                  "no-cache", "seed", "planner", "no-shorten", "query-seconds"});
+                  "no-cache", "seed", "planner", "no-shorten", "query-seconds", "normalize-type-c"});
   const std::vector<double> start = args.doubles("start");
   const std::vector<double> goal = args.doubles("goal");
   auto con = loadRobotAndScene(args, false);
@@ -75,8 +75,8 @@ int runPlan(const Args& args, std::ostream& out) {
 
 const bool reg = registerCommand(
     "plan",
-    {"plan --urdf R.urdf [--scene S.yaml] --start v1,... --goal w1,... [--planner roadmap|cells|voronoi|freeways] [--roadmap FILE] [--cache-dir D | --no-cache] [--query-seconds T]",
-     {"no-cache", "no-shorten"},
+    {"plan --urdf R.urdf [--scene S.yaml] --start v1,... --goal w1,... [--planner roadmap|cells|voronoi|freeways] [--normalize-type-c] [--roadmap FILE] [--cache-dir D | --no-cache] [--query-seconds T]",
+     {"no-cache", "no-shorten", "normalize-type-c"},
      runPlan});
 
 } // namespace

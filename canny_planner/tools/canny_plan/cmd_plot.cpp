@@ -35,6 +35,7 @@ namespace canny::cli {
 
 std::shared_ptr<const constraints::Constraints> loadRobotAndScene(const Args& args, bool needScene);
 std::string roadmapStatsJson(const planner::RoadmapHandle& h);
+planner::RoadmapServiceOptions serviceOptionsFromArgs(const Args& args, const std::string& defaultPlanner);
 
 namespace {
 
@@ -299,7 +300,7 @@ std::vector<std::vector<std::vector<double>>> euclideanVoronoi(const std::vector
 
 int runPlot(const Args& args, std::ostream& out) {
   args.allowOnly({"urdf", "scene", "joints", "group", "bounds", "out", "roadmap", "start", "goal", "cells", "size",
-                  "cache-dir", "no-cache", "seed", "planner", "euclidean"});
+                  "cache-dir", "no-cache", "seed", "planner", "euclidean", "normalize-type-c"});
   const std::string file = args.required("out");
   const int cells = static_cast<int>(args.number("cells", 200));
   const int size = static_cast<int>(args.number("size", 600));
@@ -355,11 +356,7 @@ int runPlot(const Args& args, std::ostream& out) {
 
   std::string roadmapJson = "null", pathJson = "null";
   if (args.has("roadmap") || start) {
-    planner::RoadmapServiceOptions opt;
-    if (auto dir = args.optional("cache-dir")) opt.cacheDir = *dir;
-    if (args.has("no-cache")) opt.cacheDir.clear();
-    opt.build.seed = static_cast<std::uint64_t>(args.number("seed", 1.0));
-    opt.planner = args.optional("planner").value_or("cells");
+    const planner::RoadmapServiceOptions opt = serviceOptionsFromArgs(args, "cells");
     planner::RoadmapHandle h = planner::obtainRoadmap(con, opt);
     roadmapJson = roadmapStatsJson(h);
     if (args.has("roadmap") && h.roadmap) {
@@ -448,8 +445,9 @@ int runPlot(const Args& args, std::ostream& out) {
 const bool reg = registerCommand(
     "plot",
     {"plot --urdf R.urdf --scene S.yaml --out FILE.png [--roadmap] [--start a,b --goal c,d] [--cells N] [--size PX] "
-     "[--joints a,b] [--planner cells|roadmap|voronoi] [--euclidean FILE.png] [--cache-dir D | --no-cache] [--seed N]",
-     {"roadmap", "no-cache"},
+     "[--joints a,b] [--planner cells|roadmap|voronoi] [--normalize-type-c] [--euclidean FILE.png] [--cache-dir D | --no-cache] "
+     "[--seed N]",
+     {"roadmap", "no-cache", "normalize-type-c"},
      runPlot});
 
 } // namespace

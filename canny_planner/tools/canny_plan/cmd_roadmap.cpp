@@ -58,13 +58,22 @@ std::string roadmapStatsJson(const planner::RoadmapHandle& h) {
   return o.str();
 }
 
-planner::RoadmapHandle roadmapFromArgs(const Args& args,
-                                       std::shared_ptr<const constraints::Constraints> con) {
+planner::RoadmapServiceOptions serviceOptionsFromArgs(const Args& args, const std::string& defaultPlanner) {
   planner::RoadmapServiceOptions opt;
   if (auto dir = args.optional("cache-dir")) opt.cacheDir = *dir;
   if (args.has("no-cache")) opt.cacheDir.clear();
   opt.build.seed = static_cast<std::uint64_t>(args.number("seed", 1.0));
-  opt.planner = args.optional("planner").value_or("roadmap");
+  opt.planner = args.optional("planner").value_or(defaultPlanner);
+  opt.normalizeTypeC = args.has("normalize-type-c");
+  if (opt.normalizeTypeC && opt.planner != "voronoi")
+    throw Error("--normalize-type-c applies to the simplified Voronoi diagram (--planner voronoi), not to '" +
+                opt.planner + "'");
+  return opt;
+}
+
+planner::RoadmapHandle roadmapFromArgs(const Args& args,
+                                       std::shared_ptr<const constraints::Constraints> con) {
+  const planner::RoadmapServiceOptions opt = serviceOptionsFromArgs(args, "roadmap");
   if (auto file = args.optional("roadmap")) return planner::loadRoadmapFile(con, *file, opt);
   return planner::obtainRoadmap(con, opt);
 }
@@ -73,7 +82,7 @@ namespace {
 
 int runRoadmap(const Args& args, std::ostream& out) {
   args.allowOnly({"urdf", "scene", "joints", "group", "bounds", "out", "cache-dir", "no-cache", "seed",
-                  "planner"});
+                  "planner", "normalize-type-c"});
   auto con = loadRobotAndScene(args, false);
   planner::RoadmapHandle h = roadmapFromArgs(args, con);
   if (auto file = args.optional("out")) planner::saveRoadmapFile(h, *file);
@@ -83,8 +92,8 @@ int runRoadmap(const Args& args, std::ostream& out) {
 
 const bool reg = registerCommand(
     "roadmap",
-    {"roadmap --urdf R.urdf [--scene S.yaml] [--planner roadmap|cells|voronoi|freeways] [--out FILE] [--cache-dir D | --no-cache] [--seed N]",
-     {"no-cache"},
+    {"roadmap --urdf R.urdf [--scene S.yaml] [--planner roadmap|cells|voronoi|freeways] [--normalize-type-c] [--out FILE] [--cache-dir D | --no-cache] [--seed N]",
+     {"no-cache", "normalize-type-c"},
      runRoadmap});
 
 } // namespace

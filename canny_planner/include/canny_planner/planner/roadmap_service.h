@@ -38,6 +38,13 @@ struct RoadmapServiceOptions {
   /// cell on robot spaces), cells beyond the budget stay undecided.
   CellOptions cells = defaultCellOptions();
   voronoi::VoronoiOptions voronoi;
+  /// Planner "voronoi": the diagram of the constraints with type C primitives
+  /// normalized (constraints::ConstraintsOptions::normalizeTypeC, thesis §5.1:
+  /// the thesis' completeness proof assumes unit gradients; left unnormalized
+  /// by default, as it suggests). Planar arms and translating polygons have no
+  /// type C primitives (their constraints are normalized already). Joins the
+  /// key. Other planners decide signs only and ignore it.
+  bool normalizeTypeC = false;
   FreewayOptions freeways;
 
   static CellOptions defaultCellOptions() {
