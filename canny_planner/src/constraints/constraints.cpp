@@ -89,9 +89,10 @@ constexpr const char* kNormalizedTypeCHash = "type C normalized";
 }
 
 std::shared_ptr<const Constraints> Constraints::withNormalizedTypeC(bool normalize) const {
-  if (normalize == options_.normalizeTypeC) return std::shared_ptr<const Constraints>(new Constraints(*this));
   std::shared_ptr<Constraints> c(new Constraints(*this));
-  c->instance_ = nextInstance();  // per-thread tables of one set are not the other's
+  // Per-thread tables and placed pieces belong to one object (they point
+  // into its pieces), even where the two are the same function.
+  c->instance_ = nextInstance();
   c->options_.normalizeTypeC = normalize;
   c->hash_ = c->hashWithOptions();
   return c;

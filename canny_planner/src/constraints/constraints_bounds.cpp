@@ -309,7 +309,7 @@ void Constraints::pieceTable(int group, const std::vector<HTransform<Interval>>&
       if (!dedupe) {
         const V3 n = cross(dP[a], dQ[b]);
         const Interval c = dot(diff, n) / cden;
-        cv[a * EQ + b] = normalizeC ? normalizedTypeC(c, dot(n, n), w2) : c;
+        cv[a * EQ + b] = normalizeC ? normalizedTypeC(c, dot(n, n), w2, dot(diff, diff)) : c;
         continue;
       }
       const size_t k = static_cast<size_t>(repP[a]) * EQ + static_cast<size_t>(repQ[b]);
@@ -319,7 +319,7 @@ void Constraints::pieceTable(int group, const std::vector<HTransform<Interval>>&
         haveCross[k] = 1;
       }
       Interval c = dot(diff, crossTab[k]) / cden;
-      if (normalizeC) c = normalizedTypeC(c, crossSq[k], w2);
+      if (normalizeC) c = normalizedTypeC(c, crossSq[k], w2, dot(diff, diff));
       cv[a * EQ + b] = sgnP[a] * sgnQ[b] > 0.0 ? c : -c;
     }
 }

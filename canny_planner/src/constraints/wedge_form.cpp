@@ -58,9 +58,10 @@ double typeC(const PlacedPiece& P, int eP, const PlacedPiece& Q, int eQ, bool no
   const Eigen::Vector3d& qP = P.vertices[P.shape->edges[eP].v0];
   const Eigen::Vector3d& qQ = Q.vertices[Q.shape->edges[eQ].v0];
   const Eigen::Vector3d n = P.directions[eP].cross(Q.directions[eQ]);
-  const double c = (qQ - qP).dot(n);
-  // The placed directions are unit vectors (w = 1).
-  return normalized ? normalizedTypeC(c, n.squaredNorm(), 1.0) : c;
+  const Eigen::Vector3d diff = qQ - qP;
+  const double c = diff.dot(n);
+  // Placed pieces are in the common frame (w = 1).
+  return normalized ? normalizedTypeC(c, n.squaredNorm(), 1.0, diff.squaredNorm()) : c;
 }
 
 namespace {

@@ -606,9 +606,7 @@ struct PlannerNode::Impl {
     }
     auto it = keys.find(plannerName);
     if (it != keys.end()) return it->second;
-    planner::RoadmapServiceOptions o;
-    o.planner = plannerName;
-    return keys[plannerName] = planner::roadmapKey(*p, o);
+    return keys[plannerName] = roadmaps->keyOf(*p, plannerName);
   }
 
   bool onGetRoadmap(canny_msgs::GetRoadmap::Request& req, canny_msgs::GetRoadmap::Response& res) {

@@ -31,11 +31,17 @@ RoadmapManager::~RoadmapManager() {
     if (kv.second->thread.joinable()) kv.second->thread.join();
 }
 
+std::string RoadmapManager::keyOf(const constraints::Constraints& problem, const std::string& plannerName) const {
+  planner::RoadmapServiceOptions opt = options_;
+  opt.planner = plannerName;
+  return planner::roadmapKey(problem, opt);
+}
+
 std::string RoadmapManager::request(std::shared_ptr<const constraints::Constraints> problem,
                                     const std::string& plannerName, bool force) {
   planner::RoadmapServiceOptions opt = options_;
   opt.planner = plannerName;
-  const std::string key = planner::roadmapKey(*problem, opt);
+  const std::string key = keyOf(*problem, plannerName);
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = jobs_.find(key);
   if (it != jobs_.end()) {

@@ -375,6 +375,64 @@ TEST(Pieces, PerturbedFreeSpaceContainsTheTrueOne) {
   }
 }
 
+// Type C normalized on a turning link: link1 of the 2R arm against a block
+// turned 0.3 rad about z, over boxes of joint1 around 0.3 rad, where the
+// horizontal edges of the two become parallel. The normalized pieces' bounds
+// stay finite there (held to the distance of the edges' first vertices),
+// enclose every sampled value, and each value is at most that distance; away
+// from parallel (joint1 around 1.1 rad) the bounds are those of the quotient.
+TEST(Pieces, NormalizedTypeCBoundedWhereEdgesTurnParallel) {
+  auto cs = fixtures::loadSpace("planar_2r");
+  geometry::Scene scene;
+  geometry::Obstacle ob;
+  ob.id = "block";
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() = Eigen::Vector3d(0.2, 0.7, 0.15);
+  ob.pieces.push_back(geometry::transformed(geometry::makeBox({0.3, 0.2, 0.33}, "block/box"), X));
+  scene.obstacles.push_back(ob);
+  ConstraintsOptions o;
+  o.normalizeTypeC = true;
+  auto con = Constraints::build(cs, scene, o);
+  auto plain = con->withNormalizedTypeC(false);
+  int g = -1;
+  for (int k = 0; k < con->numGroups(); ++k)
+    if (!con->pairs()[k].self && con->robotPieces()[con->pairs()[k].robotPiece].link == "link1") g = k;
+  ASSERT_GE(g, 0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(0, 1);
+  int nearParallel = 0, checked = 0;
+  for (double centre : {0.3, 1.1}) {
+    const std::vector<Interval> box = {Interval(std::tan((centre - 0.01) / 2), std::tan((centre + 0.01) / 2)),
+                                       Interval(-0.2, 0.2)};
+    for (int p = 0; p < con->numPieces(g); ++p) {
+      if (con->pieceRef(g, p).type != PrimitiveType::C) continue;
+      const Interval b = con->pieceBound(g, p, box.data());
+      const Interval a = plain->pieceBound(g, p, box.data());
+      if (a.lo() == 0.0 && a.hi() == 0.0) continue;  // vertical edges: parallel throughout
+      EXPECT_TRUE(b.isFinite()) << con->pieceName(g, p) << " at " << centre;
+      double leastSine = 1.0;
+      for (int sIdx = 0; sIdx < 100; ++sIdx) {
+        const std::vector<double> y = {box[0].lo() + box[0].width() * U(rng), box[1].lo() + box[1].width() * U(rng)};
+        const double v = con->pieceValue(g, p, y.data()), w = plain->pieceValue(g, p, y.data());
+        EXPECT_TRUE(b.contains(v)) << con->pieceName(g, p) << ": " << v << " outside [" << b.lo() << ", " << b.hi() << "]";
+        EXPECT_EQ(v > 0, w > 0);
+        EXPECT_EQ(v < 0, w < 0);
+        if (v != 0.0) leastSine = std::min(leastSine, std::fabs(w / v));
+        PlacedPiece P, Q;
+        con->placePair(g, y.data(), P, Q);
+        const PrimitiveRef r = con->pieceRef(g, p);
+        const double reach = (Q.vertices[Q.shape->edges[r.b].v0] - P.vertices[P.shape->edges[r.a].v0]).norm();
+        EXPECT_LE(std::fabs(v), reach * (1 + 1e-12) + 1e-15);
+        ++checked;
+      }
+      nearParallel += centre == 0.3 && leastSine < 0.01;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+  EXPECT_GT(nearParallel, 0);  // the boxes around 0.3 rad do hold nearly parallel edges
+}
+
 TEST(InsetTurned, StaysInsideTheOriginalAndKeepsTopology) {
   std::mt19937 rng(1);
   std::normal_distribution<double> N(0, 1);

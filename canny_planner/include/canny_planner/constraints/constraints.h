@@ -138,12 +138,13 @@ struct ConstraintsOptions {
   /// §5.1, normalizedTypeC()): every primitive is then a signed distance in
   /// metres with a gradient of length one in the translation of either body,
   /// as the completeness proof of the simplified Voronoi diagram assumes.
-  /// The sign of every primitive, and so the free space and every decision
-  /// about it, is the same; the values of rho and its critical constraints
-  /// change. For bodies that turn against each other the factor is the
-  /// square root of a polynomial in the coordinates (the thesis' degree ten),
-  /// and where two edges become parallel it vanishes: enclosures over such
-  /// boxes are only signed. Off by default, as the thesis suggests.
+  /// The sign of every primitive, and so the free space, is the same; the
+  /// values of rho and its critical constraints change. For bodies that turn
+  /// against each other the factor is the square root of a polynomial in the
+  /// coordinates (the thesis' degree ten), and where two edges become
+  /// parallel it vanishes: enclosures over such boxes are held only by the
+  /// distance of the edges' first vertices, and derivative enclosures are
+  /// everything. Off by default, as the thesis suggests.
   bool normalizeTypeC = false;
 };
 
@@ -156,18 +157,18 @@ public:
                                                   const geometry::Scene& scene,
                                                   const ConstraintsOptions& options = {});
 
-  /// \brief A copy whose convex pieces have the given shapes instead (same
-  /// order, the same vertex and face lists; every vertex of a new shape inside
-  /// the shape it replaces, so the free space can only grow and the broad
-  /// phase of this object stays valid). A new object for the workspace caches.
-  /// \throws canny::Error naming the piece whose new shape differs in its
-  /// features or has a vertex not certified inside the old shape's faces.
   /// \brief A copy whose type C primitives are normalized or not
   /// (ConstraintsOptions::normalizeTypeC); the same pieces and free space, a
   /// content hash of its own (its rho differs).
   std::shared_ptr<const Constraints> withNormalizedTypeC(bool normalize) const;
   bool typeCNormalized() const { return options_.normalizeTypeC; }
 
+  /// \brief A copy whose convex pieces have the given shapes instead (same
+  /// order, the same vertex and face lists; every vertex of a new shape inside
+  /// the shape it replaces, so the free space can only grow and the broad
+  /// phase of this object stays valid). A new object for the workspace caches.
+  /// \throws canny::Error naming the piece whose new shape differs in its
+  /// features or has a vertex not certified inside the old shape's faces.
   std::shared_ptr<const Constraints> withInnerShapes(const std::vector<geometry::Polyhedron>& robot,
                                                      const std::vector<geometry::Polyhedron>& obstacles) const;
 

@@ -20,6 +20,7 @@
 /// factors: type A is w_P * [Q N Q* (...)] style, homogeneous of even degree
 /// in Q, so signs are independent of |Q| as §2.3.1 requires.
 
+#include <algorithm>
 #include <cmath>
 
 #include "canny_planner/algebra/dual.h"
@@ -113,22 +114,28 @@ Fraction<S> primitiveFraction(const PrimitiveRef& ref, const geometry::Polyhedro
 /// sine of the angle of the two edges: then it is the signed distance of the
 /// two edges' lines along their common normal, in metres, with a gradient
 /// of length one in the translation of either body (thesis §5.1). `cross2`
-/// is |d_P x d_Q|^2 and `w2` = w_P w_Q, in the homogeneous scale of
-/// edgePairTerms(). The sign is kept everywhere, so the set where a
-/// primitive is positive is the same. Where the edges are parallel the
-/// factor is 0 and the value (then 0 as well) is returned as it is; an
-/// enclosure over a box where the factor may vanish but need not is only
-/// signed ([c / h, inf), (-inf, c / h] or everything).
-inline double normalizedTypeC(double value, double cross2, double w2) {
-  return cross2 > 0.0 ? value / (std::sqrt(cross2) / w2) : value;
+/// is |M_P d_P x M_Q d_Q|^2, `w2` = w_P w_Q and `diff2` = |diff|^2 of
+/// edgePairTerms(), in its homogeneous scale. The sign is kept everywhere,
+/// so the set where a primitive is positive is the same. Where the edges are
+/// parallel the factor is 0 and the value (then 0 as well) is returned as it
+/// is. The distance of the lines is at most that of the two edges' first
+/// vertices, |diff| / w2: values are held to it (which only removes rounding
+/// where the edges are nearly parallel and the quotient is noise), and so
+/// is an enclosure over a box where the factor may vanish but need not
+/// ([c / h, d], [-d, c / h] or [-d, d]).
+inline double normalizedTypeC(double value, double cross2, double w2, double diff2) {
+  if (!(cross2 > 0.0)) return value;
+  const double d = std::sqrt(diff2) / w2;
+  return std::clamp(value / (std::sqrt(cross2) / w2), -d, d);
 }
 
 inline algebra::Interval normalizedTypeC(const algebra::Interval& value, const algebra::Interval& cross2,
-                                         const algebra::Interval& w2) {
+                                         const algebra::Interval& w2, const algebra::Interval& diff2) {
   if (cross2.hi() <= 0.0) return value;  // parallel throughout: C is 0 there
-  // |d_P x d_Q| of unit directions is at most 1.
-  const algebra::Interval len = algebra::intersect(sqrt(cross2) / w2, algebra::Interval(0.0, 1.0));
-  return value / (len.isEmpty() ? algebra::Interval(0.0, 1.0) : len);
+  const double d = (sqrt(diff2) / w2).hi();
+  const algebra::Interval q = value / (sqrt(cross2) / w2);
+  const algebra::Interval held = algebra::intersect(q, algebra::Interval(-d, d));
+  return held.isEmpty() ? q : held;
 }
 
 /// Derivatives (at a point, or over a box): the quotient where the factor is
@@ -137,7 +144,7 @@ inline algebra::Interval normalizedTypeC(const algebra::Interval& value, const a
 /// everything.
 template <class T, int N>
 algebra::Dual<T, N> normalizedTypeC(const algebra::Dual<T, N>& value, const algebra::Dual<T, N>& cross2,
-                                    const algebra::Dual<T, N>& w2) {
+                                    const algebra::Dual<T, N>& w2, const algebra::Dual<T, N>& /*diff2*/) {
   if (detail::surelyPositive(cross2)) return value / (sqrt(cross2) / w2);
   if (detail::surelyZero(cross2)) return value;
   algebra::Dual<T, N> all = value;
@@ -154,7 +161,7 @@ S primitiveValue(const PrimitiveRef& ref, const geometry::Polyhedron& P, const c
   const EdgePairTerms<S> t = edgePairTerms(ref, P, X_P, Q, X_Q);
   S num = dot(t.diff, t.cross);
   if (ref.sign < 0) num = num * -1.0;
-  return normalizedTypeC(num / (t.w2 * t.w2), dot(t.cross, t.cross), t.w2);
+  return normalizedTypeC(num / (t.w2 * t.w2), dot(t.cross, t.cross), t.w2, dot(t.diff, t.diff));
 }
 
 } // namespace canny::constraints

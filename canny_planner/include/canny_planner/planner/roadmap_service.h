@@ -41,9 +41,9 @@ struct RoadmapServiceOptions {
   /// Planner "voronoi": the diagram of the constraints with type C primitives
   /// normalized (constraints::ConstraintsOptions::normalizeTypeC, thesis §5.1:
   /// the thesis' completeness proof assumes unit gradients; left unnormalized
-  /// by default, as it suggests). Planar arms and translating polygons have no
-  /// type C primitives (their constraints are normalized already). Joins the
-  /// key. Other planners decide signs only and ignore it.
+  /// by default, as it suggests). Planar robots among upright prisms (the
+  /// prism form) have no type C primitives. Joins the key. Other planners
+  /// decide signs only and ignore it.
   bool normalizeTypeC = false;
   FreewayOptions freeways;
 

@@ -39,6 +39,8 @@ public:
   std::string request(std::shared_ptr<const constraints::Constraints> problem, const std::string& plannerName,
                       bool force);
   BuildStatus status(const std::string& key) const;
+  /// The key request() gives `problem` for the planner (with this manager's options).
+  std::string keyOf(const constraints::Constraints& problem, const std::string& plannerName) const;
   /// Waits until the build of `key` is no longer Building or `seconds` pass.
   BuildStatus wait(const std::string& key, double seconds) const;
   void cancel(const std::string& key);
