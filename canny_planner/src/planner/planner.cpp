@@ -50,6 +50,13 @@ bool cancelled(const PlanOptions& o) { return o.cancel && o.cancel->load(); }
 constexpr double kClearanceStep = 0.02;
 /// The straight segment replaces a Voronoi path only when it is clearer by this much.
 constexpr double kClearerBy = 1e-6;
+/// Beside a tracer, the cells' first refinement stops after this long (s);
+/// the rest of its time is added to the further refinement. Measured with
+/// the bench's cell rows (docs/cell_decomposition.md): 0.05 and 0.1 s gave
+/// planar_3r_infeasible 37 of 37 feasible queries within 0.5 s (35-36
+/// without the tracer), and its 13 certified "no path" within 0.5 s (none
+/// before); 0.2 s gave 36; the other rows moved within their noise.
+constexpr double kFirstRefinementSeconds = 0.1;
 
 Joints lerp(const Joints& a, const Joints& b, double t) {
   Joints q(a.size());
@@ -533,10 +540,20 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   double tracingLeft = 0.0, traced = 0.0;  // beside cells: the tracer's allowance and its time
   std::string freewayStats;
   std::string method, why;
+  double movedRefinement = 0.0;  // the first refinement's time left to the further one
   if (structure.cells) {
     method = "certified cell decomposition";
     CellQueryOptions qo = opt.cellQuery;
     qo.cancel = opt.cancel;
+    // Beside the tracer the first refinement is short: a query it does not
+    // answer soon is often one the tracer answers in tens of milliseconds,
+    // and one with no path reaches the separating slice sooner; the cells
+    // get the rest of their time after both.
+    if (structure.freeways && qo.maxSeconds > kFirstRefinementSeconds) {
+      movedRefinement = qo.maxSeconds - kFirstRefinementSeconds;
+      qo.maxRefineCells = static_cast<long>(qo.maxRefineCells * kFirstRefinementSeconds / qo.maxSeconds);
+      qo.maxSeconds = kFirstRefinementSeconds;
+    }
     CellQueryResult cq = structure.cells->query(csv, cgv, checker, qo, structure.cellWorkspace.get());
     if (cq.status == CellQueryStatus::ProvenNoPath) {
       provenNone = true;
@@ -547,11 +564,12 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       why = cq.reason;
       cellsUnfinished = true;
     }
-    // A charted space's tracer (RoadmapHandle::freeways) with the rest of
+    // The tracer beside the cells (RoadmapHandle::freeways) with the rest of
     // the request's tracing time, less the separating slice's and half the
     // further refinement's (which keeps the other half, below); without a
-    // tracing time, as long as the first refinement. A path it finds is
-    // certified as executed like any; it proves nothing when it finds none.
+    // tracing time, as long as the cells' first refinement was allowed. A
+    // path it finds is certified as executed like any; it proves nothing
+    // when it finds none.
     if (cellsUnfinished && structure.freeways && !cancelled(opt)) {
       const auto tTrace = Clock::now();
       tracingLeft = std::max(0.0, opt.freewaySeconds - std::chrono::duration<double>(tTrace - t0).count());
@@ -721,7 +739,8 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   // where the first query stopped: the workspace keeps the refined cells).
   // After a tracer beside the cells, what it took beyond its share of the time comes off.
   const double extraSeconds =
-      opt.cellQueryExtraSeconds - std::max(0.0, traced - std::max(0.0, tracingLeft - opt.cellQueryExtraSeconds));
+      opt.cellQueryExtraSeconds + movedRefinement -
+      std::max(0.0, traced - std::max(0.0, tracingLeft - opt.cellQueryExtraSeconds));
   if (cellsUnfinished && extraSeconds > 0.0 && !cancelled(opt)) {
     CellQueryOptions qo = opt.cellQuery;
     qo.cancel = opt.cancel;

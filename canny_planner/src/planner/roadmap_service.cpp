@@ -131,11 +131,12 @@ std::shared_ptr<const roadmap::Roadmap> decode(const std::string& text, const st
   return roadmap::Roadmap::restore(std::move(set), opt, std::move(g), st, seconds);
 }
 
-/// Cells of a space charted down to three coordinates get the freeway tracer
-/// beside them (RoadmapHandle::freeways): the space had more than three.
+/// Cells get the freeway tracer beside them (RoadmapHandle::freeways): a
+/// query the first refinement does not answer is traced before the cells go
+/// on (plan(), docs/cell_decomposition.md).
 void addFreewayFallback(RoadmapHandle& h, const std::shared_ptr<const constraints::Constraints>& problem,
                         const RoadmapServiceOptions& opt) {
-  if (h.cells && problem->dimension() > 3) h.freeways = std::make_shared<const FreewayPlanner>(problem, opt.freeways);
+  if (h.cells) h.freeways = std::make_shared<const FreewayPlanner>(problem, opt.freeways);
 }
 
 RoadmapHandle decodeAny(const std::string& text, const std::string& key,

@@ -77,13 +77,14 @@ struct PlanOptions {
   /// scaled with the time. Services give it most of a request's remaining
   /// allowed time, so cheap certificates come first [0, 3600].
   double cellQueryExtraSeconds = 0.0;
-  /// High-DOF spaces (RoadmapHandle::freeways): the tracing's time cap (s;
-  /// 0 = the planner's own option), counted from the start of plan(). Beside
-  /// a cell decomposition (a charted space) the tracer runs after the cells'
-  /// first refinement, with that cap less the slice search's time and half
-  /// of cellQueryExtraSeconds (the further refinement keeps the other half),
-  /// so the request stays within the cap; with 0 there, as long as
-  /// cellQuery.maxSeconds [0, 3600].
+  /// The freeway tracer's time cap (s; 0 = the planner's own option),
+  /// counted from the start of plan(): alone on high-DOF spaces, and beside
+  /// every cell decomposition (RoadmapHandle::freeways). There the cells'
+  /// first refinement stops after 0.1 s (the rest of cellQuery.maxSeconds is
+  /// added to the further refinement), then the tracer runs with that cap
+  /// less the slice search's time and half of cellQueryExtraSeconds (the
+  /// further refinement keeps the other half), so the request stays within
+  /// the cap; with 0 there, as long as cellQuery.maxSeconds [0, 3600].
   double freewaySeconds = 0.0;
   const std::atomic<bool>* cancel = nullptr;
 };
