@@ -214,6 +214,60 @@ TEST(SimplifiedVoronoi3, CubeObstacleIsEnclosedAndQueriesStayFree) {
   EXPECT_GT(found, 20);
 }
 
+// The known-topology sets of the roadmap's tests that the diagram applies to
+// (ρ has two critical constraints somewhere in every component): the
+// spherical shell, the solid torus and the thesis' figure 4.1 solid, each one
+// component. V is one component, and random pairs of points of the set are
+// joined by paths that stay in it (dense samples of ρ). On the
+// shell, the sheet between the two spheres is |x|^2 = 0.625, where
+// 1 - |x|^2 = |x|^2 - 0.25. (Two disjoint balls are one constraint each, whose
+// only critical point is its maximum: their V is empty, the thesis' setting
+// being polyhedral.)
+TEST(SimplifiedVoronoi3, KnownTopologySetsOfTheRoadmapAreOneComponent) {
+  const std::vector<std::pair<const char*, roadmap::TestSet>> sets = {
+      {"shell", roadmap::sphericalShell()}, {"torus", roadmap::solidTorus()}, {"figure 4.1", roadmap::figure41Solid()}};
+  for (const auto& [name, ts] : sets) {
+    ASSERT_EQ(ts.expectedComponents, 1);
+    const auto d = VoronoiDiagram::build(ts.set);
+    ASSERT_FALSE(d->stats().budgetSpent) << name;
+    EXPECT_EQ(d->stats().components, 1) << name;
+    for (const auto& n : d->nodes()) EXPECT_GT(d->rho(n.x), 0.0) << name;
+    if (std::string(name) == "shell") {
+      int between = 0;
+      for (const auto& e : d->edges()) {
+        if (e.c1.group < 0 || e.c2.group < 0 || e.c1.group >= 2 || e.c2.group >= 2 || e.c1.group == e.c2.group) continue;
+        for (int end : {e.a, e.b}) {
+          const auto& n = d->nodes()[end];
+          if (n.kind != VoronoiNode::Crossing) continue;
+          EXPECT_NEAR(n.x[0] * n.x[0] + n.x[1] * n.x[1] + n.x[2] * n.x[2], 0.625, 1e-9) << name;
+          ++between;
+        }
+      }
+      EXPECT_GT(between, 100);
+    }
+    const std::vector<Interval>& box = ts.set->box();
+    std::mt19937 rng(11);
+    int found = 0, tried = 0;
+    while (tried < 12) {
+      std::vector<double> a(3), b(3);
+      for (int i = 0; i < 3; ++i) {
+        a[i] = std::uniform_real_distribution<double>(box[i].lo(), box[i].hi())(rng);
+        b[i] = std::uniform_real_distribution<double>(box[i].lo(), box[i].hi())(rng);
+      }
+      if (d->rho(a.data()) <= 0.01 || d->rho(b.data()) <= 0.01) continue;
+      ++tried;
+      const auto test = [&](const std::vector<double>& p, const std::vector<double>& q) { return freeSegment3(*d, p, q); };
+      const VoronoiQueryResult r = d->query(a, b, test);
+      EXPECT_EQ(r.status, VoronoiQueryStatus::PathFound) << name << ": " << r.reason;
+      if (r.status != VoronoiQueryStatus::PathFound) continue;
+      ++found;
+      for (size_t i = 0; i + 1 < r.path.size(); ++i) EXPECT_TRUE(freeSegment3(*d, r.path[i], r.path[i + 1])) << name;
+      EXPECT_GT(r.bottleneck, 0.0) << name;
+    }
+    EXPECT_EQ(found, tried) << name;
+  }
+}
+
 TEST(SimplifiedVoronoi3, AWallAcrossTheBoxLeavesTwoComponentsAndAHoleJoinsThem) {
   // A slab |x - 2| <= 0.25 across the box: two free boxes, and V has a part
   // in each that no path joins. The same slab with a square hole: one.
