@@ -279,9 +279,10 @@ Row runOurs(const std::string& name, std::shared_ptr<const constraints::Constrai
     planner::PlanOptions popt;
     popt.cancel = &stop;
     popt.freewaySeconds = queryBudget;  // high-DOF tracing: the query's own budget, as OMPL's
-    // The cell refinement as the node runs it: its first 0.5 s, then most of
-    // what is left of the query's budget (planner_node.cpp): nothing more for
-    // budgets under 0.94 s, 0.05 s on the Puma's 1 s.
+    // The cell refinement as the node runs it: its 0.5 s (0.1 s first, the
+    // rest shared by the tracer and the further refinement, plan()), then
+    // most of what is left of the query's budget (planner_node.cpp): nothing
+    // more for budgets under 0.94 s, 0.05 s on the Puma's 1 s.
     popt.cellQueryExtraSeconds =
         std::max(0.0, 0.8 * queryBudget - popt.cellQuery.maxSeconds - popt.sliceSearchSeconds);
     planner::PlanResult r;

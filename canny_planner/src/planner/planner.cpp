@@ -540,16 +540,20 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   double tracingLeft = 0.0, traced = 0.0;  // beside cells: the tracer's allowance and its time
   std::string freewayStats;
   std::string method, why;
-  double movedRefinement = 0.0;  // the first refinement's time left to the further one
+  // The first refinement's time left to the tracer and the further
+  // refinement, half each.
+  double movedRefinement = 0.0;
   if (structure.cells) {
     method = "certified cell decomposition";
     CellQueryOptions qo = opt.cellQuery;
     qo.cancel = opt.cancel;
-    // Beside the tracer the first refinement is short: a query it does not
-    // answer soon is often one the tracer answers in tens of milliseconds,
-    // and one with no path reaches the separating slice sooner; the cells
-    // get the rest of their time after both.
-    if (structure.freeways && qo.maxSeconds > kFirstRefinementSeconds) {
+    // Beside the tracer, within a request's time, the first refinement is
+    // short: a query it does not answer soon is often one the tracer answers
+    // in tens of milliseconds, and one with no path reaches the separating
+    // slice sooner. The rest of its time goes half to the tracer and half to
+    // the further refinement, so the request's time is what it was. Without
+    // a request's time (freewaySeconds 0) the refinement is as asked.
+    if (structure.freeways && opt.freewaySeconds > 0.0 && qo.maxSeconds > kFirstRefinementSeconds) {
       movedRefinement = qo.maxSeconds - kFirstRefinementSeconds;
       qo.maxRefineCells = static_cast<long>(qo.maxRefineCells * kFirstRefinementSeconds / qo.maxSeconds);
       qo.maxSeconds = kFirstRefinementSeconds;
@@ -565,18 +569,21 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
       cellsUnfinished = true;
     }
     // The tracer beside the cells (RoadmapHandle::freeways) with the rest of
-    // the request's tracing time, less the separating slice's and half the
-    // further refinement's (which keeps the other half, below); without a
-    // tracing time, as long as the cells' first refinement was allowed. A
-    // path it finds is certified as executed like any; it proves nothing
-    // when it finds none.
+    // the request's tracing time had the first refinement taken all its
+    // time, less the separating slice's and half the further refinement's
+    // (which keeps the other half, below), plus half the time the first
+    // refinement left; without a tracing time, as long as the first
+    // refinement. A path it finds is certified as executed like any; it
+    // proves nothing when it finds none.
     if (cellsUnfinished && structure.freeways && !cancelled(opt)) {
       const auto tTrace = Clock::now();
-      tracingLeft = std::max(0.0, opt.freewaySeconds - std::chrono::duration<double>(tTrace - t0).count());
+      tracingLeft = std::max(0.0, opt.freewaySeconds - movedRefinement -
+                                      std::chrono::duration<double>(tTrace - t0).count());
       const double slice = opt.sliceSearch ? opt.sliceSearchSeconds : 0.0;
-      const double seconds = opt.freewaySeconds > 0.0
-                                 ? std::max(0.01, tracingLeft - slice - 0.5 * opt.cellQueryExtraSeconds)
-                                 : std::max(0.01, opt.cellQuery.maxSeconds);
+      const double seconds =
+          opt.freewaySeconds > 0.0
+              ? std::max(0.01, tracingLeft - slice - 0.5 * opt.cellQueryExtraSeconds) + 0.5 * movedRefinement
+              : std::max(0.01, opt.cellQuery.maxSeconds);
       const FreewayResult fr = structure.freeways->query(start, goal, checker, opt.cancel, seconds);
       traced = std::chrono::duration<double>(Clock::now() - tTrace).count();
       if (fr.found) {
@@ -737,10 +744,11 @@ PlanResult plan(const constraints::Constraints& c, const RoadmapHandle& structur
   }
   // The refinement goes on with the rest of the request's time (it resumes
   // where the first query stopped: the workspace keeps the refined cells).
-  // After a tracer beside the cells, what it took beyond its share of the time comes off.
+  // After a tracer beside the cells, what it took beyond its share of the
+  // time comes off. Half the time the first refinement left comes on.
   const double extraSeconds =
-      opt.cellQueryExtraSeconds + movedRefinement -
-      std::max(0.0, traced - std::max(0.0, tracingLeft - opt.cellQueryExtraSeconds));
+      opt.cellQueryExtraSeconds + 0.5 * movedRefinement -
+      std::max(0.0, traced - std::max(0.0, tracingLeft - opt.cellQueryExtraSeconds) - 0.5 * movedRefinement);
   if (cellsUnfinished && extraSeconds > 0.0 && !cancelled(opt)) {
     CellQueryOptions qo = opt.cellQuery;
     qo.cancel = opt.cancel;

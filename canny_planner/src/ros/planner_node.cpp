@@ -430,8 +430,10 @@ struct PlannerNode::Impl {
       return;
     }
     res.roadmap_source = st.handle.fromCache ? "cache" : "built";
-    // The request's time: the first refinement (0.5 s) and the separating
-    // slice (0.25 s) as usual, then most of what is left for more refinement.
+    // The request's time: the cells' refinement (0.5 s, of which 0.1 s first
+    // and the rest shared by the tracer and the further refinement) and the
+    // separating slice (0.25 s) as usual, then most of what is left for the
+    // tracer and more refinement (plan()).
     planner::PlanOptions po;
     po.cellQueryExtraSeconds = std::max(0.0, 0.8 * (budget - since(t0)) - po.cellQuery.maxSeconds - po.sliceSearchSeconds);
     po.freewaySeconds = std::max(0.01, 0.8 * (budget - since(t0)));

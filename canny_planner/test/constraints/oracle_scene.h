@@ -53,6 +53,21 @@ inline std::string robotParamName(const std::string& param) {
   return s;
 }
 
+/// A scene of one box obstacle `id` (its piece "<id>/box") of the given size,
+/// centred at `centre` and turned by `turn` radians about z.
+inline geometry::Scene boxScene(const std::string& id, const Eigen::Vector3d& size, const Eigen::Vector3d& centre,
+                                double turn = 0.0) {
+  geometry::Scene scene;
+  geometry::Obstacle ob;
+  ob.id = id;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() = centre;
+  ob.pieces.push_back(geometry::transformed(geometry::makeBox(size, id + "/box"), X));
+  scene.obstacles.push_back(ob);
+  return scene;
+}
+
 /// Where obstacles go: an annulus [rMin, rMax] around `center` in xy, heights in [zMin, zMax].
 struct SceneRegion {
   double rMin, rMax, zMin, zMax;

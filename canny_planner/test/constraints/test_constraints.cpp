@@ -99,13 +99,7 @@ TEST(Degenerate, FacesParallelToTheMotionGiveConstantPrimitives) {
   // default_arm moves in the plane; link top faces (z = 0.2) keep their A
   // value against an obstacle top at z = 0.35 for every configuration.
   auto cs = fixtures::loadSpace("default_arm");
-  geometry::Scene scene;
-  geometry::Obstacle ob;
-  ob.id = "slab";
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(0.8, 0.0, 0.175);
-  ob.pieces.push_back(geometry::transformed(geometry::makeBox({0.2, 0.2, 0.35}, "slab/box"), X));
-  scene.obstacles.push_back(ob);
+  const geometry::Scene scene = fixtures::boxScene("slab", {0.2, 0.2, 0.35}, {0.8, 0.0, 0.175});
   auto con = Constraints::build(cs, scene);
   std::mt19937 rng(2);
   int freeCount = 0, blocked = 0;
@@ -526,13 +520,7 @@ TEST(Constraints, NormalizedTypeCIsTheDistanceOfTheEdgeLinesWithTheSameSigns) {
   // Parallel throughout: the gantry's cube against an axis-aligned box. Every
   // type C piece of parallel edges is 0 with a [0, 0] enclosure, as plain.
   auto cs = fixtures::loadSpace("gantry_box");
-  geometry::Scene scene;
-  geometry::Obstacle ob;
-  ob.id = "block";
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(0.3, 0.2, 0.4);
-  ob.pieces.push_back(geometry::transformed(geometry::makeBox({0.3, 0.2, 0.4}, "block/box"), X));
-  scene.obstacles.push_back(ob);
+  const geometry::Scene scene = fixtures::boxScene("block", {0.3, 0.2, 0.4}, {0.3, 0.2, 0.4});
   ConstraintsOptions o;
   o.normalizeTypeC = true;
   auto plain = Constraints::build(cs, scene), normalized = Constraints::build(cs, scene, o);
@@ -560,13 +548,7 @@ TEST(Constraints, NormalizedTypeCIsTheDistanceOfTheEdgeLinesWithTheSameSigns) {
 
 TEST(Constraints, CriticalLeavesNameTheirFeatures) {
   auto cs = fixtures::loadSpace("default_arm");
-  geometry::Scene scene;
-  geometry::Obstacle ob;
-  ob.id = "block";
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(0.0, 0.7, 0.15);
-  ob.pieces.push_back(geometry::transformed(geometry::makeBox({0.3, 0.3, 0.4}, "block/box"), X));
-  scene.obstacles.push_back(ob);
+  geometry::Scene scene = fixtures::boxScene("block", {0.3, 0.3, 0.4}, {0.0, 0.7, 0.15});
   auto con = Constraints::build(cs, scene);
   const Evaluation ev = con->evaluate(cs->toCoordinates({M_PI / 2, 0, 0}));
   EXPECT_FALSE(ev.free);

@@ -383,14 +383,7 @@ TEST(Pieces, PerturbedFreeSpaceContainsTheTrueOne) {
 // from parallel (joint1 around 1.1 rad) the bounds are those of the quotient.
 TEST(Pieces, NormalizedTypeCBoundedWhereEdgesTurnParallel) {
   auto cs = fixtures::loadSpace("planar_2r");
-  geometry::Scene scene;
-  geometry::Obstacle ob;
-  ob.id = "block";
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  X.translation() = Eigen::Vector3d(0.2, 0.7, 0.15);
-  ob.pieces.push_back(geometry::transformed(geometry::makeBox({0.3, 0.2, 0.33}, "block/box"), X));
-  scene.obstacles.push_back(ob);
+  const geometry::Scene scene = fixtures::boxScene("block", {0.3, 0.2, 0.33}, {0.2, 0.7, 0.15}, 0.3);
   ConstraintsOptions o;
   o.normalizeTypeC = true;
   auto con = Constraints::build(cs, scene, o);

@@ -79,12 +79,15 @@ struct PlanOptions {
   double cellQueryExtraSeconds = 0.0;
   /// The freeway tracer's time cap (s; 0 = the planner's own option),
   /// counted from the start of plan(): alone on high-DOF spaces, and beside
-  /// every cell decomposition (RoadmapHandle::freeways). There the cells'
-  /// first refinement stops after 0.1 s (the rest of cellQuery.maxSeconds is
-  /// added to the further refinement), then the tracer runs with that cap
-  /// less the slice search's time and half of cellQueryExtraSeconds (the
-  /// further refinement keeps the other half), so the request stays within
-  /// the cap; with 0 there, as long as cellQuery.maxSeconds [0, 3600].
+  /// every cell decomposition (RoadmapHandle::freeways). There, with a cap
+  /// above 0, the cells' first refinement stops after 0.1 s, and the rest of
+  /// cellQuery.maxSeconds goes half to the tracer and half to the further
+  /// refinement; the tracer runs with the cap less the time a full first
+  /// refinement and the slice search would take and less half of
+  /// cellQueryExtraSeconds (the further refinement keeps the other half),
+  /// plus that half, so the request takes what it took with the whole first
+  /// refinement. With 0 here the first refinement is as asked and the
+  /// tracer runs as long as it [0, 3600].
   double freewaySeconds = 0.0;
   const std::atomic<bool>* cancel = nullptr;
 };

@@ -58,8 +58,7 @@ struct RoadmapServiceOptions {
 };
 
 /// \brief What a planner name builds: one of the four structures; with
-/// `cells` over a charted space of more than three coordinates (an SE(2)
-/// robot), `freeways` as well, for what the cells leave undecided.
+/// `cells`, `freeways` as well, for what the cells leave undecided.
 class WorkspaceSeparator;  // workspace_separation.h
 
 struct RoadmapHandle {
@@ -73,10 +72,10 @@ struct RoadmapHandle {
   /// then nearly equal in angle.
   std::shared_ptr<const roadmap::QuarterAngleSet> voronoiChart;
   /// Nothing built: traced per query (high-DOF spaces), never certified.
-  /// Beside `cells` of a charted space: traced within what is left of a
-  /// request's time when the cells' refinement stops on its budget (the
-  /// cells decide the certified answers, the tracer adds paths the
-  /// refinement did not reach in time; plan()).
+  /// Beside `cells`: traced within what is left of a request's time when the
+  /// cells' first refinement stops on its budget (the cells decide the
+  /// certified answers, the tracer adds paths the refinement did not reach in
+  /// time; plan()).
   std::shared_ptr<const FreewayPlanner> freeways;
   /// The set it was built on (roadmapSet() of the problem; the diagram is
   /// built on voronoiChart over it when that is set); planning uses its
