@@ -50,8 +50,9 @@ bool cancelled(const PlanOptions& o) { return o.cancel && o.cancel->load(); }
 constexpr double kClearanceStep = 0.02;
 /// The straight segment replaces a Voronoi path only when it is clearer by this much.
 constexpr double kClearerBy = 1e-6;
-/// Beside a tracer, the cells' first refinement stops after this long (s);
-/// the rest of its time is added to the further refinement. Measured with
+/// Beside a tracer, within a request's time, the cells' first refinement
+/// stops after this long (s); the rest of its time goes half to the tracer
+/// and half to the further refinement. Measured with
 /// the bench's cell rows (docs/cell_decomposition.md): 0.05 and 0.1 s gave
 /// planar_3r_infeasible 37 of 37 feasible queries within 0.5 s (35-36
 /// without the tracer), and its 13 certified "no path" within 0.5 s (none

@@ -337,30 +337,28 @@ TEST(VoronoiPlanner, GantryCubeBesideAWallAgreesWithTheFloodFill) {
 // every sign, so a path between components stays impossible for the exact
 // checker either way; what it could lose is connectivity.
 TEST(VoronoiPlanner, TypeCNormalizedGantryDiagramAgreesWithTheFloodFill) {
-  for (const char* scene : {"gantry_tilted.yaml"}) {
-    auto P = fixtures::loadProblem("gantry_box.urdf", scene);
-    const Grid g = fixtures::floodFill(*P, {-1.0, -1.0, 0.2}, {1.0, 1.0, 1.2}, 20);
-    RoadmapServiceOptions opt;
-    opt.cacheDir.clear();
-    opt.planner = "voronoi";
-    opt.normalizeTypeC = true;
-    const RoadmapHandle h = obtainRoadmap(P, opt);
-    ASSERT_TRUE(h.voronoi);
-    auto set = std::dynamic_pointer_cast<const constraints::Constraints>(h.set);
-    ASSERT_TRUE(set) << scene;
-    EXPECT_TRUE(set->typeCNormalized());
-    EXPECT_FALSE(P->typeCNormalized());  // the problem itself is untouched
-    EXPECT_NE(h.key, voronoiKey(P));
-    EXPECT_FALSE(h.voronoi->stats().budgetSpent);
-    EXPECT_EQ(h.voronoi->stats().components, g.components) << scene;
-    int connected = 0, apart = 0;
-    expectFloodFillAgreement(P, h, g, 12, &connected, &apart);
-    EXPECT_EQ(g.components, 1) << scene;
-    EXPECT_GT(connected, 8) << scene;
-    std::printf("%s, type C normalized: %ld boxes, %ld resolved discs, %ld junctions, %.1f s\n", scene,
-                static_cast<long>(h.voronoi->stats().boxes), static_cast<long>(h.voronoi->stats().resolvedArcs),
-                static_cast<long>(h.voronoi->stats().junctions), h.voronoi->stats().seconds);
-  }
+  auto P = fixtures::loadProblem("gantry_box.urdf", "gantry_tilted.yaml");
+  const Grid g = fixtures::floodFill(*P, {-1.0, -1.0, 0.2}, {1.0, 1.0, 1.2}, 20);
+  RoadmapServiceOptions opt;
+  opt.cacheDir.clear();
+  opt.planner = "voronoi";
+  opt.normalizeTypeC = true;
+  const RoadmapHandle h = obtainRoadmap(P, opt);
+  ASSERT_TRUE(h.voronoi);
+  auto set = std::dynamic_pointer_cast<const constraints::Constraints>(h.set);
+  ASSERT_TRUE(set);
+  EXPECT_TRUE(set->typeCNormalized());
+  EXPECT_FALSE(P->typeCNormalized());  // the problem itself is untouched
+  EXPECT_NE(h.key, voronoiKey(P));
+  EXPECT_FALSE(h.voronoi->stats().budgetSpent);
+  EXPECT_EQ(h.voronoi->stats().components, g.components);
+  int connected = 0, apart = 0;
+  expectFloodFillAgreement(P, h, g, 12, &connected, &apart);
+  EXPECT_EQ(g.components, 1);
+  EXPECT_GT(connected, 8);
+  std::printf("gantry_tilted, type C normalized: %ld boxes, %ld resolved discs, %ld junctions, %.1f s\n",
+              static_cast<long>(h.voronoi->stats().boxes), static_cast<long>(h.voronoi->stats().resolvedArcs),
+              static_cast<long>(h.voronoi->stats().junctions), h.voronoi->stats().seconds);
 }
 
 // Three coordinates with a revolute joint: refused, naming the joint.

@@ -58,6 +58,16 @@ EdgePairTerms<S> edgePairTerms(const PrimitiveRef& ref, const geometry::Polyhedr
           X_P.w * X_Q.w};
 }
 
+/// num / den of a type C primitive from its terms, signed as `sign` says.
+template <class S>
+Fraction<S> typeCFraction(const EdgePairTerms<S>& t, int sign) {
+  Fraction<S> r;
+  r.num = dot(t.diff, t.cross);
+  if (sign < 0) r.num = r.num * -1.0;
+  r.den = t.w2 * t.w2;
+  return r;
+}
+
 namespace detail {
 inline bool surelyPositive(double x) { return x > 0.0; }
 inline bool surelyPositive(const algebra::Interval& x) { return x.lo() > 0.0; }
@@ -99,14 +109,8 @@ Fraction<S> primitiveFraction(const PrimitiveRef& ref, const geometry::Polyhedro
     case PrimitiveType::B:
       return vertexFace(P.vertices[ref.a], X_P, Q.faces[ref.b], X_Q);
     case PrimitiveType::C:
-    default: {
-      const EdgePairTerms<S> t = edgePairTerms(ref, P, X_P, Q, X_Q);
-      Fraction<S> r;
-      r.num = dot(t.diff, t.cross);
-      if (ref.sign < 0) r.num = r.num * -1.0;
-      r.den = t.w2 * t.w2;
-      return r;
-    }
+    default:
+      return typeCFraction(edgePairTerms(ref, P, X_P, Q, X_Q), ref.sign);
   }
 }
 
@@ -159,9 +163,7 @@ S primitiveValue(const PrimitiveRef& ref, const geometry::Polyhedron& P, const c
                  const geometry::Polyhedron& Q, const cspace::HTransform<S>& X_Q, bool normalizeC) {
   if (!normalizeC || ref.type != PrimitiveType::C) return primitiveFraction(ref, P, X_P, Q, X_Q).value();
   const EdgePairTerms<S> t = edgePairTerms(ref, P, X_P, Q, X_Q);
-  S num = dot(t.diff, t.cross);
-  if (ref.sign < 0) num = num * -1.0;
-  return normalizedTypeC(num / (t.w2 * t.w2), dot(t.cross, t.cross), t.w2, dot(t.diff, t.diff));
+  return normalizedTypeC(typeCFraction(t, ref.sign).value(), dot(t.cross, t.cross), t.w2, dot(t.diff, t.diff));
 }
 
 } // namespace canny::constraints
