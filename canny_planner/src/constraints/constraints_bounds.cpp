@@ -211,6 +211,48 @@ void Constraints::candidateGroups(const Interval* box, std::vector<int>& out) co
 
 namespace canny::constraints {
 
+namespace {
+
+/// 0, 1, ..., n - 1 and more (per thread; valid until the next call).
+const int* firstIndices(size_t n) {
+  thread_local std::vector<int> ids;
+  while (ids.size() < n) ids.push_back(static_cast<int>(ids.size()));
+  return ids.data();
+}
+
+/// Vertices vs[0..nv) of Vp placed by Xv against faces fs[0..nf) of Fp placed
+/// by Xf: the type A/B enclosure of fs[i] and vs[j] written to
+/// to[j * vStride + i * fStride].
+/// Each face normal is turned once and each vertex placed once; the
+/// vertex-independent products are formed once per face by the same
+/// operations as primitiveFraction(), so every enclosure is its bits.
+void vertexFaceTable(const geometry::Polyhedron& Vp, const HTransform<Interval>& Xv, const int* vs, size_t nv,
+                     const geometry::Polyhedron& Fp, const HTransform<Interval>& Xf, const int* fs, size_t nf,
+                     Interval* to, size_t vStride, size_t fStride) {
+  using V3 = cspace::Vec3<Interval>;
+  thread_local std::vector<V3> N;
+  thread_local std::vector<Interval> off, tw;
+  N.resize(nf);
+  off.resize(nf);
+  tw.resize(nf);
+  const Interval den = Xf.w * Xf.w * Xv.w;
+  for (size_t i = 0; i < nf; ++i) {
+    const geometry::Face& face = Fp.faces[fs[i]];
+    N[i] = Xf.rotate(face.normal);
+    off[i] = den * face.offset;
+    tw[i] = Xv.w * dot(N[i], Xf.t);
+  }
+  for (size_t j = 0; j < nv; ++j) {
+    const V3 Xp = Xv.apply(Vp.vertices[vs[j]]);
+    for (size_t i = 0; i < nf; ++i) {
+      const Interval num = Xf.w * dot(N[i], Xp) - off[i] - tw[i];
+      to[j * vStride + i * fStride] = num / den;
+    }
+  }
+}
+
+} // namespace
+
 // Every piece of one pair over a box at once: the chain is evaluated once and
 // each A/B/C primitive once (a leaf alone recomputes 2|V| + |E| of them). The
 // arithmetic is that of primitiveFraction() term by term, so the enclosures
@@ -222,38 +264,13 @@ void Constraints::pieceTable(int group, const std::vector<HTransform<Interval>>&
   HTransform<Interval> XP, XQ;
   pairTransforms(p, robot_, X, XP, XQ);
   using V3 = cspace::Vec3<Interval>;
-  // Vertex v of the piece at Xv against face f of the piece at Xf, written to
-  // out[v * vStride + f * fStride].
-  auto vertexFaceTable = [](const geometry::Polyhedron& Vp, const HTransform<Interval>& Xv,
-                            const geometry::Polyhedron& Fp, const HTransform<Interval>& Xf, Interval* to,
-                            size_t vStride, size_t fStride) {
-    const size_t nf = Fp.faces.size();
-    thread_local std::vector<V3> N;
-    thread_local std::vector<Interval> off, tw;
-    N.resize(nf);
-    off.resize(nf);
-    tw.resize(nf);
-    const Interval den = Xf.w * Xf.w * Xv.w;
-    // The vertex-independent products once per face (the same operations, so
-    // the same enclosures).
-    for (size_t f = 0; f < nf; ++f) {
-      N[f] = Xf.rotate(Fp.faces[f].normal);
-      off[f] = den * Fp.faces[f].offset;
-      tw[f] = Xv.w * dot(N[f], Xf.t);
-    }
-    for (size_t v = 0; v < Vp.vertices.size(); ++v) {
-      const V3 Xp = Xv.apply(Vp.vertices[v]);
-      for (size_t f = 0; f < nf; ++f) {
-        const Interval num = Xf.w * dot(N[f], Xp) - off[f] - tw[f];
-        to[v * vStride + f * fStride] = num / den;
-      }
-    }
-  };
   const size_t FP = P.faces.size(), FQ = Q.faces.size(), VQ = Q.vertices.size();
   const size_t nA = FP * VQ, nB = P.vertices.size() * FQ;
-  vertexFaceTable(Q, XQ, P, XP, out, 1, VQ);       // type A: face f of P, vertex v of Q at f * |V_Q| + v
-  vertexFaceTable(P, XP, Q, XQ, out + nA, FQ, 1);  // type B: vertex v of P, face f of Q
-  Interval* cv = out + nA + nB;                    // type C: edge a of P, edge b of Q
+  const size_t VP = P.vertices.size();
+  const int* all = firstIndices(std::max({FP, FQ, VP, VQ}));
+  vertexFaceTable(Q, XQ, all, VQ, P, XP, all, FP, out, 1, VQ);       // type A: face f of P, vertex v of Q at f * |V_Q| + v
+  vertexFaceTable(P, XP, all, VP, Q, XQ, all, FQ, out + nA, FQ, 1);  // type B: vertex v of P, face f of Q
+  Interval* cv = out + nA + nB;                                      // type C: edge a of P, edge b of Q
   const size_t EP = P.edges.size(), EQ = Q.edges.size();
   thread_local std::vector<V3> qP, dP, qQ, dQ, sP, sQ, crossTab;
   qP.resize(EP), dP.resize(EP), qQ.resize(EQ), dQ.resize(EQ), sP.resize(EP), sQ.resize(EQ);
@@ -322,6 +339,31 @@ void Constraints::pieceTable(int group, const std::vector<HTransform<Interval>>&
       if (normalizeC) c = normalizedTypeC(c, crossSq[k], w2, dot(diff, diff));
       cv[a * EQ + b] = sgnP[a] * sgnQ[b] > 0.0 ? c : -c;
     }
+}
+
+void Constraints::vertexFaceBounds(int group, const std::vector<int>& facesP, const std::vector<int>& verticesQ,
+                                   const std::vector<int>& verticesP, const std::vector<int>& facesQ,
+                                   const Interval* box, Interval* out) const {
+  const PairSpec& p = pairs_.at(group);
+  const geometry::Polyhedron& P = robot_[p.robotPiece].shape;
+  const geometry::Polyhedron& Q = otherShape(p);
+  auto check = [&](const std::vector<int>& ids, size_t size, const char* what) {
+    for (int i : ids)
+      if (i < 0 || static_cast<size_t>(i) >= size)
+        throw Error("Constraints::vertexFaceBounds: " + std::string(what) + " " + std::to_string(i) +
+                    " out of range in group " + std::to_string(group));
+  };
+  check(facesP, P.faces.size(), "face of the robot piece");
+  check(verticesQ, Q.vertices.size(), "vertex of the other piece");
+  check(verticesP, P.vertices.size(), "vertex of the robot piece");
+  check(facesQ, Q.faces.size(), "face of the other piece");
+  HTransform<Interval> XP, XQ;
+  pairTransforms(p, robot_, detail::transformsAt<Interval>(space_, box, dimension(), detail::seedValues<Interval>), XP,
+                 XQ);
+  vertexFaceTable(Q, XQ, verticesQ.data(), verticesQ.size(), P, XP, facesP.data(), facesP.size(), out, 1,
+                  verticesQ.size());
+  vertexFaceTable(P, XP, verticesP.data(), verticesP.size(), Q, XQ, facesQ.data(), facesQ.size(),
+                  out + facesP.size() * verticesQ.size(), 1, verticesP.size());
 }
 
 namespace {

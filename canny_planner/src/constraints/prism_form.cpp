@@ -621,9 +621,20 @@ void PrismForm::hessian(int group, int leaf, const double* x, double* hess) cons
 Interval PrismForm::leafEnclosure(int group, int leaf, const Interval* box, std::vector<Interval>& pieces) const {
   const int n = leafSize(group, leaf);
   pieces.resize(n);
+  if (merged_ == 0) {  // the leaf's face once, each vertex once (merged pieces may lie in other leaves)
+    const Pair& p = pairs_[group];
+    const int nP = static_cast<int>(p.facesP.size());
+    thread_local std::vector<int> face(1);
+    static const std::vector<int> none;
+    face[0] = leaf < nP ? p.facesP[leaf] : p.facesQ[leaf - nP];
+    if (leaf < nP) c_->vertexFaceBounds(p.group, face, p.capQ, none, none, box, pieces.data());
+    else c_->vertexFaceBounds(p.group, none, none, p.capP, face, box, pieces.data());
+  } else {
+    for (int k = 0; k < n; ++k) pieces[k] = c_->pieceBound(pairs_[group].group, sourcePiece(group, leaf, k), box);
+  }
   Interval m;
   for (int k = 0; k < n; ++k) {
-    pieces[k] = lifted(c_->pieceBound(pairs_[group].group, sourcePiece(group, leaf, k), box));
+    pieces[k] = lifted(pieces[k]);
     m = k == 0 ? pieces[k] : algebra::min(m, pieces[k]);
   }
   return m;
@@ -635,8 +646,15 @@ Interval PrismForm::bound(int group, int leaf, const Interval* box) const {
 }
 
 void PrismForm::groupBounds(int group, const Interval* box, Interval* out) const {
-  std::vector<Interval> pieces;
-  for (int l = 0; l < numLeaves(group); ++l) out[l] = leafEnclosure(group, l, box, pieces);
+  const Pair& p = pairs_[group];
+  thread_local std::vector<Interval> pieces;
+  pieces.resize(numPieces(group));
+  c_->vertexFaceBounds(p.group, p.facesP, p.capQ, p.capP, p.facesQ, box, pieces.data());
+  // A merged piece takes its representative's enclosure (an earlier piece, its own representative).
+  if (merged_ > 0)
+    for (size_t k = 0; k < pieces.size(); ++k) pieces[k] = pieces[alias_[group][k]];
+  for (auto& v : pieces) v = lifted(v);
+  for (int l = 0; l < numLeaves(group); ++l) out[l] = leafOf(group, l, pieces);
 }
 
 void PrismForm::candidatePieces(int group, int leaf, const Interval* box, std::vector<int>& out,

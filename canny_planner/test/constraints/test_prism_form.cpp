@@ -57,6 +57,48 @@ double rhoOf(const MinMaxSet& s, const double* x) {
   return rho;
 }
 
+/// Over random boxes, every group's leaves bounded at once (groupBounds) and
+/// each leaf alone (bound) are, to the bit, the min of the source pieces'
+/// own enclosures (Constraints::pieceBound of each piece's representative,
+/// lifted), as the prism form's pieces stand for them.
+void expectGroupBoundsAreTheirPieces(const PrismForm& pf, const Constraints& con, const cspace::ConfigurationSpace& cs,
+                                     unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> W(0.001, 0.1);
+  const int n = pf.dimension();
+  int compared = 0;
+  for (int it = 0; it < 40; ++it) {
+    auto x = fixtures::randomCoordinates(cs, rng);
+    std::vector<Interval> box(n);
+    for (int i = 0; i < n; ++i) box[i] = Interval(x[i] - W(rng), x[i] + W(rng));
+    for (int g = 0; g < pf.numGroups(); ++g) {
+      std::vector<Interval> leaves(pf.numLeaves(g));
+      pf.groupBounds(g, box.data(), leaves.data());
+      std::vector<Interval> pieces(pf.numPieces(g));
+      for (int p = 0; p < pf.numPieces(g); ++p) {
+        const int rep = pf.representative(g, p);
+        const Interval v = con.pieceBound(pf.sourceGroup(g), con.pieceIndex(pf.sourceGroup(g), pf.pieceRef(g, rep)),
+                                          box.data());
+        pieces[p] = pf.lift() > 0.0 ? v + Interval(pf.lift()) : v;
+      }
+      for (int l = 0; l < pf.numLeaves(g); ++l) {
+        Interval m;
+        for (int k = 0; k < pf.leafSize(g, l); ++k) {
+          const Interval& v = pieces[pf.pieceOffset(g, l) + k];
+          m = k == 0 ? v : algebra::min(m, v);
+        }
+        const Interval alone = pf.bound(g, l, box.data());
+        ASSERT_EQ(leaves[l].lo(), m.lo()) << pf.leafName(g, l);
+        ASSERT_EQ(leaves[l].hi(), m.hi()) << pf.leafName(g, l);
+        ASSERT_EQ(alone.lo(), m.lo()) << pf.leafName(g, l);
+        ASSERT_EQ(alone.hi(), m.hi()) << pf.leafName(g, l);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 100);
+}
+
 } // namespace
 
 class PrismFormRobots : public ::testing::TestWithParam<const char*> {};
@@ -125,6 +167,16 @@ TEST_P(PrismFormRobots, PiecesEncloseTheLeaves) {
   }
 }
 
+// The leaves of a pair at once (each face and cap vertex placed once) are the
+// leaves the pieces give one by one, to the bit.
+TEST_P(PrismFormRobots, GroupBoundsAreTheirPiecesAtOnce) {
+  auto cs = fixtures::loadSpace(GetParam());
+  auto con = Constraints::build(cs, uprightScene(6));
+  auto pf = PrismForm::build(con);
+  ASSERT_TRUE(pf);
+  expectGroupBoundsAreTheirPieces(*pf, *con, *cs, 17);
+}
+
 INSTANTIATE_TEST_SUITE_P(Planar, PrismFormRobots, ::testing::Values("planar_2r", "planar_3r", "default_arm"));
 
 // A translating robot with an edge parallel to an obstacle's: pieces that
@@ -177,6 +229,7 @@ TEST(PrismForm, MergedDuplicatesLiftTheSetOverTheExactOne) {
     }
   }
   EXPECT_GT(below, 1e-15);  // the lift is needed
+  expectGroupBoundsAreTheirPieces(*pf, *con, *cs, 19);  // merged pieces take their representative's bounds
   // The same robot among boxes at generic yaw has no duplicates.
   auto generic = PrismForm::build(Constraints::build(cs, uprightScene(3)));
   ASSERT_TRUE(generic);

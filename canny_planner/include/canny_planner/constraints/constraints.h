@@ -291,6 +291,17 @@ public:
                              bool* degenerate = nullptr) const override;
   bool canVanishTogetherMapped(int group, int p, int q, const MappedBox& b) const override;
   ///@}
+  /// Natural enclosures over a box of the type A pieces of faces facesP[i]
+  /// of the group's robot piece against vertices verticesQ[j] of the other,
+  /// at out[i |verticesQ| + j], then of the type B pieces of vertices
+  /// verticesP[j] against faces facesQ[k], at
+  /// out[|facesP| |verticesQ| + k |verticesP| + j]. The chain is evaluated
+  /// once and each face and vertex placed once (for a form over part of the
+  /// pieces, as the prism form is); each enclosure is bit for bit that of
+  /// pieceBound(). Throws on an index out of range.
+  void vertexFaceBounds(int group, const std::vector<int>& facesP, const std::vector<int>& verticesQ,
+                        const std::vector<int>& verticesP, const std::vector<int>& facesQ,
+                        const algebra::Interval* box, algebra::Interval* out) const;
   /// The primitive of a piece and the piece of a primitive (sign ignored).
   PrimitiveRef pieceRef(int group, int piece) const;
   /// Type C: the leaf formula takes the edge pair with both signs.

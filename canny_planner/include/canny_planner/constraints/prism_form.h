@@ -90,6 +90,10 @@ public:
   PrimitiveRef pieceRef(int group, int piece) const;
   /// The piece that stands for `piece` (itself unless it was merged into another).
   int representative(int group, int piece) const { return alias_.at(group).at(piece); }
+  /// First piece of a leaf and their number (a leaf's pieces are
+  /// consecutive, one per vertex of the other cap).
+  int pieceOffset(int group, int leaf) const;
+  int leafSize(int group, int leaf) const;
   /// Pieces merged into another one (all groups).
   int numMergedPieces() const { return merged_; }
   /// What every piece value is raised by (0 without merges): a certified bound
@@ -106,6 +110,8 @@ public:
   void hessian(int group, int leaf, const double* x, double* hess) const override;
   algebra::Interval bound(int group, int leaf, const algebra::Interval* box) const override;
   void gradientBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* grad) const override;
+  /// Every leaf of a pair at once: the chain once, each face and cap vertex
+  /// placed once (Constraints::vertexFaceBounds); the bits of bound() per leaf.
   void groupBounds(int group, const algebra::Interval* box, algebra::Interval* out) const override;
   bool providesHessianBounds() const override { return true; }
   void hessianBound(int group, int leaf, const algebra::Interval* box, algebra::Interval* hess) const override;
@@ -192,13 +198,10 @@ private:
   /// A piece value or enclosure with the lift added.
   double lifted(double v) const { return lift_ > 0.0 ? v + lift_ : v; }
   algebra::Interval lifted(const algebra::Interval& v) const { return lift_ > 0.0 ? v + algebra::Interval(lift_) : v; }
-  /// First piece of a leaf (its pieces are consecutive, one per vertex of the other cap).
-  int pieceOffset(int group, int leaf) const;
   /// Constraints piece index of a piece here.
   int sourceIndex(int group, int piece) const;
   /// Constraints piece index of piece k of leaf `leaf` (k-th vertex of the other cap).
   int sourcePiece(int group, int leaf, int k) const;
-  int leafSize(int group, int leaf) const;
   /// Vertex of the other cap minimizing the leaf at x.
   int argMin(int group, int leaf, const double* x) const;
   /// Piece enclosures of a leaf and the leaf enclosure (their min).
