@@ -11,6 +11,7 @@
 #include <map>
 
 #include "canny_planner/algebra/error.h"
+#include "segment_samples.h"
 
 namespace canny::planner {
 
@@ -31,6 +32,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using Joints = std::vector<double>;
+using detail::distance;
+using detail::kClearanceStep;
+using detail::lerp;
+using detail::LowPoint;
+using detail::lowestRho;
 
 Eigen::VectorXd toEigen(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
@@ -38,16 +44,8 @@ Eigen::VectorXd toEigen(const std::vector<double>& v) {
 
 std::vector<double> toStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
-double distance(const Joints& a, const Joints& b) {
-  double d = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) d += (a[i] - b[i]) * (a[i] - b[i]);
-  return std::sqrt(d);
-}
-
 bool cancelled(const PlanOptions& o) { return o.cancel && o.cancel->load(); }
 
-/// Clearance samples along a segment are at most this far apart (rad, m).
-constexpr double kClearanceStep = 0.02;
 /// The straight segment replaces a Voronoi path only when it is clearer by this much.
 constexpr double kClearerBy = 1e-6;
 /// Beside a tracer, within a request's time, the cells' first refinement
@@ -58,12 +56,6 @@ constexpr double kClearerBy = 1e-6;
 /// without the tracer), and its 13 certified "no path" within 0.5 s (none
 /// before); 0.2 s gave 36; the other rows moved within their noise.
 constexpr double kFirstRefinementSeconds = 0.1;
-
-Joints lerp(const Joints& a, const Joints& b, double t) {
-  Joints q(a.size());
-  for (size_t j = 0; j < a.size(); ++j) q[j] = a[j] + t * (b[j] - a[j]);
-  return q;
-}
 
 /// rho at joint values through the fast path (Constraints::rhoValue: the
 /// chain evaluated once, groups above the least value so far skipped by their
@@ -82,33 +74,6 @@ private:
   const constraints::Constraints& c_;
   constraints::EvaluationWorkspace ws_;
 };
-
-/// The least rho at the points t = k / n, k = 0 .. n - 1 (and n when
-/// `withEnd`), of the joint-linear motion a-b, and the t where it is; n is at
-/// least `samples` and makes steps of at most kClearanceStep.
-struct LowPoint {
-  double rho = std::numeric_limits<double>::infinity();
-  double t = 0.0;
-};
-/// With `stopBelow`, it returns at the first sample below it. `rhoAt(q, cap)`
-/// maps joint values to a generalized distance (RhoProbe, or the Voronoi
-/// diagram's), exact where it is below `cap`.
-template <class Rho>
-LowPoint lowestRho(Rho& rhoAt, const Joints& a, const Joints& b, int samples, bool withEnd,
-                   double stopBelow = -std::numeric_limits<double>::infinity()) {
-  LowPoint low;
-  const int n = std::max(samples, static_cast<int>(std::ceil(distance(a, b) / kClearanceStep)));
-  const int last = withEnd ? n : n - 1;
-  for (int k = 0; k <= last; ++k) {
-    const double t = static_cast<double>(k) / n;
-    // Exact below the least so far, which is all the search needs (a sample
-    // at or above it changes nothing, and the least is never below stopBelow).
-    const double rho = rhoAt(lerp(a, b, t), low.rho);
-    if (rho < low.rho) low = {rho, t};
-    if (rho < stopBelow) break;
-  }
-  return low;
-}
 
 /// The Voronoi diagram's generalized distance (its walls included: what its
 /// paths maximize) at the lowest sample of the joint-linear segments of w,
