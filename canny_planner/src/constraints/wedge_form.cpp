@@ -80,9 +80,13 @@ inline Pick maxOf(std::initializer_list<Pick> l) {
 
 /// Wedge of edge e of W (faces L, R) against all edges of O. `aOW` holds
 /// vertex-of-O vs face-of-W values; `wIsP` says whether W is the first piece.
+/// The wedge is a minimum over the edges of O: with a `floor`, it returns as
+/// soon as that minimum is below the floor (at or below it unless
+/// `tieAbove`), with the minimum so far (then not the wedge, but below it too).
 template <bool kTrack>
 double wedgeOf(const PlacedPiece& W, const PlacedPiece& O, const std::vector<double>& aOW, int e, bool wIsP,
-               bool normalizeC, PrimitiveRef* critical) {
+               bool normalizeC, PrimitiveRef* critical,
+               double floor = -std::numeric_limits<double>::infinity(), bool tieAbove = false) {
   const geometry::Edge& we = W.shape->edges[e];
   const size_t nF = W.normals.size();
   const int L = we.leftFace, R = we.rightFace;
@@ -134,7 +138,34 @@ double wedgeOf(const PlacedPiece& W, const PlacedPiece& O, const std::vector<dou
       }
     }
     best = std::min(best, f);
+    if (best < floor || (!tieAbove && best == floor)) return best;
   }
+  return best;
+}
+
+/// The pair's value, the largest wedge of its leaves, and the first leaf
+/// that has it. A leaf's wedge is given up once it falls below the largest
+/// so far (it cannot be the largest; a leaf before the largest takes over on
+/// a tie), so the value and the leaf are those of the plain loop. `known`
+/// (optional) is a leaf whose wedge `knownValue` is already computed.
+double largestWedge(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, int* bestLeaf, int known,
+                    double knownValue) {
+  fillVertexFaceTables(P, Q, ws);
+  const int eP = static_cast<int>(P.shape->edges.size());
+  const int n = eP + static_cast<int>(Q.shape->edges.size());
+  double best = known >= 0 ? knownValue : -std::numeric_limits<double>::infinity();
+  int arg = known >= 0 ? known : 0;
+  for (int l = 0; l < n; ++l) {
+    if (l == known) continue;
+    const bool tieWins = l < arg;  // only before `known`: every later leaf comes after arg
+    const double v = l < eP ? wedgeOf<false>(P, Q, ws.aQP, l, true, ws.normalizeC, nullptr, best, tieWins)
+                            : wedgeOf<false>(Q, P, ws.aPQ, l - eP, false, ws.normalizeC, nullptr, best, tieWins);
+    if (v > best || (tieWins && v == best)) {
+      best = v;
+      arg = l;
+    }
+  }
+  if (bestLeaf) *bestLeaf = arg;
   return best;
 }
 
@@ -148,21 +179,7 @@ double wedgeValue(const PlacedPiece& P, const PlacedPiece& Q, const WedgeWorkspa
 }
 
 double pairValue(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, int* bestLeaf) {
-  fillVertexFaceTables(P, Q, ws);
-  const int eP = static_cast<int>(P.shape->edges.size());
-  const int n = eP + static_cast<int>(Q.shape->edges.size());
-  double best = -std::numeric_limits<double>::infinity();
-  int arg = 0;
-  for (int l = 0; l < n; ++l) {
-    const double v = l < eP ? wedgeOf<false>(P, Q, ws.aQP, l, true, ws.normalizeC, nullptr)
-                            : wedgeOf<false>(Q, P, ws.aPQ, l - eP, false, ws.normalizeC, nullptr);
-    if (v > best) {
-      best = v;
-      arg = l;
-    }
-  }
-  if (bestLeaf) *bestLeaf = arg;
-  return best;
+  return largestWedge(P, Q, ws, bestLeaf, -1, 0.0);
 }
 
 double pairValueBelow(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, double ceiling, int* hint) {
@@ -184,6 +201,7 @@ double pairValueBelow(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace
       for (const int f : {we.leftFace, we.rightFace}) a[v * nF + f] = W.normals[f].dot(O.vertices[v]) - W.offsets[f];
     const double v = wedgeOf<false>(W, O, a, e, wIsP, ws.normalizeC, nullptr);
     if (v >= ceiling) return v;
+    return largestWedge(P, Q, ws, hint, *hint, v);  // the hint's wedge is not made again
   }
   return pairValue(P, Q, ws, hint);
 }

@@ -393,9 +393,10 @@ TEST(Constraints, PairValueBelowTakesTheRememberedWedgeOrTheWholeMaximum) {
   // With a ceiling at or below the remembered wedge's value, pairValueBelow()
   // returns that wedge's value (wedgeValue(), bit for bit) and keeps the
   // hint; above it, the pair value with its arg max as the new hint. The
-  // workspace's tables are left dirty by another pair in between.
+  // workspace's tables are left dirty by another pair in between. The pair
+  // value and its leaf are the plain maximum of the leaves' wedges.
   std::mt19937 rng(23), pick(29);
-  int early = 0, whole = 0;
+  int early = 0, whole = 0, ties = 0;
   for (const char* name : {"ur5_like", "puma3", "planar_3r"}) {
     auto cs = fixtures::loadSpace(name);
     auto con = Constraints::build(cs, fixtures::oracleScene(name, 42));
@@ -409,6 +410,18 @@ TEST(Constraints, PairValueBelowTakesTheRememberedWedgeOrTheWholeMaximum) {
         int arg = -1;
         const double value = pairValue(P, Q, fresh, &arg);
         const int n = con->numLeaves(g);
+        // The plain maximum of every leaf's whole wedge, and its first leaf
+        // (pairValue gives a leaf up once it is below the largest so far).
+        double plain = -std::numeric_limits<double>::infinity();
+        int first = 0, atMax = 0;
+        for (int l = 0; l < n; ++l) {
+          const double v = wedgeValue(P, Q, fresh, l);
+          if (v == plain) ++atMax;
+          if (v > plain) plain = v, first = l, atMax = 1;
+        }
+        ASSERT_EQ(value, plain) << name << " group " << g;
+        ASSERT_EQ(arg, first) << name << " group " << g;
+        ties += atMax > 1;
         const int leaf = static_cast<int>(pick() % n);
         fillVertexFaceTables(P, Q, fresh);
         const double wedge = wedgeValue(P, Q, fresh, leaf);
@@ -433,6 +446,7 @@ TEST(Constraints, PairValueBelowTakesTheRememberedWedgeOrTheWholeMaximum) {
   }
   EXPECT_GT(early, 0);  // some remembered wedges were not the maximum
   EXPECT_GT(whole, 0);  // and some hints moved to the arg max
+  EXPECT_GT(ties, 100);  // leaves tied at the maximum (parallel faces): the first one is kept
 }
 
 // ConstraintsOptions::normalizeTypeC. Against the plain constraints of the
