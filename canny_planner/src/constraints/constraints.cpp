@@ -604,7 +604,7 @@ bool Constraints::isFree(const double* x, EvaluationWorkspace& ws) const {
       Eigen::Matrix3d R;
       Eigen::Vector3d t;
       toRt(ws.X[robot_[i].body], R, t);
-      ws.placed[i].placeWithoutDirections(robot_[i].shape, R, t);
+      ws.placed[i].place(robot_[i].shape, R, t);
       ws.isPlaced[i] = 1;
     }
     return ws.placed[i];

@@ -17,18 +17,10 @@ const char* primitiveTypeName(PrimitiveType t) {
 }
 
 void PlacedPiece::place(const geometry::Polyhedron& body, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
-  placeWithoutDirections(body, R, t);
-  directions.resize(body.edges.size());
-  for (size_t i = 0; i < directions.size(); ++i) directions[i] = R * body.edges[i].direction;
-  hasDirections = true;
-}
-
-void PlacedPiece::placeWithoutDirections(const geometry::Polyhedron& body, const Eigen::Matrix3d& R,
-                                         const Eigen::Vector3d& t) {
   shape = &body;
   rotation = R;
-  hasDirections = false;
-  directions.clear();
+  directions_.resize(body.edges.size());
+  turned_.assign(body.edges.size(), 0);
   vertices.resize(body.vertices.size());
   for (size_t i = 0; i < vertices.size(); ++i) vertices[i] = R * body.vertices[i] + t;
   normals.resize(body.faces.size());
@@ -57,7 +49,7 @@ void fillVertexFaceTables(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorks
 double typeC(const PlacedPiece& P, int eP, const PlacedPiece& Q, int eQ, bool normalized) {
   const Eigen::Vector3d& qP = P.vertices[P.shape->edges[eP].v0];
   const Eigen::Vector3d& qQ = Q.vertices[Q.shape->edges[eQ].v0];
-  const Eigen::Vector3d n = P.directions[eP].cross(Q.directions[eQ]);
+  const Eigen::Vector3d n = P.direction(eP).cross(Q.direction(eQ));
   const Eigen::Vector3d diff = qQ - qP;
   const double c = diff.dot(n);
   // Placed pieces are in the common frame (w = 1).
@@ -213,33 +205,13 @@ namespace {
 /// with the identity, without the copy).
 struct PlacedView {
   const PlacedPiece& p;
-  Eigen::Vector3d* turned = nullptr; ///< with `known`: directions turned so far, when p has none
-  char* known = nullptr;
   const geometry::Polyhedron& shape() const { return *p.shape; }
   int numVertices() const { return static_cast<int>(p.vertices.size()); }
   int numFaces() const { return static_cast<int>(p.normals.size()); }
   const Eigen::Vector3d& vertex(int i) const { return p.vertices[i]; }
   const Eigen::Vector3d& normal(int f) const { return p.normals[f]; }
   double offset(int f) const { return p.offsets[f]; }
-  const Eigen::Vector3d& direction(int e) const {
-    if (p.hasDirections) return p.directions[e];
-    if (!known[e]) {
-      turned[e] = p.rotation * p.shape->edges[e].direction;
-      known[e] = 1;
-    }
-    return turned[e];
-  }
-  /// A view of p whose missing directions are turned into `dirs` on demand.
-  static PlacedView of(const PlacedPiece& p, std::vector<Eigen::Vector3d>& dirs, std::vector<char>& flags) {
-    PlacedView v{p};
-    if (!p.hasDirections) {
-      dirs.resize(p.shape->edges.size());
-      flags.assign(p.shape->edges.size(), 0);
-      v.turned = dirs.data();
-      v.known = flags.data();
-    }
-    return v;
-  }
+  const Eigen::Vector3d& direction(int e) const { return p.direction(e); }
 };
 
 struct FixedView {
@@ -350,12 +322,12 @@ bool separated(const PV& P, const QV& Q, WedgeWorkspace& ws, int* hint) {
 } // namespace
 
 bool pairSeparated(const PlacedPiece& P, const PlacedPiece& Q, WedgeWorkspace& ws, int* hint) {
-  return separated(PlacedView::of(P, ws.turnedP, ws.knownTurnedP), PlacedView::of(Q, ws.turnedQ, ws.knownTurnedQ), ws,
+  return separated(PlacedView{P}, PlacedView{Q}, ws,
                    hint);
 }
 
 bool pairSeparated(const PlacedPiece& P, const geometry::Polyhedron& Q, WedgeWorkspace& ws, int* hint) {
-  return separated(PlacedView::of(P, ws.turnedP, ws.knownTurnedP), FixedView{Q}, ws, hint);
+  return separated(PlacedView{P}, FixedView{Q}, ws, hint);
 }
 
 } // namespace canny::constraints

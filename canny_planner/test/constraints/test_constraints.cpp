@@ -230,13 +230,17 @@ TEST(Constraints, SeparationHintsAndReusedWorkspacesKeepTheAnswer) {
         if (!p.self) {
           EXPECT_EQ(sep, pairSeparated(P, con->obstaclePieces()[p.other].shape, w2, &hints[g]));
         }
-        // Pieces placed without edge directions (isFree's placement).
+        // Edge directions are turned when first read: R d, bit for bit, and
+        // a piece placed again turns them for its new placement.
         const Eigen::Vector3d t = P.vertices[0] - P.rotation * P.shape->vertices[0];
-        PlacedPiece full, lean;
-        full.place(*P.shape, P.rotation, t);
-        lean.placeWithoutDirections(*P.shape, P.rotation, t);
-        EXPECT_FALSE(lean.hasDirections);
-        EXPECT_EQ(pairValue(full, Q, w) > 0, pairSeparated(lean, Q, w2)) << name << " group " << g;
+        PlacedPiece again;
+        again.place(*P.shape, Q.rotation, t);
+        const int e = static_cast<int>(garbage() % P.shape->edges.size());
+        EXPECT_EQ(again.direction(e), Q.rotation * P.shape->edges[e].direction);
+        again.place(*P.shape, P.rotation, t);
+        for (int k = 0; k < static_cast<int>(P.shape->edges.size()); ++k)
+          ASSERT_EQ(again.direction(k), P.rotation * P.shape->edges[k].direction) << name << " group " << g;
+        EXPECT_EQ(pairValue(again, Q, w) > 0, pairSeparated(again, Q, w2)) << name << " group " << g;
         ++checked;
       }
       const bool f = con->isFree(x.data(), ws);
@@ -498,7 +502,7 @@ TEST(Constraints, NormalizedTypeCIsTheDistanceOfTheEdgeLinesWithTheSameSigns) {
           continue;
         }
         const Eigen::Vector3d qP = P.vertices[P.shape->edges[r.a].v0], qQ = Q.vertices[Q.shape->edges[r.b].v0];
-        const Eigen::Vector3d dP = P.directions[r.a], dQ = Q.directions[r.b];
+        const Eigen::Vector3d dP = P.direction(r.a), dQ = Q.direction(r.b);
         const double sine = dP.cross(dQ).norm();
         if (sine < 1e-3) continue;
         Eigen::Matrix<double, 3, 2> M;

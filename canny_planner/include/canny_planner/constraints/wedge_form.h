@@ -54,14 +54,24 @@ struct PlacedPiece {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Eigen::Vector3d> normals;
   std::vector<double> offsets;
-  std::vector<Eigen::Vector3d> directions;
   Eigen::Vector3d lo, hi; ///< axis-aligned bounds of the placed vertices
   Eigen::Matrix3d rotation; ///< R of the placement
-  bool hasDirections = true; ///< false after placeWithoutDirections()
   void place(const geometry::Polyhedron& body, const Eigen::Matrix3d& R, const Eigen::Vector3d& t);
-  /// place() leaving `directions` empty; only for pairSeparated(), which
-  /// turns the few it reads (type C) with the same product R * d.
-  void placeWithoutDirections(const geometry::Polyhedron& body, const Eigen::Matrix3d& R, const Eigen::Vector3d& t);
+  /// Edge e's direction in the common frame, R d, turned when first asked
+  /// for: the type C primitives that read them are computed only where a
+  /// wedge needs them, so most placements turn none. Not for use by two
+  /// threads at once (a piece belongs to one workspace).
+  const Eigen::Vector3d& direction(int e) const {
+    if (!turned_[e]) {
+      directions_[e] = rotation * shape->edges[e].direction;
+      turned_[e] = 1;
+    }
+    return directions_[e];
+  }
+
+private:
+  mutable std::vector<Eigen::Vector3d> directions_;
+  mutable std::vector<char> turned_;
 };
 
 /// \brief Scratch tables of one pair evaluation (A values of both kinds).
@@ -72,9 +82,6 @@ struct WedgeWorkspace {
   /// and [f * nVerticesP + v]), with flags for the entries computed so far.
   std::vector<double> lazyQP, lazyPQ;
   std::vector<char> knownQP, knownPQ;
-  /// Edge directions turned on demand for pieces placed without them.
-  std::vector<Eigen::Vector3d> turnedP, turnedQ;
-  std::vector<char> knownTurnedP, knownTurnedQ;
   int killer = 0; ///< edge that last showed a wedge non-positive (scan starts there)
   /// Values with type C primitives normalized (normalizedTypeC(), thesis
   /// §5.1; ConstraintsOptions::normalizeTypeC). Signs, and so
