@@ -619,6 +619,8 @@ void PrismForm::hessian(int group, int leaf, const double* x, double* hess) cons
 }
 
 Interval PrismForm::leafEnclosure(int group, int leaf, const Interval* box, std::vector<Interval>& pieces) const {
+  if (group < 0 || group >= numGroups() || leaf < 0 || leaf >= numLeaves(group))
+    throw Error("PrismForm: leaf " + std::to_string(leaf) + " of group " + std::to_string(group) + " out of range");
   const int n = leafSize(group, leaf);
   pieces.resize(n);
   if (merged_ == 0) {  // the leaf's face once, each vertex once (merged pieces may lie in other leaves)
@@ -646,6 +648,7 @@ Interval PrismForm::bound(int group, int leaf, const Interval* box) const {
 }
 
 void PrismForm::groupBounds(int group, const Interval* box, Interval* out) const {
+  if (group < 0 || group >= numGroups()) throw Error("PrismForm: group " + std::to_string(group) + " out of range");
   const Pair& p = pairs_[group];
   thread_local std::vector<Interval> pieces;
   pieces.resize(numPieces(group));

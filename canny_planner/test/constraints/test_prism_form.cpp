@@ -9,6 +9,7 @@
 
 #include <Eigen/QR>
 
+#include "canny_planner/algebra/error.h"
 #include "canny_planner/constraints/constraints.h"
 #include "canny_planner/constraints/prism_form.h"
 #include "canny_planner/cspace/group_spec.h"
@@ -175,6 +176,11 @@ TEST_P(PrismFormRobots, GroupBoundsAreTheirPiecesAtOnce) {
   auto pf = PrismForm::build(con);
   ASSERT_TRUE(pf);
   expectGroupBoundsAreTheirPieces(*pf, *con, *cs, 17);
+  // A group or leaf out of range is an error that names it.
+  std::vector<Interval> box(pf->dimension(), Interval(0.0)), out(64);
+  EXPECT_THROW(pf->groupBounds(pf->numGroups(), box.data(), out.data()), Error);
+  EXPECT_THROW(pf->bound(0, pf->numLeaves(0), box.data()), Error);
+  EXPECT_THROW(pf->bound(-1, 0, box.data()), Error);
 }
 
 INSTANTIATE_TEST_SUITE_P(Planar, PrismFormRobots, ::testing::Values("planar_2r", "planar_3r", "default_arm"));

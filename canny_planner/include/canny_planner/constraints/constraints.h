@@ -349,7 +349,7 @@ public:
 private:
   Constraints() = default;
   const geometry::Polyhedron& otherShape(const PairSpec& p) const;
-  /// Every robot piece placed at x (with edge directions) and the obstacles
+  /// Every robot piece placed at x and the obstacles
   /// once per constraint set, into ws.placed and ws.obstacles.
   void placeAll(const double* x, EvaluationWorkspace& ws) const;
   /// Every group's value at x into ws.values, except that a group whose
